@@ -37,11 +37,11 @@ import time
 
 import numpy as np
 
-from pptnc_proof.arms.base import unchecked_forward_dynamics
-from pptnc_proof.controller import PPTNCController
-from pptnc_proof.reference import Reference
-from pptnc_proof.scenarios import resolve_scenario, scenario_path
-from pptnc_proof.simulate import build_plant, simulate
+from pptnc_proof.dynamics.arms.base import unchecked_forward_dynamics
+from pptnc_proof.dynamics.controller import PPTNCController
+from pptnc_proof.input.reference import Reference
+from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
+from pptnc_proof.dynamics.simulate import build_plant, simulate
 
 
 class _TimeCap(Exception):

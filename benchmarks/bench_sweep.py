@@ -34,12 +34,12 @@ import tomllib
 
 import numpy as np
 
-from pptnc_proof.params import parse_scenario
-from pptnc_proof.scenarios import EXAMPLES_DIR
-from pptnc_proof.sweep.campaign import CampaignSpec, local_client, plan_campaign, run_campaign
-from pptnc_proof.sweep.grid import parse_grid
-from pptnc_proof.sweep.store import FragmentStore
-from pptnc_proof.sweep.tasks import simulate_task
+from pptnc_proof.input.params import parse_scenario
+from pptnc_proof.input.scenarios import EXAMPLES_DIR
+from pptnc_proof.analysis.sweep.campaign import CampaignSpec, local_client, plan_campaign, run_campaign
+from pptnc_proof.analysis.sweep.grid import parse_grid
+from pptnc_proof.analysis.sweep.store import FragmentStore
+from pptnc_proof.analysis.sweep.tasks import simulate_task
 
 GRID = ("k1=0.3,0.4", "Tc=4:8:5")
 
@@ -98,10 +98,10 @@ def solve_ivp_cost(scenario, samples):
     """Mean wall time of one solve_ivp trajectory (RK45, max_step = dt) of the same closed loop."""
     from scipy.integrate import solve_ivp
 
-    from pptnc_proof.controller import PPTNCController, saturate
-    from pptnc_proof.reference import Reference
-    from pptnc_proof.simulate import build_plant
-    from pptnc_proof.sweep.tasks import initial_states
+    from pptnc_proof.dynamics.controller import PPTNCController, saturate
+    from pptnc_proof.input.reference import Reference
+    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.analysis.sweep.tasks import initial_states
 
     arm, _ = build_plant(scenario)
     controller = PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n)

@@ -27,7 +27,7 @@ def write_tables(result, out):
 
     Parameters
     ----------
-    result : pptnc_proof.audit.AuditResult
+    result : pptnc_proof.analysis.audit.AuditResult
     out : pathlib.Path
         Output directory (created).
 
@@ -62,18 +62,18 @@ def write_tables(result, out):
 
 
 def write_figures(result, out):
-    """Save every figure of :func:`pptnc_proof.audit.figures.all_figures` as PNG.
+    """Save every figure of :func:`pptnc_proof.presentation.audit_figures.all_figures` as PNG.
 
     Parameters
     ----------
-    result : pptnc_proof.audit.AuditResult
+    result : pptnc_proof.analysis.audit.AuditResult
     out : pathlib.Path
 
     Returns
     -------
     list of pathlib.Path
     """
-    from pptnc_proof.audit.figures import all_figures
+    from pptnc_proof.presentation.audit_figures import all_figures
 
     out.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -115,8 +115,8 @@ def audit_command(
     """Audit Theorem 1: every proof step pointwise, the constants, the settling claims."""
     import warnings
 
-    from pptnc_proof.audit import audit
-    from pptnc_proof.scenarios import resolve_scenario
+    from pptnc_proof.analysis.audit import audit
+    from pptnc_proof.input.scenarios import resolve_scenario
 
     resolved = resolve_scenario(scenario)
     with warnings.catch_warnings():

@@ -1,6 +1,6 @@
 """``pptnc check FILE|SCENARIO``: are the parameters legal, and what does Theorem 1 promise?
 
-Evaluates every condition of :mod:`pptnc_proof.checker` (Sai, Xu & Zhang
+Evaluates every condition of :mod:`pptnc_proof.analysis.checker` (Sai, Xu & Zhang
 2023, Theorem 1, Remark 4, the spec's finding under (62)) and prints a table,
 or the JSON contract with ``--json``::
 
@@ -9,7 +9,7 @@ or the JSON contract with ``--json``::
      "violations": [{"code", "parameter", "message", "suggestion", "severity"}],
      "warnings": [...], "settings": {"tol", "samples", "seed", "dt"}}
 
-``--suggest`` adds the nearest valid parameter set (:mod:`pptnc_proof.suggest`)
+``--suggest`` adds the nearest valid parameter set (:mod:`pptnc_proof.analysis.suggest`)
 as a TOML snippet (key ``"suggest"`` in JSON). Exit codes: 0 all hypotheses
 hold, 1 at least one violation, 2 the file could not be read or validated.
 """
@@ -35,11 +35,11 @@ def _number(value):
 
 
 def render_table(report, console):
-    """Print a :class:`~pptnc_proof.checker.CheckReport` with rich.
+    """Print a :class:`~pptnc_proof.analysis.checker.CheckReport` with rich.
 
     Parameters
     ----------
-    report : pptnc_proof.checker.CheckReport
+    report : pptnc_proof.analysis.checker.CheckReport
     console : rich.console.Console
     """
     from rich.markup import escape
@@ -74,14 +74,14 @@ def check_command(
     samples: int = typer.Option(1000, "--samples", min=1, help="Sampled poses for the arm checks."),
 ):
     """Check a parameter file against Theorem 1 and the practical conditions."""
-    from pptnc_proof.checker import check
-    from pptnc_proof.scenarios import resolve_scenario
+    from pptnc_proof.analysis.checker import check
+    from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
     report = check(loaded, tol=tol, samples=samples)
     proposal = None
     if suggest:
-        from pptnc_proof.suggest import suggest_parameters
+        from pptnc_proof.analysis.suggest import suggest_parameters
 
         proposal = suggest_parameters(loaded, tol=tol, samples=samples)
     if as_json:

@@ -1,7 +1,7 @@
 """``pptnc compare``: the PPTNC law against the paper's six comparators on one scenario.
 
 Simulates the scenario's own PPTNC controller and every selected comparator
-(:mod:`pptnc_proof.comparators`) on the same arm, reference, disturbance,
+(:mod:`pptnc_proof.dynamics.comparators`) on the same arm, reference, disturbance,
 mode, step and torque limits, and prints one row per controller and joint:
 max |e| and RMS e after T_c, settling time to ``--tol``, IAE, max |τ|
 commanded, saturated fraction, the guaranteed settling bound where the
@@ -39,10 +39,10 @@ def write_outputs(comparison, document, arm, out_dir, figures=True):
 
     Parameters
     ----------
-    comparison : pptnc_proof.comparators.compare.Comparison
+    comparison : pptnc_proof.analysis.compare.Comparison
     document : dict
-        The JSON contract (:func:`~pptnc_proof.comparators.compare.comparison_json`).
-    arm : pptnc_proof.arms.Arm
+        The JSON contract (:func:`~pptnc_proof.analysis.compare.comparison_json`).
+    arm : pptnc_proof.dynamics.arms.Arm
         The scenario's arm (end-effector path).
     out_dir : pathlib.Path
         Created if missing.
@@ -54,7 +54,7 @@ def write_outputs(comparison, document, arm, out_dir, figures=True):
     list of str
         The files written.
     """
-    from pptnc_proof.comparators.compare import comparison_rows
+    from pptnc_proof.analysis.compare import comparison_rows
 
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path, json_path = out_dir / "compare.csv", out_dir / "compare.json"
@@ -69,7 +69,7 @@ def write_outputs(comparison, document, arm, out_dir, figures=True):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from pptnc_proof.comparators.figures import comparison_figures
+        from pptnc_proof.presentation.compare_figures import comparison_figures
 
         for name, figure in comparison_figures(comparison, arm).items():
             for suffix in ("pdf", "png"):
@@ -93,7 +93,7 @@ def _print_table(comparison, document):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.comparators.compare import comparison_rows
+    from pptnc_proof.analysis.compare import comparison_rows
 
     console = Console(width=160) if not Console().is_terminal else Console()
     event = comparison.event_time
@@ -160,9 +160,9 @@ def compare_command(
     scenario_name, controllers, out, as_json, tol, dt, duration, mode, figures
         The command-line arguments and options (see ``pptnc compare --help``).
     """
-    from pptnc_proof.comparators.compare import comparison_json, resolve_controller_names, run_comparison
-    from pptnc_proof.scenarios import resolve_scenario
-    from pptnc_proof.simulate import build_plant
+    from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.dynamics.simulate import build_plant
 
     names = resolve_controller_names(controllers)
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)

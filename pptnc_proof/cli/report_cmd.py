@@ -27,8 +27,8 @@ def report_command(
 ):
     """Write the LaTeX/PDF report: provenance, parameters, hypotheses, constants, lemmas, simulation, audit."""
     from pptnc_proof.errors import InputError
-    from pptnc_proof.report import build_report
-    from pptnc_proof.report.build import INSTALL_HINT
+    from pptnc_proof.presentation.report import build_report
+    from pptnc_proof.presentation.report.build import INSTALL_HINT
 
     if samples < 0:
         raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")

@@ -12,7 +12,7 @@ __all__ = ["register", "scenarios_command"]
 
 def scenarios_command(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.")):
     """List the bundled scenarios and their descriptions."""
-    from pptnc_proof.scenarios import list_scenarios
+    from pptnc_proof.input.scenarios import list_scenarios
 
     rows = list_scenarios()
     if as_json:

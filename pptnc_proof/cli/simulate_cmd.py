@@ -3,8 +3,8 @@
 Writes into ``--out`` (default ``pptnc-runs/<scenario>``): ``<scenario>.npz``
 (every recorded signal and the run's metadata), ``<scenario>.csv`` (t and,
 per joint, q, q_d, e1, tau, tau_sat, sigma_hat, eta) and the figures of
-:mod:`pptnc_proof.figures` as PDF and PNG. Prints a table of per-joint
-metrics (:mod:`pptnc_proof.metrics`), or the JSON contract with ``--json``.
+:mod:`pptnc_proof.presentation.figures` as PDF and PNG. Prints a table of per-joint
+metrics (:mod:`pptnc_proof.dynamics.metrics`), or the JSON contract with ``--json``.
 A diverging run writes its partial record and exits 3 with one line naming
 the time and the joint.
 """
@@ -28,12 +28,12 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
 
     Parameters
     ----------
-    scenario : pptnc_proof.params.Scenario
-    record : pptnc_proof.simulate.SimulationRecord
+    scenario : pptnc_proof.input.params.Scenario
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
     joint_metrics : list of dict
-        From :func:`pptnc_proof.metrics.metrics`.
+        From :func:`pptnc_proof.dynamics.metrics.metrics`.
     ee_errors : dict or None
-        From :func:`pptnc_proof.metrics.end_effector_errors`.
+        From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
     files : list of str
     tol : float
 
@@ -60,8 +60,8 @@ def warnings_for(scenario, record, joint_metrics, tol):
 
     Parameters
     ----------
-    scenario : pptnc_proof.params.Scenario
-    record : pptnc_proof.simulate.SimulationRecord
+    scenario : pptnc_proof.input.params.Scenario
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
     joint_metrics : list of dict
     tol : float
 
@@ -91,7 +91,7 @@ def warnings_for(scenario, record, joint_metrics, tol):
 def _loop_gain_factor(scenario):
     """``s = γ/T_c`` of the scenario, or None when γ is undefined."""
     from pptnc_proof.errors import PPTNCError
-    from pptnc_proof.theorem import theorem_constants
+    from pptnc_proof.theory.theorem import theorem_constants
 
     try:
         return theorem_constants(scenario.controller).s
@@ -104,7 +104,7 @@ def csv_table(record, b=0):
 
     Parameters
     ----------
-    record : pptnc_proof.simulate.SimulationRecord
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
     b : int, optional
         Batch member.
 
@@ -162,7 +162,7 @@ class _LazyProgress:
         self.label, self.start, self.bar, self.task = label, time.monotonic(), None, None
 
     def __call__(self, k, steps):
-        """Progress callback of :func:`pptnc_proof.simulate.simulate`."""
+        """Progress callback of :func:`pptnc_proof.dynamics.simulate.simulate`."""
         if self.bar is None:
             if time.monotonic() - self.start < 1.0:
                 return
@@ -229,10 +229,10 @@ def simulate_command(
     bad input, 3 when the simulation diverges (the partial record is written).
     """
     from pptnc_proof.errors import DivergenceError, InputError
-    from pptnc_proof.figures import simulation_figures
-    from pptnc_proof.metrics import end_effector_errors, metrics
-    from pptnc_proof.scenarios import resolve_scenario
-    from pptnc_proof.simulate import build_plant, simulate
+    from pptnc_proof.presentation.figures import simulation_figures
+    from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.dynamics.simulate import build_plant, simulate
 
     if not (tol > 0):
         raise InputError(f"--tol must be > 0, got {tol}", code="out-of-range")

@@ -101,7 +101,7 @@ def sweep_command(
     scenario : str
         Bundled scenario name or TOML file.
     grid : list of str
-        ``NAME=SPEC`` axes (:mod:`pptnc_proof.sweep.grid`).
+        ``NAME=SPEC`` axes (:mod:`pptnc_proof.analysis.sweep.grid`).
     samples, seed : int
         Initial states per point and their root seed.
     scheduler : str or None
@@ -125,10 +125,10 @@ def sweep_command(
     audit : bool
         One audit task per simulated point (its σ, δ and residual bound).
     """
-    from pptnc_proof.scenarios import resolve_scenario
-    from pptnc_proof.sweep.campaign import CampaignSpec, plan_campaign
-    from pptnc_proof.sweep.grid import parse_grid
-    from pptnc_proof.sweep.store import FragmentStore
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.analysis.sweep.campaign import CampaignSpec, plan_campaign
+    from pptnc_proof.analysis.sweep.grid import parse_grid
+    from pptnc_proof.analysis.sweep.store import FragmentStore
 
     loaded = resolve_scenario(scenario)
     if duration is not None:
@@ -149,7 +149,7 @@ def sweep_command(
 
 def _run(plan, store, scheduler, workers, as_json):
     """Run the campaign with a progress bar (none with ``--json``); Ctrl-C returns what finished."""
-    from pptnc_proof.sweep.campaign import CampaignOutcome, local_client, run_campaign
+    from pptnc_proof.analysis.sweep.campaign import CampaignOutcome, local_client, run_campaign
 
     bar = None if as_json else _ProgressBar()
     try:
@@ -176,7 +176,7 @@ class _ProgressBar:
         self.task = None
 
     def update(self, event):
-        """Progress callback of :func:`pptnc_proof.sweep.campaign.run_campaign`."""
+        """Progress callback of :func:`pptnc_proof.analysis.sweep.campaign.run_campaign`."""
         if self.task is None:
             self.progress.start()
             self.task = self.progress.add_task("sweep", total=event.total, note="")
@@ -191,8 +191,8 @@ class _ProgressBar:
 
 def _write_outputs(plan, store, outcome, plots):
     """Points/samples tables (Parquet + CSV with provenance) and the figures."""
-    from pptnc_proof.sweep.campaign import gather_tables, provenance
-    from pptnc_proof.sweep.store import columns_to_table, write_table
+    from pptnc_proof.analysis.sweep.campaign import gather_tables, provenance
+    from pptnc_proof.analysis.sweep.store import columns_to_table, write_table
 
     points, samples = gather_tables(plan, store)
     meta = provenance(plan, outcome)
@@ -201,7 +201,7 @@ def _write_outputs(plan, store, outcome, plots):
         files += write_table(columns_to_table(samples, meta), store.out_dir / "samples")
     skipped = []
     if plots:
-        from pptnc_proof.sweep.plots import sweep_figures
+        from pptnc_proof.presentation.sweep_plots import sweep_figures
 
         figures, skipped = sweep_figures(points, [axis.name for axis in plan.spec.axes])
         for stem, figure in figures.items():

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from pptnc_proof.cli import main
-from pptnc_proof.scenarios import EXAMPLES_DIR
+from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
 
 def run(args, capsys):

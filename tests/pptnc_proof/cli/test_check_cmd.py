@@ -5,7 +5,7 @@ import json
 import pytest
 
 from pptnc_proof.cli import main
-from pptnc_proof.scenarios import EXAMPLES_DIR
+from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
 TUNED = (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text()
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from pptnc_proof.report.latex import format_plain
+from pptnc_proof.presentation.report.latex import format_plain
 
 needs_tex = pytest.mark.skipif(shutil.which("latexmk") is None or shutil.which("pdftotext") is None,
                                reason="latexmk/pdftotext not installed")
@@ -112,8 +112,8 @@ HOSTILE = r"\input{/etc/passwd} $ % # _ {} \write18{touch pwned.txt}"
 def test_hostile_file_end_to_end(tmp_path):
     """A parameter file with a hostile name, file name and expression comment goes through the whole
     pipeline: output files get safe names, the .tex holds the strings only escaped, the PDF shows them."""
-    from pptnc_proof.report.latex import escape_latex
-    from pptnc_proof.scenarios import EXAMPLES_DIR
+    from pptnc_proof.presentation.report.latex import escape_latex
+    from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
     lines = []
     for line in (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text().splitlines():

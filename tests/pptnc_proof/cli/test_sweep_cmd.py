@@ -5,9 +5,9 @@ import json
 import pytest
 
 from pptnc_proof.cli import main
-from pptnc_proof.scenarios import EXAMPLES_DIR
-from pptnc_proof.sweep.campaign import local_client
-from pptnc_proof.sweep.store import read_provenance
+from pptnc_proof.input.scenarios import EXAMPLES_DIR
+from pptnc_proof.analysis.sweep.campaign import local_client
+from pptnc_proof.analysis.sweep.store import read_provenance
 
 
 @pytest.fixture(scope="module")

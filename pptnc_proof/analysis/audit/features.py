@@ -1,0 +1,295 @@
+"""The unknown function F(Z) of the proof, evaluated along recorded trajectories.
+
+Per joint i (Sai, Xu & Zhang 2023, eqs. (24), (29) [recon])::
+
+    F(Z) = f(x) − ÿ_d − ξ̇1 + e1
+    f    = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + Σ_j C_ij q̇_j + G_i)        (24) [text]
+    b    = M_ii⁻¹
+
+evaluated with the *true* arm and the *recorded* accelerations q̈. The virtual
+control ξ1 (26)–(27) [recon] depends on time only through e1, so
+``ξ̇1 = (∂ξ1/∂e1) · ė1`` with ``ė1 = q̇ − ẏ_d``; the derivative is derived
+symbolically (sympy) and lambdified — not a finite difference.
+
+ξ1 is odd in e1, so ∂ξ1/∂e1 is even: it is derived on ``e1 > 0`` (where
+``sig^{1/2}(e1) = sqrt(e1)`` is smooth) and evaluated at ``|e1|``; its limit
+at ``e1 = 0`` is 0 (the ``1/sqrt|e1|`` of ∂ξ̄1/∂e1 is cancelled by
+``tanh(e1ξ̄1/l1) = O(|e1|^{3/2})``), checked symbolically in the tests.
+"""
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+
+__all__ = [
+    "ClosedLoop",
+    "closed_loop",
+    "xi1_symbolic",
+    "xi1_derivative",
+    "xi1_dot",
+    "plant_terms",
+    "arm_at_steps",
+    "unknown_function",
+]
+
+
+def xi1_symbolic():
+    """Symbolic ξ̄1 and ξ1 on ``e1 = x > 0`` (eqs. (26)–(27) [recon]).
+
+    Returns
+    -------
+    tuple
+        ``(symbols, xi1_bar, xi1)`` with ``symbols = (x, s, k1, c1, l1)``, all
+        positive sympy symbols; ``xi1_bar = s (k1 sqrt(x) + (c1/2) x³)`` and
+        ``xi1 = −xi1_bar tanh(x xi1_bar / l1)``.
+    """
+    import sympy as sp
+
+    x, s, k1, c1, l1 = sp.symbols("x s k1 c1 l1", positive=True)
+    xi1_bar = s * (k1 * sp.sqrt(x) + c1 / 2 * x**3)  # (27), sig^{1/2}(x) = sqrt(x) on x > 0
+    xi1 = -xi1_bar * sp.tanh(x * xi1_bar / l1)  # (26)
+    return (x, s, k1, c1, l1), xi1_bar, xi1
+
+
+@functools.lru_cache(maxsize=1)
+def _derivative_function():
+    """Lambdified ∂ξ1/∂e1 on e1 > 0 (numpy), derived once."""
+    import sympy as sp
+
+    symbols, _, xi1 = xi1_symbolic()
+    return sp.lambdify(symbols, sp.diff(xi1, symbols[0]), modules="numpy")
+
+
+def xi1_derivative(e1, s, k1, c1, l1):
+    """``∂ξ1/∂e1`` from the sympy derivative of (26)–(27) [recon], lambdified.
+
+    Parameters
+    ----------
+    e1 : array_like
+        Tracking errors.
+    s : float
+        ``γ/T_c``.
+    k1, c1 : array_like
+        Gains (per joint), broadcast against ``e1``.
+    l1 : float
+        Smoothing constant of (26).
+
+    Returns
+    -------
+    numpy.ndarray
+        Same shape as ``e1``; exactly 0 at ``e1 = 0`` (the limit).
+    """
+    x = np.abs(np.asarray(e1, dtype=float))  # ∂ξ1/∂e1 is even in e1
+    k1 = np.broadcast_to(np.asarray(k1, dtype=float), x.shape)
+    c1 = np.broadcast_to(np.asarray(c1, dtype=float), x.shape)
+    positive = x > 0
+    out = np.zeros_like(x)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out[positive] = _derivative_function()(x[positive], s, k1[positive], c1[positive], l1)
+    return out
+
+
+def xi1_dot(e1, de1, s, k1, c1, l1):
+    """``ξ̇1 = (∂ξ1/∂e1) ė1`` by the chain rule (eqs. (26)–(27) [recon]).
+
+    Parameters
+    ----------
+    e1, de1 : array_like
+        Tracking error and its derivative ``ė1 = q̇ − ẏ_d`` (same shape).
+    s : float
+        ``γ/T_c``.
+    k1, c1 : array_like
+        Gains (per joint).
+    l1 : float
+        Smoothing constant of (26).
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    return xi1_derivative(e1, s, k1, c1, l1) * np.asarray(de1, dtype=float)
+
+
+def plant_terms(arm, q, dq, ddq):
+    """Per-joint ``f`` and ``b`` of the decoupled plant (Sai, Xu & Zhang 2023, eq. (24) [text]).
+
+    ``f_i = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + (C q̇)_i + G_i)``, ``b_i = M_ii⁻¹``.
+
+    Parameters
+    ----------
+    arm : pptnc_proof.dynamics.arms.Arm
+        The true arm.
+    q, dq, ddq : numpy.ndarray
+        ``(N, n)`` states and recorded accelerations.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(f, b)``, each ``(N, n)``.
+    """
+    M = np.asarray(arm.mass_matrix(q))
+    diag = np.diagonal(M, axis1=-2, axis2=-1)
+    coupling = np.einsum("kij,kj->ki", M, ddq) - diag * ddq  # Σ_{j≠i} M_ij q̈_j
+    bias = np.asarray(arm.bias(q, dq))  # C q̇ + G
+    b = 1.0 / diag  # (24): b = M_ii⁻¹
+    return -b * (coupling + bias), b  # (24): f
+
+
+def unknown_function(f, ddq_d, xi1_dot_values, e1):
+    """``F(Z) = f(x) − ÿ_d − ξ̇1 + e1`` (Sai, Xu & Zhang 2023, eq. (29) [recon]).
+
+    Parameters
+    ----------
+    f, ddq_d, xi1_dot_values, e1 : numpy.ndarray
+        Arrays of equal shape (per joint).
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    return f - ddq_d - xi1_dot_values + e1  # (29)
+
+
+@dataclass(frozen=True)
+class ClosedLoop:
+    """The closed-loop quantities of one run, per joint, shape ``(T, n)``.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        ``(T,)`` times.
+    e1, de1, s2, ds2 : numpy.ndarray
+        Errors (25), (35) and their derivatives along the actual loop.
+    xi1, xi1_bar, xi1_dot, xi2_bar : numpy.ndarray
+        Virtual control (26)–(27), its chain-rule derivative, and (37).
+    tau, tau_sat, g_tau, varsigma : numpy.ndarray
+        Commanded, applied, smoothed torque (32) and the drive gap ``ς``
+        that enters ``ṡ2`` (``sat − g``; 0 for the ``"sat"`` drive).
+    eta, eta_dot, kappa_eta : numpy.ndarray
+        The auxiliary state of (34), its derivative and decay term.
+    sigma_hat, sigma_hat_dot : numpy.ndarray
+        The adaptive estimate (30) and its derivative.
+    psi_norm2 : numpy.ndarray
+        ``‖Ψ(Z)‖²`` broadcast to ``(T, n)``.
+    F, f, b, d : numpy.ndarray
+        F(Z) (29), f and b of (24), ``d = −b τ_d``.
+    """
+
+    t: np.ndarray
+    e1: np.ndarray
+    de1: np.ndarray
+    s2: np.ndarray
+    ds2: np.ndarray
+    xi1: np.ndarray
+    xi1_bar: np.ndarray
+    xi1_dot: np.ndarray
+    xi2_bar: np.ndarray
+    tau: np.ndarray
+    tau_sat: np.ndarray
+    g_tau: np.ndarray
+    varsigma: np.ndarray
+    eta: np.ndarray
+    eta_dot: np.ndarray
+    kappa_eta: np.ndarray
+    sigma_hat: np.ndarray
+    sigma_hat_dot: np.ndarray
+    psi_norm2: np.ndarray
+    F: np.ndarray
+    f: np.ndarray
+    b: np.ndarray
+    d: np.ndarray
+
+
+
+def arm_at_steps(arm, events, t, dt):
+    """The arm in force at each recorded step, by the simulator's rule.
+
+    :func:`pptnc_proof.dynamics.simulate.simulate` switches to an event's arm for the
+    steps whose midpoint ``(k + ½)·dt`` lies after the event time.
+
+    Parameters
+    ----------
+    arm : pptnc_proof.dynamics.arms.Arm
+        The arm at t = 0.
+    events : list of (float, Arm)
+        From :func:`pptnc_proof.dynamics.simulate.build_plant`.
+    t : numpy.ndarray
+        ``(T,)`` recorded times ``k·dt``.
+    dt : float
+        Control period.
+
+    Returns
+    -------
+    list of tuple
+        ``(mask (T,) bool, arm)``, the masks partitioning the steps.
+    """
+    midpoint = np.asarray(t, dtype=float) + 0.5 * dt
+    starts = [-np.inf] + [time for time, _ in events]
+    arms = [arm] + [later for _, later in events]
+    out = []
+    for index, segment_arm in enumerate(arms):
+        stop = starts[index + 1] if index + 1 < len(starts) else np.inf
+        out.append(((midpoint > starts[index]) & (midpoint <= stop), segment_arm))
+    return out
+
+
+def _plant_along(arm, events, record, member):
+    """``f``, ``b`` of (24) along one member of a record, honouring arm events."""
+    q, dq, ddq = (getattr(record, key)[:, member, :] for key in ("q", "dq", "ddq"))
+    f, b = np.empty_like(q), np.empty_like(q)
+    for mask, segment_arm in arm_at_steps(arm, events, record.t, record.dt):
+        if mask.any():
+            f[mask], b[mask] = plant_terms(segment_arm, q[mask], dq[mask], ddq[mask])
+    return f, b
+
+
+def closed_loop(record, scenario, s, arm, events, member=0):
+    """Every closed-loop quantity the audit needs, for one recorded trajectory.
+
+    Recomputes ξ̇1 by the sympy chain rule, κ_η (34), η̇ (34), σ̂̇ (30), f, b
+    (24), ``d = −b τ_d`` (spec 'Plant' [recon]) and F (29) from the record;
+    ``ṡ2 = q̈ − ÿ_d − ξ̇1 − η̇`` (35). In digital mode the continuous-time
+    right-hand sides are evaluated at the sampling instants (τ is held, σ̂, η
+    jump by backward Euler between them).
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    scenario : pptnc_proof.input.params.Scenario
+    s : float
+        ``γ/T_c``.
+    arm : pptnc_proof.dynamics.arms.Arm
+    events : list of (float, Arm)
+    member : int, optional
+        Batch member.
+
+    Returns
+    -------
+    ClosedLoop
+    """
+    from pptnc_proof.dynamics.controller import eta_dot, kappa_eta, sigma_hat_dot
+    from pptnc_proof.input.params import per_joint
+
+    c, n = scenario.controller, record.n
+    k1, c1, k2, c2 = (np.asarray(per_joint(getattr(c, key), n)) for key in ("k1", "c1", "k2", "c2"))
+    get = {key: getattr(record, key)[:, member, :] for key in (
+        "dq", "q_d", "dq_d", "ddq", "ddq_d", "tau", "tau_sat", "tau_d", "sigma_hat", "eta", "e1",
+        "s2", "xi1", "xi1_bar", "xi2_bar", "psi_norm2", "g_tau")}
+    de1 = get["dq"] - get["dq_d"]  # ė1 = q̇ − ẏ_d
+    dxi1 = xi1_dot(get["e1"], de1, s, k1, c1, c.l1)  # chain rule on (26)-(27)
+    kappa = kappa_eta(get["eta"], s, k2, c2)  # (34)
+    drive = get["g_tau"] if c.eta_drive == "g" else get["tau_sat"]
+    deta = eta_dot(kappa, get["tau"], drive)  # (34)
+    dsigma = sigma_hat_dot(get["sigma_hat"], get["s2"], get["psi_norm2"], s, c.a, c.lam, c.r1, c.r2)  # (30)
+    f, b = _plant_along(arm, events, record, member)
+    F = unknown_function(f, get["ddq_d"], dxi1, get["e1"])  # (29)
+    return ClosedLoop(
+        t=np.asarray(record.t), e1=get["e1"], de1=de1, s2=get["s2"],
+        ds2=get["ddq"] - get["ddq_d"] - dxi1 - deta,  # (35) differentiated
+        xi1=get["xi1"], xi1_bar=get["xi1_bar"], xi1_dot=dxi1, xi2_bar=get["xi2_bar"],
+        tau=get["tau"], tau_sat=get["tau_sat"], g_tau=get["g_tau"],
+        varsigma=get["tau_sat"] - drive, eta=get["eta"], eta_dot=deta, kappa_eta=kappa,
+        sigma_hat=get["sigma_hat"], sigma_hat_dot=dsigma, psi_norm2=get["psi_norm2"],
+        F=F, f=f, b=b, d=-b * get["tau_d"])  # d = −M_ii⁻¹ τ_d

@@ -1,0 +1,666 @@
+"""Arms backed by Pinocchio rigid-body algorithms (URDF or built in code).
+
+:class:`PinocchioArm` wraps a ``pin.Model`` and evaluates the plant of spec
+'Plant' (``M q̈ + C q̇ + G + τ_d = sat(τ)``) over a batch by looping over the
+rows: ``pin.crba`` for ``M`` (upper triangle symmetrised),
+``pin.nonLinearEffects`` for ``C q̇ + G``, ``pin.computeGeneralizedGravity``
+for ``G``, ``pin.aba`` for the forward dynamics, ``pin.forwardKinematics`` +
+``pin.updateFramePlacement`` for the tool pose. Shapes follow
+:mod:`pptnc_proof.dynamics.arms.base` (``(n,)`` in → unbatched out).
+
+Joint armature (URDF extension)
+-------------------------------
+The spec ('Nine-joint findings') shows that joint armature (rotor inertia ×
+gear ratio²) decides the outcome, but standard URDF has no armature field and
+Pinocchio's parser leaves ``model.armature`` at zero. :func:`from_urdf`
+therefore reads a **non-standard attribute** on the joint's dynamics tag::
+
+    <joint name="j1" type="revolute"> ... <dynamics damping="0" friction="0" armature="0.5"/> </joint>
+
+(urdfdom and Pinocchio ignore unknown attributes, so such a file still loads
+in other tools). An explicit ``armature=`` argument overrides the file. When a
+moving joint has no (or zero) armature the loaded arm carries a message in
+its ``warnings`` attribute; the toolkit reports it.
+
+Other URDF rules: fixed joints are merged (Pinocchio's usual behaviour),
+``continuous`` joints are loaded as unbounded revolute joints (so ``q`` has
+one angle per joint), every other moving joint type is an :class:`InputError`.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pptnc_proof.dynamics.arms.base import as_batch, as_batches, check_tau_max, unbatch
+from pptnc_proof.dynamics.arms.two_link import (PAPER_PARAMETERS, PAPER_TAU_MAX, TwoLinkParameters,
+                                       _changed_two_link_parameters)
+from pptnc_proof.errors import InputError
+
+__all__ = [
+    "PinocchioArm",
+    "TwoLinkPinocchioArm",
+    "from_urdf",
+    "two_link_pinocchio",
+    "read_urdf_armature",
+    "NO_ARMATURE_WARNING",
+]
+
+#: Message attached to an arm loaded without joint armature.
+NO_ARMATURE_WARNING = (
+    "joint(s) {joints} have no armature (rotor inertia x gear ratio^2); spec 'Nine-joint "
+    "findings': with almost none cond(M) reaches ~5e4 and no gains work. Give armature "
+    "via <dynamics armature=\"...\"/> or the armature= argument."
+)
+
+
+def _coriolis_times_dq(model, data, q, dq):
+    """``C(q, q̇) q̇ = nonLinearEffects − G`` of one state (spec 'Plant')."""
+    return pin.nonLinearEffects(model, data, q, dq) - pin.computeGeneralizedGravity(model, data, q)
+
+
+class PinocchioArm:
+    """An n-joint arm evaluated by Pinocchio (implements :class:`~pptnc_proof.dynamics.arms.base.Arm`).
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        Fixed-base model with ``nq == nv == n`` (revolute joints). It is copied.
+    tau_max : array_like
+        ``(n,)`` torque limits in N·m.
+    end_effector_frame : str, optional
+        Frame whose pose :meth:`end_effector` returns; defaults to the last frame.
+    name : str, optional
+        Defaults to ``model.name``.
+    warnings : tuple of str, optional
+        Messages found while loading (e.g. missing armature).
+
+    Notes
+    -----
+    One ``pin.Data`` workspace per arm: an instance is not thread-safe; use
+    one arm per thread/process.
+
+    Raises
+    ------
+    InputError
+        ``nq != nv``, a tau_max length mismatch or an unknown frame.
+    """
+
+    def __init__(self, model: "pin.Model", tau_max, end_effector_frame: str | None = None,
+                 name: str | None = None, warnings: tuple[str, ...] = ()):
+        if model.nq != model.nv:
+            raise InputError(
+                f"model has nq={model.nq} != nv={model.nv}; only revolute joints are supported",
+                code="joint-type",
+            )
+        self.model = pin.Model(model)
+        self.data = self.model.createData()
+        self.n = int(self.model.nv)
+        self.tau_max = check_tau_max(tau_max, self.n)
+        self.name = name or self.model.name
+        self.warnings = tuple(warnings)
+        if end_effector_frame is None:
+            end_effector_frame = self.model.frames[len(self.model.frames) - 1].name
+        if not self.model.existFrame(end_effector_frame):
+            names = [f.name for f in self.model.frames]
+            raise InputError(f"no frame {end_effector_frame!r} in the model; frames: {names}",
+                             code="unknown-frame")
+        self.end_effector_frame = end_effector_frame
+        self._frame_id = self.model.getFrameId(end_effector_frame)
+
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}(name={self.name!r}, n={self.n}, "
+                f"tau_max={self.tau_max.tolist()}, end_effector_frame={self.end_effector_frame!r})")
+
+    # -- dynamics ---------------------------------------------------------
+    def _per_state(self, algorithm, *batches):
+        """``algorithm(model, data, *states)`` for each row of the ``(B, n)`` batches, as ``(B, n)``."""
+        out = np.empty_like(batches[0])
+        for k in range(out.shape[0]):
+            out[k] = algorithm(self.model, self.data, *(b[k] for b in batches))
+        return out
+
+    def mass_matrix(self, q):
+        """``M(q)`` by the composite rigid-body algorithm (``pin.crba``), armature included.
+
+        Parameters
+        ----------
+        q : array_like
+            ``(B, n)`` or ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n, n)`` or ``(n, n)``, symmetric.
+        """
+        qb, single = as_batch(q, self.n, "q")
+        out = np.empty((qb.shape[0], self.n, self.n))
+        for k, qk in enumerate(qb):
+            m = pin.crba(self.model, self.data, qk)
+            out[k] = np.triu(m) + np.triu(m, 1).T
+        return unbatch(out, single)
+
+    def bias(self, q, dq):
+        """``C(q, q̇) q̇ + G(q)`` (``pin.nonLinearEffects``; spec 'Plant').
+
+        Parameters
+        ----------
+        q, dq : array_like
+            ``(B, n)`` or ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n)`` or ``(n,)``.
+        """
+        (qb, dqb), single = as_batches(self.n, q=q, dq=dq)
+        return unbatch(self._per_state(pin.nonLinearEffects, qb, dqb), single)
+
+    def gravity(self, q):
+        """``G(q)`` (``pin.computeGeneralizedGravity``; spec 'Plant').
+
+        Parameters
+        ----------
+        q : array_like
+            ``(B, n)`` or ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n)`` or ``(n,)``.
+        """
+        qb, single = as_batch(q, self.n, "q")
+        return unbatch(self._per_state(pin.computeGeneralizedGravity, qb), single)
+
+    def coriolis_times_dq(self, q, dq):
+        """``C(q, q̇) q̇`` = ``nonLinearEffects − G`` (spec 'Plant').
+
+        Parameters
+        ----------
+        q, dq : array_like
+            ``(B, n)`` or ``(n,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n)`` or ``(n,)``.
+        """
+        (qb, dqb), single = as_batches(self.n, q=q, dq=dq)
+        return unbatch(self._per_state(_coriolis_times_dq, qb, dqb), single)
+
+    def forward_dynamics(self, q, dq, tau):
+        """``q̈`` solving ``M q̈ + C q̇ + G = tau`` (``pin.aba``, armature included; spec 'Plant').
+
+        Parameters
+        ----------
+        q, dq, tau : array_like
+            ``(B, n)`` or ``(n,)``; the simulator passes ``tau = sat(τ) − τ_d``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n)`` or ``(n,)``.
+        """
+        (qb, dqb, taub), single = as_batches(self.n, q=q, dq=dq, tau=tau)
+        return unbatch(self._per_state(pin.aba, qb, dqb, taub), single)
+
+    def forward_dynamics_unchecked(self, q, dq, tau):
+        """:meth:`forward_dynamics` without input checks: the simulator's hot path.
+
+        The caller guarantees ``(B, n)`` float64 arrays (the simulator validates
+        its initial state once and checks every step's result for NaN/inf);
+        non-finite inputs give non-finite outputs, no error.
+
+        Parameters
+        ----------
+        q, dq, tau : numpy.ndarray
+            ``(B, n)`` float64.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(B, n)`` accelerations (``pin.aba``; spec 'Plant').
+        """
+        model, data = self.model, self.data
+        if q.shape[0] == 1:
+            return pin.aba(model, data, q[0], dq[0], tau[0])[None, :]
+        out = np.empty_like(q)
+        for k in range(q.shape[0]):
+            out[k] = pin.aba(model, data, q[k], dq[k], tau[k])
+        return out
+
+    def end_effector(self, q):
+        """World pose of :attr:`end_effector_frame` (forward kinematics).
+
+        Parameters
+        ----------
+        q : array_like
+            ``(B, n)`` or ``(n,)``.
+
+        Returns
+        -------
+        positions : numpy.ndarray
+            ``(B, 3)`` or ``(3,)``.
+        rotations : numpy.ndarray
+            ``(B, 3, 3)`` or ``(3, 3)``.
+        """
+        qb, single = as_batch(q, self.n, "q")
+        pos = np.empty((qb.shape[0], 3))
+        rot = np.empty((qb.shape[0], 3, 3))
+        for k, qk in enumerate(qb):
+            pin.forwardKinematics(self.model, self.data, qk)
+            pose = pin.updateFramePlacement(self.model, self.data, self._frame_id)
+            pos[k] = pose.translation
+            rot[k] = pose.rotation
+        return unbatch(pos, single), unbatch(rot, single)
+
+    # -- parameters -------------------------------------------------------
+    @property
+    def masses(self) -> np.ndarray:
+        """Mass (kg) carried by each moving joint's body, fixed children merged.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n,)``.
+        """
+        return np.array([self.model.inertias[j].mass for j in range(1, self.n + 1)])
+
+    @property
+    def armature(self) -> np.ndarray:
+        """Joint armature (kg·m²) per joint.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n,)`` copy of ``model.armature``.
+        """
+        return np.array(self.model.armature, dtype=float)
+
+    def with_parameters(self, **changes) -> "PinocchioArm":
+        """A copy with changed physical parameters.
+
+        Parameters
+        ----------
+        **changes
+            ``masses`` : ``(n,)`` new body masses (each body's rotational inertia
+            is scaled with its mass, its centre of mass kept; a massless body
+            becomes a point mass at its old centre of mass);
+            ``armature`` : ``(n,)`` kg·m², ``≥ 0``;
+            ``gravity`` : magnitude ``g ≥ 0`` along the model's gravity direction;
+            ``tau_max`` : ``(n,)`` limits.
+
+        Returns
+        -------
+        PinocchioArm
+
+        Raises
+        ------
+        InputError
+            An unknown name or an invalid value.
+        """
+        allowed = {"masses", "armature", "gravity", "tau_max"}
+        unknown = sorted(set(changes) - allowed)
+        if unknown:
+            raise InputError(f"unknown parameter(s) {unknown} for {self.name}; valid: {sorted(allowed)}",
+                             code="unknown-key")
+        model = pin.Model(self.model)
+        if "masses" in changes:
+            _set_masses(model, _nonneg_vector(changes["masses"], self.n, "masses", strict=True))
+        if "armature" in changes:
+            model.armature = _nonneg_vector(changes["armature"], self.n, "armature")
+        if "gravity" in changes:
+            _set_gravity(model, changes["gravity"])
+        tau_max = changes.get("tau_max", self.tau_max)
+        return PinocchioArm(model, tau_max, self.end_effector_frame, self.name,
+                            _refresh_warnings(self.warnings, model))
+
+
+class TwoLinkPinocchioArm(PinocchioArm):
+    """The Sect. 4.1 two-link arm built in Pinocchio (see :func:`two_link_pinocchio`).
+
+    Parameters
+    ----------
+    parameters : TwoLinkParameters
+    tau_max : array_like
+        ``(2,)`` limits in N·m.
+    """
+
+    def __init__(self, parameters: TwoLinkParameters = PAPER_PARAMETERS, tau_max=PAPER_TAU_MAX):
+        if not isinstance(parameters, TwoLinkParameters):
+            raise InputError(f"parameters must be TwoLinkParameters, got {type(parameters).__name__}",
+                             code="bad-parameter")
+        self.parameters = parameters
+        super().__init__(_two_link_model(parameters), tau_max, "tip", "two_link_pinocchio")
+
+    def with_parameters(self, **changes) -> "TwoLinkPinocchioArm":
+        """A copy with changed two-link parameters (same names as :class:`TwoLinkParameters`).
+
+        Parameters
+        ----------
+        **changes
+            Any of ``lengths``, ``masses``, ``inertias``, ``gravity``, ``tau_max``.
+
+        Returns
+        -------
+        TwoLinkPinocchioArm
+
+        Raises
+        ------
+        InputError
+            An unknown name or an invalid value.
+        """
+        params, tau_max = _changed_two_link_parameters(self.parameters, self.tau_max, changes)
+        return TwoLinkPinocchioArm(params, tau_max)
+
+
+def _two_link_model(p: TwoLinkParameters) -> "pin.Model":
+    """Pinocchio model of the closed-form two-link arm (spec 'The paper's experiments').
+
+    Two revolute-z joints in the x-y plane, point masses ``m_i`` at distance
+    ``l_i`` along x of each link with zero rotational inertia, ``I_i`` as
+    ``model.armature``, gravity ``(0, −g, 0)`` so that ``q = 0`` is horizontal
+    and ``G`` matches the closed form.
+
+    Parameters
+    ----------
+    p : TwoLinkParameters
+
+    Returns
+    -------
+    pinocchio.Model
+    """
+    (l1, l2), (m1, m2) = p.lengths, p.masses
+    model = pin.Model()
+    model.name = "two_link_pinocchio"
+    j1 = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "joint1")
+    model.appendBodyToJoint(j1, pin.Inertia(m1, np.array([l1, 0.0, 0.0]), np.zeros((3, 3))),
+                            pin.SE3.Identity())
+    model.addBodyFrame("link1", j1, pin.SE3.Identity(), 0)
+    j2 = model.addJoint(j1, pin.JointModelRZ(), pin.SE3(np.eye(3), np.array([l1, 0.0, 0.0])), "joint2")
+    model.appendBodyToJoint(j2, pin.Inertia(m2, np.array([l2, 0.0, 0.0]), np.zeros((3, 3))),
+                            pin.SE3.Identity())
+    model.addBodyFrame("link2", j2, pin.SE3.Identity(), 0)
+    model.addFrame(pin.Frame("tip", j2, model.getFrameId("link2"),
+                             pin.SE3(np.eye(3), np.array([l2, 0.0, 0.0])), pin.FrameType.OP_FRAME))
+    model.armature = np.array(p.inertias, dtype=float)
+    model.gravity.linear = np.array([0.0, -p.gravity, 0.0])
+    return model
+
+
+def two_link_pinocchio(params: TwoLinkParameters = PAPER_PARAMETERS,
+                       tau_max=PAPER_TAU_MAX) -> TwoLinkPinocchioArm:
+    """The Sect. 4.1 two-link arm built programmatically in Pinocchio.
+
+    The same plant as :class:`~pptnc_proof.dynamics.arms.two_link.TwoLinkArm` (spec
+    'The paper's experiments'; model of ref. [15]), computed by rigid-body
+    algorithms instead of the closed form — an independent check of it.
+
+    Parameters
+    ----------
+    params : TwoLinkParameters, optional
+    tau_max : array_like, optional
+        ``(2,)`` limits in N·m.
+
+    Returns
+    -------
+    TwoLinkPinocchioArm
+        End-effector frame ``"tip"``.
+    """
+    return TwoLinkPinocchioArm(params, tau_max)
+
+
+# -- URDF ----------------------------------------------------------------
+_MOVING = {"revolute", "continuous"}
+
+
+def _parse_urdf(path: Path) -> ET.Element:
+    """Read and XML-parse a URDF file.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+
+    Returns
+    -------
+    xml.etree.ElementTree.Element
+        The ``<robot>`` element.
+
+    Raises
+    ------
+    InputError
+        Missing/unreadable file, malformed XML, root not ``<robot>``.
+    """
+    if not path.is_file():
+        raise InputError(f"URDF file not found: {path}", code="missing-file")
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise InputError(f"malformed URDF {path}: {exc}", code="bad-urdf") from None
+    except OSError as exc:
+        raise InputError(f"cannot read URDF {path}: {exc}", code="missing-file") from None
+    if root.tag != "robot":
+        raise InputError(f"{path} is not a URDF: root element is <{root.tag}>, expected <robot>",
+                         code="bad-urdf")
+    return root
+
+
+def read_urdf_armature(root: ET.Element) -> dict[str, float | None]:
+    """Armature per moving joint from the non-standard ``<dynamics armature=".."/>``.
+
+    Parameters
+    ----------
+    root : xml.etree.ElementTree.Element
+        The ``<robot>`` element.
+
+    Returns
+    -------
+    dict
+        Joint name → armature in kg·m², ``None`` where absent.
+
+    Raises
+    ------
+    InputError
+        An armature value that is not a finite number ``≥ 0``.
+    """
+    out: dict[str, float | None] = {}
+    for joint in root.iter("joint"):
+        if joint.get("type") not in _MOVING:
+            continue
+        dyn = joint.find("dynamics")
+        raw = None if dyn is None else dyn.get("armature")
+        if raw is None:
+            out[joint.get("name")] = None
+            continue
+        try:
+            value = float(raw)
+        except ValueError:
+            value = math.nan
+        if not math.isfinite(value) or value < 0:
+            raise InputError(f"joint {joint.get('name')!r}: armature must be a finite number >= 0, "
+                             f"got {raw!r}", code="bad-urdf")
+        out[joint.get("name")] = value
+    return out
+
+
+def _normalise_joints(root: ET.Element, path: Path) -> None:
+    """Reject unsupported joint types; turn continuous joints into unbounded revolute ones.
+
+    Parameters
+    ----------
+    root : xml.etree.ElementTree.Element
+        Modified in place.
+    path : pathlib.Path
+        For messages.
+
+    Raises
+    ------
+    InputError
+        A moving joint that is neither revolute nor continuous.
+    """
+    for joint in root.iter("joint"):
+        kind = joint.get("type")
+        if kind == "fixed":
+            continue
+        if kind not in _MOVING:
+            raise InputError(f"{path}: joint {joint.get('name')!r} has type {kind!r}; only revolute "
+                             "and continuous joints are supported", code="joint-type")
+        if kind == "continuous":
+            joint.set("type", "revolute")
+            limit = joint.find("limit")
+            if limit is None:
+                limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
+            limit.set("lower", "-1e10")
+            limit.set("upper", "1e10")
+
+
+def from_urdf(path, tau_max=None, end_effector_frame: str | None = None,
+              armature=None, gravity: float | None = None) -> PinocchioArm:
+    """Load a fixed-base arm from a URDF file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The URDF file.
+    tau_max : array_like, optional
+        ``(n,)`` torque limits in N·m; default: the URDF ``<limit effort>`` values
+        (all must be positive).
+    end_effector_frame : str, optional
+        Tool frame; default: the model's last frame.
+    armature : array_like, optional
+        ``(n,)`` kg·m² in Pinocchio joint order; overrides the URDF's
+        ``<dynamics armature>`` extension (see module docstring).
+    gravity : float, optional
+        Magnitude along −z; default: Pinocchio's 9.81.
+
+    Returns
+    -------
+    PinocchioArm
+        With ``warnings`` naming joints without armature.
+
+    Raises
+    ------
+    InputError
+        Missing file, malformed XML or URDF, an unsupported joint type,
+        ``tau_max``/``armature`` length ≠ number of joints, bad values.
+    """
+    path = Path(path)
+    root = _parse_urdf(path)
+    urdf_armature = read_urdf_armature(root)
+    _normalise_joints(root, path)
+    try:
+        model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+    except (ValueError, RuntimeError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise InputError(f"invalid URDF {path}: {first}", code="bad-urdf") from None
+    n = model.nv
+    if n == 0:
+        raise InputError(f"{path}: the URDF has no moving joints", code="joint-count")
+    names = [model.names[j] for j in range(1, model.njoints)]
+    if tau_max is None:
+        tau_max = np.array(model.effortLimit, dtype=float)
+        if not (tau_max > 0).all():
+            raise InputError(f"{path}: give tau_max (the URDF effort limits are {tau_max.tolist()})",
+                             code="bad-tau-max")
+    if np.ndim(tau_max) == 1 and len(tau_max) != n:
+        raise InputError(f"{path}: tau_max has {len(tau_max)} entries but the URDF has {n} moving "
+                         f"joints {names}", code="joint-count")
+    if armature is not None:
+        model.armature = _nonneg_vector(armature, n, "armature")
+    else:
+        model.armature = np.array([urdf_armature.get(nm) or 0.0 for nm in names])
+    if gravity is not None:
+        _set_gravity(model, gravity, direction=np.array([0.0, 0.0, -1.0]))
+    model.name = root.get("name") or path.stem
+    return PinocchioArm(model, tau_max, end_effector_frame, model.name,
+                        _refresh_warnings((), model))
+
+
+# -- helpers ------------------------------------------------------------
+def _nonneg_vector(values, n: int, field: str, strict: bool = False) -> np.ndarray:
+    """Validate an ``(n,)`` vector of finite numbers ``≥ 0`` (``> 0`` if strict).
+
+    Parameters
+    ----------
+    values : array_like
+    n : int
+    field : str
+    strict : bool
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    try:
+        arr = np.array(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(f"{field} must be {n} numbers, got {values!r}", code="bad-parameter") from None
+    if arr.size != n:
+        raise InputError(f"{field} has {arr.size} entries but the arm has {n} joints", code="joint-count")
+    bad = ~np.isfinite(arr) | ((arr <= 0) if strict else (arr < 0))
+    if bad.any():
+        need = "> 0" if strict else ">= 0"
+        raise InputError(f"{field} must be finite and {need}, got {arr.tolist()}", code="bad-parameter")
+    return arr
+
+
+def _set_masses(model: "pin.Model", masses: np.ndarray) -> None:
+    """Scale each joint body's inertia to a new mass, keeping its centre of mass.
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        Modified in place.
+    masses : numpy.ndarray
+        ``(n,)`` kg.
+    """
+    for j, m_new in enumerate(masses, start=1):
+        old = model.inertias[j]
+        scale = m_new / old.mass if old.mass > 0 else 0.0
+        model.inertias[j] = pin.Inertia(float(m_new), old.lever.copy(), old.inertia * scale)
+
+
+def _set_gravity(model: "pin.Model", g, direction: np.ndarray | None = None) -> None:
+    """Set gravity magnitude ``g ≥ 0`` along ``direction`` (default: the current one, else −z).
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        Modified in place.
+    g : float
+    direction : numpy.ndarray, optional
+    """
+    try:
+        g = float(g)
+    except (TypeError, ValueError):
+        raise InputError(f"gravity must be a number, got {g!r}", code="bad-parameter") from None
+    if not math.isfinite(g) or g < 0:
+        raise InputError(f"gravity must be finite and >= 0, got {g!r}", code="bad-parameter")
+    if direction is None:
+        current = np.array(model.gravity.linear)
+        norm = np.linalg.norm(current)
+        direction = current / norm if norm > 0 else np.array([0.0, 0.0, -1.0])
+    model.gravity.linear = g * direction
+
+
+def _refresh_warnings(old: tuple[str, ...], model: "pin.Model") -> tuple[str, ...]:
+    """Warnings of a model: keep non-armature ones, recompute the armature one.
+
+    Parameters
+    ----------
+    old : tuple of str
+    model : pinocchio.Model
+
+    Returns
+    -------
+    tuple of str
+    """
+    kept = tuple(w for w in old if "armature" not in w)
+    missing = [model.names[j] for j in range(1, model.njoints) if model.armature[j - 1] <= 0]
+    if missing:
+        kept += (NO_ARMATURE_WARNING.format(joints=", ".join(missing)),)
+    return kept

@@ -1,0 +1,656 @@
+"""Parameter files: TOML in, validated frozen dataclasses out.
+
+This is the first stage of the data flow (file -> validated parameters ->
+lemmas/theorem -> simulation -> audit -> report). Every way a file can be
+wrong raises :class:`~pptnc_proof.errors.InputError` with one line naming the
+section, the key and what was expected: missing or unknown keys (with the
+nearest valid key), wrong types, NaN/inf, empty or unreadable files, lists of
+the wrong length.
+
+Only the *types* and the *physics* are checked here (finite numbers, positive
+step sizes and torque limits, consistent joint counts). The hypotheses of the
+theorem (``0 < p < 1``, positive gains, ...) are deliberately **not** checked
+here: a file that breaks them is a valid file describing an invalid design,
+and :mod:`pptnc_proof.analysis.checker` reports it as a violation (exit 1, not 2).
+
+Sections (see ``examples/paper_2dof.toml``)::
+
+    name, description                    top level, optional strings
+    [controller]  p q phi rho k1 k2 c1 c2 a l1 l2 r1 r2 lam Tc eta0 sigma_hat0
+                  (all required; k1 k2 c1 c2 may be a number or a list of n
+                  numbers), optional s0 (0: singular form (37); > 0: (64)),
+                  optional eta_drive = "g" (the paper's (34)) | "sat" (variant)
+    [network]     nodes, center_range = [lo, hi], width
+    [arm]         model = "two_link" | "two_link_pinocchio" | "nine_link"
+                  or urdf = "path"; tau_max; lengths, masses, inertias,
+                  gravity, armature; [[arm.events]] time + changed parameters
+    [initial]     q, dq, box_q, box_dq (Monte Carlo box half-widths)
+    [reference]   q_d: one expression in t for every joint, or a list
+    [disturbance] tau_d: expression(s) in t; d_bar: bound(s) on |tau_d|
+    [simulation]  mode = "continuous" | "digital", dt, duration, substeps,
+                  dq_max (divergence bound on |q_dot|, rad/s)
+    [bounds]      optional known sigma, delta, d_bar
+"""
+
+import difflib
+import hashlib
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from pptnc_proof.errors import InputError
+
+__all__ = [
+    "ControllerParams",
+    "NetworkParams",
+    "ArmEvent",
+    "ArmSpec",
+    "InitialState",
+    "ReferenceSpec",
+    "DisturbanceSpec",
+    "SimulationSpec",
+    "BoundsSpec",
+    "Scenario",
+    "CONTROLLER_KEYS",
+    "MODEL_JOINTS",
+    "load_scenario",
+    "parse_scenario",
+    "per_joint",
+]
+
+#: Required keys of ``[controller]`` (issue 3), in the paper's order.
+CONTROLLER_KEYS = ("p", "q", "phi", "rho", "k1", "k2", "c1", "c2", "a", "l1", "l2",
+                   "r1", "r2", "lam", "Tc", "eta0", "sigma_hat0")
+_PER_JOINT_GAINS = ("k1", "k2", "c1", "c2")
+#: Joint counts of the built-in arm models.
+MODEL_JOINTS = {"two_link": 2, "two_link_pinocchio": 2, "nine_link": 9}
+_ARM_PARAMETER_KEYS = ("lengths", "masses", "inertias", "gravity", "armature")
+_MODES = ("continuous", "digital")
+_ETA_DRIVES = ("g", "sat")
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Gains of the PPTNC law (paper eqs. (25)-(37), Remark 4).
+
+    Gains ``k1 k2 c1 c2`` are tuples: one value for every joint, or one value
+    per joint (spec, "Nine-joint findings"). Everything else is a float.
+    """
+
+    p: float
+    q: float
+    phi: float
+    rho: float
+    k1: tuple
+    k2: tuple
+    c1: tuple
+    c2: tuple
+    a: float
+    l1: float
+    l2: float
+    r1: float
+    r2: float
+    lam: float
+    Tc: float
+    eta0: float
+    sigma_hat0: float
+    s0: float = 0.0
+    eta_drive: str = "g"
+
+    @property
+    def k_min(self):
+        """``k_min = min{k1, k2}`` over all joints (paper, after (37))."""
+        return min(self.k1 + self.k2)
+
+    @property
+    def c_min(self):
+        """``c_min = min{c1, c2}`` over all joints (paper, after (37))."""
+        return min(self.c1 + self.c2)
+
+
+@dataclass(frozen=True)
+class NetworkParams:
+    """The RBF network of Sect. 2.3: ``nodes`` Gaussians, centres ``c_j * 1``
+    evenly spaced in ``center_range``, common width ``width`` (Sect. 4.1)."""
+
+    nodes: int = 11
+    center_range: tuple = (-4.0, 4.0)
+    width: float = 6.0
+
+
+@dataclass(frozen=True)
+class ArmEvent:
+    """A change of the arm's physical parameters for ``t > time``
+    (e.g. the load change m2: 1.5 -> 3 kg at 5 s, Sect. 4.1)."""
+
+    time: float
+    parameters: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ArmSpec:
+    """Which arm to simulate and its torque limits (paper eq. (20))."""
+
+    model: str | None = None
+    urdf: str | None = None
+    tau_max: tuple | None = None
+    parameters: dict = field(default_factory=dict)
+    events: tuple = ()
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial joint positions and velocities, and the Monte Carlo box."""
+
+    q: tuple | None = None
+    dq: tuple | None = None
+    box_q: float = 1.0
+    box_dq: float = 1.0
+
+
+@dataclass(frozen=True)
+class ReferenceSpec:
+    """Desired trajectories ``q_d,i(t)`` as expression strings (one per joint)."""
+
+    q_d: tuple = ()
+
+
+@dataclass(frozen=True)
+class DisturbanceSpec:
+    """External torque ``tau_d(t)`` (expression strings) and its stated bound."""
+
+    tau_d: tuple = ()
+    d_bar: tuple = ()
+
+
+@dataclass(frozen=True)
+class SimulationSpec:
+    """How to integrate: mode, step (the control period in digital mode),
+    duration, RK4 sub-steps per control period, divergence bound on |q_dot|."""
+
+    mode: str = "continuous"
+    dt: float = 0.005
+    duration: float = 10.0
+    substeps: int = 1
+    dq_max: float = 1.0e3
+
+
+@dataclass(frozen=True)
+class BoundsSpec:
+    """Optional known constants of the proof: sigma = ||W*||^2, delta, d_bar."""
+
+    sigma: float | None = None
+    delta: float | None = None
+    d_bar: float | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated parameter file."""
+
+    name: str
+    description: str
+    controller: ControllerParams
+    network: NetworkParams
+    arm: ArmSpec | None
+    initial: InitialState
+    reference: ReferenceSpec
+    disturbance: DisturbanceSpec
+    simulation: SimulationSpec
+    bounds: BoundsSpec
+    n_joints: int | None = None
+    source: str | None = None
+    sha256: str | None = None
+
+    def with_simulation(self, **changes):
+        """Return a copy with ``[simulation]`` fields replaced (CLI overrides).
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`SimulationSpec` (``dt``, ``duration``, ``mode``, ...).
+
+        Returns
+        -------
+        Scenario
+        """
+        merged = {k: v for k, v in changes.items() if v is not None}
+        simulation = replace(self.simulation, **merged)
+        _check_simulation(simulation)
+        return replace(self, simulation=simulation)
+
+    def with_controller(self, **changes):
+        """Return a copy with ``[controller]`` fields replaced.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`ControllerParams`; gains may be numbers or lists.
+
+        Returns
+        -------
+        Scenario
+        """
+        fixed = {}
+        for key, value in changes.items():
+            if key in _PER_JOINT_GAINS:
+                fixed[key] = _as_gain(value, f"[controller] {key}", self.n_joints)
+            else:
+                fixed[key] = value
+        return replace(self, controller=replace(self.controller, **fixed))
+
+
+def per_joint(value, n):
+    """Broadcast a gain tuple of length 1 (or n) to a list of n floats.
+
+    Parameters
+    ----------
+    value : tuple of float
+        One value, or one per joint.
+    n : int
+        Number of joints.
+
+    Returns
+    -------
+    list of float
+    """
+    values = tuple(value) if isinstance(value, (tuple, list)) else (value,)
+    if len(values) == 1:
+        return [float(values[0])] * n
+    if len(values) != n:
+        raise InputError(f"expected 1 or {n} values, got {len(values)}", code="length")
+    return [float(v) for v in values]
+
+
+# ---------------------------------------------------------------- reading
+
+
+def load_scenario(path, name=None):
+    """Read and validate a TOML parameter file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    name : str, optional
+        Scenario name; default the file's ``name`` key or its stem.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    InputError
+        If the file is missing, unreadable, not TOML, or fails validation.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no such file", code="missing-file")
+    if not path.is_file():
+        raise InputError(f"{path}: not a regular file", code="unreadable-file")
+    try:
+        raw = path.read_bytes()
+    except OSError as error:
+        raise InputError(f"{path}: cannot read ({error.strerror})", code="unreadable-file") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file (invalid UTF-8)", code="not-toml") from None
+    if not text.strip():
+        raise InputError(f"{path}: the file is empty", code="empty-file")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"{path}: not valid TOML ({error})", code="not-toml") from None
+    scenario = parse_scenario(data, name=name or path.stem.replace("_", "-"), base_dir=path.parent)
+    return replace(scenario, source=str(path), sha256=hashlib.sha256(raw).hexdigest())
+
+
+def parse_scenario(data, name="scenario", base_dir=None):
+    """Validate a parsed TOML document (a dict) into a :class:`Scenario`.
+
+    Parameters
+    ----------
+    data : dict
+        The TOML document.
+    name : str
+        Default scenario name.
+    base_dir : pathlib.Path, optional
+        Directory against which a relative ``[arm] urdf`` path is resolved.
+
+    Returns
+    -------
+    Scenario
+    """
+    sections = ("name", "description", "controller", "network", "arm", "initial",
+                "reference", "disturbance", "simulation", "bounds")
+    _reject_unknown(data, sections, "top level")
+    if "controller" not in data:
+        raise InputError("missing section [controller]", code="missing-key")
+    arm = _parse_arm(_section(data, "arm"), base_dir) if "arm" in data else None
+    n_joints = _joint_count(data, arm)
+    scenario = Scenario(
+        name=_string(data.get("name", name), "name"),
+        description=_string(data.get("description", ""), "description"),
+        controller=_parse_controller(_section(data, "controller"), n_joints),
+        network=_parse_network(_section(data, "network")),
+        arm=arm,
+        initial=_parse_initial(_section(data, "initial"), n_joints),
+        reference=_parse_reference(_section(data, "reference"), n_joints),
+        disturbance=_parse_disturbance(_section(data, "disturbance"), n_joints),
+        simulation=_parse_simulation(_section(data, "simulation")),
+        bounds=_parse_bounds(_section(data, "bounds")),
+        n_joints=n_joints,
+    )
+    return scenario
+
+
+# ---------------------------------------------------------------- sections
+
+
+def _section(data, key):
+    """Return ``data[key]`` as a table (empty when absent)."""
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise InputError(f"[{key}] must be a table, got {type(value).__name__}", code="wrong-type")
+    return value
+
+
+def _reject_unknown(table, valid, where):
+    """Raise for the first key of ``table`` not in ``valid``, naming the nearest one."""
+    for key in table:
+        if key not in valid:
+            close = difflib.get_close_matches(key, valid, n=1, cutoff=0.0)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise InputError(f"{where}: unknown key {key!r}{hint}", code="unknown-key")
+
+
+def _parse_controller(table, n_joints):
+    """Validate ``[controller]`` (paper Sect. 3.1, Remark 4)."""
+    where = "[controller]"
+    _reject_unknown(table, CONTROLLER_KEYS + ("s0", "eta_drive"), where)
+    missing = [key for key in CONTROLLER_KEYS if key not in table]
+    if missing:
+        raise InputError(f"{where}: missing key(s) {', '.join(missing)}", code="missing-key")
+    values = {}
+    for key in CONTROLLER_KEYS:
+        if key in _PER_JOINT_GAINS:
+            values[key] = _as_gain(table[key], f"{where} {key}", n_joints)
+        else:
+            values[key] = _number(table[key], f"{where} {key}")
+    values["s0"] = _number(table.get("s0", 0.0), f"{where} s0")
+    if values["s0"] < 0:
+        raise InputError(f"{where} s0: must be >= 0 (0 = singular form (37)), got {values['s0']}",
+                         code="out-of-range")
+    values["eta_drive"] = _choice(table.get("eta_drive", "g"), _ETA_DRIVES, f"{where} eta_drive")
+    return ControllerParams(**values)
+
+
+def _parse_network(table):
+    """Validate ``[network]`` (paper Sect. 2.3 and 4.1)."""
+    where = "[network]"
+    _reject_unknown(table, ("nodes", "center_range", "width"), where)
+    nodes = table.get("nodes", 11)
+    if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 2:
+        raise InputError(f"{where} nodes: expected an integer >= 2, got {nodes!r}", code="wrong-type")
+    centre = _numbers(table.get("center_range", [-4.0, 4.0]), f"{where} center_range", length=2)
+    if not centre[0] < centre[1]:
+        raise InputError(f"{where} center_range: need lo < hi, got {list(centre)}", code="out-of-range")
+    width = _positive(table.get("width", 6.0), f"{where} width")
+    return NetworkParams(nodes=nodes, center_range=centre, width=width)
+
+
+def _parse_arm(table, base_dir):
+    """Validate ``[arm]`` (paper eq. (20); Sect. 4.1, 4.2)."""
+    where = "[arm]"
+    _reject_unknown(table, ("model", "urdf", "tau_max", "events") + _ARM_PARAMETER_KEYS, where)
+    model, urdf = table.get("model"), table.get("urdf")
+    if (model is None) == (urdf is None):
+        raise InputError(f"{where}: give exactly one of model = \"two_link\"|\"nine_link\" or urdf = \"path\"",
+                         code="missing-key")
+    if model is not None:
+        model = _choice(model, tuple(MODEL_JOINTS), f"{where} model")
+    if urdf is not None:
+        urdf = _string(urdf, f"{where} urdf")
+        path = Path(urdf)
+        if not path.is_absolute() and base_dir is not None:
+            path = Path(base_dir) / path
+        urdf = str(path)
+    tau_max = None
+    if "tau_max" in table:
+        tau_max = _numbers(table["tau_max"], f"{where} tau_max")
+        if any(v <= 0 for v in tau_max):
+            raise InputError(f"{where} tau_max: torque limits must be > 0, got {list(tau_max)}",
+                             code="out-of-range")
+    elif urdf is not None:
+        raise InputError(f"{where}: a urdf arm needs tau_max (one limit per joint)", code="missing-key")
+    parameters = _arm_parameters(table, where)
+    events = tuple(_parse_event(event, f"{where} events[{i}]")
+                   for i, event in enumerate(_list(table.get("events", []), f"{where} events")))
+    return ArmSpec(model=model, urdf=urdf, tau_max=tau_max, parameters=parameters, events=events)
+
+
+def _arm_parameters(table, where):
+    """Physical parameters of ``[arm]`` (or of an event), validated positive."""
+    parameters = {}
+    for key in _ARM_PARAMETER_KEYS:
+        if key not in table:
+            continue
+        if key == "gravity":
+            parameters[key] = _number(table[key], f"{where} gravity")
+            if parameters[key] < 0:
+                raise InputError(f"{where} gravity: must be >= 0", code="out-of-range")
+            continue
+        values = _numbers(table[key], f"{where} {key}")
+        if any(v < 0 for v in values) or (key != "armature" and any(v == 0 for v in values)):
+            raise InputError(f"{where} {key}: values must be positive, got {list(values)}", code="out-of-range")
+        parameters[key] = values
+    return parameters
+
+
+def _parse_event(table, where):
+    """Validate one ``[[arm.events]]`` entry."""
+    if not isinstance(table, dict):
+        raise InputError(f"{where}: must be a table", code="wrong-type")
+    _reject_unknown(table, ("time",) + _ARM_PARAMETER_KEYS, where)
+    if "time" not in table:
+        raise InputError(f"{where}: missing key time", code="missing-key")
+    time = _number(table["time"], f"{where} time")
+    if time < 0:
+        raise InputError(f"{where} time: must be >= 0", code="out-of-range")
+    parameters = _arm_parameters(table, where)
+    if not parameters:
+        raise InputError(f"{where}: an event must change at least one of {', '.join(_ARM_PARAMETER_KEYS)}",
+                         code="missing-key")
+    return ArmEvent(time=time, parameters=parameters)
+
+
+def _parse_initial(table, n_joints):
+    """Validate ``[initial]`` (paper Sect. 4.1: q(0) = (0, 0.4), q_dot(0) = 0)."""
+    where = "[initial]"
+    _reject_unknown(table, ("q", "dq", "box_q", "box_dq"), where)
+    q = _numbers(table["q"], f"{where} q", length=n_joints) if "q" in table else None
+    dq = _numbers(table["dq"], f"{where} dq", length=n_joints) if "dq" in table else None
+    return InitialState(q=q, dq=dq,
+                        box_q=_non_negative(table.get("box_q", 1.0), f"{where} box_q"),
+                        box_dq=_non_negative(table.get("box_dq", 1.0), f"{where} box_dq"))
+
+
+def _parse_reference(table, n_joints):
+    """Validate ``[reference]``: expressions are parsed now (safely) to fail early."""
+    from pptnc_proof.input.expressions import parse_time_expression
+
+    where = "[reference]"
+    _reject_unknown(table, ("q_d",), where)
+    if "q_d" not in table:
+        return ReferenceSpec()
+    texts = _expressions(table["q_d"], f"{where} q_d", n_joints)
+    for i, text in enumerate(texts):
+        parse_time_expression(text, f"{where} q_d[{i}]")
+    return ReferenceSpec(q_d=texts)
+
+
+def _parse_disturbance(table, n_joints):
+    """Validate ``[disturbance]``: tau_d expressions and their bound d_bar."""
+    from pptnc_proof.input.expressions import parse_time_expression
+
+    where = "[disturbance]"
+    _reject_unknown(table, ("tau_d", "d_bar"), where)
+    if not table:
+        return DisturbanceSpec()
+    if "tau_d" not in table or "d_bar" not in table:
+        raise InputError(f"{where}: needs both tau_d and its bound d_bar", code="missing-key")
+    texts = _expressions(table["tau_d"], f"{where} tau_d", n_joints)
+    for i, text in enumerate(texts):
+        parse_time_expression(text, f"{where} tau_d[{i}]")
+    d_bar = table["d_bar"]
+    d_bar = (_number(d_bar, f"{where} d_bar"),) if not isinstance(d_bar, list) else \
+        _numbers(d_bar, f"{where} d_bar", length=len(texts) if len(texts) > 1 else None)
+    if any(v < 0 for v in d_bar):
+        raise InputError(f"{where} d_bar: must be >= 0", code="out-of-range")
+    return DisturbanceSpec(tau_d=texts, d_bar=d_bar)
+
+
+def _parse_simulation(table):
+    """Validate ``[simulation]`` (paper: fixed step 5e-3 s)."""
+    where = "[simulation]"
+    _reject_unknown(table, ("mode", "dt", "duration", "substeps", "dq_max"), where)
+    substeps = table.get("substeps", 1)
+    if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+        raise InputError(f"{where} substeps: expected an integer >= 1, got {substeps!r}", code="wrong-type")
+    simulation = SimulationSpec(
+        mode=_choice(table.get("mode", "continuous"), _MODES, f"{where} mode"),
+        dt=_number(table.get("dt", 0.005), f"{where} dt"),
+        duration=_number(table.get("duration", 10.0), f"{where} duration"),
+        substeps=substeps,
+        dq_max=_number(table.get("dq_max", 1.0e3), f"{where} dq_max"),
+    )
+    _check_simulation(simulation)
+    return simulation
+
+
+def _check_simulation(simulation):
+    """Range checks of a :class:`SimulationSpec`."""
+    where = "[simulation]"
+    if simulation.mode not in _MODES:
+        raise InputError(f"{where} mode: expected one of {', '.join(_MODES)}, got {simulation.mode!r}",
+                         code="out-of-range")
+    for key in ("dt", "duration", "dq_max"):
+        value = getattr(simulation, key)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise InputError(f"{where} {key}: must be a finite number > 0, got {value!r}", code="out-of-range")
+    if simulation.dt > simulation.duration:
+        raise InputError(f"{where}: dt = {simulation.dt} exceeds duration = {simulation.duration}",
+                         code="out-of-range")
+    if simulation.duration / simulation.dt > 5.0e7:
+        raise InputError(f"{where}: duration/dt = {simulation.duration / simulation.dt:.3g} steps is too many "
+                         "(limit 5e7)", code="out-of-range")
+
+
+def _parse_bounds(table):
+    """Validate ``[bounds]``: optional known sigma, delta, d_bar (all >= 0)."""
+    where = "[bounds]"
+    _reject_unknown(table, ("sigma", "delta", "d_bar"), where)
+    values = {key: _non_negative(table[key], f"{where} {key}") for key in table}
+    return BoundsSpec(**values)
+
+
+def _joint_count(data, arm):
+    """The number of joints implied by the arm model or by the per-joint lists."""
+    if arm is not None and arm.model is not None:
+        n = MODEL_JOINTS[arm.model]
+        if arm.tau_max is not None and len(arm.tau_max) != n:
+            raise InputError(f"[arm] tau_max: model {arm.model} has {n} joints, got {len(arm.tau_max)} limits",
+                             code="length")
+        return n
+    if arm is not None and arm.tau_max is not None:
+        return len(arm.tau_max)
+    lengths = [len(v) for v in (_section(data, "initial").get("q"),) if isinstance(v, list)]
+    return lengths[0] if lengths else None
+
+
+# ---------------------------------------------------------------- scalars
+
+
+def _number(value, where):
+    """A finite float (ints accepted; booleans and strings are not)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{where}: expected a number, got {type(value).__name__} {value!r}", code="wrong-type")
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(f"{where}: must be finite, got {value}", code="not-finite")
+    return value
+
+
+def _positive(value, where):
+    """A finite float > 0."""
+    value = _number(value, where)
+    if value <= 0:
+        raise InputError(f"{where}: must be > 0, got {value}", code="out-of-range")
+    return value
+
+
+def _non_negative(value, where):
+    """A finite float >= 0."""
+    value = _number(value, where)
+    if value < 0:
+        raise InputError(f"{where}: must be >= 0, got {value}", code="out-of-range")
+    return value
+
+
+def _list(value, where):
+    """A TOML array."""
+    if not isinstance(value, list):
+        raise InputError(f"{where}: expected a list, got {type(value).__name__}", code="wrong-type")
+    return value
+
+
+def _numbers(value, where, length=None):
+    """A tuple of finite floats, of the given length when given."""
+    values = tuple(_number(v, f"{where}[{i}]") for i, v in enumerate(_list(value, where)))
+    if not values:
+        raise InputError(f"{where}: empty list", code="length")
+    if length is not None and len(values) != length:
+        raise InputError(f"{where}: expected {length} values (one per joint), got {len(values)}", code="length")
+    return values
+
+
+def _as_gain(value, where, n_joints):
+    """A gain: one number, or a list of one number per joint."""
+    if isinstance(value, list):
+        values = _numbers(value, where)
+        if n_joints is not None and len(values) not in (1, n_joints):
+            raise InputError(f"{where}: expected 1 or {n_joints} values, got {len(values)}", code="length")
+        return values
+    return (_number(value, where),)
+
+
+def _string(value, where):
+    """A string."""
+    if not isinstance(value, str):
+        raise InputError(f"{where}: expected a string, got {type(value).__name__}", code="wrong-type")
+    return value
+
+
+def _choice(value, choices, where):
+    """One of ``choices`` (with the nearest one suggested)."""
+    value = _string(value, where)
+    if value not in choices:
+        close = difflib.get_close_matches(value, choices, n=1, cutoff=0.0)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise InputError(f"{where}: {value!r} is not one of {', '.join(choices)}{hint}", code="out-of-range")
+    return value
+
+
+def _expressions(value, where, n_joints):
+    """One expression string for every joint, or a list of them."""
+    if isinstance(value, list):
+        if not value:
+            raise InputError(f"{where}: empty list", code="length")
+        if n_joints is not None and len(value) != n_joints:
+            raise InputError(f"{where}: expected {n_joints} expressions (one per joint), got {len(value)}",
+                             code="length")
+        return tuple(value)
+    return (value,)

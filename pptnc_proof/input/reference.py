@@ -1,0 +1,191 @@
+"""Desired trajectories ``y_d = q_d(t)`` and the external disturbance ``τ_d(t)``.
+
+Expressions come from the parameter file (``[reference] q_d``,
+``[disturbance] tau_d``), are parsed safely by
+:func:`pptnc_proof.input.expressions.parse_time_expression`, differentiated twice by
+sympy and lambdified with numpy. When ``[reference]`` is absent the paper's
+references are used:
+
+- two-joint arm, Sect. 4.1 [text]: ``q_d = 1.25 − (7/5) e^{−t} + (7/20) e^{−4t}``;
+- nine-joint arm, Sect. 4.2 [text]: ``q_d = −4/5 + e^{−t} − ¼ e^{−4t}``.
+
+When ``[disturbance]`` is absent, ``τ_d = 0``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pptnc_proof.errors import InputError
+from pptnc_proof.input.expressions import parse_time_expression, time_symbol
+
+__all__ = [
+    "PAPER_REFERENCES",
+    "ReferenceSample",
+    "Reference",
+    "reference_expressions",
+]
+
+#: The paper's desired trajectories (one expression for every joint) by arm model.
+PAPER_REFERENCES = {
+    "two_link": "1.25 - 7/5*exp(-t) + 7/20*exp(-4*t)",            # Sect. 4.1 [text]
+    "two_link_pinocchio": "1.25 - 7/5*exp(-t) + 7/20*exp(-4*t)",  # Sect. 4.1 [text]
+    "nine_link": "-4/5 + exp(-t) - 1/4*exp(-4*t)",                # Sect. 4.2 [text]
+}
+
+
+@dataclass(frozen=True)
+class ReferenceSample:
+    """The reference and its derivatives at one time (or a grid of times).
+
+    Attributes
+    ----------
+    q_d, dq_d, ddq_d : numpy.ndarray
+        ``y_d``, ``ẏ_d``, ``ÿ_d``; shape ``(n,)``, ``(B, n)`` or ``(T, n)``.
+    """
+
+    q_d: np.ndarray
+    dq_d: np.ndarray
+    ddq_d: np.ndarray
+
+
+def reference_expressions(texts, n, where):
+    """Parse one expression for every joint, or one per joint, into n sympy expressions.
+
+    Parameters
+    ----------
+    texts : tuple of str
+        One string (used for every joint) or ``n`` strings.
+    n : int
+        Number of joints.
+    where : str
+        Section and key for error messages, e.g. ``"[reference] q_d"``.
+
+    Returns
+    -------
+    list of sympy.Expr
+
+    Raises
+    ------
+    InputError
+        A bad expression, or a list whose length is neither 1 nor n.
+    """
+    texts = tuple(texts)
+    if len(texts) not in (1, n):
+        raise InputError(f"{where}: expected 1 or {n} expressions, got {len(texts)}", code="length")
+    if len(texts) == 1:
+        texts = texts * n
+    return [parse_time_expression(text, f"{where}[{i}]") for i, text in enumerate(texts)]
+
+
+def _lambdify_rows(expressions):
+    """A numpy function of t returning an array ``(len(expressions),) + shape(t)``."""
+    import sympy
+
+    t = time_symbol()
+    function = sympy.lambdify(t, list(expressions), modules="numpy")
+
+    def evaluate(times):
+        """Evaluate every expression, broadcasting constants to the shape of ``times``."""
+        times = np.asarray(times, dtype=float)
+        return np.stack([np.broadcast_to(np.asarray(v, dtype=float), times.shape)
+                         for v in function(times)])
+
+    return evaluate
+
+
+class Reference:
+    """Lambdified ``q_d(t)``, ``q̇_d(t)``, ``q̈_d(t)`` and ``τ_d(t)`` of one scenario.
+
+    Parameters
+    ----------
+    q_d : list of sympy.Expr
+        One expression in ``t`` per joint.
+    tau_d : list of sympy.Expr or None
+        One expression per joint, or None for no disturbance.
+    """
+
+    def __init__(self, q_d, tau_d=None):
+        import sympy
+
+        t = time_symbol()
+        self.n = len(q_d)
+        self.q_d_expressions = tuple(q_d)
+        self.dq_d_expressions = tuple(sympy.diff(e, t) for e in q_d)
+        self.ddq_d_expressions = tuple(sympy.diff(e, t, 2) for e in q_d)
+        self.tau_d_expressions = None if tau_d is None else tuple(tau_d)
+        self._all = _lambdify_rows(self.q_d_expressions + self.dq_d_expressions + self.ddq_d_expressions)
+        self._tau_d = None if tau_d is None else _lambdify_rows(self.tau_d_expressions)
+
+    @classmethod
+    def from_scenario(cls, scenario, n=None):
+        """Build the reference of a scenario (the paper's default when ``[reference]`` is absent).
+
+        Parameters
+        ----------
+        scenario : pptnc_proof.input.params.Scenario
+        n : int, optional
+            Number of joints; default ``scenario.n_joints``.
+
+        Returns
+        -------
+        Reference
+
+        Raises
+        ------
+        InputError
+            Unknown joint count, or no ``[reference]`` for an arm without a paper default.
+        """
+        n = scenario.n_joints if n is None else int(n)
+        if n is None:
+            raise InputError("cannot tell the number of joints: give [arm] tau_max or [initial] q",
+                             code="missing-key")
+        texts = scenario.reference.q_d
+        if not texts:
+            model = scenario.arm.model if scenario.arm is not None else None
+            if model not in PAPER_REFERENCES:
+                raise InputError("[reference] q_d is required for this arm (the paper's defaults cover "
+                                 "only the two- and nine-joint models)", code="missing-key")
+            texts = (PAPER_REFERENCES[model],)
+        q_d = reference_expressions(texts, n, "[reference] q_d")
+        tau_d = None
+        if scenario.disturbance.tau_d:
+            tau_d = reference_expressions(scenario.disturbance.tau_d, n, "[disturbance] tau_d")
+        return cls(q_d, tau_d)
+
+    def sample(self, t):
+        """``(q_d, q̇_d, q̈_d)`` at time(s) ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            A time, or a 1-D grid of ``T`` times.
+
+        Returns
+        -------
+        ReferenceSample
+            Arrays ``(n,)`` for a scalar ``t``, ``(T, n)`` for a grid.
+        """
+        rows = np.moveaxis(self._all(t), 0, -1)
+        n = self.n
+        return ReferenceSample(q_d=np.ascontiguousarray(rows[..., :n]),
+                               dq_d=np.ascontiguousarray(rows[..., n:2 * n]),
+                               ddq_d=np.ascontiguousarray(rows[..., 2 * n:]))
+
+    def disturbance(self, t):
+        """External torque ``τ_d(t)`` (zeros when the scenario has none).
+
+        Parameters
+        ----------
+        t : float or array_like
+            A time, or a 1-D grid of ``T`` times.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n,)`` or ``(T, n)``.
+        """
+        times = np.asarray(t, dtype=float)
+        if self._tau_d is None:
+            return np.zeros(times.shape + (self.n,))
+        return np.ascontiguousarray(np.moveaxis(self._tau_d(times), 0, -1))

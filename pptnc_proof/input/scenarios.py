@@ -1,0 +1,84 @@
+"""Bundled scenarios: ``paper-2dof`` is the file ``examples/paper_2dof.toml``.
+
+Wherever a scenario name is accepted, a path to any TOML file works too.
+"""
+
+import difflib
+import tomllib
+from pathlib import Path
+
+from pptnc_proof.errors import InputError
+from pptnc_proof.input.params import load_scenario
+from pptnc_proof.paths import EXAMPLES_DIR as _EXAMPLES_DIR
+
+__all__ = ["EXAMPLES_DIR", "list_scenarios", "scenario_path", "resolve_scenario"]
+
+#: Directory of the bundled example files (``examples/`` at the repository root links here).
+EXAMPLES_DIR = _EXAMPLES_DIR
+
+
+def list_scenarios():
+    """Names and descriptions of the bundled scenarios.
+
+    Returns
+    -------
+    list of tuple (str, str)
+        ``(name, description)``, sorted by name; deliberately broken test
+        files (``broken_*.toml``) are not listed.
+    """
+    rows = []
+    for path in sorted(EXAMPLES_DIR.glob("*.toml")):
+        if path.stem.startswith("broken"):
+            continue
+        with path.open("rb") as handle:
+            description = tomllib.load(handle).get("description", "")
+        rows.append((path.stem.replace("_", "-"), description))
+    return rows
+
+
+def scenario_path(name_or_path):
+    """The file behind a scenario name or path.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        ``"paper-2dof"`` or a path to a TOML file.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InputError
+        If it is neither an existing file nor a bundled scenario.
+    """
+    text = str(name_or_path)
+    path = Path(text)
+    if path.suffix == ".toml" or path.exists() or "/" in text:
+        return path
+    bundled = EXAMPLES_DIR / (text.replace("-", "_") + ".toml")
+    if bundled.exists():
+        return bundled
+    names = [name for name, _ in list_scenarios()]
+    close = difflib.get_close_matches(text, names, n=1, cutoff=0.0)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise InputError(f"unknown scenario {text!r} (not a file either){hint}; see `pptnc scenarios`",
+                     code="unknown-scenario")
+
+
+def resolve_scenario(name_or_path):
+    """Load a scenario by name or path.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+
+    Returns
+    -------
+    pptnc_proof.input.params.Scenario
+    """
+    path = scenario_path(name_or_path)
+    text = str(name_or_path)
+    name = text if path.parent == EXAMPLES_DIR and not text.endswith(".toml") else None
+    return load_scenario(path, name=name)

@@ -1,0 +1,3 @@
+"""Stage 5, presentation: figures and the LaTeX/PDF report."""
+
+__all__ = []

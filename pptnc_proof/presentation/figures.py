@@ -1,0 +1,287 @@
+"""Figures of a simulated run in the style of the paper's Sects. 4–5 (matplotlib objects, no files).
+
+Every function returns a :class:`matplotlib.figure.Figure` built without
+pyplot (no global state); the CLI saves them as PDF and PNG. Each figure
+shows trajectory ``b`` (default 0) of the record.
+
+- joint tracking ``q`` vs ``q_d``; tracking errors ``e1`` with a dashed line
+  at ``T_c``; applied torques ``sat(τ)`` with the limits ``±τ_max`` (20);
+  the adaptive estimate ``σ̂`` (30); ``‖Ψ(Z)‖``;
+- the network term against the function it stands for: the law never
+  estimates ``F`` itself — it compensates it through the bound
+  ``σ̂ s2 ‖Ψ‖²/(2a²)`` of (37) — so the figure shows that term next to the
+  true ``F(Z) = f(x) − ÿ_d − ξ̇1 + e1`` (29) [recon], computed from the
+  arm model and the recorded ``q̈`` (see :func:`true_F`);
+- nine-joint arms: end-effector position and attitude errors.
+"""
+
+import numpy as np
+
+__all__ = [
+    "true_F",
+    "tracking_figure",
+    "error_figure",
+    "torque_figure",
+    "sigma_hat_figure",
+    "psi_figure",
+    "network_figure",
+    "end_effector_figure",
+    "simulation_figures",
+]
+
+
+def true_F(record, arm, events=(), b=0):
+    """The function the network stands for, ``F(Z) = f(x) − ÿ_d − ξ̇1 + e1`` (Sai, Xu & Zhang 2023, eq. (29) [recon]).
+
+    With ``f_i = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + (C q̇)_i + G_i)`` (24) [text],
+    evaluated on the recorded ``q``, ``q̇`` and true ``q̈``.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+        Needs ``q``, ``dq``, ``ddq``, ``ddq_d``, ``xi1_dot``, ``e1``.
+    arm : pptnc_proof.dynamics.arms.Arm
+        The arm at ``t = 0``.
+    events : sequence of (float, Arm), optional
+        Arms in force after each event time (:func:`pptnc_proof.dynamics.simulate.build_plant`).
+    b : int, optional
+        Batch member.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(T, n)``.
+    """
+    from pptnc_proof.analysis.audit.features import arm_at_steps
+
+    q, dq, ddq = record.q[:, b], record.dq[:, b], record.ddq[:, b]
+    f = np.empty_like(q)
+    for rows, active in arm_at_steps(arm, events, record.t, record.dt):  # the simulator's event rule
+        if not rows.any():
+            continue
+        M = active.mass_matrix(q[rows])
+        diagonal = np.diagonal(M, axis1=-2, axis2=-1)
+        coupling = np.einsum("tij,tj->ti", M, ddq[rows]) - diagonal * ddq[rows]
+        f[rows] = -(coupling + active.bias(q[rows], dq[rows])) / diagonal  # (24)
+    return f - record.ddq_d[:, b] - record.xi1_dot[:, b] + record.e1[:, b]  # (29)
+
+
+def _grid(n, title, sharex=True):
+    """A figure with one axes per joint (1 column up to 3 joints, else 3 columns)."""
+    from matplotlib.figure import Figure
+
+    cols = 1 if n <= 3 else 3
+    rows = int(np.ceil(n / cols))
+    fig = Figure(figsize=(4.2 * cols, 2.2 * rows + 0.6), layout="constrained")
+    axes = fig.subplots(rows, cols, sharex=sharex, squeeze=False).ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    fig.suptitle(title, fontsize=10)
+    return fig, axes[:n]
+
+
+def _finish(axes, ylabel):
+    """Joint labels, grids and the time axis label."""
+    for i, ax in enumerate(axes):
+        ax.set_ylabel(f"{ylabel} {i + 1}", fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes[-min(3, len(axes)):]:
+        ax.set_xlabel("t (s)", fontsize=8)
+
+
+def _subtitle(record):
+    """One line saying scenario, mode and step size."""
+    return f"{record.scenario}: {record.mode}, dt = {record.dt:g} s"
+
+
+def tracking_figure(record, b=0):
+    """Joint positions ``q`` against the references ``q_d`` (Sect. 4, tracking figures).
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _grid(record.n, f"Joint tracking\n{_subtitle(record)}")
+    for i, ax in enumerate(axes):
+        ax.plot(record.t, record.q_d[:, b, i], "k--", lw=1.0, label="$q_d$")
+        ax.plot(record.t, record.q[:, b, i], "C0", lw=1.0, label="$q$")
+    axes[0].legend(fontsize=7)
+    _finish(axes, "q (rad), joint")
+    return fig
+
+
+def error_figure(record, b=0):
+    """Tracking errors ``e1 = q − q_d`` (25) with a dashed line at ``T_c``.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _grid(record.n, f"Tracking errors e1 (dashed: T_c = {record.Tc:g} s)\n{_subtitle(record)}")
+    for i, ax in enumerate(axes):
+        ax.plot(record.t, record.e1[:, b, i], "C3", lw=1.0)
+        ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
+    _finish(axes, "e1 (rad), joint")
+    return fig
+
+
+def torque_figure(record, b=0):
+    """Applied torques ``sat(τ)`` with the limits ``±τ_max`` (20) dashed.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _grid(record.n, f"Applied torques sat(τ) and limits\n{_subtitle(record)}")
+    for i, ax in enumerate(axes):
+        ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8)
+        for sign in (1, -1):
+            ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8)
+    _finish(axes, "τ (N·m), joint")
+    return fig
+
+
+def sigma_hat_figure(record, b=0):
+    """The adaptive estimate ``σ̂`` of ``σ = ‖W*‖²`` per joint (30) [recon].
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _grid(record.n, f"Adaptive estimate σ̂ (30) [recon]\n{_subtitle(record)}")
+    for i, ax in enumerate(axes):
+        ax.plot(record.t, record.sigma_hat[:, b, i], "C4", lw=1.0)
+    _finish(axes, "σ̂, joint")
+    return fig
+
+
+def psi_figure(record, b=0):
+    """``‖Ψ(Z)‖`` along the run (the same Z, hence the same value, for every joint).
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(5.0, 2.6), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(record.t, np.sqrt(record.psi_norm2[:, b, 0]), "C1", lw=1.0)
+    ax.set_xlabel("t (s)", fontsize=8)
+    ax.set_ylabel("‖Ψ(Z)‖", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.suptitle(f"RBF activation norm\n{_subtitle(record)}", fontsize=10)
+    return fig
+
+
+def network_figure(record, F, b=0):
+    """The network's compensation ``σ̂ s2 ‖Ψ‖²/(2a²)`` (37) against the true ``F`` (29) [recon].
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    F : numpy.ndarray
+        ``(T, n)`` from :func:`true_F`.
+    b : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _grid(record.n, "True F(Z) (29) [recon] vs the network term σ̂ s2‖Ψ‖²/(2a²) of (37)\n"
+                      f"{_subtitle(record)}")
+    for i, ax in enumerate(axes):
+        ax.plot(record.t, F[:, i], "k", lw=0.8, label="F (model)")
+        ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label="σ̂ s2‖Ψ‖²/(2a²)")
+    axes[0].legend(fontsize=7)
+    _finish(axes, "joint")
+    return fig
+
+
+def end_effector_figure(record, errors):
+    """End-effector position (m) and attitude (deg, roll-pitch-yaw of ``R_dᵀR``) errors.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    errors : dict
+        From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6.0, 4.2), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    for k, axis in enumerate("xyz"):
+        top.plot(record.t, errors["position_error"][:, k], lw=0.9, label=axis)
+    for k, angle in enumerate(("roll", "pitch", "yaw")):
+        bottom.plot(record.t, errors["attitude_error_deg"][:, k], lw=0.9, label=angle)
+    top.set_ylabel("position error (m)", fontsize=8)
+    bottom.set_ylabel("attitude error (deg)", fontsize=8)
+    bottom.set_xlabel("t (s)", fontsize=8)
+    for ax in (top, bottom):
+        ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=3)
+    fig.suptitle(f"End-effector errors (desired pose = FK of q_d)\n{_subtitle(record)}", fontsize=10)
+    return fig
+
+
+def simulation_figures(record, arm=None, events=(), ee_errors=None, b=0):
+    """Every figure of a run, by file stem.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+    arm : pptnc_proof.dynamics.arms.Arm, optional
+        Needed for the F figure (skipped without it).
+    events : sequence of (float, Arm), optional
+    ee_errors : dict, optional
+        End-effector errors (adds the end-effector figure).
+    b : int, optional
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+    """
+    figures = {
+        "tracking": tracking_figure(record, b),
+        "errors": error_figure(record, b),
+        "torques": torque_figure(record, b),
+        "sigma_hat": sigma_hat_figure(record, b),
+        "psi_norm": psi_figure(record, b),
+    }
+    if arm is not None and record.t.size > 0:
+        figures["network"] = network_figure(record, true_F(record, arm, events, b), b)
+    if ee_errors is not None:
+        figures["end_effector"] = end_effector_figure(record, ee_errors)
+    return figures

@@ -1,0 +1,243 @@
+"""Generated LaTeX/PDF reports (``pptnc report``).
+
+Pipeline of :func:`build_report`:
+
+1. resolve the scenario and its *companions* (a bundled ``<name>-tuned``
+   file: the flagship ``paper-2dof`` report shows the published and the
+   tuned gains side by side);
+2. for each variant, run — or reuse from the output directory's cache,
+   keyed by the file's SHA-256 and the options — the checker, the
+   certified constants, the nominal simulation, the audit (the same
+   computation as ``pptnc audit --json`` with the same samples and seed) and,
+   when the checker finds a violation, ``pptnc check --suggest``
+   (:mod:`pptnc_proof.presentation.report.collect`, :mod:`pptnc_proof.presentation.report.output`);
+3. discharge the lemma obligations and take the theorem's formulas from its
+   sympy objects (:mod:`pptnc_proof.presentation.report.formulas`);
+4. render ``report.tex.j2`` with every user string escaped
+   (:mod:`pptnc_proof.presentation.report.context`, :mod:`pptnc_proof.presentation.report.render`,
+   :mod:`pptnc_proof.presentation.report.latex`);
+5. compile with latexmk, safely, when TeX is installed
+   (:mod:`pptnc_proof.presentation.report.build`).
+
+Files: ``DIR/<stem>.tex``, ``DIR/<stem>.pdf``, the figures
+``DIR/<stem>-<kind>.pdf`` and the cache ``DIR/<stem>.results.json`` per
+variant, where ``<stem>`` is the scenario name reduced to ``[A-Za-z0-9._-]``.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "ReportResult", "companions", "report_variants", "render_report", "build_report"]
+
+#: Default Monte Carlo initial states of a report's audits.
+DEFAULT_SAMPLES = 50
+#: Samples and seed of the lemmas' sampled counterexample searches in a report.
+LEMMA_SAMPLES, LEMMA_SEED = 200, 0
+
+
+@dataclass(frozen=True)
+class ReportResult:
+    """What :func:`build_report` produced.
+
+    Attributes
+    ----------
+    tex : pathlib.Path
+        The LaTeX source.
+    pdf : pathlib.Path or None
+        The PDF (None with ``pdf=False``, without TeX, or when the build failed).
+    build : pptnc_proof.presentation.report.build.BuildResult or None
+        The latexmk outcome (None with ``pdf=False``).
+    variants : tuple of VariantResult
+        The columns of the report.
+    reused : tuple of bool
+        Per variant, whether the cached results were reused.
+    """
+
+    tex: Path
+    pdf: Path | None
+    build: object
+    variants: tuple
+    reused: tuple
+
+
+def companions(scenario):
+    """The bundled ``<name>-tuned`` scenario that goes beside a bundled scenario, if any.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    list of (str, Scenario)
+        ``[("tuned gains", tuned)]`` or ``[]``.
+    """
+    from pptnc_proof.input.scenarios import EXAMPLES_DIR, resolve_scenario
+
+    if not scenario.source or Path(scenario.source).resolve().parent != EXAMPLES_DIR:
+        return []
+    stem = Path(scenario.source).stem
+    tuned = EXAMPLES_DIR / f"{stem}_tuned.toml"
+    if stem.endswith("_tuned") or not tuned.exists():
+        return []
+    return [("tuned gains", resolve_scenario(tuned.stem.replace("_", "-")))]
+
+
+def _main_label(scenario, has_companion):
+    """Column heading of the report's main scenario."""
+    return "published gains" if has_companion else "this parameter file"
+
+
+def _variant(label, scenario, out_dir, samples, seed):
+    """Compute (or reuse) one variant and save its figures; returns (VariantResult, reused)."""
+    from pptnc_proof.presentation.report import output
+    from pptnc_proof.presentation.report.collect import compute_variant
+    from pptnc_proof.presentation.report.provenance import Provenance, collect_provenance
+    from pptnc_proof.presentation.report.results import VariantResult
+
+    stem = output.safe_stem(scenario.name)
+    cache = out_dir / f"{stem}.results.json"
+    key = output.cache_key(scenario, samples, seed)
+    data = output.load_cached(cache, key) if scenario.sha256 else None
+    reused = data is not None
+    if data is None:
+        computed = compute_variant(scenario, samples, seed)
+        figures = output.save_figures(computed.figures, out_dir, stem)
+        provenance = collect_provenance(scenario, seed, samples)
+        data = {**computed.results, "figures": figures, "provenance": provenance.as_dict()}
+        output.store_cached(cache, key, data)
+    variant = VariantResult(label=label, scenario=scenario, provenance=Provenance(**data["provenance"]),
+                            check=data["check"], certified=data["certified"], audit=data["audit"],
+                            metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
+                            failure=data["failure"])
+    return variant, reused
+
+
+def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress=None):
+    """Every variant of the report on ``scenario`` (computed or reused).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    out_dir : pathlib.Path
+        Output directory (figures and caches are written there).
+    samples, seed : int
+        Monte Carlo options of the audits.
+    progress : callable, optional
+        ``progress(message)`` before each variant.
+
+    Returns
+    -------
+    tuple (list of VariantResult, list of bool)
+        Variants and, per variant, whether the cache was reused.
+    """
+    extra = companions(scenario)
+    pairs = [(_main_label(scenario, bool(extra)), scenario)] + extra
+    variants, reused = [], []
+    for label, item in pairs:
+        if progress is not None:
+            progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples)")
+        variant, was_reused = _variant(label, item, out_dir, samples, seed)
+        variants.append(variant)
+        reused.append(was_reused)
+    return variants, reused
+
+
+def _intro(variants):
+    """The opening paragraph (descriptions are user text: escaped)."""
+    from pptnc_proof.presentation.report.latex import LatexSafe, escape_latex
+
+    described = "; ".join(f"{v.label}: {v.scenario.description or v.scenario.name}" for v in variants)
+    return LatexSafe(
+        r"This report checks the stability claims of the adaptive practical predefined-time neural controller "
+        r"(PPTNC) of Sai, Xu \& Zhang, \emph{Neural Computing and Applications} 35:20423--20440 (2023), for "
+        + escape_latex(described) + r". The paper's displayed equations were lost; formulas marked \recon{} are "
+        r"the project's reconstructions (listed at the end), which the audit checks on simulated trajectories "
+        r"instead of trusting them.")
+
+
+_AUDIT_INTRO = ("Every inequality of the proof of Theorem 1 is evaluated pointwise on the recorded samples of the "
+                "nominal run, per joint, with the full controller; the unknown constants (σ, δ of the network fit) "
+                "are estimated by a minimax fit and the σ–δ trade-off (second-order cone programmes, CLARABEL). The "
+                "numbers are those of `pptnc audit --json` for the same file, samples and seed.")
+
+
+def render_report(variants, obligations, title=None):
+    """The LaTeX source of a report.
+
+    Parameters
+    ----------
+    variants : list of VariantResult
+    obligations : list of (str, lemmas.base.Obligation)
+        From :func:`pptnc_proof.presentation.report.collect.lemma_obligations`.
+    title : str, optional
+        Default: the main scenario's name.
+
+    Returns
+    -------
+    str
+    """
+    from pptnc_proof.presentation.report.context import report_context
+    from pptnc_proof.presentation.report.formulas import theorem_formulas
+    from pptnc_proof.presentation.report.recon import recon_formulas_used
+    from pptnc_proof.presentation.report.render import render_template
+
+    eta_drive = variants[0].scenario.controller.eta_drive
+    context = report_context(title or variants[0].scenario.name, _intro(variants), variants, obligations,
+                             theorem_formulas(eta_drive), recon_formulas_used([v.scenario for v in variants]),
+                             _AUDIT_INTRO)
+    context["lemma_note"] = (f"Sampled searches: {LEMMA_SAMPLES} samples each, seed {LEMMA_SEED}; "
+                             "certified obligations state their precision in the detail.")
+    return render_template("report.tex.j2", context)
+
+
+def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True, timeout=300.0, progress=None):
+    """Run the whole pipeline (see the module docstring).
+
+    Parameters
+    ----------
+    target : str or pathlib.Path or pptnc_proof.input.params.Scenario
+        A bundled scenario name, a TOML file, or a loaded scenario.
+    out_dir : str or pathlib.Path, optional
+        Output directory (created); default ``report-<stem>`` in the current directory.
+    samples : int, optional
+        Monte Carlo initial states of each audit.
+    seed : int, optional
+        Their seed.
+    pdf : bool, optional
+        Compile the PDF (when TeX is installed).
+    timeout : float, optional
+        Seconds allowed for latexmk.
+    progress : callable, optional
+        ``progress(message)`` at each stage.
+
+    Returns
+    -------
+    ReportResult
+    """
+    from pptnc_proof.errors import InputError
+    from pptnc_proof.input.params import Scenario
+    from pptnc_proof.presentation.report import output
+    from pptnc_proof.presentation.report.build import build_pdf
+    from pptnc_proof.presentation.report.collect import lemma_obligations
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 0:
+        raise InputError(f"--samples must be an integer >= 0, got {samples!r}", code="out-of-range")
+    scenario = target if isinstance(target, Scenario) else resolve_scenario(target)
+    stem = output.safe_stem(scenario.name)
+    out_dir = Path(out_dir) if out_dir is not None else Path(f"report-{stem}")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"--out {out_dir}: exists and is not a directory", code="out-of-range")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    variants, reused = report_variants(scenario, out_dir, samples, seed, progress)
+    if progress is not None:
+        progress("lemma obligations, formulas, LaTeX")
+    tex = output.write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED)))
+    build = None
+    if pdf:
+        if progress is not None:
+            progress("latexmk")
+        build = build_pdf(tex, timeout=timeout)
+    return ReportResult(tex=tex, pdf=build.pdf if build is not None and build.ok else None, build=build,
+                        variants=tuple(variants), reused=tuple(reused))

@@ -1,0 +1,53 @@
+"""The computed inputs of a report, one :class:`VariantResult` per scenario.
+
+A report covers one or more *variants* of a design (the flagship
+``paper-2dof`` report: the published gains and the tuned gains side by side).
+Each variant carries the JSON-shaped outputs of the toolkit's own commands,
+so that the numbers printed in the PDF are exactly those of
+``pptnc check --json`` and ``pptnc audit --json`` for the same file and
+options.
+"""
+
+from dataclasses import dataclass, field
+
+__all__ = ["VariantResult"]
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    """Everything computed for one scenario of a report.
+
+    Attributes
+    ----------
+    label : str
+        Column heading, e.g. ``"published gains"``.
+    scenario : pptnc_proof.input.params.Scenario
+        The validated parameter file.
+    provenance : pptnc_proof.presentation.report.provenance.Provenance
+        Version, revision, SHA-256, date, seeds, step size, mode.
+    check : dict
+        ``pptnc check --json`` object (``valid``, ``constants``, ``violations``, ``warnings``).
+    certified : dict or None
+        :func:`pptnc_proof.theory.theorem.certified_constants` (arb enclosures), None if not computable.
+    audit : dict or None
+        ``pptnc audit --json`` object, None when the audit could not run (see ``failure``).
+    metrics : list of dict or None
+        Per-joint tracking metrics of the nominal run (:func:`pptnc_proof.dynamics.metrics.metrics`).
+    figures : dict
+        Figure kind -> file name (relative to the report's directory).
+    suggestion : str or None
+        The TOML snippet of ``pptnc check --suggest`` (None when there is nothing to suggest).
+    failure : str or None
+        Why the simulation or audit is missing (e.g. the run diverged at t = ...).
+    """
+
+    label: str
+    scenario: object
+    provenance: object
+    check: dict
+    certified: dict | None = None
+    audit: dict | None = None
+    metrics: list | None = None
+    figures: dict = field(default_factory=dict)
+    suggestion: str | None = None
+    failure: str | None = None

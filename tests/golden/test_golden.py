@@ -1,0 +1,109 @@
+"""The redesign changes no result: ``--json`` outputs equal the copies saved before it.
+
+``tests/golden/before/`` holds the outputs of ``check``, ``simulate``,
+``audit --samples 20`` and ``compare`` for every bundled scenario, generated
+by ``tests/golden/regenerate.py`` from the revision before the layout
+redesign. Each run here must reproduce every number of its golden copy to
+1e-12 relative and every verdict string exactly. New keys may appear; free
+text (messages, notes), temporary file paths and timings are not compared.
+Changes made on purpose since then are listed in :data:`DELIBERATE` with the
+reason, so a change cannot slip in unannounced.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from regenerate import COMMANDS, SCENARIOS, run_command
+
+__all__ = []
+
+HERE = Path(__file__).resolve().parent
+BEFORE = HERE / "before"
+RTOL = 1e-12
+
+#: Keys whose values are text, paths or timings (not results).
+TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note", "files", "title",
+             "seconds", "elapsed", "wall", "timing_s", "date", "revision", "source", "hint", "detail", "statement"}
+
+#: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
+DELIBERATE = {}
+
+
+def _deliberate(command, scenario, path):
+    """The reason a key path may differ, or None."""
+    for (cmd, scen, prefix), reason in DELIBERATE.items():
+        if cmd == command and scen in ("*", scenario) and path.startswith(prefix):
+            return reason
+    return None
+
+
+def compare(golden, fresh, path=""):
+    """Differences between a golden JSON value and a fresh one, as ``[(path, golden, fresh)]``.
+
+    Parameters
+    ----------
+    golden, fresh : object
+        Parsed JSON values.
+    path : str
+        Key path of these values (for the report).
+
+    Returns
+    -------
+    list of tuple
+    """
+    diffs = []
+    if isinstance(golden, dict):
+        if not isinstance(fresh, dict):
+            return [(path, golden, fresh)]
+        for key, value in golden.items():
+            if key in TEXT_KEYS:
+                continue
+            if key not in fresh:
+                diffs.append((f"{path}.{key}", value, "<missing>"))
+                continue
+            diffs += compare(value, fresh[key], f"{path}.{key}")
+        return diffs
+    if isinstance(golden, list):
+        if not isinstance(fresh, list) or len(golden) != len(fresh):
+            return [(path, golden, fresh)]
+        for i, (g, f) in enumerate(zip(golden, fresh)):
+            diffs += compare(g, f, f"{path}[{i}]")
+        return diffs
+    if isinstance(golden, bool) or golden is None or isinstance(golden, str):
+        return [] if golden == fresh else [(path, golden, fresh)]
+    if isinstance(golden, (int, float)):
+        if isinstance(fresh, bool) or not isinstance(fresh, (int, float)):
+            return [(path, golden, fresh)]
+        if math.isnan(golden) and math.isnan(fresh):
+            return []
+        if golden == fresh or math.isclose(golden, fresh, rel_tol=RTOL, abs_tol=1e-300):
+            return []
+        return [(path, golden, fresh)]
+    return [] if golden == fresh else [(path, golden, fresh)]
+
+
+def test_compare_sees_a_change_in_the_last_digits():
+    """The comparison itself has teeth: a 1e-10 relative change and a changed verdict are reported."""
+    golden = {"a": [1.0, {"b": 2.0}], "verdict": "holds", "message": "free text"}
+    assert compare(golden, {"a": [1.0, {"b": 2.0}], "verdict": "holds", "message": "other", "new": 1}) == []
+    assert compare(golden, {"a": [1.0, {"b": 2.0 * (1 + 1e-10)}], "verdict": "holds"}) != []
+    assert compare(golden, {"a": [1.0, {"b": 2.0}], "verdict": "fails"}) != []
+    assert compare(golden, {"a": [1.0], "verdict": "holds"}) != []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", list(COMMANDS))
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
+    """Every number and verdict of ``pptnc COMMAND SCENARIO --json`` equals its golden copy."""
+    golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
+    code, data, err = run_command(command, scenario)
+    assert data is not None, err[-2000:]
+    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data)
+             if _deliberate(command, scenario, p) is None]
+    if _deliberate(command, scenario, ".exit_code") is None:
+        assert code == golden["exit_code"], err[-2000:]
+    assert not diffs, "\n".join(f"{p}: {g!r} -> {f!r}" for p, g, f in diffs[:20])

@@ -1,0 +1,100 @@
+"""Tests of pptnc_proof.analysis.suggest: the suggestion satisfies the checker and keeps α, β, γ."""
+
+import tomllib
+
+import pytest
+
+from pptnc_proof.analysis.checker import _build_arm, check
+from pptnc_proof.input.scenarios import EXAMPLES_DIR, resolve_scenario
+from pptnc_proof.analysis.suggest import per_joint_gains, project_hypotheses, suggest_parameters
+from pptnc_proof.theory.theorem import constants_for_scenario
+
+
+def applied(scenario, suggestion):
+    """The scenario with the suggested controller values."""
+    return scenario.with_controller(**suggestion.controller)
+
+
+def test_paper_2dof_suggestion_valid_and_keeps_constants():
+    """For paper-2dof --suggest lowers k1, k2 only: the result is valid and α, β, γ are unchanged."""
+    scenario = resolve_scenario("paper-2dof")
+    s = suggest_parameters(scenario)
+    fixed = applied(scenario, s)
+    assert check(fixed).valid
+    before, after = constants_for_scenario(scenario), constants_for_scenario(fixed)
+    assert (after.alpha, after.beta, after.gamma) == pytest.approx((before.alpha, before.beta, before.gamma))
+    assert set(s.changes) == {"k1", "k2"}
+    # Why not the bundled paper-2dof-tuned (k1 = 0.3, k2 = 5, c = 0.2): it is a hand-tuned point, not the
+    # nearest one; the nearest keeps c1 = c2 = 1.7 (no condition asks to lower c) and puts k1 on its bound.
+    assert s.controller["c1"] == 1.7 and s.controller["k1"] == pytest.approx(0.463, abs=1e-3)
+
+
+def test_suggestion_is_valid_toml():
+    """The TOML snippet parses and equals the suggested values."""
+    s = suggest_parameters(resolve_scenario("paper-2dof"))
+    assert tomllib.loads(s.toml)["controller"] == s.controller
+
+
+def test_nine_joint_suggestion_fixes_gamma_finding():
+    """For paper-9dof the suggestion lowers r2 so the guaranteed time is ≤ T_c, and the checker accepts it."""
+    scenario = resolve_scenario("paper-9dof")
+    s = suggest_parameters(scenario)
+    fixed = applied(scenario, s)
+    report = check(fixed)
+    assert report.valid, [f.code for f in report.violations]
+    assert report.constants["guaranteed_settling_time"] <= fixed.controller.Tc
+    assert s.controller["r2"] < 2.0
+
+
+def test_hypotheses_projection():
+    """Out-of-range p, phi, rho are moved to the nearest admissible values; valid ones stay."""
+    values = dict(p=1.3, q=1.2, phi=0.95, rho=0.7, a=2.0, l1=0.01, l2=0.01, r1=0.1, r2=0.1, lam=0.1, Tc=4.0)
+    out = project_hypotheses(values)
+    assert 0 < out["p"] < 1 and out["p"] == pytest.approx(0.999, abs=1e-6)
+    assert out["rho"] < (2 / 3) ** 1.5 and out["Tc"] == pytest.approx(4.0)
+    assert out["q"] == pytest.approx(1.2, rel=1e-7)
+
+
+def test_per_joint_gains_nine_link():
+    """The spec's per-joint formula on our nine-joint model: k1 = 9.94 as in the spec, k2 within 3 % of its values."""
+    scenario = resolve_scenario("paper-9dof")
+    g = per_joint_gains(scenario, _build_arm(scenario)[0])
+    assert g["k1"][0] == pytest.approx(9.94, abs=0.01)
+    spec = (6.42, 15.31, 4.33, 6.13, 2.54, 3.66, 1.22, 1.31, 1.19)
+    assert g["k2"] == pytest.approx(spec, rel=0.03)
+
+
+def test_tuned_examples_match_per_joint_gains():
+    """The bundled *-tuned nine-joint files carry per_joint_gains' values (4 significant digits)."""
+    for name in ("paper_9dof", "paper_experiment"):
+        scenario = resolve_scenario(name.replace("_", "-"))
+        g = per_joint_gains(scenario, _build_arm(scenario)[0])
+        with (EXAMPLES_DIR / f"{name}_tuned.toml").open("rb") as handle:
+            ctrl = tomllib.load(handle)["controller"]
+        assert ctrl["k1"] == pytest.approx(g["k1"][0], rel=1e-3)
+        assert ctrl["k2"] == pytest.approx(g["k2"], rel=1e-3)
+
+
+def test_c2_cap_bounds_the_cubic_loop_gain_up_to_the_torque_limit():
+    """per_joint_gains' c2_max makes the sampled s2 loop gain of the cubic term of (37),
+    h b_bar (3/2) s c2 s2^2, equal 1.5 at the amplitude where (s c2/2) s2^3 = tau_max,
+    except where it is clipped up to the beta threshold (which keeps beta unchanged)."""
+    import numpy as np
+
+    from pptnc_proof.dynamics.arms import build_arm
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.analysis.suggest import per_joint_gains
+    from pptnc_proof.theory.theorem import beta_keeping_c_min
+
+    scenario = resolve_scenario("paper-9dof")
+    arm = build_arm(scenario.arm.model, None, scenario.arm.tau_max, scenario.arm.parameters)
+    gains = per_joint_gains(scenario, arm, samples=200, seed=0)
+    s, h = gains["s"], scenario.simulation.dt
+    c2, b_bar, tau_max = np.asarray(gains["c2_max"]), np.asarray(gains["b_bar"]), np.asarray(arm.tau_max)
+    floor = beta_keeping_c_min(scenario.controller)
+    s2_sat = (2 * tau_max / (s * c2)) ** (1 / 3)
+    loop_gain = h * b_bar * 1.5 * s * c2 * s2_sat ** 2
+    free = c2 > floor * (1 + 1e-12)
+    assert free.any() and (~free).any()
+    np.testing.assert_allclose(loop_gain[free], 1.5, rtol=1e-12)
+    assert np.all(loop_gain[~free] > 1.5)  # clipped joints keep beta at the cost of a larger gain

@@ -1,0 +1,134 @@
+"""The PPTNC law (25)-(37)/(64) [recon]: vectorised code against a direct scalar transcription."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pptnc_proof.dynamics.controller import (
+    PPTNCController,
+    solve_eta_backward_euler,
+    solve_sigma_hat_backward_euler,
+    xi1_derivative,
+)
+from pptnc_proof.input.reference import ReferenceSample
+from pptnc_proof.input.scenarios import resolve_scenario
+
+S = 43.83  # about gamma/Tc of Sect. 4.1 (value irrelevant to the identities checked)
+
+
+def _sig(x, a):
+    return math.copysign(abs(x) ** a, x)
+
+
+def _scalar_law(p, centers, width, tau_max, k1, k2, c1, c2, q, dq, qd, dqd, ddqd, sigma_hat, eta, i, s):
+    """Joint i of the spec's (25)-(37) / (64), written out with the math module, one number at a time."""
+    Z = list(q) + list(dq) + list(qd) + list(dqd) + list(ddqd)
+    psi2 = sum(math.exp(-sum((z - c) ** 2 for z in Z) / width ** 2) ** 2 for c in centers)
+    e1 = q[i] - qd[i]
+    bar1 = s * (k1 * _sig(e1, 0.5) + c1 / 2 * e1 ** 3)
+    xi1 = -bar1 * math.tanh(e1 * bar1 / p.l1)
+    s2 = dq[i] - dqd[i] - xi1 - eta
+    kappa = s * (k2 * _sig(eta, 0.5) + c2 / 2 * eta ** 3)
+    root = _sig(s2, 0.5) if p.s0 == 0 else s2 * (s2 ** 2 + p.s0 ** 2) ** -0.25
+    bar2 = s * (k2 * root + c2 / 2 * s2 ** 3) + sigma_hat * s2 * psi2 / (2 * p.a ** 2) + 1.5 * s2 + kappa
+    tau = -bar2 * math.tanh(s2 * bar2 / p.l2)
+    sig_dot = p.lam / (2 * p.a ** 2) * s2 ** 2 * psi2 - s * (p.r1 * sigma_hat + p.r2 / p.lam * sigma_hat ** 3)
+    drive = tau_max * math.tanh(tau / tau_max) if p.eta_drive == "g" else max(-tau_max, min(tau_max, tau))
+    return tau, sig_dot, -kappa + drive - tau
+
+
+@pytest.mark.parametrize("s0, drive", [(0.0, "g"), (0.05, "g"), (0.0, "sat")])
+def test_law_matches_scalar_transcription(s0, drive):
+    """tau, dsigma_hat/dt, deta/dt agree with the scalar formulas for random states and per-joint gains."""
+    scenario = resolve_scenario("paper-2dof-tuned")
+    params = replace(scenario.controller, k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), s0=s0, eta_drive=drive)
+    tau_max = np.array([300.0, 250.0])
+    ctrl = PPTNCController(params, scenario.network, tau_max, 2, s=S)
+    rng = np.random.default_rng(7)
+    B = 6
+    q, dq = rng.normal(size=(B, 2)), rng.normal(size=(B, 2))
+    state = np.column_stack([rng.uniform(0, 3, (B, 2)), rng.normal(scale=0.5, size=(B, 2))])
+    ref = ReferenceSample(np.array([0.2, -0.1]), np.array([0.5, 0.0]), np.array([-1.0, 0.3]))
+    out = ctrl.derivative(0.0, q, dq, ref, state)
+    for b in range(B):
+        for i in range(2):
+            tau, sig_dot, eta_dot = _scalar_law(
+                params, ctrl.network.centers, 6.0, tau_max[i], params.k1[i], params.k2[i], params.c1[i],
+                params.c2[0], q[b], dq[b], ref.q_d, ref.dq_d, ref.ddq_d, state[b, i], state[b, 2 + i], i, S)
+            assert out.tau[b, i] == pytest.approx(tau, rel=1e-11, abs=1e-9)
+            assert out.state_dot[b, i] == pytest.approx(sig_dot, rel=1e-11, abs=1e-9)
+            assert out.state_dot[b, 2 + i] == pytest.approx(eta_dot, rel=1e-11, abs=1e-9)
+
+
+def test_digital_step_holds_the_same_torque():
+    """digital_step commands the tau of derivative() at the same state (ZOH at the period start)."""
+    scenario = resolve_scenario("paper-2dof")
+    ctrl = PPTNCController(scenario.controller, scenario.network, [300.0, 300.0], 2, s=S)
+    rng = np.random.default_rng(3)
+    q, dq = rng.normal(size=(4, 2)), rng.normal(size=(4, 2))
+    state = np.abs(rng.normal(size=(4, 4)))
+    ref = ReferenceSample(np.zeros(2), np.zeros(2), np.zeros(2))
+    out, new = ctrl.digital_step(0.0, q, dq, ref, state, 0.005)
+    np.testing.assert_array_equal(out.tau, ctrl.derivative(0.0, q, dq, ref, state).tau)
+    assert new.shape == (4, 4) and np.isfinite(new).all()
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1e-3, 1.0, 1e3, 1e8])
+def test_backward_euler_solves_their_equations(scale):
+    """sigma_hat and eta updates satisfy their backward-Euler equations to ~1e-12 (relative)."""
+    rng = np.random.default_rng(11)
+    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.1
+    sigma, drive = rng.normal(size=(40, 9)) * scale, np.abs(rng.normal(size=(40, 9))) * scale
+    x = solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, r2, lam)
+    residual = x - (sigma + h * (drive - S * (r1 * x + r2 / lam * x ** 3)))
+    assert np.max(np.abs(residual) / (1 + np.abs(sigma + h * drive))) < 1e-12
+    k2, c2 = np.linspace(0.5, 15, 9), np.full(9, 1.7)
+    eta, forcing = rng.normal(size=(40, 9)) * scale, rng.normal(size=(40, 9)) * scale
+    y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2)
+    lhs = y + h * S * (k2 * np.sign(y) * np.sqrt(np.abs(y)) + c2 / 2 * y ** 3)
+    assert np.max(np.abs(lhs - (eta + h * forcing)) / (1 + np.abs(eta + h * forcing))) < 1e-12
+
+
+def test_xi1_derivative_matches_finite_difference():
+    """d(xi1)/dt of (26)-(27) equals a central difference along e1(t) = e0 + v t, and is 0 at e1 = 0."""
+    k1, c1, l1 = np.array([0.3]), np.array([0.2]), 0.01
+    e0 = np.array([[0.37], [-0.02], [1e-5]])
+    v = np.array([[0.8], [-1.3], [2.0]])
+
+    def xi1(e):
+        bar = S * (k1 * np.sign(e) * np.sqrt(np.abs(e)) + c1 / 2 * e ** 3)
+        return -bar * np.tanh(e * bar / l1)
+
+    step = 1e-7
+    numeric = (xi1(e0 + v * step) - xi1(e0 - v * step)) / (2 * step)
+    np.testing.assert_allclose(xi1_derivative(e0, v, S, k1, c1, l1), numeric, rtol=1e-5)
+    assert xi1_derivative(np.zeros((1, 1)), np.ones((1, 1)), S, k1, c1, l1)[0, 0] == 0.0
+
+
+def test_backward_euler_fast_solves_equal_monotone_newton():
+    """The closed-form cubic (sigma_hat) and the certified Newton (eta) agree with the original monotone
+    Newton iteration to 4e-15 relative, including zero inputs, A = 0 (r2 = 0) and the forced fallback."""
+    from pptnc_proof.dynamics.controller import _eta_monotone, _sigma_hat_monotone
+
+    rng = np.random.default_rng(12)
+    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.1
+    k2, c2 = np.linspace(0.5, 15, 9), np.full(9, 1.7)
+    for scale in (1e-12, 1e-4, 1.0, 1e4):
+        sigma, drive = rng.normal(size=(30, 9)) * scale, np.abs(rng.normal(size=(30, 9))) * scale
+        sigma[0] = 0.0
+        drive[0] = 0.0
+        C = sigma + h * drive
+        A, B = h * S * r2 / lam, 1 + h * S * r1
+        x = solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, r2, lam)
+        np.testing.assert_allclose(x, _sigma_hat_monotone(C, A, B), rtol=4e-15, atol=0)
+        np.testing.assert_allclose(solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, 0.0, lam), C / B,
+                                   rtol=1e-15, atol=0)
+        eta, forcing = rng.normal(size=(30, 9)) * scale, rng.normal(size=(30, 9)) * scale
+        eta[0], forcing[0] = 0.0, 0.0
+        R = eta + h * forcing
+        want = _eta_monotone(R, np.abs(R), h * S * k2, h * S * 0.5 * c2)
+        for iterations in (0, 1, 2):  # 0: every entry goes through the certificate loop or the fallback
+            y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2, iterations=iterations)
+            np.testing.assert_allclose(y, want, rtol=4e-15, atol=0)

@@ -1,0 +1,138 @@
+"""Tests of pptnc_proof.input.params: every kind of bad input is an InputError with a specific reason."""
+
+import pytest
+
+from pptnc_proof.errors import InputError
+from pptnc_proof.input.params import load_scenario, parse_scenario, per_joint
+from pptnc_proof.input.scenarios import EXAMPLES_DIR, list_scenarios, resolve_scenario
+
+TUNED = (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text()
+
+
+def write(tmp_path, text, name="case.toml", binary=False):
+    """Write a test file and return its path."""
+    path = tmp_path / name
+    if binary:
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+def error_of(path):
+    """The InputError raised by loading ``path``."""
+    with pytest.raises(InputError) as info:
+        load_scenario(path)
+    assert "\n" not in info.value.message
+    return info.value
+
+
+@pytest.mark.parametrize("name", [n for n, _ in list_scenarios()])
+def test_bundled_examples_load(name):
+    """Every bundled scenario loads and has a controller with 17 keys' worth of values."""
+    scenario = resolve_scenario(name)
+    assert scenario.controller.Tc > 0 and scenario.name == name
+
+
+def test_missing_file(tmp_path):
+    """A missing file is code missing-file naming the path."""
+    err = error_of(tmp_path / "nope.toml")
+    assert err.code == "missing-file" and "nope.toml" in err.message
+
+
+def test_directory(tmp_path):
+    """A directory is not a parameter file."""
+    assert error_of(tmp_path).code == "unreadable-file"
+
+
+def test_empty_file(tmp_path):
+    """An empty (or whitespace-only) file is code empty-file."""
+    assert error_of(write(tmp_path, "  \n\n")).code == "empty-file"
+
+
+def test_binary_garbage(tmp_path):
+    """Invalid UTF-8 bytes are code not-toml with a one-line reason."""
+    err = error_of(write(tmp_path, b"\x89PNG\r\n\x1a\n\x00\xff\xfe", binary=True))
+    assert err.code == "not-toml"
+
+
+def test_not_toml(tmp_path):
+    """Text that is not TOML is code not-toml."""
+    err = error_of(write(tmp_path, "this is = = not toml [[["))
+    assert err.code == "not-toml"
+    assert "\n" not in err.message
+
+
+def test_missing_controller_section(tmp_path):
+    """A file without [controller] is code missing-key."""
+    assert error_of(write(tmp_path, 'name = "x"\n')).code == "missing-key"
+
+
+def test_missing_key_named(tmp_path):
+    """A missing controller key is named in the message."""
+    err = error_of(write(tmp_path, TUNED.replace("lam = 0.1\n", "")))
+    assert err.code == "missing-key" and "lam" in err.message
+
+
+@pytest.mark.parametrize("old, new, nearest", [
+    ("k1 = 0.3", "kk1 = 0.3", "'k1'"),
+    ("\nmode = \"digital\"", "\nmodee = 1\nmode = \"digital\"", "'mode'"),
+    ('name = "paper-2dof-tuned"', 'netwrk = 1\nname = "paper-2dof-tuned"', "'network'"),
+    ("box_q = 1.0", "box_qq = 1.0", "'box_q'"),
+])
+def test_unknown_key_names_nearest(tmp_path, old, new, nearest):
+    """An unknown key is code unknown-key and the message names the nearest valid key."""
+    text = TUNED.replace(old, new, 1)
+    assert text != TUNED
+    err = error_of(write(tmp_path, text))
+    assert err.code == "unknown-key" and f"did you mean {nearest}" in err.message
+
+
+@pytest.mark.parametrize("old, new, code", [
+    ("k1 = 0.3", 'k1 = "twenty"', "wrong-type"),
+    ("p = 0.7", "p = true", "wrong-type"),
+    ("Tc = 4.0", "Tc = [4.0]", "wrong-type"),
+    ("q = 1.2", "q = nan", "not-finite"),
+    ("a = 2.0", "a = inf", "not-finite"),
+    ("k2 = 5.0", "k2 = [5.0, -inf]", "not-finite"),
+    ("dt = 0.005", "dt = 0.0", "out-of-range"),
+    ("dt = 0.005", "dt = nan", "not-finite"),
+    ("tau_max = [300.0, 300.0]", "tau_max = [300.0]", "length"),
+    ("tau_max = [300.0, 300.0]", "tau_max = [300.0, -1.0]", "out-of-range"),
+    ('model = "two_link"', 'model = "two_lnk"', "out-of-range"),
+    ("q = [0.0, 0.4]", "q = [0.0, 0.4, 1.0]", "length"),
+    ("k1 = 0.3", "k1 = [0.3, 0.3, 0.3]", "length"),
+])
+def test_bad_values(tmp_path, old, new, code):
+    """Strings, booleans, NaN, inf, wrong lengths and bad choices are specific InputErrors."""
+    text = TUNED.replace(old, new, 1)
+    assert text != TUNED
+    err = error_of(write(tmp_path, text))
+    assert err.code == code, err
+
+
+def test_unsafe_expression_rejected(tmp_path):
+    """A reference expression calling a Python builtin is refused (no eval), as an InputError."""
+    err = error_of(write(tmp_path, TUNED.replace('q_d = "1.25', 'q_d = "__import__(1) + 1.25', 1)))
+    assert "q_d" in err.message
+
+
+def test_did_you_mean_for_model(tmp_path):
+    """A misspelt arm model suggests the right one."""
+    err = error_of(write(tmp_path, TUNED.replace('model = "two_link"', 'model = "two_lnk"', 1)))
+    assert "did you mean 'two_link'" in err.message
+
+
+def test_theorem_hypotheses_are_not_input_errors():
+    """A file breaking p < 1 is a valid file of an invalid design (the checker's business, exit 1)."""
+    scenario = parse_scenario({"controller": {k: 0.5 for k in ("p", "q", "phi", "rho", "k1", "k2", "c1", "c2", "a",
+                                                               "l1", "l2", "r1", "r2", "lam", "Tc", "eta0",
+                                                               "sigma_hat0")} | {"p": 1.5}})
+    assert scenario.controller.p == 1.5
+
+
+def test_per_joint_broadcast():
+    """per_joint broadcasts one value and rejects a wrong length."""
+    assert per_joint((2.0,), 3) == [2.0, 2.0, 2.0]
+    with pytest.raises(InputError):
+        per_joint((1.0, 2.0), 3)

@@ -1,0 +1,77 @@
+"""From computed results to template rows (pptnc_proof.presentation.report.context)."""
+
+from pptnc_proof.presentation.report import context
+from pptnc_proof.presentation.report.latex import format_number
+from pptnc_proof.input.scenarios import resolve_scenario
+
+from .conftest import AUDIT_FIXTURE
+
+
+def test_hypotheses_show_holds_and_violations(variant_factory):
+    """Each hypothesis gets a check mark unless the checker reports it; violations carry their message."""
+    published = variant_factory(resolve_scenario("paper-2dof"))
+    rows = context.hypothesis_rows(published.check, published.scenario.controller)
+    marks = {row["code"]: row["mark"] for row in rows}
+    messages = {row["code"]: row["message"] for row in rows}
+    assert "(p = 0.7)" in messages["p-range"] and "1.741 s vs T_c = 4 s" in messages["settling-bound-exceeds-Tc"]
+    for code, _, _ in context.HYPOTHESES:
+        assert marks[code] == r"\ok{}"
+    floor = [row for row in rows if row["code"] == "sampling-floor"]
+    assert floor and floor[0]["mark"] == r"\fail{}" and "876.5" in floor[0]["message"]
+    broken = dict(published.check)
+    broken["violations"] = [{"code": "rho-range", "parameter": "rho", "message": "rho too big", "suggestion": "0.5"}]
+    rows = context.hypothesis_rows(broken)
+    assert [r["mark"] for r in rows if r["code"] == "rho-range"] == [r"\fail{}"]
+
+
+def test_gamma_finding_sentence():
+    """The γ finding says 'conservative' below T_c and 'above' (a violation) beyond it."""
+    below = context.gamma_finding({"gamma": 175.3, "gamma_required": 76.31, "guaranteed_settling_time": 1.741,
+                                   "Tc": 4.0})
+    assert "conservative" in below and "1.741" in below
+    above = context.gamma_finding({"gamma": 10.0, "gamma_required": 14.4, "guaranteed_settling_time": 11.5,
+                                   "Tc": 8.0})
+    assert "above" in above and "11.5" in above
+
+
+def test_audit_block_numbers_are_the_json_numbers(variant_factory):
+    """Steps, gaps and residual rows print the audit JSON's values with format_plain; joints are 1-based."""
+    block = context.audit_block(variant_factory(resolve_scenario("paper-2dof-tuned")))
+    step = block["steps"][1]
+    assert step["worst_margin"] == format_number(-12.34567)
+    assert step["worst_joint"] == "1" and block["steps"][0]["worst_joint"] == "2"
+    assert [g["max_abs"] for g in block["gaps"]] == ["0.7123", "1612"]
+    values = [row["value"] for row in block["residual_rows"]]
+    assert "62.77" in values and "17.85" in values and "1.992e+16" in values
+    assert "62.77" in block["tightness"] and "0.002198" in block["tightness"]
+    assert block["per_joint"][0]["joints"] == [1, 2]
+
+
+def test_side_by_side_rows(variant_factory):
+    """Summary and parameter rows have one cell per variant, in order."""
+    variants = [variant_factory(resolve_scenario("paper-2dof")),
+                variant_factory(resolve_scenario("paper-2dof-tuned"), label="tuned gains")]
+    summary = context.summary_rows(variants)
+    assert all(len(row["cells"]) == 2 for row in summary)
+    loop = [row for row in summary if "loop gain" in row["label"]][0]
+    assert loop["cells"][0] == "876.5" and loop["cells"][1] == "13.15"
+    k1 = [row for row in context.parameter_rows(variants) if row["label"] == "k1"][0]
+    assert k1["cells"] == ["20", "0.3"]
+
+
+def test_unsafe_figure_names_are_never_included(variant_factory):
+    """Only figure files named by safe_stem reach \\includegraphics; others show the 'missing' box."""
+    scenario = resolve_scenario("paper-2dof")
+    good = variant_factory(scenario, figures={"tracking": "paper-2dof-tracking.pdf"})
+    bad = variant_factory(scenario, figures={"tracking": "../x}\\input{y}.pdf"}, label="b")
+    rows = context.figure_rows([good, bad], context.SIMULATION_FIGURES)
+    assert rows[0]["cells"][0]["file"] == "paper-2dof-tracking.pdf"
+    assert rows[0]["cells"][1]["file"] is None
+
+
+def test_missing_audit_is_stated(variant_factory):
+    """A variant whose audit could not run says why instead of printing numbers."""
+    variant = variant_factory(resolve_scenario("paper-2dof"), audit=None, failure="The nominal simulation diverged")
+    assert context.audit_block(variant) is None
+    assert "diverged" in context.findings([variant])[1]
+    assert AUDIT_FIXTURE["holds"] is False

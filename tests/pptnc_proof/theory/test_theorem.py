@@ -1,0 +1,155 @@
+"""Tests of pptnc_proof.theory.theorem: Theorem 1's constants against independent computations."""
+
+import math
+
+import mpmath
+import pytest
+
+from pptnc_proof.errors import ConditionViolation
+from pptnc_proof.input.scenarios import resolve_scenario
+from pptnc_proof.theory.theorem import (TANH_GAP, Delta_bar, Lambda1, Lambda2, alpha, alpha_keeping_k_min, beta,
+                                 beta_keeping_c_min, certified_constants, constants_expr, constants_for_scenario,
+                                 theorem_constants)
+
+
+def settling_integral(a, b, p, q):
+    """Independent quadrature of ∫_0^∞ dV / (a V^p + b V^q) (mpmath, 30 digits).
+
+    With V = e^u the integrand e^u/(a e^{pu} + b e^{qu}) decays exponentially on
+    both sides of the crossover u* = ln(a/b)/(q − p), where the interval is split.
+    """
+    mpmath.mp.dps = 30
+    a, b, p, q = (mpmath.mpf(v) for v in (a, b, p, q))
+    f = lambda u: mpmath.exp(u) / (a * mpmath.exp(p * u) + b * mpmath.exp(q * u))  # noqa: E731
+    u0 = mpmath.log(a / b) / (q - p)
+    points = [-mpmath.inf] + [u0 + d for d in (-40, -10, -3, 0, 3, 10, 40)] + [mpmath.inf]
+    return float(mpmath.quad(f, points))
+
+
+@pytest.fixture(scope="module")
+def paper_2dof():
+    return resolve_scenario("paper-2dof")
+
+
+@pytest.mark.parametrize("name", ["paper-2dof", "paper-9dof", "paper-experiment"])
+def test_gamma_matches_quadrature(name):
+    """γ (28) equals ∫ dV/(φαV^p + φβV^q) and γ_required equals ∫ dV/(φαV^{3/4} + φ(β/3)V²), to 1e-9 relative."""
+    c = resolve_scenario(name).controller
+    consts = theorem_constants(c)
+    a, b = alpha(c), beta(c)
+    assert consts.gamma == pytest.approx(settling_integral(c.phi * a, c.phi * b, c.p, c.q), rel=1e-9)
+    assert consts.gamma_required == pytest.approx(settling_integral(c.phi * a, c.phi * b / 3, 0.75, 2.0), rel=1e-9)
+
+
+def test_section_41_printed_values(paper_2dof):
+    """Sect. 4.1 reproduces the spec's printed α = 0.1, β = 0.021417, γ = 175.30, s = 43.83, γ̄ = 76.31, 1.74 s."""
+    k = constants_for_scenario(paper_2dof)
+    assert k.alpha == pytest.approx(0.1, abs=5e-7)
+    assert round(k.beta, 6) == 0.021417
+    assert round(k.gamma, 2) == 175.30
+    assert round(k.s, 2) == 43.83
+    assert round(k.gamma_required, 2) == 76.31
+    assert round(k.guaranteed_settling_time, 2) == 1.74
+    assert (k.alpha_branch, k.beta_branch) == ("r1", "r2")
+
+
+def test_section_42_violation():
+    """Sect. 4.2 (r2 = 2, Tc = 8) guarantees about 11.5 s > Tc; Sect. 5 about 14.4 s > 10 (spec)."""
+    k42 = constants_for_scenario(resolve_scenario("paper-9dof"))
+    k5 = constants_for_scenario(resolve_scenario("paper-experiment"))
+    assert round(k42.guaranteed_settling_time, 1) == 11.5 and k42.guaranteed_settling_time > k42.Tc
+    assert round(k5.guaranteed_settling_time, 1) == 14.4
+
+
+def test_guaranteed_time_definition(paper_2dof):
+    """The guaranteed time is T_c·γ_required/γ, i.e. the time the quadrature integral of (62) takes at rate γ/T_c."""
+    c = paper_2dof.controller
+    k = theorem_constants(c)
+    T = settling_integral(c.phi * k.alpha, c.phi * k.beta / 3, 0.75, 2.0) / (k.gamma / c.Tc)
+    assert k.guaranteed_settling_time == pytest.approx(T, rel=1e-9)
+
+
+def test_delta_bar_and_lambda1(paper_2dof):
+    """Δ̄ = τ_max(1 − tanh 1); Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²), and the 'sat' variant drops Δ̄²."""
+    c = paper_2dof.controller
+    assert Delta_bar([300.0, 100.0]) == pytest.approx((300 * (1 - math.tanh(1)), 100 * (1 - math.tanh(1))))
+    assert TANH_GAP == pytest.approx(0.2384058440442351)
+    lam_g = Lambda1(c, 71.5, 2.0, 0.3)
+    assert lam_g == pytest.approx(0.01 + 0.01 + 0.5 * (4.0 + 71.5 ** 2 + 4.0 + 0.09))
+    sat = paper_2dof.with_controller(eta_drive="sat").controller
+    assert Lambda1(sat, 71.5, 2.0, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
+    assert Lambda1(sat, None, 2.0, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
+
+
+def test_lambda2_and_residual_bounds(paper_2dof):
+    """Λ2 follows Theorem 1 term by term; the residual bound is (7) with the controller's γ (T_c' = guaranteed time)."""
+    c = paper_2dof.controller
+    k = theorem_constants(c, tau_max=(300.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
+    s = k.gamma / c.Tc
+    lam1 = c.l1 + c.l2 + 0.5 * (c.a ** 2 + (300 * TANH_GAP) ** 2 + 4.0 + 0.01)
+    lam2 = (s / 2 * c.r1 / c.lam * 0.25 + s / 4 * c.r1 * 27 / 64 + s / 12 * c.r2 / c.lam ** 2 * 0.0625
+            + 3 * s / 4 * c.r2 / (c.lam ** 2 * c.rho ** 4) * 0.0625 + lam1)
+    assert k.Lambda1 == pytest.approx(lam1, rel=1e-12)
+    assert k.Lambda2 == pytest.approx(lam2, rel=1e-12)
+    V = min((lam2 * c.Tc / ((1 - c.phi) * k.alpha * k.gamma)) ** (4 / 3),
+            (lam2 * c.Tc / ((1 - c.phi) * (k.beta / 3) * k.gamma)) ** 0.5)
+    assert k.residual_bound_V == pytest.approx(V, rel=1e-12)
+    assert k.residual_bound_e1 == pytest.approx(math.sqrt(2 * V), rel=1e-12)
+    assert Lambda2(c, k.gamma, 0.5, lam1) == pytest.approx(lam2)
+
+
+def test_residual_unknown_without_bounds(paper_2dof):
+    """Without σ and δ, Λ2 and the residual bounds are None (not invented)."""
+    k = theorem_constants(paper_2dof.controller, tau_max=(300.0, 300.0), d_bar=2.0)
+    assert k.Lambda1 is None and k.Lambda2 is None and k.residual_bound_V is None
+
+
+def test_thresholds_keep_alpha_beta(paper_2dof):
+    """Lowering k_min to r1/2^{3/4} and c_min to the β threshold leaves α, β, γ unchanged."""
+    c = paper_2dof.controller
+    k_floor, c_floor = alpha_keeping_k_min(c), beta_keeping_c_min(c)
+    assert k_floor == pytest.approx(0.0595, abs=1e-4) and c_floor == pytest.approx(0.0107, abs=1e-4)
+    lowered = paper_2dof.with_controller(k1=k_floor, k2=k_floor, c1=c_floor, c2=c_floor).controller
+    a, b = theorem_constants(c), theorem_constants(lowered)
+    assert (b.alpha, b.beta) == pytest.approx((a.alpha, a.beta), rel=1e-12)
+    assert b.gamma == pytest.approx(a.gamma, rel=1e-12)
+    below = paper_2dof.with_controller(k1=0.5 * k_floor).controller
+    assert alpha(below) < alpha(c)
+
+
+def test_beta_nonpositive_raises(paper_2dof):
+    """ρ ≥ (2/3)^{3/2} makes β ≤ 0 and theorem_constants refuses with code beta-nonpositive."""
+    bad = paper_2dof.with_controller(rho=0.6).controller
+    assert beta(bad) <= 0
+    with pytest.raises(ConditionViolation) as info:
+        theorem_constants(bad)
+    assert info.value.code == "beta-nonpositive"
+
+
+def test_certified_enclosures(paper_2dof):
+    """The arb balls of γ and γ_required contain the float values and are narrower than 1e-25 relative."""
+    cert = certified_constants(paper_2dof.controller)
+    k = theorem_constants(paper_2dof.controller)
+    for key in ("gamma", "gamma_required", "guaranteed_settling_time"):
+        ball = cert[key]
+        value = getattr(k, key)
+        assert ball["lower"] <= value * (1 + 1e-14) and value * (1 - 1e-14) <= ball["upper"]
+        assert "+/-" in ball["arb"]
+    assert cert["gamma"]["lower"] < cert["gamma"]["upper"]
+
+
+def test_symbolic_matches_numeric(paper_2dof):
+    """constants_expr() evaluated at Sect. 4.1's values gives the numeric γ, γ_required and Λ2."""
+    c = paper_2dof.controller
+    expr = constants_expr()
+    S = expr["symbols"]
+    values = {S["p"]: c.p, S["q"]: c.q, S["phi"]: c.phi, S["rho"]: c.rho, S["k_min"]: c.k_min,
+              S["c_min"]: c.c_min, S["r1"]: c.r1, S["r2"]: c.r2, S["Tc"]: c.Tc, S["lam"]: c.lam, S["a"]: c.a,
+              S["l1"]: c.l1, S["l2"]: c.l2, S["Delta_bar"]: 300 * TANH_GAP, S["d_bar"]: 2.0, S["delta"]: 0.1,
+              S["sigma"]: 0.5}
+    k = theorem_constants(c, tau_max=(300.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
+    assert float(expr["gamma"].subs(values)) == pytest.approx(k.gamma, rel=1e-12)
+    assert float(expr["gamma_required"].subs(values)) == pytest.approx(k.gamma_required, rel=1e-12)
+    assert float(expr["Lambda2"].subs(values)) == pytest.approx(k.Lambda2, rel=1e-12)
+    sat = constants_expr("sat")
+    assert S["Delta_bar"] not in sat["Lambda1"].free_symbols
