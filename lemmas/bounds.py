@@ -1,7 +1,7 @@
 """Elementary bounds used in the proof of Theorem 1 (eqs. (52)-(57)).
 
 Source: Sai, Xu & Zhang 2023, proof of Theorem 1, as reconstructed in the
-project spec (``reconstruction.md``, "Elementary bounds the proof uses").
+project's ``docs/reconstruction.md``, section "Lemmas" (elementary bounds).
 With ``σ̃ = σ − σ̂`` (so ``σ̂ = σ − σ̃``):
 
 * B1 ``x^p ≤ x + (1−p)p^{p/(1−p)}`` for ``x ≥ 0``, ``0 < p < 1``; the proof's
@@ -16,16 +16,16 @@ constants as written:
 * B2: the slack is ``(σ̃ − σ)²/2 = σ̂²/2 ≥ 0`` (equality iff σ̂ = 0).
 * B3: the slack is ``3σ²(σ̃ − σ/6)² ≥ 0``; the constant 1/12 is sharp, attained
   at ``σ̃ = σ/6`` (maximising ``σ̃σ³ − 3σ̃²σ²`` over σ̃ gives exactly σ⁴/12). It
-  is completing the square rather than AM–GM, as the spec labels it.
+  is completing the square rather than AM–GM.
 * B4: ``σ̃σ̂³ = σ̃(σ − σ̃)³ = (σ̃σ³ − 3σ̃²σ²) + 3σ̃³σ − σ̃⁴``; B3 bounds the
   first bracket and Lemma 5 (ι1 = 3, ι2 = 1, ι3 = ρ^{4/3}) gives
   ``3σ̃³σ ≤ 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴``. The coefficient
   ``1 − (9/4)ρ^{4/3}`` of −σ̃⁴ is positive exactly when ``ρ < (2/3)^{3/2}``,
   the paper's condition on ρ.
 
-The brief that commissioned this module suspected B3 (and wrote B2's slack
-as ``−(σ̃ − σ)²/2``); both are right as the spec states them, and the slack of
-B2 is ``+(σ̃ − σ)²/2``.
+B3 looks suspicious at first sight and B2's slack is easily mis-signed as
+``−(σ̃ − σ)²/2``; both bounds are right as stated, and the slack of B2 is
+``+(σ̃ − σ)²/2``.
 """
 
 import math

@@ -7,7 +7,7 @@ Sect. 2.1, Lemma 5. For real x, y and ``ι1, ι2, ι3 > 0``:
 
 The proof of Theorem 1 (eq. (57)) uses ``ι1 = 3, ι2 = 1, ι3 = ρ^{4/3}``,
 ``x = σ̃, y = σ``:  ``|σ̃|³|σ| ≤ (3/4)ρ^{4/3}σ̃⁴ + (1/4)ρ^{−4}σ⁴``, i.e. the
-spec's ``3σ̃³σ ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴`` (checked: the constants
+proof's ``3σ̃³σ ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴`` (checked: the constants
 are right).
 
 Symbolic obligations: the general case is weighted AM–GM
@@ -91,13 +91,13 @@ def _symbolic_instance():
 
     rho, a, b, u, v = sp.symbols("rho a b u v", positive=True)  # a = |σ̃|, b = |σ|
     iota3 = rho ** sp.Rational(4, 3)
-    # Lemma 5 at (3, 1, ρ^{4/3}) times 3 equals the spec's form
+    # Lemma 5 at (3, 1, ρ^{4/3}) times 3 equals the proof's form
     lemma = 3 * (sp.Rational(3, 4) * iota3 * a ** 4 + sp.Rational(1, 4) * iota3 ** (-3) * b ** 4)
-    spec = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
-    const_ok = sp.simplify(lemma - spec) == 0
+    proof_form = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
+    const_ok = sp.simplify(lemma - proof_form) == 0
     # difference with a = r^{−1/4}u, b = r^{3/4}v (r = ρ^{4/3}): (3/4)(u−v)²(2u² + (u+v)²)
     r = iota3
-    diff = spec - 3 * a ** 3 * b
+    diff = proof_form - 3 * a ** 3 * b
     sub = sp.simplify(sp.powsimp(sp.expand_power_base(
         diff.subs({a: r ** sp.Rational(-1, 4) * u, b: r ** sp.Rational(3, 4) * v}), force=True),
         force=True))

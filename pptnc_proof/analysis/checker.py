@@ -1,8 +1,8 @@
 """Parameter-validity checker: every condition of Theorem 1, plus practical ones.
 
 Source: Sai, Xu & Zhang 2023, Theorem 1, Remark 4, eqs. (26)-(37), (62); the
-spec sections "Theorem 1 and its constants", the finding under (62), "How to
-run it" and "Nine-joint findings". :func:`check` is pure: it returns a
+project's docs/reconstruction.md, sections "Theorem 1", "Sampled loops" and "Findings
+of the implementation". :func:`check` is pure: it returns a
 :class:`CheckReport`; printing and exit codes are in ``pptnc check``.
 
 Each condition has a stable code. Severity ``violation`` makes the file
@@ -36,7 +36,7 @@ code                           severity   condition
 ``arm-unavailable``            warning    the arm could not be built: arm checks skipped
 =============================  =========  ==================================================
 
-The sampled loops (spec, "How to run it" and "Nine-joint findings"). With the
+The sampled loops (docs/reconstruction.md, "Sampled loops"). With the
 inner loop ideal, ``ė1 = ξ1(e1)``; sampled at the control period ``h`` it is
 the map ``e ← e − h·u(e)``, ``u(e) = ξ̄1 tanh(e ξ̄1/l1)``,
 ``ξ̄1 = s(k1 sig^{1/2}(e) + (c1/2) e³)`` (26)-(27) [recon]. A symmetric
@@ -48,8 +48,8 @@ sampled loop has no floor. The s2 loop is the same map with ``ξ̄2`` of (37)
 (without the network and κ_η terms) times the input gain ``b̄ = max_q
 (M⁻¹)_ii`` (b̄ = 1 without an arm). The floor is a property of this idealised
 scalar loop; the plant's inertia filters it, so simulated errors can be
-below it (spec: published 9-joint gains, floor 0.033 rad, simulated errors
-0.0014–0.011 rad).
+below it (on one plausible nine-joint arm the published gains give a floor of
+0.033 rad and simulated errors of 0.0014–0.011 rad).
 
 Physical lower bound on the settling time (with ``[arm]`` and ``[initial]``).
 For joint i, ``|q̈_i| ≤ A_i = max_q [Σ_j |(M⁻¹)_ij|(τ_max,j + d̄_j) + |(M⁻¹G)_i|]``
@@ -437,8 +437,8 @@ def _bisect_root(f, lo, hi, iterations=80):
 def loop_analysis(scenario, s, b_bar=None):
     """Gains and chattering floors of the sampled e1 and s2 loops, per joint.
 
-    Sai, Xu & Zhang 2023, eqs. (26)-(27), (36)-(37) [recon]; spec "How to run
-    it" (floor ``(s·k·dt/2)²``) and "Nine-joint findings" (loop gain limit).
+    Sai, Xu & Zhang 2023, eqs. (26)-(27), (36)-(37) [recon]; docs/reconstruction.md, "Sampled
+    loops" (floor ``(s·k·dt/2)²`` and the loop gain limit).
 
     Parameters
     ----------
@@ -468,7 +468,7 @@ def loop_analysis(scenario, s, b_bar=None):
 
 
 def _k_for_gain(h, s, l, target=1.4, b=1.0, linear=0.0):
-    """k with ``h·b·(1.09 (s k)^{4/3}/l^{1/3} + linear) = target`` (spec, "Nine-joint findings")."""
+    """k with ``h·b·(1.09 (s k)^{4/3}/l^{1/3} + linear) = target`` (docs/reconstruction.md, "Sampled loops")."""
     inner = (target / (h * b) - linear) * l ** (1.0 / 3.0) / 1.09
     return inner ** 0.75 / s if inner > 0 else 0.0
 
@@ -476,8 +476,8 @@ def _k_for_gain(h, s, l, target=1.4, b=1.0, linear=0.0):
 def sampling_findings(scenario, loops, s, tol):
     """Findings of the sampled loops: floor vs tol, loop gains, Remark 4.
 
-    Sai, Xu & Zhang 2023, Remark 4 [text]; spec "How to run it" and
-    "Nine-joint findings".
+    Sai, Xu & Zhang 2023, Remark 4 [text]; docs/reconstruction.md,
+    "Sampled loops".
 
     Parameters
     ----------
@@ -539,7 +539,7 @@ def _gain_findings(c, loops, s, h):
 
 
 def _gain_suggestion(h, s, l, k):
-    """Lower k1 to the spec's per-joint value, or raise l1 when that stays below 1 (Remark 4)."""
+    """Lower k1 to the per-joint loop-gain value, or raise l1 when that stays below 1 (Remark 4)."""
     l_needed = (1.09 * h * (s * k) ** (4 / 3) / 1.4) ** 3  # peak slope 1.09 (s k)^{4/3} / l^{1/3}
     text = f"k1 <= {_k_for_gain(h, s, l):.3g}"
     return text + (f" or l1 >= {l_needed:.3g}" if l_needed <= 1.0 else "")

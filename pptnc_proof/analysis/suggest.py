@@ -1,7 +1,7 @@
 """The nearest valid parameter set (``pptnc check --suggest``).
 
-Source: Sai, Xu & Zhang 2023, Theorem 1 and Remark 4; the spec's finding
-under (62), "How to run it" and "Nine-joint findings" (per-joint gains).
+Source: Sai, Xu & Zhang 2023, Theorem 1 and Remark 4; the finding under
+(62) and the sampled-loop gain bounds (docs/reconstruction.md, "Sampled loops").
 
 The conditions are convexified in three stages, each a weighted least-squares
 problem (weights ``1/x0²``: relative changes) solved with cvxpy/CLARABEL:
@@ -15,7 +15,7 @@ problem (weights ``1/x0²``: relative changes) solved with cvxpy/CLARABEL:
 3. *Sampling*, with p, q, φ, ρ, r1, r2 (hence α, β, γ, s) fixed from 1–2:
    linear bounds ``k ≥ r1/2^{3/4}`` and ``c ≥ (2r2 − 4.5ρ^{4/3}r2)/2`` (or
    the current minimum when lower; α and β then stay unchanged), and the
-   spec's per-joint upper bounds: e1 loop gain ``1.09 h (s k1)^{4/3}/l1^{1/3}
+   per-joint upper bounds of the sampled loops: e1 loop gain ``1.09 h (s k1)^{4/3}/l1^{1/3}
    ≤ 1.4`` (no chattering orbit of the sampled loop, so the floor is 0 < tol),
    and with an arm ``h b̄_i (1.09 (s k2_i)^{4/3}/l2^{1/3} + 1.5) ≤ 1.5``.
    Without an arm the e1 bound is relaxed to the larger of the loop-gain
@@ -141,12 +141,12 @@ def fix_settling_bound(controller, margin=1e-3):
 
 
 def _k1_loop_gain_bound(l1, h, s):
-    """``k1 = (1.4 l1^{1/3}/(1.09 h))^{3/4}/s``: the e1 loop gain 1.4 (spec, "Nine-joint findings")."""
-    return (1.4 * l1 ** (1 / 3) / (1.09 * h)) ** 0.75 / s  # spec, e1 loop gain 1.4
+    """``k1 = (1.4 l1^{1/3}/(1.09 h))^{3/4}/s``: the e1 loop gain 1.4 ("Sampled loops")."""
+    return (1.4 * l1 ** (1 / 3) / (1.09 * h)) ** 0.75 / s  # e1 loop gain 1.4
 
 
 def per_joint_gains(scenario, arm, samples=1000, seed=0):
-    """The spec's per-joint gains for the sampled loops (spec, "Nine-joint findings").
+    """The per-joint gains for the sampled loops (docs/reconstruction.md, "Sampled loops").
 
     ``k1 = (1.4 l1^{1/3}/(1.09 h))^{3/4}/s`` and ``k2_i = ((1.5/(h b̄_i) − 1.5)
     l2^{1/3}/1.09)^{3/4}/s`` with ``h`` the control period and ``b̄_i =
@@ -154,7 +154,7 @@ def per_joint_gains(scenario, arm, samples=1000, seed=0):
     α is unchanged; 1.09 (s k)^{4/3}/l^{1/3} is the peak slope of the tanh-smoothed
     ``k sig^{1/2}`` term of (26)-(27), (36)-(37) [recon].
 
-    Beyond the spec: an upper bound on ``c2_i`` from the cubic term of (37).
+    A further rule of the project: an upper bound on ``c2_i`` from the cubic term of (37).
     Its slope ``(3/2) s c2 s2²`` makes the sampled s2 loop's gain
     ``h b̄_i (3/2) s c2 s2²`` grow with ``s2``; keeping it ≤ 1.5 up to the
     amplitude where the cubic alone reaches the torque limit,
@@ -185,7 +185,7 @@ def per_joint_gains(scenario, arm, samples=1000, seed=0):
     b_bar = inverse_inertia_diagonal_bounds(arm, samples, seed)[1]
     k_floor = alpha_keeping_k_min(c)
     k1 = _k1_loop_gain_bound(c.l1, h, s)
-    inner = (1.5 / (h * b_bar) - 1.5) * c.l2 ** (1 / 3) / 1.09                # spec, s2 loop gain 1.5
+    inner = (1.5 / (h * b_bar) - 1.5) * c.l2 ** (1 / 3) / 1.09                # s2 loop gain 1.5
     k2 = np.where(inner > 0, np.maximum(inner, 0.0) ** 0.75 / s, 0.0)
     c2_max = 1.0 / (s * (h * b_bar) ** 3 * (2.0 * np.asarray(arm.tau_max)) ** 2)  # cubic of (37), loop gain 1.5
     return {"k1": (max(k1, k_floor),) * arm.n, "k2": tuple(float(max(v, k_floor)) for v in k2),
@@ -330,7 +330,7 @@ def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):
         notes.append("no gains satisfy the sampling bounds while keeping alpha and beta: shorten dt")
         gains = {k: [float(v) for v in getattr(scenario.controller, k)] for k in ("k1", "k2", "c1", "c2")}
     notes.append("gains: nearest k1, k2, c1, c2 (relative least squares) with k >= r1/2^(3/4), c >= the beta "
-                 "threshold, and the spec's sampled-loop gain bounds" + (" with b_bar = max (M^-1)_ii" if arm else ""))
+                 "threshold, and the sampled-loop gain bounds" + (" with b_bar = max (M^-1)_ii" if arm else ""))
     return _assemble(c, scenario.controller, gains, notes)
 
 

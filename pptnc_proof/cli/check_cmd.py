@@ -1,7 +1,7 @@
 """``pptnc check FILE|SCENARIO``: are the parameters legal, and what does Theorem 1 promise?
 
 Evaluates every condition of :mod:`pptnc_proof.analysis.checker` (Sai, Xu & Zhang
-2023, Theorem 1, Remark 4, the spec's finding under (62)) and prints a table,
+2023, Theorem 1, Remark 4, the finding under (62)) and prints a table,
 or the JSON contract with ``--json``::
 
     {"valid": bool, "constants": {"alpha", "beta", "gamma", "m_p", "m_q",
@@ -45,7 +45,8 @@ def render_table(report, console):
     from rich.markup import escape
     from rich.table import Table
 
-    consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62), Λ1, Λ2 are the spec's reconstructions)"))
+    consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62) and Δ̄ are reconstructions; "
+                               "see docs/reconstruction.md)"))
     consts.add_column("constant")
     consts.add_column("value", justify="right")
     for key in _SHOWN:

@@ -1,6 +1,6 @@
 """Closed-loop simulation of an arm under the PPTNC law (or any controller of the same protocol).
 
-Plant (Sai, Xu & Zhang 2023, eq. (20) and 'Plant' of the spec [text])::
+Plant (Sai, Xu & Zhang 2023, eq. (20) [text]; docs/reconstruction.md, "Plant")::
 
     M(q) q̈ + C(q, q̇) q̇ + G(q) + τ_d = sat(τ),   sat(τ_i) = clip(τ_i, ±τ_max,i)
 

@@ -59,7 +59,7 @@ __all__ = [
     "per_joint",
 ]
 
-#: Required keys of ``[controller]`` (issue 3), in the paper's order.
+#: Required keys of ``[controller]``, in the paper's order.
 CONTROLLER_KEYS = ("p", "q", "phi", "rho", "k1", "k2", "c1", "c2", "a", "l1", "l2",
                    "r1", "r2", "lam", "Tc", "eta0", "sigma_hat0")
 _PER_JOINT_GAINS = ("k1", "k2", "c1", "c2")
@@ -75,7 +75,7 @@ class ControllerParams:
     """Gains of the PPTNC law (paper eqs. (25)-(37), Remark 4).
 
     Gains ``k1 k2 c1 c2`` are tuples: one value for every joint, or one value
-    per joint (spec, "Nine-joint findings"). Everything else is a float.
+    per joint (docs/reconstruction.md, "Sampled loops"). Everything else is a float.
     """
 
     p: float

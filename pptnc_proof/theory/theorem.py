@@ -1,9 +1,9 @@
 """Theorem 1 of Sai, Xu & Zhang (2023) and its constants, numeric and symbolic.
 
 Source: Sai, Xu & Zhang 2023, Theorem 1 and its proof, eqs. (28), (38)-(62);
-the project spec, section "Theorem 1 and its constants" and the finding under
-(62). Every γ-type constant is built from :mod:`lemmas.lemma2` (eq. (6)) and
-never retyped here.
+docs/reconstruction.md, sections "Theorem 1" and "Findings of the
+implementation". Every γ-type constant is built from :mod:`lemmas.lemma2`
+(eq. (6)) and never retyped here.
 
 Constants [text]::
 
@@ -19,7 +19,7 @@ Constants [text]::
 The end of the proof is (62) [recon]: ``V̇ ≤ −(γ/T_c)(αV^{3/4} + (β/3)V²) + Λ2``.
 Its powers are 3/4 and 2, whereas γ of (28) uses the user's p and q. Lemma 2
 applied to (62) needs ``γ_required = γ̄(α, β/3, 3/4, 2, φ)``; the settling time
-actually guaranteed is ``T_c · γ_required / γ``. This is the spec's finding
+actually guaranteed is ``T_c · γ_required / γ``. This is the project's finding
 under (62), and :func:`guaranteed_settling_time` computes it.
 
 Residual set. (62) has the form of Lemma 2 with ``ᾱ = α, β̄ = β/3, p = 3/4,
@@ -30,12 +30,12 @@ the same as (7) with the controller's own γ in place of γ̄:
 ``V ≤ min{(Λ2 T_c/((1−φ)αγ))^{4/3}, (3Λ2 T_c/((1−φ)βγ))^{1/2}}``, and
 ``|e1| ≤ sqrt(2V)`` because ``V ≥ e1²/2`` (38).
 
-Variant ``eta_drive = "sat"`` (spec, "Variant" [recon], not the paper's):
-driving η by ``sat(τ) − τ`` removes ``ς = sat − g`` from ``ṡ2``, so the
+Variant ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller" [recon],
+not the paper's): driving η by ``sat(τ) − τ`` removes ``ς = sat − g`` from ``ṡ2``, so the
 ``Δ̄²`` term is absent from Λ1.
 
 Multi-joint convention: gains may differ per joint; α and β use the minimum
-over joints (spec, "Nine-joint findings"), and Λ1 uses the largest Δ̄_i and
+over joints (docs/reconstruction.md, "Sampled loops"), and Λ1 uses the largest Δ̄_i and
 d̄_i, so the residual bound holds for every joint's subsystem.
 """
 
@@ -80,8 +80,8 @@ TANH_GAP = 1.0 - math.tanh(1.0)
 P62, Q62 = 0.75, 2.0
 
 #: One line to print next to any number from this module.
-RECON_NOTE = ("(28), (62), Λ1, Λ2 and Δ̄ are the spec's reconstructions [recon] of formulas "
-              "lost from the paper's text; `pptnc audit` checks them on simulations.")
+RECON_NOTE = ("(28), (62) and Δ̄ are reconstructions [recon] of formulas lost from the paper's text "
+              "(docs/reconstruction.md); `pptnc audit` checks them on simulations.")
 
 
 @dataclass(frozen=True)
@@ -231,7 +231,7 @@ def beta_leakage_term(r2, rho):
     """``2 r2 − (9/2) ρ^{4/3} r2``, the σ̂-leakage branch of β.
 
     Sai, Xu & Zhang 2023, Theorem 1 [text]; from Lemma 5 with ι1 = 3, ι2 = 1,
-    ι3 = ρ^{4/3} (spec, "Elementary bounds"). Positive iff ``ρ < (2/3)^{3/2}``.
+    ι3 = ρ^{4/3} (docs/reconstruction.md, "Lemmas"). Positive iff ``ρ < (2/3)^{3/2}``.
 
     Parameters
     ----------
@@ -367,7 +367,7 @@ def gamma(controller):
 def gamma_required(controller):
     """γ̄ that Lemma 2 needs for (62): ``γ̄(α, β/3, 3/4, 2, φ)``.
 
-    Sai, Xu & Zhang 2023, eq. (62) [recon] with Lemma 2 eq. (6); the spec's
+    Sai, Xu & Zhang 2023, eq. (62) [recon] with Lemma 2 eq. (6); the project's
     finding under (62).
 
     Parameters
@@ -387,7 +387,7 @@ def gamma_required(controller):
 def guaranteed_settling_time(Tc, gamma_value, gamma_required_value):
     """Settling time Theorem 1 really guarantees: ``T_c · γ_required / γ``.
 
-    Sai, Xu & Zhang 2023, eq. (62) [recon] and Lemma 2 (the spec's finding
+    Sai, Xu & Zhang 2023, eq. (62) [recon] and Lemma 2 (the project's finding
     under (62)): (62) is Lemma 2 with coefficient ``γ/T_c = γ_required/T_c'``.
 
     Parameters
@@ -430,8 +430,8 @@ def Delta_bar(tau_max):
 def Lambda1(controller, Delta_bar_max, d_bar, delta, a=None):
     """``Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²)``; without Δ̄² for ``eta_drive = "sat"``.
 
-    Sai, Xu & Zhang 2023, Theorem 1 [text] (Λ1), and the spec's "Variant"
-    [recon] for ``eta_drive = "sat"``.
+    Sai, Xu & Zhang 2023, Theorem 1 [text] (Λ1), and the variant [recon] for
+    ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller").
 
     Parameters
     ----------
@@ -716,7 +716,7 @@ def constants_expr(eta_drive="g"):
     Parameters
     ----------
     eta_drive : {"g", "sat"}, optional
-        ``"sat"`` drops Δ̄² from Λ1 (spec, "Variant").
+        ``"sat"`` drops Δ̄² from Λ1 (docs/reconstruction.md, "Controller").
 
     Returns
     -------

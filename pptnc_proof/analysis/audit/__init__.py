@@ -6,7 +6,7 @@ and the σ–δ trade-off; form Λ1, Λ2 and the residual set of (62) at the bes
 trade-off point, at ``W = 0`` and with the empirical Λ; check every step of
 the proof pointwise; measure settling on the nominal run and on a Monte Carlo
 batch of initial states. Everything the proof uses that the paper lost is a
-reconstruction [recon] (spec); the audit checks it rather than trusting it.
+reconstruction [recon] (docs/reconstruction.md); the audit checks it rather than trusting it.
 
 Rule for "the residual bound is not vacuous": the bound on ``|e1|`` at the
 best trade-off point is finite and below π rad (:data:`VACUOUS_E1`).
@@ -80,7 +80,7 @@ class AuditResult:
     timing: dict = field(default_factory=dict)
 
     def to_json(self):
-        """The issue's JSON object (NaN and inf become null).
+        """The audit's JSON object (NaN and inf become null).
 
         Returns
         -------
@@ -130,7 +130,7 @@ def _per_joint_bounds(scenario, record, loop, n):
     notes = [f"d_bar stated {d_bar.tolist()} N m, max |tau_d| recorded {observed.tolist()}"
              + (" (exceeds the stated bound)" if np.any(observed > d_bar * (1 + 1e-12)) else " (within)"),
              f"|d| = M_ii^-1 |tau_d| <= b_bar*d_bar with observed b_bar = {b_max.tolist()}; Lambda1 uses "
-             f"max(1, b_bar)*d_bar = {used.tolist()} (the stated d_bar when b_bar <= 1, as the spec's Lambda1)"]
+             f"max(1, b_bar)*d_bar = {used.tolist()} (the stated d_bar when b_bar <= 1, as in Lambda1)"]
     return used, np.asarray(Delta_bar(np.asarray(record.tau_max))), notes
 
 

@@ -8,8 +8,8 @@ that is a linear programme (the Chebyshev / minimax fit)::
     min t   s.t.   −t ≤ F − ΨW ≤ t
 
 With the paper's diagonal centres the basis is numerically rank-deficient,
-so ``‖W*‖²`` of the minimax fit is ill-posed (spec, "Known weaknesses of the
-certificate"). The audit therefore also traces the trade-off ``δ(σ_max)``::
+so ``‖W*‖²`` of the minimax fit is ill-posed (docs/reconstruction.md, "Gaps and
+weaknesses"). The audit therefore also traces the trade-off ``δ(σ_max)``::
 
     min t   s.t.   −t ≤ F − ΨW ≤ t,   ‖W‖₂ ≤ sqrt(σ_max)
 
@@ -281,8 +281,8 @@ def tradeoff(Psi, F, sigma_max, max_samples=None):
     """The σ–δ trade-off: minimise δ subject to ``‖W‖² ≤ σ_max`` for each budget.
 
     One second-order cone programme per budget, sharing one parametrised
-    problem (``min t s.t. |F − ΨW| ≤ t, ‖W‖₂ ≤ sqrt(σ_max)``; spec, "Known
-    weaknesses of the certificate", on eq. (29) [recon]).
+    problem (``min t s.t. |F − ΨW| ≤ t, ‖W‖₂ ≤ sqrt(σ_max)``; docs/reconstruction.md,
+    "Gaps and weaknesses", on eq. (29) [recon]).
 
     Parameters
     ----------

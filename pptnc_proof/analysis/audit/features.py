@@ -249,7 +249,7 @@ def closed_loop(record, scenario, s, arm, events, member=0):
     """Every closed-loop quantity the audit needs, for one recorded trajectory.
 
     Recomputes ξ̇1 by the sympy chain rule, κ_η (34), η̇ (34), σ̂̇ (30), f, b
-    (24), ``d = −b τ_d`` (spec 'Plant' [recon]) and F (29) from the record;
+    (24), ``d = −b τ_d`` (docs/reconstruction.md, "Plant" [recon]) and F (29) from the record;
     ``ṡ2 = q̈ − ÿ_d − ξ̇1 − η̇`` (35). In digital mode the continuous-time
     right-hand sides are evaluated at the sampling instants (τ is held, σ̂, η
     jump by backward Euler between them).

@@ -15,7 +15,7 @@ and ``ṡ2 = F − e1 + ς + d + κ_η + τ`` (input gain taken as 1). The diffe
 
     V̇_actual − V̇_assumed = e1 η + s2 (b − 1) g(τ) + s2 (b − 1) ς
 
-is where the known gaps of the reconstructed proof live (spec, "Known gaps";
+is where the known gaps of the reconstructed proof live (docs/reconstruction.md, "Gaps and weaknesses";
 ``ς = sat(τ) − g(τ)``, or 0 for the ``eta_drive = "sat"`` variant, whose
 drive is ``sat(τ)``; then the gap is ``s2 (b − 1) sat(τ)``).
 
@@ -80,7 +80,7 @@ def vdot_assumed(loop, sigma, lam):
     """V̇ of the proof's model of the loop: ``ė1 = s2 + ξ1``, ``ṡ2 = F − e1 + ς + d + κ_η + τ``.
 
     Sai, Xu & Zhang 2023, eqs. (35), (38)–(42) [recon] with the input gain b
-    taken as 1 and the ``e1 η`` cross term dropped (the spec's "Known gaps").
+    taken as 1 and the ``e1 η`` cross term dropped (docs/reconstruction.md, "Gaps and weaknesses").
 
     Parameters
     ----------
@@ -101,7 +101,7 @@ def vdot_assumed(loop, sigma, lam):
 
 
 def proof_gaps(loop):
-    """The terms by which the actual V̇ exceeds the proof's (spec, "Known gaps").
+    """The terms by which the actual V̇ exceeds the proof's (the proof's known gaps).
 
     Parameters
     ----------
@@ -111,7 +111,7 @@ def proof_gaps(loop):
     -------
     dict of str to numpy.ndarray
         ``"e1*eta"``, ``"s2*(b-1)*g(tau)"``, ``"s2*(b-1)*varsigma"`` (their sum
-        is ``V̇_actual − V̇_assumed``) and, for comparison with the spec's
+        is ``V̇_actual − V̇_assumed``) and, for comparison with an earlier
         prototype, ``"s2*(b-1)*sat(tau)"`` (the sum of the last two when the
         drive is g).
     """

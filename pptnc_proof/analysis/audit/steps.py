@@ -19,7 +19,7 @@ failure is an implementation error), ``sampled`` (true only if an estimated
 or stated bound — δ, d̄, Λ2 — covers the data).
 
 Equation numbers are the paper's; the individual σ̃ bounds (49), (52)–(57) are
-the spec's reconstruction [recon] of lost displays.
+the project's reconstruction [recon] of lost displays (docs/reconstruction.md, "Proof of Theorem 1").
 """
 
 from dataclasses import dataclass, field
@@ -411,7 +411,7 @@ def step_sigma_cubic(t, sigma_tilde, sigma_hat, sigma, rho):
 
 
 def step_power_bound(t, V3):
-    """``V3^{3/4} ≤ V3 + ¼(¾)³`` (the elementary bound behind the r1(¾)³ of Λ2; spec [derived]).
+    """``V3^{3/4} ≤ V3 + ¼(¾)³`` (the elementary bound behind the r1(¾)³ of Λ2; [derived]).
 
     Parameters
     ----------

@@ -18,7 +18,7 @@ file hash, seed, grid, conventions) is stored in the Parquet schema metadata
 under the key ``pptnc``.
 
 This is the one module of :mod:`pptnc_proof.analysis.sweep` that touches files: the
-campaign's resume contract (issue 8) needs its fragments written as tasks
+campaign's resume contract needs its fragments written as tasks
 finish, not only by the CLI at the end.
 """
 

@@ -1,13 +1,13 @@
 """Pose-sampled properties of an arm used by the checkers and the gain formulas.
 
 * :func:`static_gravity_ratio` — how much of the torque limit holding a pose
-  against gravity takes (spec 'Sect. 4.2': the model must be "sized so that
-  holding it against gravity needs well under those limits").
+  against gravity takes (docs/reconstruction.md, "Arms": the model is sized so that
+  holding it against gravity needs well under those limits).
 * :func:`inverse_inertia_diagonal_bounds` — ``min``/``max`` over poses of
   ``(M⁻¹)_ii``; ``b̄_i = max_q (M⁻¹)_ii`` enters the per-joint gain formulas of
-  spec 'Nine-joint findings' (``b = M_ii⁻¹`` of the per-joint model (24)).
-* :func:`mass_matrix_condition` — ``cond(M)`` over poses (the spec's
-  armature finding).
+  docs/reconstruction.md, "Sampled loops" (``b = M_ii⁻¹`` of the per-joint model (24)).
+* :func:`mass_matrix_condition` — ``cond(M)`` over poses (the armature
+  finding, docs/reconstruction.md, "Arms").
 
 Poses are drawn uniformly from ``[−π, π]^n`` with ``numpy.random.default_rng(seed)``;
 the zero pose is always included.
@@ -85,8 +85,8 @@ def sample_poses(n: int, samples: int, seed: int) -> np.ndarray:
 def static_gravity_ratio(arm, samples: int = 2000, seed: int = 0) -> GravityRatio:
     """Worst static gravity load relative to the limits, ``max |G_i(q)| / τ_max,i``.
 
-    Spec 'The paper's experiments' (Sect. 4.2 [recon]) and 'Nine-joint
-    findings' (≤ 37 % for the workable model).
+    docs/reconstruction.md, "Arms" (Sect. 4.2 [recon]: ≤ 37 % for the
+    workable model).
 
     Parameters
     ----------
@@ -108,8 +108,8 @@ def static_gravity_ratio(arm, samples: int = 2000, seed: int = 0) -> GravityRati
 def inverse_inertia_diagonal_bounds(arm, samples: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """Bounds of ``(M⁻¹(q))_ii`` over random poses, per joint.
 
-    ``b̄_i = max_q (M⁻¹)_ii`` is used by the per-joint gain formulas of spec
-    'Nine-joint findings'.
+    ``b̄_i = max_q (M⁻¹)_ii`` is used by the per-joint gain formulas of
+    docs/reconstruction.md, "Sampled loops".
 
     Parameters
     ----------
@@ -130,7 +130,7 @@ def inverse_inertia_diagonal_bounds(arm, samples: int = 2000, seed: int = 0) -> 
 def mass_matrix_condition(arm, samples: int = 2000, seed: int = 0) -> float:
     """Largest 2-norm condition number of ``M(q)`` over random poses.
 
-    Spec 'Nine-joint findings': ``cond(M) ≤ ~250`` with armature, ~5e4 without.
+    docs/reconstruction.md, "Arms": ``cond(M) ≤ ~250`` with armature, ~5e4 without.
 
     Parameters
     ----------

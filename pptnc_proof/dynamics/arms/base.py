@@ -1,6 +1,6 @@
 """The common interface of every simulated arm, and input checks they share.
 
-Every arm models the rigid plant of the paper (spec 'Plant' [text])::
+Every arm models the rigid plant of the paper (docs/reconstruction.md, "Plant" [text])::
 
     M(q) q̈ + C(q, q̇) q̇ + G(q) + τ_d = sat(τ)
 
@@ -37,7 +37,7 @@ class Arm(Protocol):
     n : int
         Number of joints.
     tau_max : numpy.ndarray
-        ``(n,)`` torque limits in N·m (spec 'Plant', eq. (20)).
+        ``(n,)`` torque limits in N·m (eq. (20)).
     """
 
     name: str
@@ -188,7 +188,7 @@ def unbatch(x: np.ndarray, single: bool) -> np.ndarray:
 
 
 def check_tau_max(tau_max, n: int | None = None) -> np.ndarray:
-    """Validate torque limits (spec 'Plant', eq. (20): ``τ_max,i > 0``).
+    """Validate torque limits (eq. (20): ``τ_max,i > 0``).
 
     Parameters
     ----------

@@ -2,8 +2,8 @@
 
 The paper gives only the torque limits ``τ_max = 338, 338, 238, 238, 135,
 135, 69, 69, 69 N·m`` and ``g = 9.8`` [text]. Geometry, masses and inertias
-are a reconstruction [recon] — the spec's "workable model" ('Nine-joint
-findings'), chosen so that holding any pose against gravity needs well under
+are a reconstruction [recon] — the "workable model" of
+docs/reconstruction.md, section "Arms", chosen so that holding any pose against gravity needs well under
 those limits (worst static ratio 35 % over 2000 random poses, 36 % analytic
 bound with the arm horizontal; ``cond(M)`` ≤ ≈ 250):
 
@@ -18,7 +18,7 @@ bound with the arm horizontal; ``cond(M)`` ≤ ≈ 250):
   actuator housings), centre of mass at mid-length,
   ``Ixx = Iyy = m(3r² + h²)/12``, ``Izz = m r²/2``;
 * joint armature (rotor inertia × gear ratio²) 0.5, 0.5, 0.3, 0.3, 0.15,
-  0.15, 0.06, 0.06, 0.06 kg·m² — the spec shows it decides the outcome
+  0.15, 0.06, 0.06, 0.06 kg·m² — an earlier prototype showed it decides the outcome
   (with ≈0 armature ``cond(M)`` reaches ~5e4). It is stored in the URDF with
   the project's ``<dynamics armature=".."/>`` extension (see
   :mod:`pptnc_proof.dynamics.arms.pinocchio_arm`), so the file is self-contained.
@@ -57,13 +57,13 @@ NINE_LINK_URDF = DATA_DIR / "nine_link.urdf"
 NINE_LINK_TAU_MAX = (338.0, 338.0, 238.0, 238.0, 135.0, 135.0, 69.0, 69.0, 69.0)
 #: Paper Sect. 4.2 [text], m/s² (along −z).
 NINE_LINK_GRAVITY = 9.8
-#: Spec 'Nine-joint findings' [recon]: joint i → joint i+1 (8 values) then the flange, m.
+#: docs/reconstruction.md, "Arms" [recon]: joint i → joint i+1 (8 values) then the flange, m.
 NINE_LINK_SPACINGS = (0.12, 0.35, 0.12, 0.32, 0.10, 0.28, 0.09, 0.08, 0.08)
-#: Spec 'Nine-joint findings' [recon], kg.
+#: docs/reconstruction.md, "Arms" [recon], kg.
 NINE_LINK_MASSES = (5.0, 4.5, 3.6, 3.2, 2.4, 2.0, 1.4, 1.2, 0.6)
 #: Our choice of solid-cylinder radii, m.
 NINE_LINK_RADII = (0.060, 0.055, 0.050, 0.045, 0.040, 0.035, 0.030, 0.030, 0.030)
-#: Spec 'Nine-joint findings' [recon], kg·m².
+#: docs/reconstruction.md, "Arms" [recon], kg·m².
 NINE_LINK_ARMATURE = (0.5, 0.5, 0.3, 0.3, 0.15, 0.15, 0.06, 0.06, 0.06)
 #: Joint axes, alternating z and y ("vertically crossed").
 NINE_LINK_AXES = tuple("zyzyzyzyz")
@@ -140,7 +140,7 @@ def render_nine_link_urdf() -> str:
 
 
 def nine_link_arm(tau_max=None, gravity: float = NINE_LINK_GRAVITY) -> PinocchioArm:
-    """Load the shipped nine-link arm (paper Sect. 4.2 [text] limits, spec's workable model).
+    """Load the shipped nine-link arm (paper Sect. 4.2 [text] limits, the reconstructed workable model).
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """Arms backed by Pinocchio rigid-body algorithms (URDF or built in code).
 
-:class:`PinocchioArm` wraps a ``pin.Model`` and evaluates the plant of spec
-'Plant' (``M q̈ + C q̇ + G + τ_d = sat(τ)``) over a batch by looping over the
+:class:`PinocchioArm` wraps a ``pin.Model`` and evaluates the paper's plant
+(eq. (20): ``M q̈ + C q̇ + G + τ_d = sat(τ)``) over a batch by looping over the
 rows: ``pin.crba`` for ``M`` (upper triangle symmetrised),
 ``pin.nonLinearEffects`` for ``C q̇ + G``, ``pin.computeGeneralizedGravity``
 for ``G``, ``pin.aba`` for the forward dynamics, ``pin.forwardKinematics`` +
@@ -52,14 +52,14 @@ __all__ = [
 
 #: Message attached to an arm loaded without joint armature.
 NO_ARMATURE_WARNING = (
-    "joint(s) {joints} have no armature (rotor inertia x gear ratio^2); spec 'Nine-joint "
-    "findings': with almost none cond(M) reaches ~5e4 and no gains work. Give armature "
+    "joint(s) {joints} have no armature (rotor inertia x gear ratio^2); "
+    "with almost none cond(M) reaches ~5e4 and no gains work. Give armature "
     "via <dynamics armature=\"...\"/> or the armature= argument."
 )
 
 
 def _coriolis_times_dq(model, data, q, dq):
-    """``C(q, q̇) q̇ = nonLinearEffects − G`` of one state (spec 'Plant')."""
+    """``C(q, q̇) q̇ = nonLinearEffects − G`` of one state (eq. (20))."""
     return pin.nonLinearEffects(model, data, q, dq) - pin.computeGeneralizedGravity(model, data, q)
 
 
@@ -145,7 +145,7 @@ class PinocchioArm:
         return unbatch(out, single)
 
     def bias(self, q, dq):
-        """``C(q, q̇) q̇ + G(q)`` (``pin.nonLinearEffects``; spec 'Plant').
+        """``C(q, q̇) q̇ + G(q)`` (``pin.nonLinearEffects``; eq. (20)).
 
         Parameters
         ----------
@@ -161,7 +161,7 @@ class PinocchioArm:
         return unbatch(self._per_state(pin.nonLinearEffects, qb, dqb), single)
 
     def gravity(self, q):
-        """``G(q)`` (``pin.computeGeneralizedGravity``; spec 'Plant').
+        """``G(q)`` (``pin.computeGeneralizedGravity``; eq. (20)).
 
         Parameters
         ----------
@@ -177,7 +177,7 @@ class PinocchioArm:
         return unbatch(self._per_state(pin.computeGeneralizedGravity, qb), single)
 
     def coriolis_times_dq(self, q, dq):
-        """``C(q, q̇) q̇`` = ``nonLinearEffects − G`` (spec 'Plant').
+        """``C(q, q̇) q̇`` = ``nonLinearEffects − G`` (eq. (20)).
 
         Parameters
         ----------
@@ -193,7 +193,7 @@ class PinocchioArm:
         return unbatch(self._per_state(_coriolis_times_dq, qb, dqb), single)
 
     def forward_dynamics(self, q, dq, tau):
-        """``q̈`` solving ``M q̈ + C q̇ + G = tau`` (``pin.aba``, armature included; spec 'Plant').
+        """``q̈`` solving ``M q̈ + C q̇ + G = tau`` (``pin.aba``, armature included; eq. (20)).
 
         Parameters
         ----------
@@ -223,7 +223,7 @@ class PinocchioArm:
         Returns
         -------
         numpy.ndarray
-            ``(B, n)`` accelerations (``pin.aba``; spec 'Plant').
+            ``(B, n)`` accelerations (``pin.aba``; eq. (20)).
         """
         model, data = self.model, self.data
         if q.shape[0] == 1:
@@ -359,7 +359,7 @@ class TwoLinkPinocchioArm(PinocchioArm):
 
 
 def _two_link_model(p: TwoLinkParameters) -> "pin.Model":
-    """Pinocchio model of the closed-form two-link arm (spec 'The paper's experiments').
+    """Pinocchio model of the closed-form two-link arm (docs/reconstruction.md, "Arms").
 
     Two revolute-z joints in the x-y plane, point masses ``m_i`` at distance
     ``l_i`` along x of each link with zero rotational inertia, ``I_i`` as
@@ -396,8 +396,8 @@ def two_link_pinocchio(params: TwoLinkParameters = PAPER_PARAMETERS,
                        tau_max=PAPER_TAU_MAX) -> TwoLinkPinocchioArm:
     """The Sect. 4.1 two-link arm built programmatically in Pinocchio.
 
-    The same plant as :class:`~pptnc_proof.dynamics.arms.two_link.TwoLinkArm` (spec
-    'The paper's experiments'; model of ref. [15]), computed by rigid-body
+    The same plant as :class:`~pptnc_proof.dynamics.arms.two_link.TwoLinkArm`
+    (docs/reconstruction.md, "Arms"; model of ref. [15]), computed by rigid-body
     algorithms instead of the closed form — an independent check of it.
 
     Parameters

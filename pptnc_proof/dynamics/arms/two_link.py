@@ -1,6 +1,6 @@
 """The two-joint planar arm of the paper's Sect. 4.1, in closed form.
 
-Model [recon, spec 'The paper's experiments'; the standard model of the
+Model [recon, docs/reconstruction.md, "Arms"; the standard model of the
 paper's ref. [15]]: point masses ``m1``, ``m2`` at the link ends, ``I1``,
 ``I2`` acting as joint armatures, ``q1`` measured from the horizontal, gravity
 along −y in the plane of motion::
@@ -117,7 +117,7 @@ LOAD_CHANGE = {"time": 5.0, "masses": (0.5, 3.0)}
 
 
 def two_link_mass_matrix(p: TwoLinkParameters, q: np.ndarray) -> np.ndarray:
-    """Closed-form inertia matrix, spec 'The paper's experiments' (model of ref. [15]).
+    """Closed-form inertia matrix (model of ref. [15]) [recon].
 
     Parameters
     ----------
@@ -142,7 +142,7 @@ def two_link_mass_matrix(p: TwoLinkParameters, q: np.ndarray) -> np.ndarray:
 
 
 def two_link_coriolis_matrix(p: TwoLinkParameters, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-    """Closed-form ``C(q, q̇)``, spec 'The paper's experiments' (model of ref. [15]).
+    """Closed-form ``C(q, q̇)`` (model of ref. [15]) [recon].
 
     ``C = m2 l1 l2 sin q2 · [[−q̇2, −(q̇1+q̇2)], [q̇1, 0]]``; with it ``Ṁ − 2C`` is
     skew-symmetric.
@@ -168,7 +168,7 @@ def two_link_coriolis_matrix(p: TwoLinkParameters, q: np.ndarray, dq: np.ndarray
 
 
 def two_link_coriolis_times_dq(p: TwoLinkParameters, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-    """``C(q, q̇) q̇`` in closed form, spec 'The paper's experiments' (ref. [15]).
+    """``C(q, q̇) q̇`` in closed form (model of ref. [15]) [recon].
 
     ``C q̇ = h · (−2 q̇1 q̇2 − q̇2², q̇1²)`` with ``h = m2 l1 l2 sin q2``.
 
@@ -190,7 +190,7 @@ def two_link_coriolis_times_dq(p: TwoLinkParameters, q: np.ndarray, dq: np.ndarr
 
 
 def two_link_gravity(p: TwoLinkParameters, q: np.ndarray) -> np.ndarray:
-    """Closed-form ``G(q)``, spec 'The paper's experiments' (model of ref. [15]).
+    """Closed-form ``G(q)`` (model of ref. [15]) [recon].
 
     ``q1`` from the horizontal, gravity along −y:
     ``G = [(m1+m2) g l1 cos q1 + m2 g l2 cos(q1+q2), m2 g l2 cos(q1+q2)]``.
@@ -308,7 +308,7 @@ class TwoLinkArm:
         return f"TwoLinkArm({self.parameters!r}, tau_max={self.tau_max.tolist()})"
 
     def mass_matrix(self, q):
-        """``M(q)`` (spec 'The paper's experiments'; ref. [15]).
+        """``M(q)`` (model of ref. [15]).
 
         Parameters
         ----------
@@ -324,7 +324,7 @@ class TwoLinkArm:
         return unbatch(two_link_mass_matrix(self.parameters, qb), single)
 
     def coriolis_matrix(self, q, dq):
-        """``C(q, q̇)`` (spec 'The paper's experiments'; ref. [15]).
+        """``C(q, q̇)`` (model of ref. [15]).
 
         Parameters
         ----------
@@ -340,7 +340,7 @@ class TwoLinkArm:
         return unbatch(two_link_coriolis_matrix(self.parameters, qb, dqb), single)
 
     def coriolis_times_dq(self, q, dq):
-        """``C(q, q̇) q̇`` (spec 'The paper's experiments'; ref. [15]).
+        """``C(q, q̇) q̇`` (model of ref. [15]).
 
         Parameters
         ----------
@@ -356,7 +356,7 @@ class TwoLinkArm:
         return unbatch(two_link_coriolis_times_dq(self.parameters, qb, dqb), single)
 
     def gravity(self, q):
-        """``G(q)`` (spec 'The paper's experiments'; ref. [15]).
+        """``G(q)`` (model of ref. [15]).
 
         Parameters
         ----------
@@ -372,7 +372,7 @@ class TwoLinkArm:
         return unbatch(two_link_gravity(self.parameters, qb), single)
 
     def bias(self, q, dq):
-        """``C(q, q̇) q̇ + G(q)`` (spec 'Plant').
+        """``C(q, q̇) q̇ + G(q)`` (eq. (20)).
 
         Parameters
         ----------
@@ -389,7 +389,7 @@ class TwoLinkArm:
         return unbatch(two_link_coriolis_times_dq(p, qb, dqb) + two_link_gravity(p, qb), single)
 
     def forward_dynamics(self, q, dq, tau):
-        """``q̈ = M⁻¹ (tau − C q̇ − G)`` by the closed-form 2×2 inverse (spec 'Plant').
+        """``q̈ = M⁻¹ (tau − C q̇ − G)`` by the closed-form 2×2 inverse (eq. (20)).
 
         Parameters
         ----------
@@ -411,8 +411,8 @@ class TwoLinkArm:
         ``C q̇``, ``G``, ``M`` of :func:`two_link_coriolis_times_dq`,
         :func:`two_link_gravity` and :func:`two_link_mass_matrix` and the 2×2
         solve, written on the two columns with the same operations in the same
-        order; :meth:`forward_dynamics` is this after its input checks (spec
-        'Plant'; model of ref. [15]).
+        order; :meth:`forward_dynamics` is this after its input checks
+        (eq. (20); model of ref. [15]).
 
         Parameters
         ----------

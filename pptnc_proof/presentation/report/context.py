@@ -277,7 +277,7 @@ def constant_rows(variants):
 
 
 def _loop_gain(variant):
-    """``s · max k1`` of a variant (the spec's loop gain of the e1 loop)."""
+    """``s · max k1`` of a variant (the loop gain of the e1 loop)."""
     s = variant.check["constants"].get("s")
     return None if s is None else s * max(variant.scenario.controller.k1)
 
@@ -288,7 +288,7 @@ def _loop_gain_row(variants):
 
 
 def gamma_finding(constants):
-    """The γ finding in one sentence (spec, the finding under (62)).
+    """The γ finding in one sentence (the finding under (62), docs/reconstruction.md).
 
     Parameters
     ----------

@@ -6,7 +6,7 @@ file names, descriptions, expressions, checker messages) goes through
 that prints it literally: ``\\input{/etc/passwd}`` becomes
 ``\\textbackslash{}input\\{/etc/passwd\\}``, which TeX prints and never executes.
 Non-ASCII characters are mapped to LaTeX through a fixed table (Greek letters,
-the mathematical symbols of the spec, combining accents); anything else is
+the mathematical symbols of the reconstruction, combining accents); anything else is
 printed as its code point ``[U+XXXX]``, so no input can break ``pdflatex``.
 
 LaTeX that the package generates itself (sympy output, table markup) is
@@ -51,7 +51,7 @@ _ASCII_SPECIAL = {
     "\r": " ",
 }
 
-#: Non-ASCII characters that appear in the spec and in user text, as math.
+#: Non-ASCII characters that appear in the reconstruction and in user text, as math.
 _UNICODE_MATH = {
     "α": r"\alpha", "β": r"\beta", "γ": r"\gamma", "Γ": r"\Gamma", "δ": r"\delta",
     "Δ": r"\Delta", "ε": r"\varepsilon", "ζ": r"\zeta", "η": r"\eta", "θ": r"\theta",
