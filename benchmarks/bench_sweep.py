@@ -98,7 +98,8 @@ def solve_ivp_cost(scenario, samples):
     """Mean wall time of one solve_ivp trajectory (RK45, max_step = dt) of the same closed loop."""
     from scipy.integrate import solve_ivp
 
-    from pptnc_proof.dynamics.controller import PPTNCController, saturate
+    from pptnc_proof.dynamics.controller import PPTNCController
+    from pptnc_proof.dynamics.protocol import saturate
     from pptnc_proof.input.reference import Reference
     from pptnc_proof.dynamics.simulate import build_plant
     from pptnc_proof.analysis.sweep.tasks import initial_states

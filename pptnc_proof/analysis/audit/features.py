@@ -269,7 +269,7 @@ def closed_loop(record, scenario, s, arm, events, member=0):
     -------
     ClosedLoop
     """
-    from pptnc_proof.dynamics.controller import eta_dot, kappa_eta, sigma_hat_dot
+    from pptnc_proof.dynamics.law import eta_dot, kappa_eta, sigma_hat_dot
     from pptnc_proof.input.params import per_joint
 
     c, n = scenario.controller, record.n

@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from pptnc_proof.dynamics.comparators.nominal import computed_torque, nominal_arm, scenario_tau_max
-from pptnc_proof.dynamics.controller import ControlOutput
+from pptnc_proof.dynamics.protocol import ControlOutput
 
 __all__ = ["Comparator", "ComputedTorqueComparator", "broadcast_reference", "build_model_free"]
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from pptnc_proof.dynamics.comparators.base import Comparator, broadcast_reference
 from pptnc_proof.dynamics.comparators.nominal import scenario_arm, scenario_tau_max
-from pptnc_proof.dynamics.controller import saturate
+from pptnc_proof.dynamics.protocol import saturate
 
 __all__ = [
     "PIDGains",

@@ -41,7 +41,7 @@ import numpy as np
 from scipy.special import gamma as gamma_function
 
 from pptnc_proof.dynamics.comparators.base import ComputedTorqueComparator
-from pptnc_proof.dynamics.controller import sig
+from pptnc_proof.dynamics.protocol import sig
 
 __all__ = [
     "SFSMCGains",

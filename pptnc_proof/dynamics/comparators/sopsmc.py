@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pptnc_proof.dynamics.comparators.base import ComputedTorqueComparator
-from pptnc_proof.dynamics.controller import sig
+from pptnc_proof.dynamics.protocol import sig
 
 __all__ = [
     "SOPSMCGains",

@@ -6,12 +6,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pptnc_proof.dynamics.controller import (
-    PPTNCController,
-    solve_eta_backward_euler,
-    solve_sigma_hat_backward_euler,
-    xi1_derivative,
-)
+from pptnc_proof.dynamics.controller import PPTNCController
+from pptnc_proof.dynamics.law import xi1_derivative
+from pptnc_proof.dynamics.solvers import solve_eta_backward_euler, solve_sigma_hat_backward_euler
 from pptnc_proof.input.reference import ReferenceSample
 from pptnc_proof.input.scenarios import resolve_scenario
 
@@ -110,7 +107,7 @@ def test_xi1_derivative_matches_finite_difference():
 def test_backward_euler_fast_solves_equal_monotone_newton():
     """The closed-form cubic (sigma_hat) and the certified Newton (eta) agree with the original monotone
     Newton iteration to 4e-15 relative, including zero inputs, A = 0 (r2 = 0) and the forced fallback."""
-    from pptnc_proof.dynamics.controller import _eta_monotone, _sigma_hat_monotone
+    from pptnc_proof.dynamics.solvers import _eta_monotone, _sigma_hat_monotone
 
     rng = np.random.default_rng(12)
     h, r1, r2, lam = 0.005, 0.1, 2.0, 0.1

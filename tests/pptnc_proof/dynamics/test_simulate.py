@@ -106,7 +106,8 @@ def test_bad_keep_and_initial_state():
 
 from scipy.optimize import brentq  # noqa: E402
 
-from pptnc_proof.dynamics import controller as law  # noqa: E402
+from pptnc_proof.dynamics import law  # noqa: E402
+from pptnc_proof.input.params import per_joint  # noqa: E402
 from pptnc_proof.dynamics.network import RBFNetwork, network_input  # noqa: E402
 from pptnc_proof.input.reference import Reference, ReferenceSample  # noqa: E402
 from pptnc_proof.theory.theorem import theorem_constants  # noqa: E402
@@ -125,7 +126,7 @@ def _transcribed_controls(scenario, n):
     """Per-step closures of the plain PPTNC transcription (25)-(37) with scalar backward Euler."""
     p = scenario.controller
     s = theorem_constants(p).s
-    k1, k2, c1, c2 = (np.asarray(law.per_joint(getattr(p, key), n)) for key in ("k1", "k2", "c1", "c2"))
+    k1, k2, c1, c2 = (np.asarray(per_joint(getattr(p, key), n)) for key in ("k1", "k2", "c1", "c2"))
     network = RBFNetwork.from_params(scenario.network)
 
     def evaluate(q, dq, ref, sigma_hat, eta, tau_max):

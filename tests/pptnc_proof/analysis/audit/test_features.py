@@ -5,8 +5,8 @@ import pytest
 import sympy as sp
 
 from pptnc_proof.analysis.audit.features import closed_loop, plant_terms, xi1_derivative, xi1_dot, xi1_symbolic
-from pptnc_proof.dynamics.controller import xi1, xi1_bar
-from pptnc_proof.dynamics.controller import xi1_derivative as controller_xi1_derivative
+from pptnc_proof.dynamics.law import xi1, xi1_bar
+from pptnc_proof.dynamics.law import xi1_derivative as controller_xi1_derivative
 
 S, K1, C1, L1 = 43.8258, 0.3, 0.2, 0.01  # paper-2dof-tuned: s = γ/T_c, k1, c1, l1
 
