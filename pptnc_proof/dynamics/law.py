@@ -188,7 +188,7 @@ def eta_dot(kappa, tau, drive):
     tau : numpy.ndarray
         ``(B, n)`` commanded torque.
     drive : numpy.ndarray
-        ``(B, n)`` ``g(τ)`` (the paper's form) or ``sat(τ)`` (the spec's variant).
+        ``(B, n)`` ``g(τ)`` (the paper's form) or ``sat(τ)`` (the project's variant).
 
     Returns
     -------

@@ -65,7 +65,7 @@ def solve_sigma_hat_backward_euler(sigma_hat, drive, h, s, r1, r2, lam):
     quadratic convergence) and any entry that fails (or is not finite) is
     re-solved by monotone Newton from the upper bound
     ``min(|C|/B, (|C|/A)^{1/3})``. Vectorised, no Python loop per joint
-    (Sai, Xu & Zhang 2023, eq. (30) [recon], digital form of the spec).
+    (Sai, Xu & Zhang 2023, eq. (30) [recon]; docs/reconstruction.md, "Digital form").
 
     Parameters
     ----------
@@ -177,7 +177,7 @@ def solve_eta_backward_euler(eta, forcing, h, s, k2, c2, iterations=2):
     (batch independence). On the bundled scenarios no entry needed more
     than 5 steps; one that is not certified after 8 is re-solved by monotone
     Newton to 4 ulp. Vectorised over batch and
-    joints (Sai, Xu & Zhang 2023, eq. (34) [recon], digital form of the spec).
+    joints (Sai, Xu & Zhang 2023, eq. (34) [recon]; docs/reconstruction.md, "Digital form").
 
     Parameters
     ----------
