@@ -1,0 +1,322 @@
+"""The proof of Theorem 1, machine-checked step by step: :func:`prove` and its :class:`ProofReport`.
+
+What "proved" means here: an inequality holds **for every state** (and, in
+the general mode, for every parameter satisfying Theorem 1's hypotheses),
+for the reconstructed law as :mod:`pptnc_proof.theory.law` defines it and
+under the hypotheses and assumptions listed with it. It is not a statement
+about simulations, and an assumption (the network's approximation bound,
+the disturbance bound) is listed as assumed, never proved.
+
+Order of the obligations:
+
+1. the derivative identity (Obligation 0): V̇ derived from the law equals the
+   proof's V̇ plus the gap terms sympy finds;
+2. the modelling assumptions (``assumed``);
+3. the steps (43)–(61), the chain, and (62) for the proof's model of the loop;
+4. the gaps: each term refuted, the weaker bound refuted, the repair proved;
+   (38)–(42) and (62) for the actual loop, and their repair; what η ≡ 0 means;
+5. Lemma 2's hypotheses at (62), from which the settling bound and the
+   residual set follow (Lemma 2 is verified by ``pptnc lemmas``).
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from pptnc_proof.theory.proof.chain import chain_obligation, conclusion_62
+from pptnc_proof.theory.proof.check import Options, discharge, prove_relation
+from pptnc_proof.theory.proof.gaps import actual_loop_obligations, eta_invariance, gap_obligations
+from pptnc_proof.theory.proof.model import ClosedLoopModel, ProofSetting, ProofSymbols
+from pptnc_proof.theory.proof.obligation import Obligation
+from pptnc_proof.theory.proof.steps import proof_steps
+from pptnc_proof.theory.proof.symbolic import identically_zero, plain
+
+__all__ = ["PROVED_MEANS", "ProofReport", "prove", "derivative_obligation", "assumed_obligations",
+           "lemma2_obligation", "exit_code"]
+
+#: The two sentences every output carries.
+PROVED_MEANS = ("\"Proved\" means: the inequality holds for every state (and, with --general, for every "
+                "parameter satisfying Theorem 1's hypotheses), for the reconstructed law and under the "
+                "hypotheses and assumptions listed with it. It is a statement about the mathematics of the "
+                "reconstruction, not about simulations; an assumption is reported as assumed, never as proved.")
+
+
+def derivative_obligation(model, setting):
+    """Obligation 0: ``V̇_derived = V̇_proof + Σ gap terms``, the gap terms as sympy found them.
+
+    Parameters
+    ----------
+    model : pptnc_proof.theory.proof.model.ClosedLoopModel
+    setting : pptnc_proof.theory.proof.model.ProofSetting
+
+    Returns
+    -------
+    Obligation
+    """
+    start = time.perf_counter()
+    terms = model.gap_terms
+    residual = model.derivation.Vdot - model.Vdot_proof - sp.Add(*[t.expr for t in terms])
+    ok = identically_zero(residual)
+    names = " + ".join(t.name for t in terms) or "0"
+    return Obligation(
+        id="derivative", equation="(38)-(42)", kind="identity", method="identity",
+        verdict="proved" if ok else "unknown",
+        statement=f"Vdot (derived from V (38) along the loop) = Vdot_proof + {names}",
+        latex=r"\dot V = \dot V_{proof} + " + " + ".join(t.latex for t in terms),
+        assumptions=["V (38), the law (25)-(37) and the plant (24) as reconstructed",
+                     "F = f - ÿ_d - ξ̇1 + e1 (29) with the derivation's own ξ̇1"],
+        seconds=time.perf_counter() - start, joints=list(setting.joints), audit_step="(38)-(62) decomposition",
+        detail=(f"sympy differentiated V along the closed loop and subtracted the proof's form "
+                f"e1(s2 + ξ1) + s2(F − e1 + ς + d + κ_η + τ) − σ̃σ̂̇/λ; the difference is {names} "
+                "(computed, not typed in)" + ("" if ok else "; the decomposition did not reduce to 0")))
+
+
+def assumed_obligations(model, setting):
+    """The modelling assumptions, each with where the audit measures it.
+
+    Parameters
+    ----------
+    model : pptnc_proof.theory.proof.model.ClosedLoopModel
+    setting : pptnc_proof.theory.proof.model.ProofSetting
+
+    Returns
+    -------
+    list of Obligation
+    """
+    rows = [
+        ("assumed.network", "(29), (45)", "|F(Z) - W*^T Psi(Z)| <= delta for Z in Omega_Z (and Z stays in Omega_Z)",
+         r"|F - W^{*T}\Psi| \le \delta",
+         "no algebra proves it: the audit fits W* and δ on the simulated F(Z) (σ–δ trade-off) and checks (45) "
+         "at every sample (audit step (45), constants.delta)", "(45)"),
+        ("assumed.disturbance", "(24), (47)", "|d| <= d_bar",
+         r"|d| \le \bar d",
+         "a property of the environment: the audit compares the recorded d = −M_ii⁻¹τ_d with d̄ "
+         "(audit step (47), the note on d_bar)", "(47)"),
+    ]
+    return [Obligation(id=i, equation=eq, statement=st, latex=lx, method="assumed", verdict="assumed",
+                       kind="assumed", assumptions=[], detail=dt, joints=list(setting.joints), audit_step=au)
+            for i, eq, st, lx, dt, au in rows]
+
+
+def lemma2_obligation(model, setting, options):
+    """Lemma 2's hypotheses at (62): ``ᾱ = α > 0``, ``β̄ = β/3 > 0``, ``η = Λ2 ≥ 0`` (``p = 3/4``, ``q = 2``).
+
+    Parameters
+    ----------
+    model : pptnc_proof.theory.proof.model.ClosedLoopModel
+    setting : pptnc_proof.theory.proof.model.ProofSetting
+    options : pptnc_proof.theory.proof.check.Options
+
+    Returns
+    -------
+    Obligation
+    """
+    C = model.constants
+    goal = sp.And(sp.Gt(setting.fix(C.alpha), 0, evaluate=False), sp.Gt(setting.fix(C.beta), 0, evaluate=False),
+                  sp.Ge(setting.fix(C.Lambda2), 0, evaluate=False))
+    res = prove_relation(goal, list(setting.hypotheses), options, identity_first=False)
+    return Obligation(
+        id="lemma2", equation="Lemma 2 at (62)", kind="conclusion", method="smt", verdict=res["verdict"],
+        statement="alpha > 0, beta/3 > 0, Lambda2 >= 0 (p = 3/4 in (0, 1), q = 2 > 1)",
+        latex=r"\alpha > 0,\ \beta/3 > 0,\ \Lambda_2 \ge 0", solver=res["solver"], seconds=res["seconds"],
+        counterexample=res["counterexample"], cross_check=res["cross_check"], joints=list(setting.joints),
+        assumptions=["(62) as proved above", "0 < φ < 1 (Theorem 1's hypothesis; checked by `pptnc check`)"],
+        detail=("Lemma 2 (verified by `pptnc lemmas`) applies to (62) with ᾱ = α, β̄ = β/3, p = 3/4, q = 2, "
+                "η = Λ2: the trajectory reaches the residual set (7) within T_c·γ_required/γ: " + res["detail"]))
+
+
+def exit_code(obligations):
+    """0 when every obligation is proved or assumed, else 1.
+
+    Parameters
+    ----------
+    obligations : iterable of Obligation
+
+    Returns
+    -------
+    int
+    """
+    return 0 if all(ob.verdict in ("proved", "assumed") for ob in obligations) else 1
+
+
+@dataclass
+class ProofReport:
+    """Everything ``pptnc prove`` prints.
+
+    Attributes
+    ----------
+    setting : ProofSetting
+    obligations : list of Obligation
+    gap_terms : list of dict
+        ``{"name", "latex", "extra_assumption"}`` per term sympy found.
+    Vdot_latex, Vdot_proof_latex : str
+    constants_source : str
+    seconds : float
+    verdict : str
+        The conclusion in words (see :func:`prove`).
+    conclusion : dict
+        What follows, under which assumptions.
+    options : dict
+    """
+
+    setting: ProofSetting
+    obligations: list
+    gap_terms: list
+    Vdot_latex: str
+    Vdot_proof_latex: str
+    constants_source: str
+    seconds: float
+    verdict: str
+    conclusion: dict = field(default_factory=dict)
+    options: dict = field(default_factory=dict)
+
+    @property
+    def exit_code(self):
+        """0 when every obligation is proved or assumed, 1 otherwise."""
+        return exit_code(self.obligations)
+
+    def counts(self):
+        """Number of obligations per verdict.
+
+        Returns
+        -------
+        dict of str to int
+        """
+        out = {"proved": 0, "refuted": 0, "unknown": 0, "assumed": 0}
+        for ob in self.obligations:
+            out[ob.verdict] += 1
+        return out
+
+    def by_id(self, ob_id):
+        """The obligation with this id (the first, over joint groups).
+
+        Parameters
+        ----------
+        ob_id : str
+
+        Returns
+        -------
+        Obligation or None
+        """
+        return next((ob for ob in self.obligations if ob.id == ob_id), None)
+
+    def to_json(self):
+        """The JSON object of ``pptnc prove --json``.
+
+        Returns
+        -------
+        dict
+        """
+        return {"mode": self.setting.mode, "label": self.setting.label, "eta_drive": self.setting.eta_drive,
+                "nonsingular": self.setting.nonsingular, "joints": list(self.setting.joints),
+                "b_range": list(self.setting.b_range) if self.setting.b_range else None,
+                "proved_means": PROVED_MEANS, "verdict": self.verdict, "conclusion": self.conclusion,
+                "counts": self.counts(), "exit_code": self.exit_code,
+                "derivative": {"Vdot_latex": self.Vdot_latex, "Vdot_proof_latex": self.Vdot_proof_latex,
+                               "gap_terms": self.gap_terms},
+                "constants_source": self.constants_source, "options": self.options,
+                "seconds": round(self.seconds, 3),
+                "obligations": [ob.as_dict() for ob in self.obligations]}
+
+
+def _verdict_text(setting, obligations, gap_terms, eta_drive):
+    """The conclusion in words, with the scenario's numbers."""
+    model_62 = next((ob for ob in obligations if ob.id == "step.62"), None)
+    repaired = next((ob for ob in obligations if ob.id == "step.62.actual.repaired"), None)
+    actual = next((ob for ob in obligations if ob.id == "step.62.actual"), None)
+    invariance = next((ob for ob in obligations if ob.id == "gap.eta_invariance"), None)
+    failing = [ob for ob in obligations if ob.kind in ("step", "chain", "identity") and ob.verdict != "proved"
+               and ob.id not in ("step.62",)]
+    if failing or model_62 is None or model_62.verdict != "proved":
+        names = ", ".join(f"{ob.equation} [{ob.id}]: {ob.verdict}" for ob in failing) or "(62)"
+        return f"The proof of Theorem 1 does not go through: {names}."
+    extra = sorted({t["extra_assumption"] for t in gap_terms})
+    if repaired is None or repaired.verdict != "proved":
+        return "Every step of the proof's model holds, but the repair of the gaps was not established."
+    assumption = " and ".join("unit input gain (b = 1)" if a == "b = 1" else "η ≡ 0" for a in extra)
+    text = (f"Theorem 1 is proved for plants with {assumption}: every step (43)–(62) holds for all states"
+            + (" and all parameters satisfying the hypotheses" if setting.mode == "general" else "")
+            + ", given the reconstructed law and the listed assumptions.")
+    if invariance is not None and invariance.verdict == "proved":
+        if eta_drive == "g":
+            text += (" With the paper's drive g(τ) − τ, η stays 0 only while τ = 0, so η ≡ 0 excludes every "
+                     "interval in which the controller applies torque (not only the saturated ones).")
+        else:
+            text += " With the sat drive, η ≡ 0 means the actuator is never saturated."
+    if setting.b_range:
+        lo, hi = setting.b_range
+        uncovered = "every interval with τ ≠ 0" if eta_drive == "g" else "saturated intervals"
+        text += (f" For this arm the proof does not cover b ∈ [{lo:.3g}, {hi:.3g}] (b = M_ii⁻¹ over sampled "
+                 f"poses; b = 1 nowhere) and {uncovered}.")
+    if actual is not None and actual.verdict == "refuted":
+        values = ", ".join(f"{k} = {v}" for k, v in list(actual.counterexample["values"].items())
+                           if v != "0") if actual.counterexample else ""
+        text += f" (62) itself fails for the actual closed loop, e.g. at {values} (replayed exactly)."
+    return text
+
+
+def prove(setting, law=None, constants=None, options=None, progress=None):
+    """Check the proof of Theorem 1 step by step (see the module docstring).
+
+    Parameters
+    ----------
+    setting : ProofSetting
+        General mode or a scenario's numbers (one joint's gains).
+    law : pptnc_proof.theory.law.PPTNCLaw, optional
+        The law to reason about (default the paper's, with the setting's
+        drive and variant); a subclass makes a mutant.
+    constants : pptnc_proof.theory.proof.model.ProofConstants, optional
+        α, β, Λ1, Λ2 (default the theory module's); replace one to make a mutant.
+    options : Options, optional
+    progress : callable, optional
+        ``progress(obligation)`` after each obligation.
+
+    Returns
+    -------
+    ProofReport
+    """
+    start = time.perf_counter()
+    options = options or Options()
+    say = progress or (lambda ob: None)
+    symbols = ProofSymbols.make(law.symbols if law is not None else None)
+    model = ClosedLoopModel(law=law, constants=constants, symbols=symbols, eta_drive=setting.eta_drive,
+                            nonsingular=setting.nonsingular)
+    obligations = []
+
+    def add(ob):
+        obligations.append(ob)
+        say(ob)
+        return ob
+
+    add(derivative_obligation(model, setting))
+    for ob in assumed_obligations(model, setting):
+        add(ob)
+    steps = proof_steps(model)
+    step_obs = [add(discharge(step, setting, model, options)) for step in steps]
+    chain = add(chain_obligation(model, steps, setting, options))
+    model_62 = add(conclusion_62(model, step_obs, chain, setting))
+    for ob in gap_obligations(model, setting, options):
+        add(ob)
+    for ob in actual_loop_obligations(model, setting, options, model_62.verdict):
+        add(ob)
+    add(eta_invariance(model, setting, options))
+    add(lemma2_obligation(model, setting, options))
+    gap_terms = [{"name": t.name, "latex": t.latex, "extra_assumption": t.assumption_text}
+                 for t in model.gap_terms]
+    verdict = _verdict_text(setting, obligations, gap_terms, model.eta_drive)
+    conclusion = {
+        "statement": ("V̇ ≤ −(γ/T_c)(αV^{3/4} + (β/3)V²) + Λ2 (62), hence by Lemma 2 (ᾱ = α, β̄ = β/3, "
+                      "p = 3/4, q = 2, η = Λ2) the residual set (7) is reached within T_c·γ_required/γ"),
+        "holds_for": "the proof's model of the loop; the actual loop under " + " and ".join(
+            sorted({t['extra_assumption'] for t in gap_terms})),
+        "assumptions": ["|F − W*ᵀΨ| ≤ δ on Ω_Z (assumed)", "|d| ≤ d̄ (assumed)",
+                        "the reconstructed law (25)–(37), V (38), plant (24)"],
+        "numbers": {k: v for k, v in setting.numbers.items()
+                    if k in ("Tc", "gamma", "gamma_required", "guaranteed_settling_time")},
+    }
+    return ProofReport(setting=setting, obligations=obligations, gap_terms=gap_terms,
+                       Vdot_latex=sp.latex(model.Vdot_proof + model.gap), Vdot_proof_latex=sp.latex(model.Vdot_proof),
+                       constants_source=model.constants.source, seconds=time.perf_counter() - start,
+                       verdict=verdict, conclusion=conclusion,
+                       options={"timeout": options.timeout, "cross_check": options.cross_check})
