@@ -28,6 +28,7 @@ COMMAND_MODULES = (
     "pptnc_proof.cli.compare_cmd",
     "pptnc_proof.cli.sweep_cmd",
     "pptnc_proof.cli.report_cmd",
+    "pptnc_proof.cli.prove_cmd",
 )
 
 app = typer.Typer(

@@ -43,7 +43,7 @@ def lemma_status(key):
     import lemmas
 
     lemma = getattr(lemmas, key)
-    obligations = [ob for ob in lemma.verify(samples=20, seed=0) if ob.method != "sampled"]
+    obligations = [ob for ob in lemma.verify(samples=1, seed=0) if ob.method != "sampled"]
     return all(ob.ok for ob in obligations), lemma.name, tuple(ob.id for ob in obligations)
 
 

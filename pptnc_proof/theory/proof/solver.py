@@ -289,13 +289,13 @@ def _query(goal, hypotheses, solver_name, timeout, simplify, slices=(), slices_o
         if any(h is sp.false for h in sliced):
             continue
         sliced = [h for h in sliced if h is not sp.true]
-        found = _attempt(sliced_goal, sliced, goal, hypotheses, pins, solver_name, min(timeout / 3, 3.0),
+        found = _attempt(sliced_goal, sliced, goal, hypotheses, pins, solver_name, min(timeout / 3, 1.0),
                          simplify, start)
         if found["verdict"] == "refuted":
             found["detail"] += f"; found in the slice {_pins_text(pins)}"
             return found
         if found["detail"] != "no counterexample in the slice":
-            probed = _probe(sliced_goal, sliced, goal, hypotheses, pins, min(timeout / 3, 3.0), start)
+            probed = _probe(sliced_goal, sliced, goal, hypotheses, pins, min(timeout / 3, 2.0), start)
             if probed is not None:
                 return probed
     if slices_only:

@@ -1,0 +1,279 @@
+"""``pptnc prove`` for a scenario: its numbers, its arm's input gain, and the proof checker of the theory stage.
+
+The proof checker (:mod:`pptnc_proof.theory.proof`) knows no arms. This
+module, one stage above the dynamics, supplies what a scenario adds:
+
+* the controller's numbers per joint — the gains (grouped: joints with the
+  same gains share one proof), ``s = γ/T_c`` from
+  :func:`pptnc_proof.theory.theorem.theorem_constants`, ``k_min``,
+  ``c_min`` over every joint, ``τ_max`` and ``d̄`` per joint;
+* the range of the input gain ``b = M_ii(q)⁻¹`` of (24) over sampled poses
+  (zero pose included, every arm after a load event included) — *sampled*
+  evidence: the arm attains these values, and by continuity every value
+  between them;
+* Theorem 1's guaranteed settling time for the conclusion.
+
+:func:`proof_verdicts` gives the audit the general-mode verdict of each
+proof step (cached per process): a step proved for every parameter
+satisfying Theorem 1's hypotheses holds for every scenario that satisfies them.
+"""
+
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+__all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
+           "proof_verdicts", "AUDIT_KEYS"]
+
+#: The audit's step labels and the prover obligations behind each (all must be proved).
+AUDIT_KEYS = {
+    "(43)": ("step.43",), "(44)": ("step.44",), "(45)": ("step.45",), "(47)": ("step.47d",),
+    "(47) saturation gap": ("step.47s",), "(49)": ("step.49",),
+    "(52)-(57) AM-GM": ("step.53-56",), "(52)-(57) Lemma 5": ("step.57",),
+    "(52)-(57)": ("step.52", "step.53-56", "step.57"), "(58)": ("step.58",), "(60)": ("step.60",),
+    "(61)": ("step.61",), "(38)-(62) decomposition": ("derivative",), "(62) proof model": ("step.62",),
+    "(62)": ("step.62.actual",),
+}
+
+
+@dataclass
+class ScenarioProof:
+    """The proof reports of one scenario (one per group of joints with equal gains) or of the general mode.
+
+    Attributes
+    ----------
+    name : str
+    mode : {"scenario", "general"}
+    reports : list of pptnc_proof.theory.proof.ProofReport
+    seconds : float
+    b_range : list or None
+        Per joint ``[min, max]`` of ``M_ii⁻¹`` over sampled poses.
+    notes : list of str
+    """
+
+    name: str
+    mode: str
+    reports: list
+    seconds: float
+    b_range: list | None = None
+    notes: list = field(default_factory=list)
+
+    @property
+    def obligations(self):
+        """Every obligation of every group, in order."""
+        return [ob for report in self.reports for ob in report.obligations]
+
+    @property
+    def exit_code(self):
+        """0 when every obligation is proved or assumed, else 1."""
+        return max((report.exit_code for report in self.reports), default=1)
+
+    @property
+    def verdict(self):
+        """The conclusion in words (per group when the groups differ)."""
+        texts = [report.verdict for report in self.reports]
+        if len(set(texts)) == 1:
+            return texts[0]
+        return " ".join(f"[joints {', '.join(map(str, r.setting.joints))}] {r.verdict}" for r in self.reports)
+
+    def counts(self):
+        """Number of obligations per verdict, over all groups.
+
+        Returns
+        -------
+        dict of str to int
+        """
+        out = {"proved": 0, "refuted": 0, "unknown": 0, "assumed": 0}
+        for report in self.reports:
+            for key, value in report.counts().items():
+                out[key] += value
+        return out
+
+    def to_json(self):
+        """The JSON object of ``pptnc prove --json``.
+
+        Returns
+        -------
+        dict
+        """
+        from pptnc_proof.theory.proof import PROVED_MEANS
+
+        first = self.reports[0]
+        return {
+            "scenario": self.name, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
+            "exit_code": self.exit_code, "counts": self.counts(), "seconds": round(self.seconds, 3),
+            "b_range": self.b_range, "eta_drive": first.setting.eta_drive, "options": first.options,
+            "constants_source": first.constants_source, "conclusion": first.conclusion,
+            "derivative": {"Vdot_latex": first.Vdot_latex, "Vdot_proof_latex": first.Vdot_proof_latex,
+                           "gap_terms": first.gap_terms},
+            "groups": [{"label": r.setting.label, "joints": list(r.setting.joints), "verdict": r.verdict,
+                        "counts": r.counts(), "seconds": round(r.seconds, 3)} for r in self.reports],
+            "notes": list(self.notes),
+            "obligations": [ob.as_dict() for ob in self.obligations],
+        }
+
+
+def input_gain_range(scenario, samples=1000, seed=0):
+    """``min``/``max`` over sampled poses of the input gain ``b_i = M_ii(q)⁻¹`` of (24), per joint.
+
+    Sai, Xu & Zhang 2023, eq. (24) [text]. Poses from
+    :func:`pptnc_proof.dynamics.arms.analysis.sample_poses` (zero pose
+    first); the arm of every load event is included.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    samples : int, optional
+    seed : int, optional
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n, 2)``: ``[min, max]`` per joint.
+    """
+    from pptnc_proof.dynamics.arms.analysis import sample_poses
+    from pptnc_proof.dynamics.simulate import build_plant
+
+    arm, events = build_plant(scenario)
+    q = sample_poses(arm.n, samples, seed)
+    lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
+    for current in [arm] + [later for _, later in events]:
+        b = 1.0 / np.diagonal(np.asarray(current.mass_matrix(q)), axis1=-2, axis2=-1)  # (24): b = M_ii⁻¹
+        lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
+    return np.column_stack([lo, hi])
+
+
+def scenario_settings(scenario, samples=1000, seed=0):
+    """One :class:`~pptnc_proof.theory.proof.ProofSetting` per group of joints with equal gains.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    samples, seed : int, optional
+        Poses for :func:`input_gain_range`.
+
+    Returns
+    -------
+    tuple
+        ``(settings, b_range, notes)``.
+    """
+    from pptnc_proof.input.params import per_joint
+    from pptnc_proof.theory.proof import ProofSetting, ProofSymbols
+    from pptnc_proof.theory.theorem import scenario_bounds, theorem_constants
+
+    c = scenario.controller
+    consts = theorem_constants(c)
+    bounds = scenario_bounds(scenario)
+    n = len(bounds["tau_max"]) if bounds["tau_max"] is not None else max(len(c.k1), len(c.k2))
+    gains = {key: per_joint(getattr(c, key), n) for key in ("k1", "k2", "c1", "c2")}
+    tau_max = list(bounds["tau_max"]) if bounds["tau_max"] is not None else [None] * n
+    d_bar = per_joint(bounds["d_bar"], n) if bounds["d_bar"] else [0.0] * n
+    notes = []
+    try:
+        b_range = input_gain_range(scenario, samples, seed)
+        notes.append(f"input gain b = M_ii^-1 over {samples} sampled poses (seed {seed}, zero pose included): "
+                     + ", ".join(f"joint {i + 1}: [{lo:.4g}, {hi:.4g}]" for i, (lo, hi) in enumerate(b_range)))
+    except Exception as error:  # noqa: BLE001 - no arm: the verdict then names no range
+        b_range = None
+        notes.append(f"input gain range not computed ({type(error).__name__}: {error})")
+    groups = {}
+    for i in range(n):
+        key = tuple(float(gains[g][i]) for g in ("k1", "k2", "c1", "c2")) + (tau_max[i], float(d_bar[i]))
+        groups.setdefault(key, []).append(i)
+    sym = ProofSymbols.make()
+    settings = []
+    for key, joints in groups.items():
+        k1, k2, c1, c2, tmax, dbar = key
+        numbers = {"s": consts.s, "k1": k1, "k2": k2, "c1": c1, "c2": c2, "l1": c.l1, "l2": c.l2, "a": c.a,
+                   "lam": c.lam, "r1": c.r1, "r2": c.r2, "rho": c.rho, "k_min": consts.k_min, "c_min": consts.c_min,
+                   "nodes": scenario.network.nodes, "s0": c.s0, "d_bar": dbar,
+                   "Tc": c.Tc, "gamma": consts.gamma, "gamma_required": consts.gamma_required,
+                   "guaranteed_settling_time": consts.guaranteed_settling_time}
+        if tmax is not None:
+            numbers["tau_max"] = float(tmax)
+        rng = None
+        if b_range is not None:
+            rng = (float(b_range[joints, 0].min()), float(b_range[joints, 1].max()))
+        label = f"{scenario.name}, joint{'s' if len(joints) > 1 else ''} {', '.join(str(j + 1) for j in joints)}"
+        settings.append(ProofSetting.scenario(sym, label, numbers, eta_drive=c.eta_drive, b_range=rng,
+                                              joints=tuple(j + 1 for j in joints)))
+    return settings, (b_range.tolist() if b_range is not None else None), notes
+
+
+def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0):
+    """Check the proof of Theorem 1 with a scenario's numbers.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    options : pptnc_proof.theory.proof.Options, optional
+    progress : callable, optional
+        ``progress(obligation)``.
+    samples, seed : int, optional
+        Poses for the input gain's range.
+
+    Returns
+    -------
+    ScenarioProof
+    """
+    from pptnc_proof.theory.proof import prove
+
+    start = time.perf_counter()
+    settings, b_range, notes = scenario_settings(scenario, samples, seed)
+    reports = [prove(setting, options=options, progress=progress) for setting in settings]
+    return ScenarioProof(name=scenario.name, mode="scenario", reports=reports, seconds=time.perf_counter() - start,
+                         b_range=b_range, notes=notes)
+
+
+def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None):
+    """Check the proof of Theorem 1 for every parameter satisfying its hypotheses.
+
+    Parameters
+    ----------
+    eta_drive : {"g", "sat"}, optional
+    nonsingular : bool, optional
+    options : pptnc_proof.theory.proof.Options, optional
+    progress : callable, optional
+
+    Returns
+    -------
+    ScenarioProof
+    """
+    from pptnc_proof.theory.proof import ProofSetting, ProofSymbols, prove
+
+    start = time.perf_counter()
+    setting = ProofSetting.general(ProofSymbols.make(), eta_drive=eta_drive, nonsingular=nonsingular)
+    report = prove(setting, options=options, progress=progress)
+    return ScenarioProof(name="general", mode="general", reports=[report], seconds=time.perf_counter() - start)
+
+
+@lru_cache(maxsize=None)
+def proof_verdicts(eta_drive="g", nonsingular=False):
+    """The general-mode proof verdict behind each of the audit's step labels (computed once per process).
+
+    Parameters
+    ----------
+    eta_drive : {"g", "sat"}, optional
+    nonsingular : bool, optional
+
+    Returns
+    -------
+    dict
+        Audit label (:data:`AUDIT_KEYS`) → ``{"verdict", "method", "obligations", "mode"}``;
+        verdict ``proved`` only when every obligation behind the label is.
+    """
+    from pptnc_proof.theory.proof.obligation import combine_verdicts
+
+    proof = prove_general(eta_drive, nonsingular)
+    by_id = {ob.id: ob for ob in proof.obligations}
+    out = {}
+    for label, ids in AUDIT_KEYS.items():
+        obs = [by_id[i] for i in ids if i in by_id]
+        if not obs:
+            continue
+        methods = sorted({ob.method for ob in obs})
+        out[label] = {"verdict": combine_verdicts(ob.verdict for ob in obs), "method": "+".join(methods),
+                      "obligations": list(ids), "mode": "general"}
+    return out

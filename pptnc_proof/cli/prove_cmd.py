@@ -1,0 +1,112 @@
+"""``pptnc prove [SCENARIO|--general]``: Theorem 1's proof checked step by step, for all states.
+
+Every step of the reconstructed proof — (43), (44), (45), (47), (49),
+(52)–(61), the chain to (62) — is an obligation "hypotheses ⇒ lhs ≤ rhs for
+every state", discharged by sympy (identity), by an instance of a verified
+lemma, or by z3 after an exact polynomial encoding; a step that fails is
+refuted with a counterexample replayed in exact and floating-point
+arithmetic; a timeout is reported as unknown. The proof's gaps (the e1·η
+term, the input gain b ≠ 1) are refuted and re-proved under the weakest
+extra assumption. ``--general`` quantifies over every parameter satisfying
+Theorem 1's hypotheses instead of a scenario's numbers.
+
+JSON per obligation: ``{equation, statement, latex, method, verdict,
+counterexample, assumptions, solver, seconds, ...}``. Exit codes: 0 every
+obligation proved (or a listed assumption), 1 one is refuted or unknown,
+2 bad input.
+"""
+
+import json
+
+import typer
+
+from pptnc_proof.errors import InputError
+
+__all__ = ["register", "prove_command", "render_text"]
+
+_STYLE = {"proved": "green", "refuted": "red", "unknown": "yellow", "assumed": "cyan"}
+
+
+def render_text(proof, console):
+    """Print a :class:`~pptnc_proof.analysis.proof_check.ScenarioProof` as a table and a verdict.
+
+    Parameters
+    ----------
+    proof : pptnc_proof.analysis.proof_check.ScenarioProof
+    console : rich.console.Console
+    """
+    from rich.markup import escape
+    from rich.table import Table
+
+    from pptnc_proof.theory.proof import PROVED_MEANS
+
+    first = proof.reports[0]
+    console.print(escape(f"Gap terms found by sympy in V̇ − V̇_proof: "
+                         + ", ".join(f"{t['name']} (vanishes if {t['extra_assumption']})" for t in first.gap_terms)))
+    for report in proof.reports:
+        table = Table(title=escape(f"Proof of Theorem 1 — {report.setting.label}"), show_lines=False)
+        for col, kw in (("equation", {}), ("obligation", {}), ("method", {}), ("verdict", {}),
+                        ("s", {"justify": "right"}), ("detail", {"overflow": "fold", "ratio": 1})):
+            table.add_column(col, **kw)
+        for ob in report.obligations:
+            cex = ""
+            if ob.counterexample and ob.verdict == "refuted":
+                cex = " counterexample: " + ", ".join(f"{k} = {v}" for k, v in ob.counterexample["values"].items())
+            style = _STYLE.get(ob.verdict, "")
+            table.add_row(escape(ob.equation), escape(ob.id), ob.method, f"[{style}]{ob.verdict}[/{style}]",
+                          f"{ob.seconds:.2f}", escape(ob.detail + cex))
+        console.print(table)
+    counts = proof.counts()
+    console.print(escape(f"{counts['proved']} proved, {counts['refuted']} refuted, {counts['unknown']} unknown, "
+                         f"{counts['assumed']} assumed; {proof.seconds:.1f} s"))
+    console.print(escape("Verdict: " + proof.verdict))
+    console.print(escape(PROVED_MEANS))
+
+
+def prove_command(
+    scenario: str = typer.Argument(None, help="Bundled scenario name or path to a TOML file (omit with --general)."),
+    general: bool = typer.Option(False, "--general", help="Prove for every parameter satisfying Theorem 1's "
+                                 "hypotheses instead of a scenario's numbers."),
+    eta_drive: str = typer.Option("g", "--eta-drive", help="With --general: the drive of (34), g (the paper's) "
+                                  "or sat."),
+    as_json: bool = typer.Option(False, "--json", help="Print the JSON object."),
+    cross_check: bool = typer.Option(False, "--cross-check", help="Re-check every solver verdict with cvc5."),
+    timeout: float = typer.Option(10.0, "--timeout", help="Seconds allowed to each solver query."),
+):
+    """Check Theorem 1's proof step by step for all states (exit 0 proved, 1 refuted or unknown, 2 bad input)."""
+    import math
+
+    from pptnc_proof.analysis.proof_check import prove_general, prove_scenario
+    from pptnc_proof.theory.proof import Options
+
+    if general == (scenario is not None):
+        raise InputError("give a SCENARIO or --general (not both)", code="bad-arguments")
+    if not (math.isfinite(timeout) and timeout > 0):
+        raise InputError(f"--timeout must be a finite number of seconds > 0, got {timeout!r}", code="out-of-range")
+    if eta_drive not in ("g", "sat"):
+        raise InputError(f"--eta-drive must be 'g' or 'sat', got {eta_drive!r}", code="out-of-range")
+    options = Options(timeout=timeout, cross_check=cross_check)
+    if general:
+        proof = prove_general(eta_drive=eta_drive, options=options)
+    else:
+        from pptnc_proof.input.scenarios import resolve_scenario
+
+        proof = prove_scenario(resolve_scenario(scenario), options=options)
+    if as_json:
+        typer.echo(json.dumps(proof.to_json(), ensure_ascii=False))
+    else:
+        from rich.console import Console
+
+        render_text(proof, Console())
+    if proof.exit_code:
+        raise typer.Exit(proof.exit_code)
+
+
+def register(app):
+    """Add ``prove`` to the ``pptnc`` app.
+
+    Parameters
+    ----------
+    app : typer.Typer
+    """
+    app.command("prove")(prove_command)
