@@ -4,8 +4,35 @@ Sai, Xu & Zhang 2023, eqs. (25)–(37) [recon] and (64) when ``s0 > 0``. The
 formulas are those of :mod:`pptnc_proof.dynamics.law` (symbolic source
 :mod:`pptnc_proof.theory.law`); :meth:`PPTNCController._core` evaluates them
 with their constant factors folded (the simulator's hot path) and is tested
-against both. Digital form: σ̂ and η by exact backward Euler
-(:mod:`pptnc_proof.dynamics.solvers`).
+against both.
+
+Digital form: the law runs once per control period ``h`` and its torque is
+held (ZOH). Its internal states are advanced by one of three named schemes,
+``eta_update`` for η (34) and ``sigma_update`` for σ̂ (30) (Sai, Xu & Zhang
+2023 [recon]; docs/reconstruction.md, "Digital form"). With the sample
+``x_k = (q_k, q̇_k)``, ``A = q̇_k − ẏ_d − ξ1(e1_k)`` so that ``s2 = A − η``
+(35), ``D(τ) = g(τ) − τ`` (or ``sat(τ) − τ``) and ``τ(η)`` the law (36) at
+``x_k`` with that η::
+
+    held      η_{k+1} + h κ_η(η_{k+1}) = η_k + h D(τ_k),       τ_k = τ(η_k)  applied
+    implicit  η_{k+1} + h κ_η(η_{k+1}) = η_k + h D(τ(η_{k+1})),  τ(η_{k+1}) applied
+    explicit  η_{k+1} = η_k + h (−κ_η(η_k) + D(τ_k)),          τ_k = τ(η_k)  applied
+
+    held      σ̂_{k+1} + h s (r1 σ̂_{k+1} + (r2/λ) σ̂³_{k+1}) = σ̂_k + h λ/(2a²) s2(η_k)² ‖Ψ‖²
+    implicit  the same with s2 of the instant whose torque is applied
+              (s2(η_{k+1}) when eta_update = "implicit", else s2(η_k))
+    explicit  σ̂_{k+1} = σ̂_k + h σ̂̇(σ̂_k, s2(η_k))
+
+``held`` (backward Euler in κ_η and the leakage, the forcing held from the
+sample) is the toolkit's original digital form; ``implicit`` is backward
+Euler with the torque of the new state (a scalar equation per joint,
+bracketed and solved exactly, :func:`~pptnc_proof.dynamics.solvers.solve_eta_implicit`);
+``explicit`` is forward Euler, what a naive implementation does. In the
+implicit scheme the applied torque uses ``σ̂_k`` (σ̂ is updated after η), so
+the torque in the η equation is the one the plant receives. The record
+stores, at each sample, the controller state the law was evaluated with
+(:meth:`PPTNCController.digital_sample`): ``[σ̂_k, η_{k+1}]`` for the
+implicit scheme, ``[σ̂_k, η_k]`` otherwise.
 
 Arrays are ``(B, n)`` (batch, joint); the controller state is
 ``[σ̂_1..σ̂_n, η_1..η_n]`` of shape ``(B, 2n)``. The controller never reads the
@@ -18,10 +45,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from pptnc_proof.dynamics import law
 from pptnc_proof.dynamics.network import RBFNetwork, diagonal_coefficients, diagonal_norm2_from
-from pptnc_proof.dynamics.protocol import ControlOutput
-from pptnc_proof.dynamics.solvers import eta_constants, sigma_hat_constants, solve_eta, solve_sigma_hat
-from pptnc_proof.input.params import per_joint
+from pptnc_proof.dynamics.protocol import ControlOutput, saturate
+from pptnc_proof.dynamics.solvers import (eta_constants, sigma_hat_constants, solve_eta, solve_eta_implicit,
+                                          solve_sigma_hat)
+from pptnc_proof.input.params import UPDATE_SCHEMES, per_joint
 
 __all__ = ["PPTNCController", "DIAGNOSTICS"]
 
@@ -113,11 +142,24 @@ class PPTNCController:
     s : float, optional
         The loop-gain factor ``γ/T_c``; default from
         :func:`pptnc_proof.theory.theorem.theorem_constants` (γ of (28)).
+    eta_update : {"held", "implicit", "explicit"}, optional
+        The digital scheme of η (34) (module docstring); default ``"held"``.
+    sigma_update : {"held", "implicit", "explicit"}, optional
+        The digital scheme of σ̂ (30); default ``eta_update``.
     """
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s=None, eta_update="held",
+                 sigma_update=None):
+        sigma_update = eta_update if sigma_update is None else sigma_update
+        for key, value in (("eta_update", eta_update), ("sigma_update", sigma_update)):
+            if value not in UPDATE_SCHEMES:
+                from pptnc_proof.errors import InputError
+
+                raise InputError(f"{key}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
+                                 code="out-of-range")
+        self.eta_update, self.sigma_update = eta_update, sigma_update
         self.params = controller_params
         self.n = int(n)
         self.n_states = 2 * self.n
@@ -286,8 +328,15 @@ class PPTNCController:
         return ControlOutput(tau=core.tau, state_dot=self._state_dot(state, core),
                              diagnostics=self._diagnostics(q, dq, ref, state, core))
 
+    @property
+    def scheme(self):
+        """The digital scheme's name: ``eta_update``, or ``"eta=…,sigma=…"`` when the two differ."""
+        if self.sigma_update == self.eta_update:
+            return self.eta_update
+        return f"eta={self.eta_update},sigma={self.sigma_update}"
+
     def digital_step(self, t, q, dq, ref, state, h):
-        """One control period: τ from the current state (held, ZOH), then σ̂, η by backward Euler.
+        """One control period: τ to hold (ZOH) and ``[σ̂_{k+1}, η_{k+1}]`` by the controller's scheme.
 
         Parameters
         ----------
@@ -305,15 +354,17 @@ class PPTNCController:
         -------
         output : ControlOutput
             ``tau`` is held over the period; ``state_dot`` is the explicit
-            derivative at the period start (for diagnostics).
+            derivative at the controller state the law was evaluated with,
+            and the diagnostics are those of that state (see
+            :meth:`digital_sample`).
         new_state : numpy.ndarray
             ``(B, 2n)`` ``[σ̂_{k+1}, η_{k+1}]``.
         """
         if np.ndim(q) != 2 or np.ndim(dq) != 2:
             q, dq = np.atleast_2d(q), np.atleast_2d(dq)
-        core, sigma_drive, forcing, new_state = self._period(q, dq, ref, state, h)
-        return (ControlOutput(tau=core.tau, state_dot=self._state_dot(state, core, sigma_drive, forcing),
-                              diagnostics=self._diagnostics(q, dq, ref, state, core)),
+        core, used, new_state = self._period(q, dq, ref, state, h)
+        return (ControlOutput(tau=core.tau, state_dot=self._state_dot(used, core),
+                              diagnostics=self._diagnostics(q, dq, ref, used, core)),
                 new_state)
 
     def digital_update(self, t, q, dq, ref, state, h):
@@ -321,7 +372,7 @@ class PPTNCController:
 
         The simulator's hot path; it rebuilds the diagnostics of the whole
         record afterwards with :meth:`diagnostics` (the law is a pure function
-        of ``(q, q̇, reference, state)``).
+        of ``(q, q̇, reference, state)``) from the states of :meth:`digital_sample`.
 
         Parameters
         ----------
@@ -339,8 +390,36 @@ class PPTNCController:
         -------
         tau, new_state : numpy.ndarray
         """
-        core, _, _, new_state = self._period(q, dq, ref, state, h)
+        core, _, new_state = self._period(q, dq, ref, state, h)
         return core.tau, new_state
+
+    def digital_sample(self, t, q, dq, ref, state, h):
+        """:meth:`digital_update` and the controller state the law was evaluated with at the sample.
+
+        For the ``held`` and ``explicit`` η schemes that is ``state``
+        (``[σ̂_k, η_k]``); for ``implicit`` it is ``[σ̂_k, η_{k+1}]``, the
+        state whose torque is applied. ``diagnostics(q, dq, ref, law_state)``
+        reproduces the applied torque bitwise, so a record that stores
+        ``law_state`` is self-consistent (s2, η and τ of one row belong together).
+
+        Parameters
+        ----------
+        t : float
+            Period start (unused).
+        q, dq : numpy.ndarray
+            ``(B, n)``.
+        ref : pptnc_proof.input.reference.ReferenceSample
+        state : numpy.ndarray
+            ``(B, 2n)``.
+        h : float
+            Control period.
+
+        Returns
+        -------
+        tau, new_state, law_state : numpy.ndarray
+        """
+        core, used, new_state = self._period(q, dq, ref, state, h)
+        return core.tau, new_state, used
 
     def diagnostics(self, q, dq, ref, state, keys=None):
         """The :data:`DIAGNOSTICS` of (25)–(37) at any number of states, as :meth:`derivative` reports them.
@@ -367,17 +446,67 @@ class PPTNCController:
             return {"e1": q - ref.q_d, "sigma_hat": state[:, :self.n], "eta": state[:, self.n:]}  # (25)
         return self._diagnostics(q, dq, ref, state, self._core(q, dq, ref, state))
 
-    def _period(self, q, dq, ref, state, h):
-        """One control period: the law at the sample, then σ̂, η by exact backward Euler (30), (34)."""
-        p, n = self.params, self.n
-        core = self._core(q, dq, ref, state)
-        s2 = core.s2
-        sigma_drive = self._coefficients.sigma_gain * (s2 * s2 * core.psi2)  # (30), first term
-        forcing = core.drive - core.tau  # (34), held over the period
-        new_state = np.empty_like(state)
+    def _constants_for(self, h):
+        """The backward-Euler constants of (30), (34) for period ``h`` (cached for the last ``h``)."""
         if self.eta_constants is None or self.eta_constants[0] != h:
+            p = self.params
             self.eta_constants = (h,) + eta_constants(h, self.s, self.k2, self.c2)
             self._sigma_constants = sigma_hat_constants(h, self.s, p.r1, p.r2, p.lam)
-        new_state[:, :n] = solve_sigma_hat(state[:, :n] + h * sigma_drive, *self._sigma_constants)  # (30)
-        new_state[:, n:] = solve_eta(state[:, n:] + h * forcing, *self.eta_constants[1:])  # (34)
-        return core, sigma_drive, forcing, new_state
+        return self.eta_constants[1:], self._sigma_constants
+
+    def _eta_rate(self, dq, ref, core, sigma_hat):
+        """``x ↦ (η̇(x), size)`` of (34) with the torque (36) at ``η = x`` and the sample's ξ1, σ̂, ‖Ψ‖².
+
+        ``size = |κ_η| + |τ| + |drive|`` is the scale of the rounding error of η̇
+        (:func:`~pptnc_proof.dynamics.solvers.solve_eta_implicit`).
+
+        The formulas of :mod:`pptnc_proof.dynamics.law` (:func:`~pptnc_proof.dynamics.law.s2_error`,
+        :func:`~pptnc_proof.dynamics.law.kappa_eta`, :func:`~pptnc_proof.dynamics.law.xi2_bar`,
+        :func:`~pptnc_proof.dynamics.law.tau_law`, :func:`~pptnc_proof.dynamics.law.g_smooth`,
+        :func:`~pptnc_proof.dynamics.law.eta_dot`), Sai, Xu & Zhang 2023, eqs. (34)–(37) [recon].
+        """
+        p, k = self.params, self._coefficients
+
+        def rate(x):
+            """η̇ of (34) at η = x."""
+            s2 = law.s2_error(dq, ref.dq_d, core.virtual, x)  # (35)
+            kappa = law.kappa_eta(x, self.s, self.k2, self.c2)  # (34)
+            bar2 = law.xi2_bar(s2, sigma_hat, core.psi2, kappa, self.s, self.k2, self.c2, p.a, k.s0)  # (37)
+            tau = law.tau_law(s2, bar2, p.l2)  # (36)
+            drive = law.g_smooth(tau, self.tau_max) if k.drive_g else saturate(tau, self.tau_max)  # (32)/(20)
+            return law.eta_dot(kappa, tau, drive), np.abs(kappa) + np.abs(tau) + np.abs(drive)  # (34)
+
+        return rate
+
+    def _period(self, q, dq, ref, state, h):
+        """One control period by the controller's scheme (module docstring): ``(core, law state, new state)``.
+
+        ``core`` is the law at the state it was evaluated with (its ``tau``
+        is the torque to hold); Sai, Xu & Zhang 2023, eqs. (30), (34) [recon].
+        """
+        n, k = self.n, self._coefficients
+        eta_c, sigma_c = self._constants_for(h)
+        core = self._core(q, dq, ref, state)
+        sigma_hat, eta = state[:, :n], state[:, n:]
+        new_state = np.empty_like(state)
+        used, law_core = state, core
+        if self.eta_update == "held":
+            forcing = core.drive - core.tau  # (34), held over the period
+            new_state[:, n:] = solve_eta(eta + h * forcing, *eta_c)  # (34)
+        elif self.eta_update == "explicit":
+            new_state[:, n:] = eta + h * self._state_dot(state, core)[:, n:]  # (34), forward Euler
+        else:
+            A = dq - ref.dq_d - core.virtual  # s2 = A − η (35)
+            held = solve_eta(eta + h * (core.drive - core.tau), *eta_c)  # the held update: a first guess
+            new_eta, _ = solve_eta_implicit(eta, A, self._eta_rate(dq, ref, core, sigma_hat), h, self.s,
+                                            self.k2, self.c2, guess=held)  # (34) with τ(η_{k+1})
+            new_state[:, n:] = new_eta
+            used = np.concatenate((sigma_hat, new_eta), axis=1)
+            law_core = self._core(q, dq, ref, used)
+        if self.sigma_update == "explicit":
+            new_state[:, :n] = sigma_hat + h * self._state_dot(state, core)[:, :n]  # (30), forward Euler
+        else:
+            s2 = law_core.s2 if self.sigma_update == "implicit" else core.s2
+            sigma_drive = k.sigma_gain * (s2 * s2 * core.psi2)  # (30), first term
+            new_state[:, :n] = solve_sigma_hat(sigma_hat + h * sigma_drive, *sigma_c)  # (30), backward Euler
+        return law_core, used, new_state

@@ -2,10 +2,18 @@
 
 Sai, Xu & Zhang 2023, eqs. (30), (34) [recon], in the digital form: the law
 runs once per control period ``h`` with zero-order hold on τ, and σ̂, η are
-advanced by backward Euler; each update is a scalar monotone equation per
-joint, solved exactly — the cubic of (30) in closed form (hyperbolic Cardano)
-with a Newton polish, the equation of (34) by Newton from a tight upper bound
-with a per-entry convergence certificate. Vectorised over ``(B, n)``.
+advanced by backward Euler; each update is a scalar equation per joint,
+solved exactly, vectorised over ``(B, n)``:
+
+- the cubic of (30) in closed form (hyperbolic Cardano) with a Newton polish
+  (:func:`solve_sigma_hat_backward_euler`);
+- the *held* update of (34), with the forcing ``g(τ_k) − τ_k`` frozen at the
+  sampled torque: a monotone equation, solved by Newton from a tight upper
+  bound with a per-entry certificate (:func:`solve_eta_backward_euler`);
+- the *implicit* update of (34), with the torque evaluated at the new state
+  ``τ(η_{k+1})`` (``s2 = A − η_{k+1}``): a scalar equation with a provable
+  bracket ``[A, η_L]``, solved by safeguarded regula falsi down to adjacent
+  floating-point numbers (:func:`solve_eta_implicit`).
 """
 
 import math
@@ -19,6 +27,8 @@ __all__ = [
     "solve_sigma_hat",
     "eta_constants",
     "solve_eta",
+    "solve_eta_implicit",
+    "brent",
 ]
 
 _NEWTON_ITERATIONS = 100
@@ -280,3 +290,213 @@ def _eta_monotone(R, size, lin, six):
     u = _monotone_newton(lambda u: u * u + lin * u + six * u ** 6 - size,
                          lambda u: 2 * u + lin + 6 * six * u ** 5, start)
     return np.sign(R) * u * u
+
+
+# ---------------------------------------------------------------- the implicit update of (34)
+
+#: Iteration cap of :func:`solve_eta_implicit` (never reached for a finite ``rate``: the bracket
+#: halves at least every other iteration, and 4 ulp of a root are reached from any finite bracket).
+_IMPLICIT_ITERATIONS = 300
+_EPS = np.finfo(float).eps
+#: ``|G|`` below this many eps times the sum of the magnitudes of its terms is at rounding level.
+_ROUNDING = 8.0
+_TINY = np.finfo(float).tiny
+
+
+def _sig_half(x):
+    """``sig^{1/2}(x)``: the variable in which κ_η of (34) is smooth at 0."""
+    return np.copysign(np.sqrt(np.abs(x)), x)
+
+
+def _unsig_half(v):
+    """The inverse of :func:`_sig_half`, ``sign(v) v²``."""
+    return np.copysign(v * v, v)
+
+
+def brent(G, a, fa, b, fb, c, fc, done=None, ftol=None, xrtol=2 * _EPS, xatol=4 * _TINY,
+          max_iterations=_IMPLICIT_ITERATIONS):
+    """Vectorised Brent root bracketing (zeroin: secant and inverse quadratic interpolation, bisection fallback).
+
+    R. P. Brent, *Algorithms for Minimization without Derivatives* (1973),
+    ch. 4 (the algorithm of ``scipy.optimize.brentq``), run on arrays: ``b``
+    is the best point so far, ``a`` the previous one, ``c`` the contrapoint
+    (``fb`` and ``fc`` of opposite signs). An interpolation step is taken
+    only when it stays well inside the bracket and shrinks faster than the
+    step before last, otherwise a bisection; a step is never shorter than
+    ``tol = 2 xrtol |b| + xatol`` toward ``c``, so once ``b`` is within
+    ``tol`` of the root the next point lands on the other side and closes the
+    bracket. An entry stops when the bracket ``[b, c]`` is shorter than
+    ``2 tol``, or ``|G(b)|`` is within ``ftol(b)`` (the rounding level of
+    ``G``'s terms: no float does measurably better); stopped entries are
+    frozen (each entry's result depends on that entry only).
+
+    Parameters
+    ----------
+    G : callable
+        ``(B, n) -> (B, n)`` or, with ``ftol``, ``-> (value, tolerance)``; elementwise.
+    a, fa, b, fb, c, fc : numpy.ndarray
+        Start points and their values.
+    done : numpy.ndarray, optional
+        Entries not to iterate (their result is ``b``).
+    ftol : numpy.ndarray, optional
+        The tolerance of ``fb`` at the start; given, ``G`` returns pairs.
+    xrtol, xatol : float, optional
+        Relative and absolute tolerance.
+    max_iterations : int, optional
+
+    Returns
+    -------
+    x : numpy.ndarray
+        ``b`` at the stop (NaN where ``G`` was not finite, or where the entry
+        was not certified within ``max_iterations``).
+    iterations : int
+        Evaluations of ``G``.
+    """
+    done = np.zeros(np.shape(b), dtype=bool) if done is None else np.array(done, dtype=bool)
+    d = e = c - b
+    paired = ftol is not None
+    ftol = np.zeros(np.shape(b)) if ftol is None else ftol
+    iterations = 0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        while True:
+            swap = (np.abs(fc) < np.abs(fb)) & ~done  # keep b the best end
+            a, fa = np.where(swap, b, a), np.where(swap, fb, fa)
+            b, fb, c, fc = np.where(swap, c, b), np.where(swap, fc, fb), np.where(swap, b, c), np.where(swap, fb, fc)
+            tol = xrtol * np.abs(b) + 0.5 * xatol
+            m = 0.5 * (c - b)
+            broken = ~(np.isfinite(fb) & np.isfinite(b)) & ~done
+            done = done | (np.abs(m) <= tol) | (np.abs(fb) <= np.where(swap, 0.0, ftol)) | broken
+            if done.all() or iterations >= max_iterations:
+                return np.where(done & ~broken, b, np.nan), iterations
+            r_s = fb / fa
+            secant = a == c
+            q_a, r_b = fa / fc, fb / fc
+            p = np.where(secant, 2 * m * r_s,
+                         r_s * (2 * m * q_a * (q_a - r_b) - (b - a) * (r_b - 1)))
+            q = np.where(secant, 1 - r_s, (q_a - 1) * (r_b - 1) * (r_s - 1))
+            q = np.where(p > 0, -q, q)
+            p = np.abs(p)
+            interpolate = ((np.abs(e) >= tol) & (np.abs(fa) > np.abs(fb))
+                           & (2 * p < np.minimum(3 * m * q - np.abs(tol * q), np.abs(e * q))))
+            interpolate &= np.isfinite(p / q)
+            e = np.where(interpolate, d, m)
+            d = np.where(interpolate, p / q, m)
+            a, fa = b, fb
+            b = np.where(done, b, b + np.where(np.abs(d) > tol, d, np.copysign(tol, m)))
+            if paired:
+                value, tolerance = G(b)
+                ftol = np.where(done, ftol, tolerance)
+            else:
+                value = G(b)
+            fb = np.where(done, fb, value)
+            iterations += 1
+            flip = (np.sign(fb) == np.sign(fc)) & ~done  # the bracket is now [a, b]: c takes the old b
+            c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
+            d, e = np.where(flip, b - a, d), np.where(flip, b - a, e)
+
+
+def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, max_iterations=_IMPLICIT_ITERATIONS):
+    """Implicit backward-Euler update of the auxiliary system (34) [recon]: τ at the new state, solved exactly.
+
+    Solves, per joint, ``x = η_k + h·η̇(x)`` where ``η̇(x) = −κ_η(x) + D(τ(x))``
+    is (34) with the torque (36) of the same instant: ``τ(x)`` is the law
+    evaluated with ``η = x`` (so ``s2 = A − x`` (35), ``A = x2 − ẏ_d − ξ1``
+    from the sample) and ``D(τ) = g(τ) − τ`` (or ``sat(τ) − τ``). Written as
+    ``G(x) = L(x) + N(x) = 0`` with ``L(x) = x + h κ_η(x) − η_k`` (increasing)
+    and ``N(x) = −h D(τ(x))``: τ has the sign of ``−s2`` (36) and ``D(τ)`` the
+    sign of ``−τ``, so ``N`` has the sign of ``x − A``. Hence, with ``η_L``
+    the root of ``L`` (the update with zero forcing, :func:`solve_eta`), a
+    root lies between ``A`` and ``η_L``: if ``G(A) > 0`` then ``η_L < A`` and
+    ``G(η_L) ≤ L(η_L) = 0``; if ``G(A) < 0`` the mirror image.
+
+    The bracket is refined in ``v = sig^{1/2}(x)`` (where ``κ_η`` is smooth
+    at 0): ``guess`` (for example the held scheme's update) when it lies
+    inside, one chord step from it (Newton with the slope of ``L`` alone),
+    then :func:`brent` until the bracket is shorter than ``4 eps |v|`` (plus
+    an absolute ``8·tiny``): a root of the floating-point ``G`` to rounding. Vectorised;
+    finished entries are frozen, so each entry's result depends on that entry
+    only (Sai, Xu & Zhang 2023, eq. (34) [recon]; docs/reconstruction.md,
+    "Digital form").
+
+    ``G`` need not be monotone between ``A`` and ``η_L`` (``κ_η`` also enters
+    ξ̄2 (37)); if it has several roots there, the one returned is a root in
+    the bracket, not necessarily the one nearest ``η_k``.
+
+    Parameters
+    ----------
+    eta : numpy.ndarray
+        ``(B, n)`` ``η_k``.
+    A : numpy.ndarray
+        ``(B, n)`` ``x2 − ẏ_d − ξ1`` at the sample, so that ``s2 = A − η``.
+    rate : callable
+        ``rate(x) -> (η̇, size)``: (34) at ``η = x`` with the torque evaluated
+        at ``η = x``, and the sum of the magnitudes of its terms
+        (``|κ_η| + |τ| + |g(τ)|``, the scale of its rounding error); ``(B, n)``
+        in and out, elementwise. The iteration also stops when
+        ``|G| ≤ 8 eps (|x| + |η_k| + h·size)``.
+    h, s : float
+        Control period and ``γ/T_c``.
+    k2, c2 : numpy.ndarray
+        ``(n,)`` gains (of ``κ_η``).
+    guess : numpy.ndarray, optional
+        ``(B, n)`` a first point to try (ignored where outside the bracket).
+    max_iterations : int, optional
+        Safety cap (not reached when ``rate`` is finite).
+
+    Returns
+    -------
+    x : numpy.ndarray
+        ``(B, n)`` ``η_{k+1}``; NaN where ``rate`` is not finite in the
+        bracket (the simulator then reports a divergence of the controller
+        state, naming the joint and the member).
+    iterations : int
+        Evaluations of ``rate`` besides the two bracket ends.
+    """
+    eta = np.asarray(eta, dtype=float)
+    A = np.broadcast_to(np.asarray(A, dtype=float), eta.shape)
+    eta_L = solve_eta(eta, *eta_constants(h, s, k2, c2))  # root of L: x + h κ_η(x) = η_k
+
+    def G_and_tol(v):
+        x = _unsig_half(v)
+        value, size = rate(x)
+        return x - eta - h * value, _ROUNDING * _EPS * (np.abs(x) + np.abs(eta) + h * size)  # (34), τ(x)
+
+    def G(v):
+        return G_and_tol(v)[0]
+
+    v_a, v_l = _sig_half(A), _sig_half(eta_L)
+    g_a, g_l = G(v_a), G(v_l)
+    left = v_a < v_l
+    lo, hi = np.where(left, v_a, v_l), np.where(left, v_l, v_a)
+    g_lo, g_hi = np.where(left, g_a, g_l), np.where(left, g_l, g_a)
+    end = np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)  # the root when the bracket has no sign change
+    finite = np.isfinite(g_lo) & np.isfinite(g_hi)
+    done = ~(np.sign(g_lo) * np.sign(g_hi) < 0) | ~finite  # rounding: G(η_L) may be off by a few ulp
+    lin, six = eta_constants(h, s, k2, c2)[:2]
+    x0 = 0.5 * (lo + hi) if guess is None else _sig_half(np.asarray(guess, dtype=float))
+    x0 = np.where((x0 > lo) & (x0 < hi) & ~done, x0, np.where(done, end, 0.5 * (lo + hi)))
+    f0 = np.where(done, 0.0, G(x0))
+    u = np.abs(x0)  # a chord step: Newton on G with dL/dv = 2|v| + lin + 6 six |v|⁵ (the slope of N left out)
+    x1 = x0 - f0 / (2.0 * u + lin + 6.0 * six * (u * u) * (u * u) * u)
+    lo, g_lo, hi, g_hi = _narrow(x0, f0, lo, g_lo, hi, g_hi)
+    x1 = np.where((x1 > lo) & (x1 < hi) & ~done, x1, np.where(done, end, 0.5 * (lo + hi)))
+    f1, tol1 = G_and_tol(x1)
+    f1 = np.where(done, 0.0, f1)
+    lo, g_lo, hi, g_hi = _narrow(x1, f1, lo, g_lo, hi, g_hi)
+    on_low = np.sign(f1) == np.sign(g_lo)
+    c, fc = np.where(on_low, hi, lo), np.where(on_low, g_hi, g_lo)  # the contrapoint of x1
+    b, fb = np.where(done, end, x1), np.where(done, 0.0, f1)
+    done = done | (f0 == 0) | (f1 == 0)
+    b = np.where(f0 == 0, x0, b)
+    v, iterations = brent(G_and_tol, x0, f0, b, fb, c, fc, done=done, ftol=tol1, max_iterations=max_iterations)
+    v = np.where(finite, v, np.nan)
+    return _unsig_half(v), iterations + 2
+
+
+def _narrow(x, fx, lo, g_lo, hi, g_hi):
+    """The bracket ``[lo, hi]`` narrowed by the point ``x`` (``x`` replaces the end of its sign)."""
+    inside = (x > lo) & (x < hi) & np.isfinite(fx)
+    on_low = inside & (np.sign(fx) == np.sign(g_lo))
+    on_high = inside & ~on_low
+    return (np.where(on_low, x, lo), np.where(on_low, fx, g_lo), np.where(on_high, x, hi),
+            np.where(on_high, fx, g_hi))

@@ -28,7 +28,10 @@ Sections (see ``examples/paper_2dof.toml``)::
     [reference]   q_d: one expression in t for every joint, or a list
     [disturbance] tau_d: expression(s) in t; d_bar: bound(s) on |tau_d|
     [simulation]  mode = "continuous" | "digital", dt, duration, substeps,
-                  dq_max (divergence bound on |q_dot|, rad/s)
+                  dq_max (divergence bound on |q_dot|, rad/s),
+                  eta_update, sigma_update = "held" | "implicit" | "explicit"
+                  (the digital scheme of (34) and (30); sigma_update
+                  defaults to eta_update)
     [bounds]      optional known sigma, delta, d_bar
 """
 
@@ -57,6 +60,8 @@ __all__ = [
     "load_scenario",
     "parse_scenario",
     "per_joint",
+    "UPDATE_SCHEMES",
+    "DEFAULT_ETA_UPDATE",
 ]
 
 #: Required keys of ``[controller]``, in the paper's order.
@@ -68,6 +73,10 @@ MODEL_JOINTS = {"two_link": 2, "two_link_pinocchio": 2, "nine_link": 9}
 _ARM_PARAMETER_KEYS = ("lengths", "masses", "inertias", "gravity", "armature")
 _MODES = ("continuous", "digital")
 _ETA_DRIVES = ("g", "sat")
+#: The digital update schemes of η (34) and σ̂ (30) (see :mod:`pptnc_proof.dynamics.controller`).
+UPDATE_SCHEMES = ("held", "implicit", "explicit")
+#: The digital scheme of a ``[simulation]`` table without ``eta_update``.
+DEFAULT_ETA_UPDATE = "held"
 
 
 @dataclass(frozen=True)
@@ -174,6 +183,20 @@ class SimulationSpec:
     duration: float = 10.0
     substeps: int = 1
     dq_max: float = 1.0e3
+    eta_update: str = DEFAULT_ETA_UPDATE
+    sigma_update: str | None = None
+
+    @property
+    def sigma_scheme(self):
+        """The σ̂ update in force: ``sigma_update``, or ``eta_update`` when not given."""
+        return self.sigma_update if self.sigma_update is not None else self.eta_update
+
+    @property
+    def scheme(self):
+        """The digital scheme's name, ``"<eta_update>"`` or ``"eta=<..>,sigma=<..>"`` when they differ."""
+        if self.sigma_scheme == self.eta_update:
+            return self.eta_update
+        return f"eta={self.eta_update},sigma={self.sigma_scheme}"
 
 
 @dataclass(frozen=True)
@@ -516,7 +539,7 @@ def _parse_disturbance(table, n_joints):
 def _parse_simulation(table):
     """Validate ``[simulation]`` (paper: fixed step 5e-3 s)."""
     where = "[simulation]"
-    _reject_unknown(table, ("mode", "dt", "duration", "substeps", "dq_max"), where)
+    _reject_unknown(table, ("mode", "dt", "duration", "substeps", "dq_max", "eta_update", "sigma_update"), where)
     substeps = table.get("substeps", 1)
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise InputError(f"{where} substeps: expected an integer >= 1, got {substeps!r}", code="wrong-type")
@@ -526,6 +549,9 @@ def _parse_simulation(table):
         duration=_number(table.get("duration", 10.0), f"{where} duration"),
         substeps=substeps,
         dq_max=_number(table.get("dq_max", 1.0e3), f"{where} dq_max"),
+        eta_update=_choice(table.get("eta_update", DEFAULT_ETA_UPDATE), UPDATE_SCHEMES, f"{where} eta_update"),
+        sigma_update=(None if "sigma_update" not in table else
+                      _choice(table["sigma_update"], UPDATE_SCHEMES, f"{where} sigma_update")),
     )
     _check_simulation(simulation)
     return simulation
@@ -537,6 +563,11 @@ def _check_simulation(simulation):
     if simulation.mode not in _MODES:
         raise InputError(f"{where} mode: expected one of {', '.join(_MODES)}, got {simulation.mode!r}",
                          code="out-of-range")
+    for key in ("eta_update", "sigma_update"):
+        value = getattr(simulation, key)
+        if value is not None and value not in UPDATE_SCHEMES:
+            raise InputError(f"{where} {key}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
+                             code="out-of-range")
     for key in ("dt", "duration", "dq_max"):
         value = getattr(simulation, key)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
