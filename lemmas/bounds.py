@@ -275,7 +275,7 @@ class SigmaHatBound(Lemma):
     """B2: ``σ̃σ̂ ≤ −σ̃²/2 + σ²/2`` with ``σ̂ = σ − σ̃``."""
 
     name = "Bound B2: σ̃σ̂ ≤ −σ̃²/2 + σ²/2"
-    source = "Sai, Xu & Zhang 2023, proof of Theorem 1, eq. (52) [derived]"
+    source = "Sai, Xu & Zhang 2023, proof of Theorem 1: the bound B2 [derived], used in eq. (52) [recon]"
     summary = ("with σ̂ = σ − σ̃, σ̃σ̂ = σ̃σ − σ̃² ≤ −σ̃²/2 + σ²/2, the slack being σ̂²/2; it turns the r1 "
                "leakage into −(r1/2λ)σ̃² plus the (r1/2λ)σ² term of Λ2.")
 
@@ -348,7 +348,7 @@ class CubicSplitBound(Lemma):
     """B3: ``σ̃σ³ − 3σ̃²σ² ≤ σ⁴/12`` (sharp)."""
 
     name = "Bound B3: σ̃σ³ − 3σ̃²σ² ≤ σ⁴/12"
-    source = "Sai, Xu & Zhang 2023, proof of Theorem 1, eqs. (53)-(56) [derived]"
+    source = "Sai, Xu & Zhang 2023, proof of Theorem 1: the bound B3 [derived], used in eqs. (53)-(56) [recon]"
     summary = ("a concave quadratic in σ̃ with maximum σ⁴/12 at σ̃ = σ/6 (slack 3σ²(σ̃ − σ/6)²); it gives "
                "the γ/(12T_c)·(r2/λ²)σ⁴ term of Λ2. True and sharp.")
 
@@ -433,7 +433,7 @@ class SigmaHatCubedBound(Lemma):
     """B4: ``σ̃σ̂³ ≤ σ⁴/12 + (3/4)ρ^{−4}σ⁴ − (1 − (9/4)ρ^{4/3})σ̃⁴``."""
 
     name = "Bound B4: σ̃σ̂³ ≤ σ⁴/12 + (3/4)ρ^{−4}σ⁴ − (1 − (9/4)ρ^{4/3})σ̃⁴"
-    source = "Sai, Xu & Zhang 2023, proof of Theorem 1, eqs. (53)-(57) [derived]"
+    source = "Sai, Xu & Zhang 2023, proof of Theorem 1: the bound B4 [derived], used in eqs. (53)-(57) [recon]"
     summary = ("expanding σ̃(σ − σ̃)³ and bounding its pieces with B3 and Lemma 5 (ι1=3, ι2=1, ι3=ρ^{4/3}); "
                "gives the σ⁴/12 and (3/4)ρ^{−4}σ⁴ terms of Λ2 and, for ρ < (2/3)^{3/2}, a negative σ̃⁴ term.")
 

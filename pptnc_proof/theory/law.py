@@ -175,7 +175,7 @@ TERMS = {
 class PPTNCLaw:
     """The law of one joint as sympy expressions that evaluate, print and explain themselves.
 
-    Sai, Xu & Zhang 2023, eqs. (20), (25)–(37), (64) [recon]; see the module
+    Sai, Xu & Zhang 2023, eq. (20) [text], eqs. (25)–(37), (64) [recon]; see the module
     docstring.
 
     Parameters

@@ -30,7 +30,7 @@ the same as (7) with the controller's own γ in place of γ̄:
 ``V ≤ min{(Λ2 T_c/((1−φ)αγ))^{4/3}, (3Λ2 T_c/((1−φ)βγ))^{1/2}}``, and
 ``|e1| ≤ sqrt(2V)`` because ``V ≥ e1²/2`` (38).
 
-Variant ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller" [recon],
+Variant ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller" [project],
 not the paper's): driving η by ``sat(τ) − τ`` removes ``ς = sat − g`` from ``ṡ2``, so the
 ``Δ̄²`` term is absent from Λ1.
 
@@ -430,7 +430,7 @@ def Delta_bar(tau_max):
 def Lambda1(controller, Delta_bar_max, d_bar, delta, a=None):
     """``Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²)``; without Δ̄² for ``eta_drive = "sat"``.
 
-    Sai, Xu & Zhang 2023, Theorem 1 [text] (Λ1), and the variant [recon] for
+    Sai, Xu & Zhang 2023, Theorem 1 [text] (Λ1), and the variant [project] for
     ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller").
 
     Parameters

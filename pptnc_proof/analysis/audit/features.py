@@ -1,6 +1,6 @@
 """The unknown function F(Z) of the proof, evaluated along recorded trajectories.
 
-Per joint i (Sai, Xu & Zhang 2023, eqs. (24), (29) [recon])::
+Per joint i (Sai, Xu & Zhang 2023, eqs. (24) [text], (29) [recon])::
 
     F(Z) = f(x) − ÿ_d − ξ̇1 + e1
     f    = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + Σ_j C_ij q̇_j + G_i)        (24) [text]

@@ -10,8 +10,8 @@ for ``G``, ``pin.aba`` for the forward dynamics, ``pin.forwardKinematics`` +
 
 Joint armature (URDF extension)
 -------------------------------
-The spec ('Nine-joint findings') shows that joint armature (rotor inertia ×
-gear ratio²) decides the outcome, but standard URDF has no armature field and
+Joint armature (rotor inertia × gear ratio²) decides the outcome on the
+nine-joint arm (docs/reconstruction.md, "Arms"), but standard URDF has no armature field and
 Pinocchio's parser leaves ``model.armature`` at zero. :func:`from_urdf`
 therefore reads a **non-standard attribute** on the joint's dynamics tag::
 

@@ -68,10 +68,12 @@ def theorem_formulas(eta_drive="g"):
     Returns
     -------
     list of (str, str, sympy.Expr)
-        Left-hand side in LaTeX, a note, and the right-hand side.
+        Left-hand side in LaTeX, a note (equation number and tag, from the
+        reconstruction registry), and the right-hand side.
     """
     import sympy as sp
 
+    from pptnc_proof.input.reconstruction import load_registry
     from pptnc_proof.theory.theorem import constants_expr
 
     ex = constants_expr(eta_drive)
@@ -86,13 +88,15 @@ def theorem_formulas(eta_drive="g"):
                     "guaranteed settling time")
     bracket = sp.expand(sp.cancel((ex["Lambda2"] - ex["Lambda1"]) * S["Tc"] / ex["gamma"]))
     lam2 = _checked(L1 + G / S["Tc"] * bracket, {L1: ex["Lambda1"], G: ex["gamma"]}, ex["Lambda2"], "Lambda2")
+    note = {key: load_registry().entry(key).tag_note
+            for key in ("alpha", "beta", "gamma_28", "gamma_required", "Lambda1", "Lambda2")}
     return [
-        (r"\alpha", "[text]", ex["alpha"]),
-        (r"\beta", "[text]", ex["beta"]),
-        (r"\gamma", "(28) [recon]", _checked(gamma, back_ab, ex["gamma"], "gamma")),
-        (r"\gamma_{required}", "for (62) [recon]", _checked(gamma_req, back_ab, ex["gamma_required"],
-                                                            "gamma_required")),
-        (r"T_{guaranteed}", "finding under (62)", time),
-        (r"\Lambda_1", "[recon]", ex["Lambda1"]),
-        (r"\Lambda_2", "[recon]", lam2),
+        (r"\alpha", note["alpha"], ex["alpha"]),
+        (r"\beta", note["beta"], ex["beta"]),
+        (r"\gamma", note["gamma_28"], _checked(gamma, back_ab, ex["gamma"], "gamma")),
+        (r"\gamma_{required}", "for (62) " + note["gamma_required"],
+         _checked(gamma_req, back_ab, ex["gamma_required"], "gamma_required")),
+        (r"T_{guaranteed}", "finding under (62) " + note["gamma_required"], time),
+        (r"\Lambda_1", note["Lambda1"], ex["Lambda1"]),
+        (r"\Lambda_2", note["Lambda2"], lam2),
     ]

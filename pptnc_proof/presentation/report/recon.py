@@ -1,83 +1,25 @@
-"""The [recon] formulas a report relies on, with a sentence each.
+"""The reconstructed formulas a report relies on, read from the reconstruction registry.
 
-The spec's [recon] lines (reconstructions of the paper's lost equations) are
-shipped as data in ``pptnc_proof/data/recon_formulas.toml``; a report lists
-those its scenario uses, so that a reader knows which formulas are the
-project's reconstruction and not the paper's printed text.
+The registry (``pptnc_proof/data/reconstruction.toml``, documented as
+``docs/reconstruction.md``) marks the entries a report lists (``report =
+true``: tagged ``recon`` or ``project``) and when each applies; a report lists
+those its scenarios use, so that a reader knows which formulas are the
+project's reconstruction or its own addition, and not the paper's text.
 """
 
-import tomllib
-from dataclasses import dataclass
-from functools import lru_cache
-from pathlib import Path
+from pptnc_proof.input.reconstruction import APPLIES, load_registry
 
-from pptnc_proof.errors import InputError
-from pptnc_proof.paths import DATA_DIR
-
-__all__ = ["RECON_FILE", "APPLIES", "ReconFormula", "load_recon_formulas", "recon_formulas_used"]
-
-#: The data file (a copy of the spec's [recon] entries).
-RECON_FILE = DATA_DIR / "recon_formulas.toml"
-
-#: Admissible ``applies`` conditions.
-APPLIES = ("all", "two_link", "nine_link", "nonsingular", "eta_sat", "disturbance")
+__all__ = ["APPLIES", "recon_formulas", "recon_formulas_used"]
 
 
-@dataclass(frozen=True)
-class ReconFormula:
-    """One [recon] entry of the spec.
-
-    Attributes
-    ----------
-    id : str
-        Stable identifier.
-    equation : str
-        The paper's equation number (or a label such as ``"Sect. 4.1 model"``).
-    spec : str
-        The spec's line, verbatim.
-    sentence : str
-        What the formula is and why it has this shape.
-    applies : str
-        One of :data:`APPLIES`.
-    """
-
-    id: str
-    equation: str
-    spec: str
-    sentence: str
-    applies: str
-
-
-def _parse_entry(entry, index):
-    """Validate one ``[[formula]]`` table into a :class:`ReconFormula`."""
-    keys = ("id", "equation", "spec", "sentence", "applies")
-    missing = [key for key in keys if not isinstance(entry.get(key), str)]
-    if missing:
-        raise InputError(f"recon formula {index}: missing or non-string key(s) {', '.join(missing)}",
-                         code="missing-key")
-    if entry["applies"] not in APPLIES:
-        raise InputError(f"recon formula {entry['id']}: applies = {entry['applies']!r} is not one of "
-                         f"{', '.join(APPLIES)}", code="out-of-range")
-    return ReconFormula(**{key: entry[key] for key in keys})
-
-
-@lru_cache(maxsize=4)
-def load_recon_formulas(path=RECON_FILE):
-    """Read the shipped [recon] formulas.
-
-    Parameters
-    ----------
-    path : pathlib.Path, optional
-        The TOML file (default :data:`RECON_FILE`).
+def recon_formulas():
+    """Every registry entry a report may list, in the registry's order.
 
     Returns
     -------
-    tuple of ReconFormula
-        In the file's order.
+    tuple of pptnc_proof.input.reconstruction.Entry
     """
-    with Path(path).open("rb") as handle:
-        data = tomllib.load(handle)
-    return tuple(_parse_entry(entry, i) for i, entry in enumerate(data.get("formula", [])))
+    return tuple(entry for entry in load_registry().entries if entry.report)
 
 
 def _conditions(scenario):
@@ -95,11 +37,13 @@ def _conditions(scenario):
         held.add("eta_sat")
     if scenario.disturbance.tau_d:
         held.add("disturbance")
+    if scenario.simulation.mode == "digital":
+        held.add("digital")
     return held
 
 
 def recon_formulas_used(scenarios):
-    """The [recon] formulas that a report on ``scenarios`` relies on.
+    """The reconstructed formulas (and project additions) that a report on ``scenarios`` relies on.
 
     Parameters
     ----------
@@ -108,11 +52,11 @@ def recon_formulas_used(scenarios):
 
     Returns
     -------
-    tuple of ReconFormula
-        Every formula whose condition holds for at least one scenario, in the
-        file's order.
+    tuple of pptnc_proof.input.reconstruction.Entry
+        Every listed entry whose condition holds for at least one scenario,
+        in the registry's order.
     """
     held = set()
     for scenario in scenarios:
         held |= _conditions(scenario)
-    return tuple(formula for formula in load_recon_formulas() if formula.applies in held)
+    return tuple(entry for entry in recon_formulas() if entry.applies in held)
