@@ -38,10 +38,9 @@ import time
 import numpy as np
 
 from pptnc_proof.dynamics.arms.base import unchecked_forward_dynamics
-from pptnc_proof.dynamics.controller import PPTNCController
-from pptnc_proof.input.reference import Reference
+from pptnc_proof.dynamics.plant import resolve
+from pptnc_proof.dynamics.simulate import simulate
 from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
-from pptnc_proof.dynamics.simulate import build_plant, simulate
 
 
 class _TimeCap(Exception):
@@ -144,9 +143,8 @@ def run_batch(batch, duration):
 def run_solve_ivp(scenario, starts, samples, cap, batch, batch_wall, method="LSODA"):
     """Section 3: solve_ivp one trajectory at a time, extrapolated to the batch size; prints the ratio."""
     continuous = scenario.with_simulation(mode="continuous")
-    arm, _ = build_plant(continuous)
-    controller = PPTNCController(continuous.controller, continuous.network, arm.tau_max, arm.n)
-    reference = Reference.from_scenario(continuous, arm.n)
+    plant = resolve(continuous)
+    arm, controller, reference = plant.arm, plant.pptnc_controller(), plant.reference
     duration = continuous.simulation.duration
     per_trajectory, measured = [], []
     for b in range(samples):

@@ -98,15 +98,12 @@ def solve_ivp_cost(scenario, samples):
     """Mean wall time of one solve_ivp trajectory (RK45, max_step = dt) of the same closed loop."""
     from scipy.integrate import solve_ivp
 
-    from pptnc_proof.dynamics.controller import PPTNCController
-    from pptnc_proof.dynamics.protocol import saturate
-    from pptnc_proof.input.reference import Reference
-    from pptnc_proof.dynamics.simulate import build_plant
     from pptnc_proof.analysis.sweep.tasks import initial_states
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.protocol import saturate
 
-    arm, _ = build_plant(scenario)
-    controller = PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n)
-    reference = Reference.from_scenario(scenario, arm.n)
+    plant = resolve(scenario)
+    arm, controller, reference = plant.arm, plant.pptnc_controller(), plant.reference
     q0, dq0 = initial_states(scenario, 0, samples)
     n = arm.n
 

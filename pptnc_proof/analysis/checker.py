@@ -237,7 +237,7 @@ def _fmt(value):
 
 def _safe_constants(scenario):
     """Theorem constants, or the ConditionViolation/arith error that stopped them."""
-    from pptnc_proof.theory.theorem import constants_for_scenario
+    from pptnc_proof.dynamics.plant import constants_for_scenario
 
     try:
         return constants_for_scenario(scenario), None

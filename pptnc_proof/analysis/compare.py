@@ -236,11 +236,12 @@ def _simulate_one(scenario, controller):
                                "message": error.message}
 
 
-def _run(name, controller, scenario, tol, event_time, info):
-    """Simulate one controller and measure it."""
+def _run(name, controller, plant, tol, event_time, info):
+    """Simulate one controller on the resolved scenario ``plant`` and measure it."""
     from pptnc_proof.dynamics.metrics import metrics
 
-    record, diverged = _simulate_one(scenario, controller)
+    scenario = plant.scenario
+    record, diverged = _simulate_one(plant, controller)
     if record is None or record.t.size < 2:
         raise DivergenceError(f"{name}: diverged at once", time=0.0, joint=0)
     load = load_change_metrics(record, event_time, tol) if event_time is not None else None
@@ -284,9 +285,8 @@ def run_comparison(scenario, names=None, tol=None, progress=None):
         No ``[arm]`` section, a bad tolerance or an unknown name.
     """
     from pptnc_proof.dynamics.comparators import COMPARATORS
-    from pptnc_proof.dynamics.controller import PPTNCController
     from pptnc_proof.dynamics.metrics import DEFAULT_TOL
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import resolve
 
     if scenario.arm is None:
         raise InputError("the scenario has no [arm] section: nothing to simulate", code="missing-key")
@@ -294,18 +294,19 @@ def run_comparison(scenario, names=None, tol=None, progress=None):
     if not np.isfinite(tol) or tol <= 0:
         raise InputError(f"--tol must be a positive number of radians, got {tol}", code="out-of-range")
     names = resolve_controller_names(None) if names is None else list(names)
-    arm, events = build_plant(scenario)
+    plant = resolve(scenario)
+    events = plant.events
     event_time = float(events[0][0]) if events else None
     runs = []
     if progress is not None:
         progress("pptnc")
-    pptnc = PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n)
-    runs.append(_run("pptnc", pptnc, scenario, tol, event_time, {}))
+    pptnc = plant.pptnc_controller()
+    runs.append(_run("pptnc", pptnc, plant, tol, event_time, {}))
     for name in names:
         if progress is not None:
             progress(name)
         controller = COMPARATORS[name](scenario)
-        runs.append(_run(name, controller, scenario, tol, event_time, _info(controller)))
+        runs.append(_run(name, controller, plant, tol, event_time, _info(controller)))
     sim = scenario.simulation
     return Comparison(scenario=scenario.name, tol=tol, mode=sim.mode, dt=float(sim.dt),
                       Tc=float(scenario.controller.Tc), event_time=event_time, runs=tuple(runs))

@@ -178,10 +178,11 @@ def per_joint_gains(scenario, arm, samples=1000, seed=0):
         ``{"k1": tuple (n), "k2": tuple (n), "c2_max": tuple (n), "b_bar": tuple (n), "s": float}``.
     """
     from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
-    from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min, constants_for_scenario
+    from pptnc_proof.dynamics.plant import loop_gain
+    from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min
 
     c, h = scenario.controller, scenario.simulation.dt
-    s = constants_for_scenario(scenario).s
+    s = loop_gain(c)
     b_bar = inverse_inertia_diagonal_bounds(arm, samples, seed)[1]
     k_floor = alpha_keeping_k_min(c)
     k1 = _k1_loop_gain_bound(c.l1, h, s)
@@ -210,7 +211,8 @@ def gain_bounds(scenario, arm=None, tol=0.01, samples=1000, seed=0):
     dict
         ``{name: (lower (n,), upper (n,))}`` for k1, k2, c1, c2.
     """
-    from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min, constants_for_scenario
+    from pptnc_proof.dynamics.plant import loop_gain
+    from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min
 
     c, n, h = scenario.controller, scenario.n_joints, scenario.simulation.dt
     k_lo = min(alpha_keeping_k_min(c), c.k_min)
@@ -220,7 +222,7 @@ def gain_bounds(scenario, arm=None, tol=0.01, samples=1000, seed=0):
         spec = per_joint_gains(scenario, arm, samples, seed)
         k1_hi, k2_hi, c2_hi = np.asarray(spec["k1"]), np.asarray(spec["k2"]), np.asarray(spec["c2_max"])
     else:
-        s = constants_for_scenario(scenario).s
+        s = loop_gain(c)
         k1_gain = _k1_loop_gain_bound(c.l1, h, s)
         k1_hi, k2_hi = np.full(n, max(k1_gain, 2 * math.sqrt(tol) / (s * h))), full  # s k1 h/2 <= sqrt(tol)
         c2_hi = full

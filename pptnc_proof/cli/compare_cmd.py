@@ -162,14 +162,14 @@ def compare_command(
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
     from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import resolve
 
     names = resolve_controller_names(controllers)
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
     comparison = run_comparison(scenario, names, tol=tol)
     document = comparison_json(comparison)
     out_dir = Path(out) if out is not None else DEFAULT_OUT / f"{_stem(scenario.name)}-compare"
-    document["files"] = write_outputs(comparison, document, build_plant(scenario)[0], out_dir, figures)
+    document["files"] = write_outputs(comparison, document, resolve(scenario).arm, out_dir, figures)
     if as_json:
         typer.echo(json.dumps(document))
     else:

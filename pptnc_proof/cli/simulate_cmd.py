@@ -90,11 +90,11 @@ def warnings_for(scenario, record, joint_metrics, tol):
 
 def _loop_gain_factor(scenario):
     """``s = γ/T_c`` of the scenario, or None when γ is undefined."""
+    from pptnc_proof.dynamics.plant import loop_gain
     from pptnc_proof.errors import PPTNCError
-    from pptnc_proof.theory.theorem import theorem_constants
 
     try:
-        return theorem_constants(scenario.controller).s
+        return loop_gain(scenario.controller)
     except PPTNCError:
         return None
 
@@ -232,17 +232,19 @@ def simulate_command(
     from pptnc_proof.presentation.figures import simulation_figures
     from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
     from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
     if not (tol > 0):
         raise InputError(f"--tol must be > 0, got {tol}", code="out-of-range")
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
-    arm, events = build_plant(scenario)
+    plant = resolve(scenario)
+    arm, events = plant.arm, plant.events
     stem = _stem(scenario.name)
     out_dir = Path(out) if out is not None else DEFAULT_OUT / stem
     progress = None if (quiet or as_json) else _LazyProgress(f"simulating {scenario.name}")
     try:
-        record = simulate(scenario, progress=progress)
+        record = simulate(plant, progress=progress)
     except DivergenceError as error:
         files = _write_record(error.partial, out_dir, stem)
         raise DivergenceError(f"{error.message}; partial record in {files[0]}", error.time, error.joint,

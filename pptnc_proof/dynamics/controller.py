@@ -110,14 +110,14 @@ class PPTNCController:
         ``(n,)`` torque limits (used only by g (32) and sat (20)).
     n : int
         Number of joints.
-    s : float, optional
-        The loop-gain factor ``γ/T_c``; default from
-        :func:`pptnc_proof.theory.theorem.theorem_constants` (γ of (28)).
+    s : float
+        The loop-gain factor ``γ/T_c`` (γ of (28)); a resolved scenario
+        carries it (:attr:`pptnc_proof.dynamics.plant.ResolvedScenario.s`).
     """
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s):
         self.params = controller_params
         self.n = int(n)
         self.n_states = 2 * self.n
@@ -125,10 +125,6 @@ class PPTNCController:
         self.tau_max = np.asarray(per_joint(tuple(np.atleast_1d(tau_max)), self.n))
         self.k1, self.k2, self.c1, self.c2 = (np.asarray(per_joint(getattr(controller_params, key), self.n))
                                               for key in ("k1", "k2", "c1", "c2"))
-        if s is None:
-            from pptnc_proof.theory.theorem import theorem_constants
-
-            s = theorem_constants(controller_params).s
         self.s = float(s)
         self._rbf = diagonal_coefficients(5 * self.n, self.network.centers, self.network.width)
         self._tau_min = -self.tau_max

@@ -43,7 +43,7 @@ def true_F(record, arm, events=(), b=0):
     arm : pptnc_proof.dynamics.arms.Arm
         The arm at ``t = 0``.
     events : sequence of (float, Arm), optional
-        Arms in force after each event time (:func:`pptnc_proof.dynamics.simulate.build_plant`).
+        Arms in force after each event time (:func:`pptnc_proof.dynamics.plant.build_plant`).
     b : int, optional
         Batch member.
 
@@ -52,18 +52,9 @@ def true_F(record, arm, events=(), b=0):
     numpy.ndarray
         ``(T, n)``.
     """
-    from pptnc_proof.analysis.audit.features import arm_at_steps
+    from pptnc_proof.dynamics.plant import unknown_function_along
 
-    q, dq, ddq = record.q[:, b], record.dq[:, b], record.ddq[:, b]
-    f = np.empty_like(q)
-    for rows, active in arm_at_steps(arm, events, record.t, record.dt):  # the simulator's event rule
-        if not rows.any():
-            continue
-        M = active.mass_matrix(q[rows])
-        diagonal = np.diagonal(M, axis1=-2, axis2=-1)
-        coupling = np.einsum("tij,tj->ti", M, ddq[rows]) - diagonal * ddq[rows]
-        f[rows] = -(coupling + active.bias(q[rows], dq[rows])) / diagonal  # (24)
-    return f - record.ddq_d[:, b] - record.xi1_dot[:, b] + record.e1[:, b]  # (29)
+    return unknown_function_along(record, arm, events, member=b)[0]  # (24), (29), the simulator's event rule
 
 
 def _grid(n, title, sharex=True):

@@ -66,8 +66,6 @@ __all__ = [
     "Lambda2",
     "residual_bounds",
     "theorem_constants",
-    "scenario_bounds",
-    "constants_for_scenario",
     "certified_constants",
     "theorem_symbols",
     "constants_expr",
@@ -583,49 +581,6 @@ def _with_lambdas(base, controller, tau_max, d_bar, sigma, delta, a):
     lam2 = Lambda2(controller, base.gamma, sigma, lam1)
     V, e1 = residual_bounds(consts, lam2)
     return replace(consts, Lambda2=lam2, residual_bound_V=V, residual_bound_e1=e1)
-
-
-def scenario_bounds(scenario):
-    """The bounds of a scenario that Λ1, Λ2 need: τ_max, d̄, σ, δ.
-
-    ``[bounds] d_bar`` wins over ``[disturbance] d_bar``; no disturbance at
-    all means d̄ = 0.
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-
-    Returns
-    -------
-    dict
-        Keyword arguments of :func:`theorem_constants`.
-    """
-    tau_max = scenario.arm.tau_max if scenario.arm is not None else None
-    if tau_max is None and scenario.arm is not None and scenario.arm.model is not None:
-        tau_max = _default_tau_max(scenario.arm.model)
-    d_bar = scenario.bounds.d_bar if scenario.bounds.d_bar is not None else (scenario.disturbance.d_bar or None)
-    return {"tau_max": tau_max, "d_bar": d_bar, "sigma": scenario.bounds.sigma, "delta": scenario.bounds.delta}
-
-
-def _default_tau_max(model):
-    """The torque limits a built-in arm model uses when ``[arm]`` gives none."""
-    from pptnc_proof.dynamics.arms import build_arm
-
-    return tuple(float(t) for t in build_arm(model=model).tau_max)
-
-
-def constants_for_scenario(scenario):
-    """:func:`theorem_constants` with the scenario's controller and bounds.
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-
-    Returns
-    -------
-    TheoremConstants
-    """
-    return theorem_constants(scenario.controller, **scenario_bounds(scenario))
 
 
 # ---------------------------------------------------------------- certified

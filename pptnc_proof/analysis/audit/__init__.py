@@ -120,9 +120,10 @@ def _json_safe(value):
 def _per_joint_bounds(scenario, record, loop, n):
     """Stated d̄ per joint (checked against τ_d), the |d| bound used, Δ̄ per joint, notes."""
     from pptnc_proof.input.params import per_joint
-    from pptnc_proof.theory.theorem import Delta_bar, scenario_bounds
+    from pptnc_proof.dynamics.plant import scenario_d_bar
+    from pptnc_proof.theory.theorem import Delta_bar
 
-    stated = scenario_bounds(scenario)["d_bar"]
+    stated = scenario_d_bar(scenario)
     d_bar = np.zeros(n) if not stated else np.asarray(per_joint(stated, n))
     observed = np.max(np.abs(record.tau_d[:, 0, :]), axis=0)
     b_max = np.max(loop.b, axis=0)
@@ -228,10 +229,11 @@ def _settling_claim(t_settle, Tc, t_worst_label):
 
 def _simulate_nominal(scenario):
     """The nominal run (DivergenceError propagates: exit 3)."""
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
-    arm, events = build_plant(scenario)
-    return arm, events, simulate(scenario)
+    plant = resolve(scenario)
+    return plant.arm, plant.events, simulate(plant)
 
 
 def _basis(scenario, record):

@@ -1,6 +1,8 @@
 """The unknown function F(Z) of the proof, evaluated along recorded trajectories.
 
-Per joint i (Sai, Xu & Zhang 2023, eqs. (24), (29) [recon])::
+Per joint i (Sai, Xu & Zhang 2023, eqs. (24), (29) [recon]; computed by
+:func:`pptnc_proof.dynamics.plant.unknown_function_along`, with the arm in
+force at each step)::
 
     F(Z) = f(x) − ÿ_d − ξ̇1 + e1
     f    = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + Σ_j C_ij q̇_j + G_i)        (24) [text]
@@ -29,9 +31,6 @@ __all__ = [
     "xi1_symbolic",
     "xi1_derivative",
     "xi1_dot",
-    "plant_terms",
-    "arm_at_steps",
-    "unknown_function",
 ]
 
 
@@ -112,46 +111,6 @@ def xi1_dot(e1, de1, s, k1, c1, l1):
     return xi1_derivative(e1, s, k1, c1, l1) * np.asarray(de1, dtype=float)
 
 
-def plant_terms(arm, q, dq, ddq):
-    """Per-joint ``f`` and ``b`` of the decoupled plant (Sai, Xu & Zhang 2023, eq. (24) [text]).
-
-    ``f_i = −M_ii⁻¹ (Σ_{j≠i} M_ij q̈_j + (C q̇)_i + G_i)``, ``b_i = M_ii⁻¹``.
-
-    Parameters
-    ----------
-    arm : pptnc_proof.dynamics.arms.Arm
-        The true arm.
-    q, dq, ddq : numpy.ndarray
-        ``(N, n)`` states and recorded accelerations.
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        ``(f, b)``, each ``(N, n)``.
-    """
-    M = np.asarray(arm.mass_matrix(q))
-    diag = np.diagonal(M, axis1=-2, axis2=-1)
-    coupling = np.einsum("kij,kj->ki", M, ddq) - diag * ddq  # Σ_{j≠i} M_ij q̈_j
-    bias = np.asarray(arm.bias(q, dq))  # C q̇ + G
-    b = 1.0 / diag  # (24): b = M_ii⁻¹
-    return -b * (coupling + bias), b  # (24): f
-
-
-def unknown_function(f, ddq_d, xi1_dot_values, e1):
-    """``F(Z) = f(x) − ÿ_d − ξ̇1 + e1`` (Sai, Xu & Zhang 2023, eq. (29) [recon]).
-
-    Parameters
-    ----------
-    f, ddq_d, xi1_dot_values, e1 : numpy.ndarray
-        Arrays of equal shape (per joint).
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return f - ddq_d - xi1_dot_values + e1  # (29)
-
-
 @dataclass(frozen=True)
 class ClosedLoop:
     """The closed-loop quantities of one run, per joint, shape ``(T, n)``.
@@ -203,48 +162,6 @@ class ClosedLoop:
 
 
 
-def arm_at_steps(arm, events, t, dt):
-    """The arm in force at each recorded step, by the simulator's rule.
-
-    :func:`pptnc_proof.dynamics.simulate.simulate` switches to an event's arm for the
-    steps whose midpoint ``(k + ½)·dt`` lies after the event time.
-
-    Parameters
-    ----------
-    arm : pptnc_proof.dynamics.arms.Arm
-        The arm at t = 0.
-    events : list of (float, Arm)
-        From :func:`pptnc_proof.dynamics.simulate.build_plant`.
-    t : numpy.ndarray
-        ``(T,)`` recorded times ``k·dt``.
-    dt : float
-        Control period.
-
-    Returns
-    -------
-    list of tuple
-        ``(mask (T,) bool, arm)``, the masks partitioning the steps.
-    """
-    midpoint = np.asarray(t, dtype=float) + 0.5 * dt
-    starts = [-np.inf] + [time for time, _ in events]
-    arms = [arm] + [later for _, later in events]
-    out = []
-    for index, segment_arm in enumerate(arms):
-        stop = starts[index + 1] if index + 1 < len(starts) else np.inf
-        out.append(((midpoint > starts[index]) & (midpoint <= stop), segment_arm))
-    return out
-
-
-def _plant_along(arm, events, record, member):
-    """``f``, ``b`` of (24) along one member of a record, honouring arm events."""
-    q, dq, ddq = (getattr(record, key)[:, member, :] for key in ("q", "dq", "ddq"))
-    f, b = np.empty_like(q), np.empty_like(q)
-    for mask, segment_arm in arm_at_steps(arm, events, record.t, record.dt):
-        if mask.any():
-            f[mask], b[mask] = plant_terms(segment_arm, q[mask], dq[mask], ddq[mask])
-    return f, b
-
-
 def closed_loop(record, scenario, s, arm, events, member=0):
     """Every closed-loop quantity the audit needs, for one recorded trajectory.
 
@@ -270,6 +187,7 @@ def closed_loop(record, scenario, s, arm, events, member=0):
     ClosedLoop
     """
     from pptnc_proof.dynamics.law import eta_dot, kappa_eta, sigma_hat_dot
+    from pptnc_proof.dynamics.plant import unknown_function_along
     from pptnc_proof.input.params import per_joint
 
     c, n = scenario.controller, record.n
@@ -283,8 +201,7 @@ def closed_loop(record, scenario, s, arm, events, member=0):
     drive = get["g_tau"] if c.eta_drive == "g" else get["tau_sat"]
     deta = eta_dot(kappa, get["tau"], drive)  # (34)
     dsigma = sigma_hat_dot(get["sigma_hat"], get["s2"], get["psi_norm2"], s, c.a, c.lam, c.r1, c.r2)  # (30)
-    f, b = _plant_along(arm, events, record, member)
-    F = unknown_function(f, get["ddq_d"], dxi1, get["e1"])  # (29)
+    F, f, b = unknown_function_along(record, arm, events, member, xi1_dot_values=dxi1)  # (24), (29)
     return ClosedLoop(
         t=np.asarray(record.t), e1=get["e1"], de1=de1, s2=get["s2"],
         ds2=get["ddq"] - get["ddq_d"] - dxi1 - deta,  # (35) differentiated

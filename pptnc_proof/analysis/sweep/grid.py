@@ -221,17 +221,10 @@ def _scale_tau_max(scenario, factor):
     if arm is None:
         raise InputError("--grid tau_max: the scenario has no [arm] section whose limits could be scaled",
                          code="grid-key")
-    base = arm.tau_max if arm.tau_max is not None else _default_tau_max(arm.model)
-    scaled = tuple(float(factor) * float(v) for v in base)
+    from pptnc_proof.dynamics.plant import scenario_tau_max
+
+    scaled = tuple(float(factor) * float(v) for v in scenario_tau_max(scenario))
     return replace(scenario, arm=replace(arm, tau_max=scaled))
-
-
-def _default_tau_max(model):
-    """The arm model's default torque limits (paper Sect. 4.1 / 4.2)."""
-    from pptnc_proof.dynamics.arms import NINE_LINK_TAU_MAX, PAPER_TAU_MAX
-
-    limits = NINE_LINK_TAU_MAX if model == "nine_link" else PAPER_TAU_MAX
-    return tuple(float(v) for v in np.atleast_1d(limits))
 
 
 def _check_name(name):

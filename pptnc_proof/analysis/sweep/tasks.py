@@ -350,13 +350,13 @@ def _joint_count(scenario):
     """Number of joints of a scenario (from the file, else from its arm)."""
     if scenario.n_joints is not None:
         return int(scenario.n_joints)
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import build_plant
 
     return int(build_plant(scenario)[0].n)
 
 
 def _residual_bound_e1(scenario):
     """The residual bound on ``|e1|`` (Lemma 2 (7) with (62) [recon]) when ``[bounds]`` gives σ, δ."""
-    from pptnc_proof.theory.theorem import constants_for_scenario
+    from pptnc_proof.dynamics.plant import constants_for_scenario
 
     return constants_for_scenario(scenario).residual_bound_e1

@@ -78,9 +78,9 @@ def scenario_tau_max(scenario):
     -------
     tuple of float or None
     """
-    from pptnc_proof.theory.theorem import scenario_bounds
+    from pptnc_proof.dynamics.plant import scenario_tau_max as resolved_tau_max
 
-    return scenario_bounds(scenario)["tau_max"]
+    return resolved_tau_max(scenario)
 
 
 def _number(value):

@@ -35,7 +35,7 @@ def scenario_arm(scenario):
     -------
     pptnc_proof.dynamics.arms.Arm
     """
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import build_plant
 
     return build_plant(scenario)[0]
 
@@ -52,7 +52,12 @@ def scenario_tau_max(scenario):
     numpy.ndarray
         ``(n,)`` N·m.
     """
-    return np.asarray(scenario_arm(scenario).tau_max, dtype=float)
+    from pptnc_proof.dynamics.plant import scenario_tau_max as resolved_tau_max
+
+    limits = resolved_tau_max(scenario)
+    if limits is None:  # no [arm]: the arm builder says what is missing
+        limits = scenario_arm(scenario).tau_max
+    return np.asarray(limits, dtype=float)
 
 
 def nominal_arm(scenario):

@@ -183,7 +183,7 @@ class PIDController(Comparator):
 
 def _inertia_scale(arm, scenario):
     """``M̄_i = M_ii(q(0))`` of the true arm (the tuner's plant knowledge)."""
-    from pptnc_proof.dynamics.simulate import initial_conditions
+    from pptnc_proof.dynamics.plant import initial_conditions
 
     q0, _ = initial_conditions(scenario, arm.n)
     return np.diagonal(np.asarray(arm.mass_matrix(q0[:1]))[0]).copy()
@@ -198,7 +198,8 @@ def _gains_from_x(x, scale):
 def _batch_ise(scenario, scale, tau_max, x):
     """ISE of every candidate column of ``x`` (one batch simulation; diverging members cost 1e6)."""
     from pptnc_proof.errors import DivergenceError
-    from pptnc_proof.dynamics.simulate import initial_conditions, simulate
+    from pptnc_proof.dynamics.plant import initial_conditions
+    from pptnc_proof.dynamics.simulate import simulate
 
     x = np.asarray(x, dtype=float).reshape(3, -1)
     cost = np.full(x.shape[1], 1.0e6)

@@ -38,8 +38,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gamma as gamma_function
 
+from lemmas.lemma1 import gamma_lemma1_unchecked
 from pptnc_proof.dynamics.comparators.base import ComputedTorqueComparator
 from pptnc_proof.dynamics.protocol import sig
 
@@ -197,7 +197,8 @@ def fixed_time_bound(alpha, beta, p, q):
 def fixed_time_supremum(alpha, beta, p, q):
     """Exact ``sup_{y0} T(y0) = ∫_0^∞ dy/(αy^p + βy^q) = Γ(m_p)Γ(m_q)/(α(q−p)) (α/β)^{m_p}``.
 
-    The ``k = 1`` case of Lemma 1 of Sai, Xu & Zhang 2023 (Aldana-López et al. 2019).
+    The ``k = 1`` case of Lemma 1 of Sai, Xu & Zhang 2023 (Aldana-López et al. 2019), taken from
+    :func:`lemmas.lemma1.gamma_lemma1_unchecked` (not retyped).
 
     Parameters
     ----------
@@ -211,9 +212,7 @@ def fixed_time_supremum(alpha, beta, p, q):
     float
         Seconds.
     """
-    m_p = (1.0 - p) / (q - p)
-    m_q = (q - 1.0) / (q - p)
-    return float(gamma_function(m_p) * gamma_function(m_q) / (alpha * (q - p)) * (alpha / beta) ** m_p)
+    return float(gamma_lemma1_unchecked(alpha, beta, p, q, 1.0))  # Lemma 1, k = 1
 
 
 def sfsmc_settling_bound(gains, exact=False):

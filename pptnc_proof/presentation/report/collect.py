@@ -101,12 +101,14 @@ def run_simulation(scenario):
     """
     from pptnc_proof.presentation.figures import simulation_figures
     from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
-    arm, events = build_plant(scenario)
+    plant = resolve(scenario)
+    arm, events = plant.arm, plant.events
     failure = None
     try:
-        record = simulate(scenario)
+        record = simulate(plant)
     except DivergenceError as error:
         record, failure = error.partial, _divergence_text(error)
     if record is None or record.t.size < 2:

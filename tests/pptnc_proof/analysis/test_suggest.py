@@ -7,7 +7,7 @@ import pytest
 from pptnc_proof.analysis.checker import _build_arm, check
 from pptnc_proof.input.scenarios import EXAMPLES_DIR, resolve_scenario
 from pptnc_proof.analysis.suggest import per_joint_gains, project_hypotheses, suggest_parameters
-from pptnc_proof.theory.theorem import constants_for_scenario
+from pptnc_proof.dynamics.plant import constants_for_scenario
 
 
 def applied(scenario, suggestion):

@@ -5,7 +5,8 @@ import pytest
 
 from pptnc_proof.errors import DivergenceError, InputError
 from pptnc_proof.input.scenarios import resolve_scenario
-from pptnc_proof.dynamics.simulate import SIGNALS, build_plant, simulate
+from pptnc_proof.dynamics.plant import build_plant
+from pptnc_proof.dynamics.simulate import SIGNALS, simulate
 
 
 def test_record_shapes_and_contents():
@@ -265,6 +266,7 @@ def test_rebuilt_diagnostics_equal_per_step_ones(mode):
     dq0 = np.array([[0.0, 0.0], [0.1, 0.0], [0.0, -0.1]])
     lean = simulate(scenario, batch_initial=(q0, dq0))
     bare = simulate(scenario, batch_initial=(q0, dq0), controller=_ProtocolOnly(
-        PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n)))
+        PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n,
+                        s=theorem_constants(scenario.controller).s)))
     for key in SIGNALS:
         np.testing.assert_array_equal(getattr(lean, key), getattr(bare, key), err_msg=key)

@@ -8,8 +8,8 @@ import pytest
 from pptnc_proof.errors import ConditionViolation
 from pptnc_proof.input.scenarios import resolve_scenario
 from pptnc_proof.theory.theorem import (TANH_GAP, Delta_bar, Lambda1, Lambda2, alpha, alpha_keeping_k_min, beta,
-                                 beta_keeping_c_min, certified_constants, constants_expr, constants_for_scenario,
-                                 theorem_constants)
+                                 beta_keeping_c_min, certified_constants, constants_expr, theorem_constants)
+from pptnc_proof.dynamics.plant import constants_for_scenario
 
 
 def settling_integral(a, b, p, q):

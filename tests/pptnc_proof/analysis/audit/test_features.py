@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from pptnc_proof.analysis.audit.features import closed_loop, plant_terms, xi1_derivative, xi1_dot, xi1_symbolic
+from pptnc_proof.analysis.audit.features import closed_loop, xi1_derivative, xi1_dot, xi1_symbolic
+from pptnc_proof.dynamics.plant import plant_terms
 from pptnc_proof.dynamics.law import xi1, xi1_bar
 from pptnc_proof.dynamics.law import xi1_derivative as controller_xi1_derivative
 
@@ -49,12 +50,12 @@ def test_sympy_derivative_agrees_with_the_controllers_hand_derivation():
 def tuned_run():
     """A 1 s paper-2dof-tuned nominal run with its arm."""
     from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
-    from pptnc_proof.theory.theorem import theorem_constants
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=1.0)
-    arm, events = build_plant(scenario)
-    return scenario, arm, events, simulate(scenario), theorem_constants(scenario.controller).s
+    plant = resolve(scenario)
+    return scenario, plant.arm, plant.events, simulate(plant), plant.s
 
 
 def test_plant_split_reproduces_recorded_acceleration(tuned_run):
