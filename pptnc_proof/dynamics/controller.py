@@ -139,9 +139,9 @@ class PPTNCController:
         ``(n,)`` torque limits (used only by g (32) and sat (20)).
     n : int
         Number of joints.
-    s : float, optional
-        The loop-gain factor ``γ/T_c``; default from
-        :func:`pptnc_proof.theory.theorem.theorem_constants` (γ of (28)).
+    s : float
+        The loop-gain factor ``γ/T_c`` (γ of (28)); a resolved scenario
+        carries it (:attr:`pptnc_proof.dynamics.plant.ResolvedScenario.s`).
     eta_update : {"held", "implicit", "explicit"}, optional
         The digital scheme of η (34) (module docstring); default ``"held"``.
     sigma_update : {"held", "implicit", "explicit"}, optional
@@ -150,8 +150,7 @@ class PPTNCController:
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s=None, eta_update="held",
-                 sigma_update=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s, eta_update="held", sigma_update=None):
         sigma_update = eta_update if sigma_update is None else sigma_update
         for key, value in (("eta_update", eta_update), ("sigma_update", sigma_update)):
             if value not in UPDATE_SCHEMES:
@@ -167,10 +166,6 @@ class PPTNCController:
         self.tau_max = np.asarray(per_joint(tuple(np.atleast_1d(tau_max)), self.n))
         self.k1, self.k2, self.c1, self.c2 = (np.asarray(per_joint(getattr(controller_params, key), self.n))
                                               for key in ("k1", "k2", "c1", "c2"))
-        if s is None:
-            from pptnc_proof.theory.theorem import theorem_constants
-
-            s = theorem_constants(controller_params).s
         self.s = float(s)
         self._rbf = diagonal_coefficients(5 * self.n, self.network.centers, self.network.width)
         self._tau_min = -self.tau_max
