@@ -540,6 +540,9 @@ class ResolvedScenario:
     def pptnc_controller(self, s=None):
         """The PPTNC law of the scenario's ``[controller]`` and ``[network]`` for this arm.
 
+        Its digital update scheme is the scenario's ``[simulation]``
+        ``eta_update`` / ``sigma_update``.
+
         Parameters
         ----------
         s : float, optional
@@ -551,8 +554,27 @@ class ResolvedScenario:
         """
         from pptnc_proof.dynamics.controller import PPTNCController
 
+        sim = self.scenario.simulation
         return PPTNCController(self.scenario.controller, self.scenario.network, self.tau_max, self.n,
-                               s=self.s if s is None else s)
+                               s=self.s if s is None else s, eta_update=sim.eta_update,
+                               sigma_update=sim.sigma_update)
+
+    def with_simulation(self, **changes):
+        """The same resolved plant with ``[simulation]`` fields replaced (no arm is rebuilt).
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`pptnc_proof.input.params.SimulationSpec`
+            (``dt``, ``mode``, ``eta_update``, ...); None leaves a field as it is.
+
+        Returns
+        -------
+        ResolvedScenario
+        """
+        from dataclasses import replace
+
+        return replace(self, scenario=self.scenario.with_simulation(**changes))
 
 
 def resolve(scenario):

@@ -36,7 +36,7 @@ def test_the_reconstruction_is_covered():
             "bound_sigma_hat_cubed", "two_link_model", "eta_dot_sat", "rbf_network", "alpha", "beta",
             "gamma_required", "Lambda1", "Lambda2", "residual_set_62", "zoh", "sigma_hat_backward_euler",
             "eta_update_held", "per_joint_gains", "c2_cap"} <= ids
-    assert {e.scheme for e in registry.entries if e.scheme} == {"held"}
+    assert {e.scheme for e in registry.entries if e.scheme} == {"held", "implicit", "explicit"}
     assert "T_c·γ_required/γ" in registry.entry("residual_set_62").formula
 
 
