@@ -47,6 +47,8 @@ __all__ = [
     "run_scheme",
     "fidelity_starts",
     "fidelity_study",
+    "Attribution",
+    "attribute",
     "DEFAULT_PERIODS",
     "FIDELITY_SIGNALS",
 ]
@@ -757,3 +759,108 @@ def fidelity_study(scenario, batch_initial=None, *, samples=20, seed=0, tol=0.01
     return FidelityStudy(scenario=plant.name, q0=starts[0], dq0=starts[1], tol=float(tol), reference=reference,
                          schemes=runs, periods=study, default_scheme=plant.simulation.eta_update,
                          seconds=round(time.monotonic() - started, 3))
+
+
+@dataclass(frozen=True)
+class Attribution:
+    """Which system a failure to settle belongs to, per start (:func:`attribute`).
+
+    Attributes
+    ----------
+    verdicts : list of str
+        Per start: ``"settles"`` (the implementation settles), ``"discretization"``
+        (the implementation does not settle, the converged law does),
+        ``"law"`` (neither does: the converged law itself fails — a
+        counterexample to the claim for the law), ``"cannot tell"`` (the
+        implementation fails and the reference did not converge there).
+    implementation : SchemeRun
+        The run that was judged.
+    reference : ConvergedRun or None
+        The law's reference on the starts that failed (None when none failed).
+    failed : numpy.ndarray
+        Indices of the starts the implementation does not settle from.
+    fixed_at : dict
+        ``start index -> the largest period of the period ladder at which the
+        scheme settles from it`` (None: at none of them), for the
+        discretization failures.
+    """
+
+    verdicts: list
+    implementation: SchemeRun
+    reference: object
+    failed: np.ndarray
+    fixed_at: dict
+
+    def to_json(self):
+        """A plain-dict account (JSON-ready).
+
+        Returns
+        -------
+        dict
+        """
+        return {"implementation": self.implementation.to_json(), "verdicts": self.verdicts,
+                "reference": None if self.reference is None else self.reference.to_json(),
+                "failed": [int(i) for i in self.failed],
+                "fixed_at_period": {str(k): v for k, v in self.fixed_at.items()}}
+
+
+def attribute(scenario, batch_initial=None, *, tol=0.01, periods=DEFAULT_PERIODS, agreement=None, h0=None,
+              h_min=None, max_seconds=None, progress=None):
+    """Run the scenario's digital implementation on the starts and attribute each failure to a system.
+
+    The starts the implementation does not settle from (within ``tol`` by
+    T_c, or diverged) are replayed on the law's converged reference
+    (:func:`converged_reference`): if the reference settles, the failure is
+    the discretization's (and the finer periods of ``periods`` say where it
+    disappears); if the converged reference does not settle either, it is the
+    law's; if the reference did not converge there, the verdict is
+    ``"cannot tell"``.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario or pptnc_proof.dynamics.plant.ResolvedScenario
+        Its ``[simulation]`` (mode digital assumed: the scheme and period
+        of the implementation).
+    batch_initial : tuple of numpy.ndarray, optional
+        ``(q0, dq0)``, each ``(B, n)``; default the nominal start.
+    tol : float, optional
+    periods : sequence of float, optional
+        Finer control periods to try on discretization failures.
+    agreement, h0, h_min, max_seconds, progress : optional
+        Of :func:`converged_reference`.
+
+    Returns
+    -------
+    Attribution
+    """
+    from pptnc_proof.dynamics.plant import resolve
+
+    plant = resolve(scenario)
+    starts = plant.initial(batch_initial)
+    run, _ = run_scheme(plant, starts, tol=tol)
+    failed = np.flatnonzero(~run.outcome.settles)
+    verdicts = ["settles"] * run.outcome.samples
+    reference, fixed_at = None, {}
+    if failed.size:
+        replay = (starts[0][failed], starts[1][failed])
+        reference = converged_reference(plant, replay, tol, agreement=agreement, h0=h0, h_min=h_min,
+                                        max_seconds=max_seconds, progress=progress)
+        for k, i in enumerate(failed):
+            if not reference.converged[k]:
+                verdicts[i] = "cannot tell"
+            elif reference.outcome.settles[k]:
+                verdicts[i] = "discretization"
+            else:
+                verdicts[i] = "law"
+        blamed = [i for i in failed if verdicts[i] == "discretization"]
+        for T in sorted((T for T in periods if T < run.period), reverse=True):
+            pending = [i for i in blamed if i not in fixed_at]
+            if not pending:
+                break
+            finer, _ = run_scheme(plant, (starts[0][pending], starts[1][pending]), period=T, tol=tol)
+            for k, i in enumerate(pending):
+                if finer.outcome.settles[k]:
+                    fixed_at[i] = T
+        fixed_at = {int(i): fixed_at.get(i) for i in blamed}
+    return Attribution(verdicts=verdicts, implementation=run, reference=reference, failed=failed,
+                       fixed_at=fixed_at)
