@@ -16,7 +16,7 @@ import typer
 from pptnc_proof import __version__
 from pptnc_proof.errors import PPTNCError
 
-__all__ = ["app", "main", "COMMAND_MODULES"]
+__all__ = ["app", "main", "report_error", "report_interrupt", "COMMAND_MODULES"]
 
 #: Sub-command modules, each with a ``register(app)`` function.
 COMMAND_MODULES = (
@@ -37,6 +37,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help texts are plain: brackets such as [simulation] are kept, flags shown as flags
 )
 
 
@@ -79,6 +80,33 @@ def report_error(error, as_json):
         typer.echo(f"error [{error.code}]: {error.message}", err=True)
 
 
+def report_interrupt(since=0):
+    """After Ctrl-C: say what this run wrote (complete files only) and what was left alone.
+
+    Parameters
+    ----------
+    since : int, optional
+        Files written by this process before the run started (not listed).
+    """
+    from pptnc_proof.output import committed_files
+
+    kept = committed_files()[since:]
+    if kept:
+        typer.echo(f"interrupted: kept {len(kept)} complete file(s) written before Ctrl-C: " + ", ".join(kept),
+                   err=True)
+    else:
+        typer.echo("interrupted: nothing of this run was written; earlier outputs are unchanged", err=True)
+
+
+_INTERRUPTED = []
+
+
+def _on_sigint(signum, frame):
+    """SIGINT handler: remember that Ctrl-C was pressed, then interrupt as Python does."""
+    _INTERRUPTED.append(signum)
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     """Entry point of the ``pptnc`` console script.
 
@@ -92,18 +120,41 @@ def main(argv=None):
     int
         The process exit code.
     """
+    import signal
+
+    from pptnc_proof.output import committed_files
+
     _register_all()
     args = list(sys.argv[1:] if argv is None else argv)
+    _INTERRUPTED.clear()
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is signal.default_int_handler:
+        signal.signal(signal.SIGINT, _on_sigint)  # typer turns KeyboardInterrupt into a bare exit 130
+    try:
+        _run(args, len(committed_files()))
+    finally:
+        if previous is signal.default_int_handler:
+            signal.signal(signal.SIGINT, previous)
+
+
+def _run(args, since):
+    """Run the app on ``args`` and exit with the mapped code (see :func:`main`)."""
     try:
         exit_code = app(args, standalone_mode=False)
     except PPTNCError as error:
         report_error(error, "--json" in args)
         sys.exit(error.exit_code)
     except typer.Exit as done:
+        if _INTERRUPTED:
+            report_interrupt(since)
         sys.exit(done.exit_code)
     except (typer.Abort, KeyboardInterrupt):
-        typer.echo("aborted", err=True)
+        report_interrupt(since)
         sys.exit(130)
+    except OSError as error:  # a write that did not go through pptnc_proof.output, a vanished file
+        where = f"{error.filename}: " if error.filename else ""
+        report_error(PPTNCError(f"{where}{error.strerror or error}", code="os-error"), "--json" in args)
+        sys.exit(2)
     except Exception as click_error:  # click usage errors carry their own exit code
         exit_code = getattr(click_error, "exit_code", None)
         if exit_code is None:
@@ -111,5 +162,11 @@ def main(argv=None):
         show = getattr(click_error, "show", None)
         if show is not None:
             show()
+            if "--json" in args and exit_code == 2:
+                message = click_error.format_message() if hasattr(click_error, "format_message") else str(click_error)
+                typer.echo(json.dumps({"error": {"code": "usage", "message": message}}))
         sys.exit(exit_code)
+    if _INTERRUPTED:
+        report_interrupt(since)
+        sys.exit(130)
     sys.exit(exit_code if isinstance(exit_code, int) else 0)

@@ -5,7 +5,6 @@ Exit codes: 0 every claim holds and the residual bound is not vacuous
 message names the first failing step); 2 bad input; 3 the nominal run diverges.
 """
 
-import csv
 import json
 from pathlib import Path
 
@@ -14,74 +13,73 @@ import typer
 __all__ = ["register", "audit_command", "write_tables", "write_figures"]
 
 
-def _write_csv(path, header, rows):
-    """Write one CSV table."""
-    with open(path, "w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-
-
-def write_tables(result, out):
-    """Write ``steps.csv``, ``gaps.csv``, ``tradeoff.csv``, ``monte_carlo.csv`` and ``audit.json``.
+def write_tables(result, run):
+    """Stage ``steps.csv``, ``gaps.csv``, ``tradeoff.csv``, ``monte_carlo.csv`` and ``audit.json``.
 
     Parameters
     ----------
     result : pptnc_proof.analysis.audit.AuditResult
-    out : pathlib.Path
-        Output directory (created).
+    run : pptnc_proof.output.RunOutputs
+        The run's output set (committed by the caller).
 
     Returns
     -------
     list of pathlib.Path
+        The final paths of the staged files.
     """
-    out.mkdir(parents=True, exist_ok=True)
+    from pptnc_proof.output import csv_writer
+
     data = result.to_json()
     keys = list(data["steps"][0])
-    _write_csv(out / "steps.csv", keys, [[step[k] for k in keys] for step in data["steps"]])
-    _write_csv(out / "gaps.csv", ["term", "max_abs"], [[g["term"], g["max_abs"]] for g in data["gaps"]])
+    written = [run.add("steps.csv", csv_writer(keys, [[step[k] for k in keys] for step in data["steps"]])),
+               run.add("gaps.csv", csv_writer(["term", "max_abs"], [[g["term"], g["max_abs"]] for g in data["gaps"]]))]
     rows = []
     for i, joint in enumerate(result.tradeoff["joints"]):
         for k in range(len(joint["sigma_max"])):
             rows.append([i, joint["sigma_max"][k], joint["sigma"][k], joint["delta"][k],
                          joint["residual_bound_e1"][k], k == joint["best"]])
-    _write_csv(out / "tradeoff.csv", ["joint", "sigma_max", "sigma", "delta", "residual_bound_e1", "best"], rows)
-    written = [out / name for name in ("steps.csv", "gaps.csv", "tradeoff.csv")]
+    written.append(run.add("tradeoff.csv", csv_writer(["joint", "sigma_max", "sigma", "delta",
+                                                        "residual_bound_e1", "best"], rows)))
     mc = result.monte_carlo
     if mc is not None:
         settle = mc.member_settling()
         n = mc.q0.shape[1]
         header = (["member"] + [f"q0_{i}" for i in range(n)] + [f"dq0_{i}" for i in range(n)]
                   + ["diverged", "divergence_time", "settling_time", "saturated_fraction", "max_abs_error_after_Tc"])
-        _write_csv(out / "monte_carlo.csv", header,
-                   [[m, *mc.q0[m], *mc.dq0[m], bool(mc.diverged[m]), mc.divergence_time[m], settle[m],
-                     mc.saturated_fraction[m], mc.max_abs_error_after_Tc[m]] for m in range(mc.samples)])
-        written.append(out / "monte_carlo.csv")
-    (out / "audit.json").write_text(json.dumps(data, indent=2), encoding="utf-8")
-    return written + [out / "audit.json"]
+        written.append(run.add("monte_carlo.csv", csv_writer(header, [
+            [m, *mc.q0[m], *mc.dq0[m], bool(mc.diverged[m]), mc.divergence_time[m], settle[m],
+             mc.saturated_fraction[m], mc.max_abs_error_after_Tc[m]] for m in range(mc.samples)])))
+    written.append(run.add_text("audit.json", json.dumps(data, indent=2)))
+    return written
 
 
-def write_figures(result, out):
-    """Save every figure of :func:`pptnc_proof.presentation.audit_figures.all_figures` as PNG.
+def write_figures(result, run):
+    """Stage every figure of :func:`pptnc_proof.presentation.audit_figures.all_figures` as PNG.
 
     Parameters
     ----------
     result : pptnc_proof.analysis.audit.AuditResult
-    out : pathlib.Path
+    run : pptnc_proof.output.RunOutputs
 
     Returns
     -------
     list of pathlib.Path
     """
+    from pptnc_proof.output import figure_writer, safe_stem
     from pptnc_proof.presentation.audit_figures import all_figures
 
-    out.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for stem, figure in all_figures(result).items():
-        path = out / f"{stem}.png"
-        figure.savefig(path, dpi=110)
-        paths.append(path)
-    return paths
+    return [run.add(f"{safe_stem(stem)}.png", figure_writer(figure, "png", dpi=110))
+            for stem, figure in all_figures(result).items()]
+
+
+def _number(value, spec=".4g"):
+    """A number for the summary (``n/a`` when unknown)."""
+    if value is None:
+        return "n/a"
+    try:
+        return format(float(value), spec)
+    except (TypeError, ValueError):
+        return str(value)
 
 
 def _summary(result):
@@ -97,7 +95,7 @@ def _summary(result):
     lines.append(f"  residual bound |e1| <= {c['residual_bound_e1']:.4g} rad (empirical Lambda: "
                  f"{c['empirical_residual_bound_e1']:.4g}); observed after Tc {result.observed_max_abs_error_after_Tc:.4g}")
     lines.append("  gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items()))
-    lines.append(f"  settling: Tc={s['Tc']:g} guaranteed={s['guaranteed']:.4g} physical>={s['physical_lower_bound']} "
+    lines.append(f"  settling: Tc={s['Tc']:g} guaranteed={s['guaranteed']:.4g} physical>={_number(s['physical_lower_bound'])} "
                  f"fraction meeting Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} samples)")
     if result.first_failure:
         lines.append(f"  first failing claim: {result.first_failure}")
@@ -107,28 +105,42 @@ def _summary(result):
 def audit_command(
     scenario: str = typer.Argument(..., help="Bundled scenario name or path to a TOML file."),
     samples: int = typer.Option(200, "--samples", help="Monte Carlo initial states (0: none)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw."),
-    out: Path = typer.Option(None, "--out", help="Directory for CSV tables and PNG figures."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw (an integer >= 0)."),
+    out: Path = typer.Option(None, "--out", help="Directory for the CSV tables, audit.json and the PNG figures "
+                             "(default pptnc-runs/audit/<scenario>)."),
     tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| (rad)."),
-    as_json: bool = typer.Option(False, "--json", help="Print the JSON object."),
+    as_json: bool = typer.Option(False, "--json", help="Print the JSON object (with the files written)."),
 ):
-    """Audit Theorem 1: every proof step pointwise, the constants, the settling claims."""
+    """Audit Theorem 1: every proof step pointwise, the constants, the settling claims.
+
+    Writes the tables (steps, gaps, the sigma-delta trade-off, the Monte Carlo
+    members), audit.json and the figures into the output directory, as one
+    set: an interrupted audit leaves the previous audit's files as they were.
+    """
     import warnings
 
     from pptnc_proof.analysis.audit import audit
+    from pptnc_proof.cli.common import StageProgress, check_seed, print_written
     from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
+    check_seed(seed)
     resolved = resolve_scenario(scenario)
-    with warnings.catch_warnings():
+    stem = safe_stem(resolved.name)
+    out_dir = output_dir(out, "audit", stem)
+    with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # solver accuracy is reported in the fit status
-        result = audit(resolved, samples=samples, seed=seed, tol=tol)
-    if out is not None:
-        write_tables(result, out)
-        write_figures(result, out)
+        result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress)
+        progress("writing tables and figures")
+        with RunOutputs(out_dir, "audit", "audit") as run:
+            write_tables(result, run)
+            write_figures(result, run)
+            files = run.commit()
     if as_json:
-        typer.echo(json.dumps(result.to_json()))
+        typer.echo(json.dumps(dict(result.to_json(), files=files)))
     else:
         typer.echo(_summary(result))
+        print_written(files)
     if not result.holds or result.vacuous:
         if not as_json:
             typer.echo(f"claim fails: {result.first_failure}", err=True)
@@ -142,4 +154,10 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("audit")(audit_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "audit", audit_command, {
+        0: "every claim holds and the residual bound is not vacuous (finite and < pi rad on |e1|)",
+        1: "a claim fails or the bound is vacuous (the message names the first failing step)",
+        2: "bad input or an output directory that cannot be written", 3: "the nominal run diverges",
+        130: "interrupted (the previous audit's files are kept)"})

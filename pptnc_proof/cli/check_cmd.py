@@ -45,13 +45,15 @@ def render_table(report, console):
     from rich.markup import escape
     from rich.table import Table
 
+    from pptnc_proof.cli.common import print_table
+
     consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62), Λ1, Λ2 are the spec's reconstructions)"))
     consts.add_column("constant")
     consts.add_column("value", justify="right")
     for key in _SHOWN:
         if key in report.constants:
             consts.add_row(key, _number(report.constants[key]))
-    console.print(consts)
+    print_table(console, consts)
     table = Table(title="Conditions", show_lines=True, expand=True)
     table.add_column("condition", overflow="fold", ratio=1)
     table.add_column("finding and suggestion", overflow="fold", ratio=3)
@@ -60,7 +62,7 @@ def render_table(report, console):
         label = f"[{style}]{f.severity}[/{style}]\n[bold]{escape(f.code)}[/bold]\n{escape(f.parameter)}"
         finding = escape(f.message) + (f"\n[{style}]→[/{style}] {escape(f.suggestion)}" if f.suggestion else "")
         table.add_row(label, finding)
-    console.print(table)
+    print_table(console, table)
     verdict = "[green]valid[/green]" if report.valid else f"[red]{len(report.violations)} violation(s)[/red]"
     console.print(f"{verdict}  (tol {report.settings['tol']:g} rad, control period "
                   f"{report.settings['dt']:g} s, {report.settings['samples']} sampled poses)")
@@ -96,16 +98,14 @@ def check_command(
 
 
 def _print_human(report, proposal):
-    """Table, then the suggestion as TOML."""
-    from rich.console import Console
+    """Table, then the suggestion as TOML, printed plain (never wrapped, so it parses as printed)."""
+    from pptnc_proof.cli.common import make_console
 
-    console = Console()
-    render_table(report, console)
+    render_table(report, make_console())
     if proposal is not None:
-        console.print("\n# Suggested parameters (`pptnc check --suggest`):", markup=False)
-        console.print(proposal.toml, markup=False, highlight=False)
-        for note in proposal.notes:
-            console.print(f"# {note}", markup=False, highlight=False)
+        lines = ["", "# Suggested parameters (`pptnc check --suggest`):", proposal.toml.rstrip("\n")]
+        lines += [f"# {line}" for note in proposal.notes for line in str(note).splitlines()]
+        typer.echo("\n".join(lines))
 
 
 def register(app):
@@ -115,4 +115,7 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("check")(check_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "check", check_command, {0: "every hypothesis holds", 1: "at least one violation",
+                                                   2: "the file could not be read or validated"})

@@ -7,35 +7,27 @@ max |e| and RMS e after T_c, settling time to ``--tol``, IAE, max |τ|
 commanded, saturated fraction, the guaranteed settling bound where the
 controller's theory gives one, and with ``[[arm.events]]`` (the load change)
 the peak |e| after the change and the recovery time to ``--tol``. Writes
-``compare.csv``, ``compare.json`` and the figures (tracking, errors,
-end-effector path, torques, load change; PDF and PNG) into ``--out``
-(default ``pptnc-runs/<scenario>-compare``). ``--json`` prints the JSON
+``<run>.csv``, ``<run>.json`` and the figures ``<run>_<kind>.pdf/.png``
+(tracking, errors, end-effector path, torques, load change), with the run
+name ``<scenario>-<mode>``, into ``--out`` (default
+``pptnc-runs/compare/<scenario>``), renamed into place as one set. ``--json`` prints the JSON
 contract instead of the table.
 """
 
-import csv
 import json
-import re
 from pathlib import Path
 
 import typer
 
-__all__ = ["register", "compare_command", "DEFAULT_OUT", "write_outputs"]
+__all__ = ["register", "compare_command", "write_outputs"]
 
-#: Parent directory of the default output directory.
-DEFAULT_OUT = Path("pptnc-runs")
 _COLUMNS = ("controller", "joint", "max_abs_error_after_Tc", "rms_error_after_Tc", "settling_time", "iae",
             "max_abs_torque", "saturated_fraction", "peak_error_after_event", "recovery_time",
             "settling_bound", "diverged_at")
 
 
-def _stem(name):
-    """A file-name-safe version of a scenario name."""
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name) or "run"
-
-
-def write_outputs(comparison, document, arm, out_dir, figures=True):
-    """Write ``compare.csv``, ``compare.json`` and the figures into ``out_dir``.
+def write_outputs(comparison, document, arm, run, figures=True):
+    """Stage ``<run>.csv``, ``<run>.json`` and the figures in ``run`` and commit them as a set.
 
     Parameters
     ----------
@@ -44,42 +36,31 @@ def write_outputs(comparison, document, arm, out_dir, figures=True):
         The JSON contract (:func:`~pptnc_proof.analysis.compare.comparison_json`).
     arm : pptnc_proof.dynamics.arms.Arm
         The scenario's arm (end-effector path).
-    out_dir : pathlib.Path
-        Created if missing.
+    run : pptnc_proof.output.RunOutputs
+        The run's output set; its name prefixes every file.
     figures : bool
         Also write the figures (PDF and PNG).
 
     Returns
     -------
     list of str
-        The files written.
+        The files written (the manifest last).
     """
     from pptnc_proof.analysis.compare import comparison_rows
+    from pptnc_proof.output import csv_writer, figure_writer, safe_stem
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    csv_path, json_path = out_dir / "compare.csv", out_dir / "compare.json"
-    with csv_path.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=_COLUMNS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(comparison_rows(comparison))
-    files = [str(csv_path), str(json_path)]
+    rows = comparison_rows(comparison)
+    run.add(f"{run.run}.csv", csv_writer(_COLUMNS, [[row.get(key) for key in _COLUMNS] for row in rows]))
+    names = [run.directory / f"{run.run}.csv"]
     if figures:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         from pptnc_proof.presentation.compare_figures import comparison_figures
 
         for name, figure in comparison_figures(comparison, arm).items():
             for suffix in ("pdf", "png"):
-                path = out_dir / f"compare_{name}.{suffix}"
-                figure.savefig(path, dpi=150)
-                files.append(str(path))
-            plt.close(figure)
-    document = dict(document, files=files)
-    json_path.write_text(json.dumps(document, indent=2))
-    return files
+                names.append(run.add(f"{run.run}_{safe_stem(name)}.{suffix}", figure_writer(figure, suffix, dpi=150)))
+    files = [str(path) for path in names] + [str(run.directory / f"{run.run}.json"), str(run.manifest)]
+    run.add_text(f"{run.run}.json", json.dumps(dict(document, files=files), indent=2))
+    return run.commit()
 
 
 def _fmt(value, spec=".3g"):
@@ -89,18 +70,18 @@ def _fmt(value, spec=".3g"):
 
 def _print_table(comparison, document):
     """Human-readable output: one row per controller and joint."""
-    from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
     from pptnc_proof.analysis.compare import comparison_rows
+    from pptnc_proof.cli.common import make_console, print_table, print_written
 
-    console = Console(width=160) if not Console().is_terminal else Console()
+    console = make_console()
     event = comparison.event_time
     title = (f"{comparison.scenario}: {comparison.mode}, dt = {comparison.dt:g} s, "
              f"'after T_c' = t >= {comparison.Tc:g} s, tol = {comparison.tol:g} rad"
              + (f", load change at t = {event:g} s" if event is not None else ""))
-    table = Table(title=title)
+    table = Table(title=escape(title))
     columns = ["controller", "joint", "max|e| t>=Tc", "rms e t>=Tc", "settling", "IAE", "max|tau|",
                "saturated", "bound"]
     if event is not None:
@@ -114,8 +95,8 @@ def _print_table(comparison, document):
                  "-" if row["settling_bound"] is None else f"{row['settling_bound']:.3g} s"]
         if event is not None:
             cells[7:7] = [_fmt(row["peak_error_after_event"]), _fmt(row["recovery_time"], ".3f")]
-        table.add_row(*cells)
-    console.print(table)
+        table.add_row(*(escape(cell) for cell in cells))
+    print_table(console, table)
     for entry in document["controllers"]:
         if entry["diverged"] is not None:
             console.print(f"[bold red]{entry['name']} diverged:[/bold red] {escape(entry['diverged']['message'])}")
@@ -126,9 +107,7 @@ def _print_table(comparison, document):
                           f"Ki = {_gains(tuning['ki'])}, Kd = {_gains(tuning['kd'])}")
     console.print(escape("SOPSMC, SFSMC, ARBFNN, AFBTC, DAFC laws and gains are reconstructions [recon] "
                          "(see each module's docstring); bounds hold only under their papers' conditions."))
-    files = document.get("files", [])
-    if files:
-        console.print(f"wrote {len(files)} files to {Path(files[0]).parent}")
+    print_written(document.get("files", []), console)
 
 
 def _gains(values):
@@ -141,7 +120,7 @@ def compare_command(
                                         help="A bundled scenario (see `pptnc scenarios`) or a TOML file."),
     controllers: str = typer.Option("all", "--controllers",
                                     help="Comma-separated comparators: pid, arbfnn, afbtc, dafc, sopsmc, sfsmc."),
-    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/<scenario>-compare)."),
+    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/compare/<scenario>)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract instead of the table."),
     tol: float = typer.Option(0.01, "--tol", help="Tolerance on |e| (rad) for settling and recovery."),
     dt: float = typer.Option(None, "--dt", help="Step / control period in s (overrides [simulation] dt)."),
@@ -161,15 +140,20 @@ def compare_command(
         The command-line arguments and options (see ``pptnc compare --help``).
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
+    from pptnc_proof.cli.common import StageProgress
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
     names = resolve_controller_names(controllers)
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
-    comparison = run_comparison(scenario, names, tol=tol)
-    document = comparison_json(comparison)
-    out_dir = Path(out) if out is not None else DEFAULT_OUT / f"{_stem(scenario.name)}-compare"
-    document["files"] = write_outputs(comparison, document, build_plant(scenario)[0], out_dir, figures)
+    out_dir = output_dir(out, "compare", safe_stem(scenario.name))
+    with StageProgress(f"compare {scenario.name}", enabled=not as_json) as progress:
+        comparison = run_comparison(scenario, names, tol=tol, progress=progress)
+        document = comparison_json(comparison)
+        progress("writing tables and figures")
+        with RunOutputs(out_dir, f"{safe_stem(scenario.name)}-{scenario.simulation.mode}", "compare") as run:
+            document["files"] = write_outputs(comparison, document, build_plant(scenario)[0], run, figures)
     if as_json:
         typer.echo(json.dumps(document))
     else:
@@ -183,4 +167,9 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("compare")(compare_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "compare", compare_command, {
+        0: "every run completed or diverged (a divergence is reported in its row)",
+        2: "bad input (an unknown controller name names the nearest valid one) or an output directory that "
+           "cannot be written", 130: "interrupted (the previous comparison's files are kept)"})

@@ -41,8 +41,10 @@ def collect(samples=DEFAULT_SAMPLES, seed=0):
 
 def _print_table(entries):
     """Print the results as a rich table."""
-    from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
+
+    from pptnc_proof.cli.common import make_console, print_table
 
     table = Table(title="Lemmas of Sai, Xu & Zhang 2023 (Sect. 2.1) and elementary bounds",
                   show_lines=False)
@@ -50,9 +52,9 @@ def _print_table(entries):
         table.add_column(col, overflow="fold")
     for entry in entries:
         for ob in entry["obligations"]:
-            table.add_row(entry["name"], ob["id"], ob["method"],
-                          "[green]✓[/green]" if ob["ok"] else "[red]✗[/red]", ob["detail"])
-    Console().print(table)
+            table.add_row(escape(entry["name"]), escape(ob["id"]), escape(ob["method"]),
+                          "[green]✓[/green]" if ob["ok"] else "[red]✗[/red]", escape(ob["detail"]))
+    print_table(make_console(), table)
 
 
 def lemmas_command(
@@ -60,13 +62,12 @@ def lemmas_command(
     latex: bool = typer.Option(False, "--latex", help="Print each lemma's statement in LaTeX."),
     samples: int = typer.Option(DEFAULT_SAMPLES, "--samples", min=1,
                                 help="Samples of each sampled counterexample search."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the random counterexample searches."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the random counterexample searches (>= 0)."),
 ):
     """Verify Lemmas 1-5 and the proof's elementary bounds (symbolic, certified, sampled).
 
-    Exit code 0 if every obligation holds, 1 otherwise. ``--latex`` alone
-    prints the statements without verifying; with ``--json`` it adds a
-    ``"latex"`` field to each entry.
+    ``--latex`` alone prints the statements without verifying; with
+    ``--json`` it adds a ``"latex"`` field to each entry.
 
     Parameters
     ----------
@@ -85,6 +86,10 @@ def lemmas_command(
         With code 1 if any obligation fails.
     """
     from lemmas import ALL
+
+    from pptnc_proof.cli.common import check_seed
+
+    check_seed(seed)
 
     if latex and not as_json:  # statements only, no verification
         for lemma in ALL:
@@ -116,4 +121,7 @@ def register(app):
     app : typer.Typer
         The root application.
     """
-    app.command("lemmas")(lemmas_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "lemmas", lemmas_command, {0: "every obligation holds", 1: "an obligation fails",
+                                                     2: "bad option"})

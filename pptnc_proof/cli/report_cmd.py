@@ -19,17 +19,25 @@ __all__ = ["register", "report_command"]
 
 def report_command(
     scenario: str = typer.Argument(..., help="Bundled scenario name (e.g. paper-2dof) or path to a TOML file."),
-    out: Path = typer.Option(None, "--out", help="Output directory (default: report-<scenario>)."),
+    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/report/<scenario>)."),
     samples: int = typer.Option(50, "--samples", help="Monte Carlo initial states of each audit (0: none)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw (an integer >= 0)."),
     no_pdf: bool = typer.Option(False, "--no-pdf", help="Write the .tex and figures only."),
     timeout: float = typer.Option(300.0, "--timeout", help="Seconds allowed for latexmk."),
 ):
-    """Write the LaTeX/PDF report: provenance, parameters, hypotheses, constants, lemmas, simulation, audit."""
+    """Write the LaTeX/PDF report: provenance, parameters, hypotheses, constants, lemmas, simulation, audit.
+
+    Results are cached beside the report, keyed by the content of every input
+    (the parameter file, a URDF it names, the toolkit's sources, the options)
+    and verified before reuse; an unchanged report is rebuilt byte for byte.
+    """
     from pptnc_proof.errors import InputError
     from pptnc_proof.presentation.report import build_report
     from pptnc_proof.presentation.report.build import INSTALL_HINT
 
+    from pptnc_proof.cli.common import check_seed
+
+    check_seed(seed)
     if samples < 0:
         raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")
     if not timeout > 0:
@@ -40,8 +48,12 @@ def report_command(
 
     result = build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
                           progress=progress)
-    for variant, reused in zip(result.variants, result.reused):
-        state = "reused cached results" if reused else "computed"
+    for variant, status in zip(result.variants, result.cache_status):
+        if status == "reused":
+            state = (f"reused cached results (computed at revision {variant.provenance.git_revision or 'unknown'} "
+                     f"on {variant.provenance.date})")
+        else:
+            state = f"computed ({status})"
         typer.echo(f"{variant.scenario.name}: {state} (sha256 {variant.provenance.sha256[:12]}…)")
     typer.echo(f"wrote {result.tex}")
     if no_pdf:
@@ -63,4 +75,9 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("report")(report_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "report", report_command, {
+        0: "report written (and built, when TeX is there)", 1: "TeX is installed but the PDF build failed",
+        2: "bad input or an output directory that cannot be written",
+        130: "interrupted (completed figures and caches are kept, the previous PDF is unchanged)"})

@@ -18,15 +18,17 @@ def scenarios_command(as_json: bool = typer.Option(False, "--json", help="Print 
     if as_json:
         typer.echo(json.dumps([{"name": n, "description": d} for n, d in rows], ensure_ascii=False))
         return
-    from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
+
+    from pptnc_proof.cli.common import make_console, print_table
 
     table = Table(title="Bundled scenarios (use the name or a path to any TOML file)")
     table.add_column("name")
     table.add_column("description", overflow="fold")
     for name, description in rows:
-        table.add_row(name, description)
-    Console().print(table)
+        table.add_row(escape(name), escape(description))
+    print_table(make_console(), table)
 
 
 def register(app):
@@ -36,4 +38,6 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("scenarios")(scenarios_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "scenarios", scenarios_command, {0: "listed"})

@@ -1,25 +1,27 @@
 """``pptnc simulate``: run a scenario, write the record, the main signals and the figures.
 
-Writes into ``--out`` (default ``pptnc-runs/<scenario>``): ``<scenario>.npz``
-(every recorded signal and the run's metadata), ``<scenario>.csv`` (t and,
-per joint, q, q_d, e1, tau, tau_sat, sigma_hat, eta) and the figures of
-:mod:`pptnc_proof.presentation.figures` as PDF and PNG. Prints a table of per-joint
+Writes into ``--out`` (default ``pptnc-runs/simulate/<scenario>``), under
+the run name ``<scenario>-<mode>`` (:func:`run_name`, so a continuous and a
+digital run never overwrite each other): ``<run>.npz`` (every recorded
+signal and the run's metadata), ``<run>.csv`` (t and, per joint, q, q_d, e1,
+tau, tau_sat, sigma_hat, eta), the figures of
+:mod:`pptnc_proof.presentation.figures` as PDF and PNG, and
+``<run>.manifest.json``. The files are renamed into place as a set
+(:class:`pptnc_proof.output.RunOutputs`): an interrupted run leaves the
+previous run's files as they were. Prints a table of per-joint
 metrics (:mod:`pptnc_proof.dynamics.metrics`), or the JSON contract with ``--json``.
 A diverging run writes its partial record and exits 3 with one line naming
 the time and the joint.
 """
 
 import json
-import re
 import time
 from pathlib import Path
 
 import typer
 
-__all__ = ["register", "simulate_command", "summary", "warnings_for", "csv_table", "DEFAULT_OUT"]
+__all__ = ["register", "simulate_command", "summary", "warnings_for", "csv_table", "run_name"]
 
-#: Parent directory of the default output directory.
-DEFAULT_OUT = Path("pptnc-runs")
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
@@ -79,13 +81,42 @@ def warnings_for(scenario, record, joint_metrics, tol):
             messages.append(f"joint {i + 1} does not track: max |e1| after T_c = {error:.3g} rad "
                             f"(> 10 x tol = {10 * tol:g} rad)")
     if messages:
-        s = _loop_gain_factor(scenario)
-        if s is not None:
-            k1 = max(scenario.controller.k1)
-            messages.append(f"the loop gain s*k1 = {s * k1:.4g} (s = gamma/Tc = {s:.4g}) of the reconstructed "
-                            f"law (27) [recon] is far beyond what dt = {record.dt:g} s and tau_max allow; "
-                            "gains with the same alpha, beta, gamma exist (see paper-2dof-tuned)")
+        hint = _loop_gain_hint(scenario, record.dt)
+        if hint:
+            messages.append(hint)
     return messages
+
+
+def _loop_gain_hint(scenario, dt):
+    """A hint naming the sampled loop whose gain exceeds its stability limit, or None.
+
+    Uses the checker's sampled scalar loops (:func:`pptnc_proof.analysis.checker.loop_analysis`,
+    eqs. (26)-(27), (36)-(37) [recon]) at the run's control period: a loop
+    gain ``h·max u(x)/x`` of 2 or more cannot settle at that period. Nothing
+    is said when every loop gain is below the limit (the failure then has
+    another cause, e.g. the torque limits).
+    """
+    from dataclasses import replace
+
+    from pptnc_proof.analysis.checker import LOOP_GAIN_LIMIT, loop_analysis
+
+    s = _loop_gain_factor(scenario)
+    if s is None:
+        return None
+    try:
+        loops = loop_analysis(replace(scenario, simulation=replace(scenario.simulation, dt=dt)), s)
+    except (ArithmeticError, ValueError):
+        return None
+    worst = []
+    for label, gains in (("e1 (k1, c1, l1)", loops.gain_e1), ("s2 (k2, c2, l2)", loops.gain_s2)):
+        i = max(range(len(gains)), key=lambda j: gains[j])
+        if gains[i] >= LOOP_GAIN_LIMIT:
+            worst.append(f"the {label} loop of joint {i + 1} has gain {gains[i]:.3g}")
+    if not worst:
+        return None
+    return ("sampled at dt = " + f"{dt:g} s, " + "; ".join(worst) + f" (>= {LOOP_GAIN_LIMIT:g}, the stability "
+            f"limit of a sampled loop; s = gamma/Tc = {s:.4g}, law (26)-(27), (36)-(37) [recon]): lower the "
+            "gains or shorten dt (`pptnc check --suggest` proposes gains with the same alpha, beta, gamma)")
 
 
 def _loop_gain_factor(scenario):
@@ -124,35 +155,45 @@ def csv_table(record, b=0):
     return header, np.column_stack(columns)
 
 
-def _stem(name):
-    """A file-name-safe version of a scenario name."""
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name) or "run"
+def run_name(scenario):
+    """The name of a run's files: the scenario's safe stem and the integration mode.
+
+    A continuous-mode run and a digital run of the same scenario therefore
+    never overwrite each other's record.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    str
+        E.g. ``"paper-2dof-digital"``.
+    """
+    from pptnc_proof.output import safe_stem
+
+    return f"{safe_stem(scenario.name)}-{scenario.simulation.mode}"
 
 
-def _write_record(record, out_dir, stem):
-    """Write the ``.npz`` record and the CSV; return their paths."""
+def _stage_record(run, record, name):
+    """Stage the ``.npz`` record and the CSV of ``record`` in ``run`` (a RunOutputs)."""
     import numpy as np
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    npz, csv = out_dir / f"{stem}.npz", out_dir / f"{stem}.csv"
-    np.savez_compressed(npz, **record.arrays())
+    from pptnc_proof.output import npz_writer
+
+    run.add(f"{name}.npz", npz_writer(record.arrays()))
     header, rows = csv_table(record)
-    np.savetxt(csv, rows, delimiter=",", header=",".join(header), comments="", fmt="%.10g")
-    return [str(npz), str(csv)]
+    run.add(f"{name}.csv", lambda handle: np.savetxt(handle, rows, delimiter=",", header=",".join(header),
+                                                      comments="", fmt="%.10g"))
 
 
-def _write_figures(figures, out_dir, stem):
-    """Save every figure as PDF and PNG; return the paths."""
-    import matplotlib
+def _stage_figures(run, figures, name):
+    """Stage every figure as PDF and PNG in ``run``."""
+    from pptnc_proof.output import figure_writer, safe_stem
 
-    matplotlib.use("Agg")
-    paths = []
-    for name, figure in figures.items():
+    for kind, figure in figures.items():
         for suffix in ("pdf", "png"):
-            path = out_dir / f"{stem}_{name}.{suffix}"
-            figure.savefig(path, dpi=150)
-            paths.append(str(path))
-    return paths
+            run.add(f"{name}_{safe_stem(kind)}.{suffix}", figure_writer(figure, suffix, dpi=150))
 
 
 class _LazyProgress:
@@ -182,13 +223,15 @@ class _LazyProgress:
 
 def _print_table(result):
     """Human-readable output: a metrics table, warnings and files."""
-    from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
-    console = Console()
-    table = Table(title=f"{result['scenario']}: {result['mode']}, dt = {result['dt']:g} s, "
-                        f"duration {result['duration']:g} s, T_c = {result['Tc']:g} s, tol = {result['tol']:g} rad")
+    from pptnc_proof.cli.common import make_console, print_table, print_written
+
+    console = make_console()
+    table = Table(title=escape(f"{result['scenario']}: {result['mode']}, dt = {result['dt']:g} s, "
+                               f"duration {result['duration']:g} s, T_c = {result['Tc']:g} s, "
+                               f"tol = {result['tol']:g} rad"))
     for col in ("joint", "max|e1| t>=Tc", "rms e1 t>=Tc", "settling", "saturated", "max|tau| cmd",
                 "max|tau| applied", "IAE"):
         table.add_column(col, justify="right")
@@ -200,22 +243,22 @@ def _print_table(result):
         table.add_row(str(i + 1), fmt(m["max_abs_error_after_Tc"]), fmt(m["rms_error_after_Tc"]),
                       fmt(m["settling_time"], ".3f"), f"{100 * m['saturated_fraction']:.1f}%",
                       fmt(m["max_abs_torque"]), fmt(m["max_abs_applied_torque"]), fmt(m["iae"]))
-    console.print(table)
+    print_table(console, table)
     ee = result.get("end_effector")
     if ee is not None and ee["max_position_error"] is not None:
         console.print(f"end effector, t >= {ee['after']:g} s: max |position error| (x, y, z) = "
                       + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
                       "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
-                      + " deg")
+                      + " deg", markup=False)
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
-    console.print(f"wrote {len(result['files'])} files to {Path(result['files'][0]).parent}")
+    print_written(result["files"], console)
 
 
 def simulate_command(
     scenario_name: str = typer.Argument(..., metavar="SCENARIO|FILE",
                                         help="A bundled scenario (see `pptnc scenarios`) or a TOML file."),
-    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/<scenario>)."),
+    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/simulate/<scenario>)."),
     dt: float = typer.Option(None, "--dt", help="Step / control period in s (overrides [simulation] dt)."),
     duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
@@ -225,35 +268,39 @@ def simulate_command(
 ):
     """Simulate a scenario: write the record (.npz, .csv) and figures, print per-joint metrics.
 
-    Exit code 0 when the run completes (its warnings say what fails), 2 for
-    bad input, 3 when the simulation diverges (the partial record is written).
+    The files are named after the scenario and the mode (a continuous run
+    never overwrites a digital one) and renamed into place as one set.
     """
     from pptnc_proof.errors import DivergenceError, InputError
     from pptnc_proof.presentation.figures import simulation_figures
     from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
     if not (tol > 0):
         raise InputError(f"--tol must be > 0, got {tol}", code="out-of-range")
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
     arm, events = build_plant(scenario)
-    stem = _stem(scenario.name)
-    out_dir = Path(out) if out is not None else DEFAULT_OUT / stem
+    out_dir = output_dir(out, "simulate", safe_stem(scenario.name))
+    name = run_name(scenario)
     progress = None if (quiet or as_json) else _LazyProgress(f"simulating {scenario.name}")
-    try:
-        record = simulate(scenario, progress=progress)
-    except DivergenceError as error:
-        files = _write_record(error.partial, out_dir, stem)
-        raise DivergenceError(f"{error.message}; partial record in {files[0]}", error.time, error.joint,
-                              error.partial) from None
-    finally:
-        if progress is not None:
-            progress.close()
-    joint_metrics = metrics(record, tol)
-    ee_errors = end_effector_errors(record, arm) if arm.n > 2 else None
-    files = _write_record(record, out_dir, stem)
-    files += _write_figures(simulation_figures(record, arm, events, ee_errors), out_dir, stem)
+    with RunOutputs(out_dir, name, "simulate") as run:
+        try:
+            record = simulate(scenario, progress=progress)
+        except DivergenceError as error:
+            _stage_record(run, error.partial, name)
+            files = run.commit()
+            raise DivergenceError(f"{error.message}; partial record in {files[0]}", error.time, error.joint,
+                                  error.partial) from None
+        finally:
+            if progress is not None:
+                progress.close()
+        joint_metrics = metrics(record, tol)
+        ee_errors = end_effector_errors(record, arm) if arm.n > 2 else None
+        _stage_record(run, record, name)
+        _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
+        files = run.commit()
     result = summary(scenario, record, joint_metrics, ee_errors, files, tol)
     if as_json:
         typer.echo(json.dumps(result))
@@ -269,4 +316,10 @@ def register(app):
     app : typer.Typer
         The root application.
     """
-    app.command("simulate")(simulate_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "simulate", simulate_command, {
+        0: "the run completed (its warnings say what fails)",
+        2: "bad input or an output directory that cannot be written",
+        3: "the simulation diverged (the partial record is written)",
+        130: "interrupted (the previous run's files are kept)"})

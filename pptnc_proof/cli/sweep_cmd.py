@@ -9,11 +9,13 @@ tasks of ``--batch-size`` states run on a dask.distributed LocalCluster
 ``--no-audit``) one ``pptnc audit`` of the point's nominal run for the σ–δ
 fit and the residual bound on |e1| (Lemma 2 (7) with (62) [recon]).
 
-Writes to ``--out DIR``: ``points.parquet``/``.csv`` (one row per grid
+Writes to ``--out DIR`` (default ``pptnc-runs/sweep/<scenario>``), locked
+against a second sweep while it runs (``DIR/sweep.lock``): ``points.parquet``/``.csv`` (one row per grid
 point), ``samples.parquet``/``.csv`` (one row per initial state), with the
 provenance (version, file hash, seed, grid, conventions) in the Parquet
 metadata under ``pptnc``; ``fragments/`` (one Parquet file per finished task:
-re-running with the same ``--out`` recomputes only missing tasks); heatmaps
+re-running with the same ``--out`` recomputes only missing tasks and those
+whose fragment fails verification, saying which); heatmaps
 and line plots (PNG). Ctrl-C cancels the pending tasks, writes the
 tables of what finished and exits 130.
 
@@ -21,7 +23,7 @@ tables of what finished and exits 130.
 
     {"scenario", "out", "grid": [specs], "samples", "seed", "tol", "dt", "mode", "duration",
      "points": {"total", "simulated", "invalid", "incomplete"},
-     "tasks": {"total", "computed", "reused"}, "interrupted": bool,
+     "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason"}]}, "interrupted": bool,
      "files": [...], "plots_skipped": [...],
      "table": [{"point_id", "grid": {name: value}, "status", "valid", "hypotheses_hold", "codes",
                 "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
@@ -32,7 +34,8 @@ tables of what finished and exits 130.
                 "audit_empirical_residual_bound_e1", "empirical_residual_over_observed", ...}]}
 
 non-finite numbers as null (``never_settled`` counts the ``inf`` settling times).
-Exit codes: 0 done, 2 bad input (before anything runs), 130 interrupted.
+Exit codes: 0 done, 2 bad input (before anything runs) or a locked
+directory, 130 interrupted.
 """
 
 import json
@@ -45,6 +48,10 @@ __all__ = ["register", "sweep_command", "json_safe"]
 
 _HELP = ("Sweep a parameter grid × initial states on Dask (LocalCluster or --scheduler); write points/samples "
          "tables (Parquet + CSV, provenance in the metadata) and heatmaps. Re-running with the same --out resumes.")
+
+_EXITS = {0: "done (fragments that failed verification were recomputed, and the output says which)",
+          2: "bad input, or the output directory is in use by another sweep (the lock names its pid and host)",
+          130: "interrupted (finished tasks are kept as fragments; the tables show what finished)"}
 
 #: Columns of the human table: points-table key -> header.
 _SHOWN = {"status": "status", "guaranteed_over_Tc": "guar./Tc", "settling_over_Tc": "settle/Tc",
@@ -80,10 +87,10 @@ def sweep_command(
                                    "(repeat for more axes). Names: controller keys, tau_max (factor), dt, mode, "
                                    "substeps."),
     samples: int = typer.Option(8, "--samples", help="Initial states per grid point."),
-    seed: int = typer.Option(0, "--seed", help="Root seed of the initial states."),
+    seed: int = typer.Option(0, "--seed", help="Root seed of the initial states (an integer >= 0)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler."),
     workers: int = typer.Option(2, "--workers", help="Worker processes of the LocalCluster."),
-    out: Path = typer.Option(None, "--out", help="Output directory (default sweep-<scenario>)."),
+    out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/sweep/<scenario>)."),
     include_invalid: bool = typer.Option(False, "--include-invalid",
                                          help="Also simulate points whose theorem hypotheses fail."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract; no progress bar."),
@@ -125,24 +132,30 @@ def sweep_command(
     audit : bool
         One audit task per simulated point (its σ, δ and residual bound).
     """
-    from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.analysis.sweep.campaign import CampaignSpec, plan_campaign
+    from pptnc_proof.analysis.sweep.campaign import CampaignSpec, check_scheduler_address, plan_campaign
+    from pptnc_proof.cli.common import check_seed
     from pptnc_proof.analysis.sweep.grid import parse_grid
     from pptnc_proof.analysis.sweep.store import FragmentStore
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.output import output_dir, safe_stem
 
+    check_seed(seed)
+    if scheduler:
+        check_scheduler_address(scheduler)
     loaded = resolve_scenario(scenario)
     if duration is not None:
         loaded = loaded.with_simulation(duration=duration)
     spec = CampaignSpec(scenario=loaded, axes=parse_grid(grid), samples=samples, seed=seed,
                         batch_size=batch_size, tol=tol, include_invalid=include_invalid, audit=audit)
-    plan = plan_campaign(spec)
-    store = FragmentStore(out if out is not None else Path(f"sweep-{loaded.name}"))
-    outcome = _run(plan, store, scheduler, workers, as_json)
-    files, skipped, points = _write_outputs(plan, store, outcome, plots)
+    plan = plan_campaign(spec)  # every input validated before anything is written
+    store = FragmentStore(output_dir(out, "sweep", safe_stem(loaded.name)))
+    with store.lock():
+        outcome = _run(plan, store, scheduler, workers, as_json)
+        files, skipped, points = _write_outputs(plan, store, outcome, plots)
     if as_json:
         typer.echo(json.dumps(json_safe(_summary(plan, store, outcome, files, skipped, points)), ensure_ascii=False))
     else:
-        _print_human(plan, outcome, files, points)
+        _print_human(plan, store, outcome, files, points)
     if outcome.interrupted:
         raise typer.Exit(130)
 
@@ -193,6 +206,7 @@ def _write_outputs(plan, store, outcome, plots):
     """Points/samples tables (Parquet + CSV with provenance) and the figures."""
     from pptnc_proof.analysis.sweep.campaign import gather_tables, provenance
     from pptnc_proof.analysis.sweep.store import columns_to_table, write_table
+    from pptnc_proof.output import atomic_write, figure_writer, safe_stem
 
     points, samples = gather_tables(plan, store)
     meta = provenance(plan, outcome)
@@ -205,8 +219,7 @@ def _write_outputs(plan, store, outcome, plots):
 
         figures, skipped = sweep_figures(points, [axis.name for axis in plan.spec.axes])
         for stem, figure in figures.items():
-            path = store.out_dir / f"{stem}.png"
-            figure.savefig(path, dpi=100)
+            path = atomic_write(store.out_dir / f"{safe_stem(stem)}.png", figure_writer(figure, "png", dpi=100))
             files.append(str(path))
     return files, skipped, points
 
@@ -233,19 +246,21 @@ def _summary(plan, store, outcome, files, skipped, points):
         "tol": plan.spec.tol, "dt": simulation.dt, "mode": simulation.mode, "duration": simulation.duration,
         "points": {"total": len(status), "simulated": status.count("simulated"),
                    "invalid": status.count("invalid"), "incomplete": status.count("incomplete")},
-        "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused},
+        "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused,
+                  "rejected": [{"fragment": name, "reason": reason} for name, reason in sorted(store.rejected.items())]},
         "interrupted": outcome.interrupted, "files": files, "plots_skipped": skipped,
         "table": _rows(plan, points),
     }
 
 
-def _print_human(plan, outcome, files, points):
+def _print_human(plan, store, outcome, files, points):
     """A rich table of the grid points, their violations, and where the files went."""
-    from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
-    console = Console()
+    from pptnc_proof.cli.common import make_console, print_table, print_written
+
+    console = make_console()
     names = [axis.name for axis in plan.spec.axes]
     table = Table(title=escape(f"pptnc sweep {plan.spec.scenario.name}: {plan.spec.samples} states/point, "
                                f"tol {plan.spec.tol:g} rad, dt {plan.spec.scenario.simulation.dt:g} s"))
@@ -255,16 +270,17 @@ def _print_human(plan, outcome, files, points):
     for row in rows:
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
                       *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
-    console.print(table)
+    print_table(console, table)
     console.print(escape("guar. = T_c·γ_required/γ (28), (62) [recon]; settle = max settling time over the "
                          "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
     for row in rows:
         if row["codes"]:
             console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
+    for name, reason in sorted(store.rejected.items()):
+        console.print(f"fragment {name} not reused: {reason}; its task was computed again", markup=False)
     state = "[red]interrupted[/red]" if outcome.interrupted else "done"
     console.print(f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of {outcome.total}")
-    for path in files:
-        console.print(escape(path), highlight=False, soft_wrap=True)
+    print_written(files, console)
 
 
 def _cell(value):
@@ -285,4 +301,6 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("sweep", help=_HELP)(sweep_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "sweep", sweep_command, _EXITS, text=_HELP)

@@ -52,9 +52,11 @@ __all__ = [
     "CampaignOutcome",
     "CONVENTIONS",
     "plan_campaign",
+    "check_scheduler_address",
     "local_client",
     "run_campaign",
     "gather_tables",
+    "task_parameters",
     "provenance",
 ]
 
@@ -200,6 +202,37 @@ def plan_campaign(spec):
                         fingerprint=scenario_fingerprint(spec.scenario), audits=tuple(audits))
 
 
+def check_scheduler_address(address):
+    """Raise an InputError unless ``address`` looks like a Dask scheduler address (``tcp://host:port``).
+
+    Checked before a client is made, so a malformed address is one line
+    (exit 2), not a connection attempt that times out.
+
+    Parameters
+    ----------
+    address : str
+
+    Raises
+    ------
+    InputError
+        Unknown scheme, or a network scheme without host and port.
+    """
+    from distributed.comm.addressing import parse_address, parse_host_port
+    from distributed.comm.registry import backends
+
+    try:
+        scheme, location = parse_address(str(address), strict=False)
+        if scheme not in backends:
+            raise ValueError(f"unknown scheme {scheme!r} (known: {', '.join(sorted(backends))})")
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            host, port = parse_host_port(location)
+            if not host or not port:
+                raise ValueError("expected host:port")
+    except ValueError as error:
+        raise InputError(f"--scheduler {address!r}: not a scheduler address like tcp://host:8786 ({error})",
+                         code="scheduler") from None
+
+
 @contextlib.contextmanager
 def local_client(scheduler=None, workers=2):
     """A ``dask.distributed`` client: to ``scheduler`` if given, else a new LocalCluster.
@@ -227,9 +260,10 @@ def local_client(scheduler=None, workers=2):
     from distributed import Client, LocalCluster
 
     if scheduler:
+        check_scheduler_address(scheduler)
         try:
             client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as error:
+        except (OSError, TimeoutError, ValueError) as error:
             raise InputError(f"--scheduler {scheduler}: cannot connect ({error})", code="scheduler") from None
         with client:
             yield client
@@ -301,12 +335,13 @@ def run_campaign(plan, client, store, on_progress=None):
     run = uuid.uuid4().hex[:8]                      # fresh Dask keys: a cancelled run may still release its own
     futures = [client.submit(function, scenario, task, key=f"pptnc-{kind}-{task.key}-{run}")
                for kind, task, function in missing]
-    by_key = {future.key: (kind, task.key) for future, (kind, task, _) in zip(futures, missing)}
+    by_key = {future.key: (kind, task) for future, (kind, task, _) in zip(futures, missing)}
     computed = 0
     try:
         for future in as_completed(futures):
             columns = _result(future, client, futures)
-            store.save(*by_key[future.key], columns)
+            kind, task = by_key[future.key]
+            store.save(kind, task.key, columns, parameters=task_parameters(task))
             future.release()
             computed += 1
             _notify(on_progress, CampaignProgress(reused + computed, total, computed, reused))
@@ -314,6 +349,26 @@ def run_campaign(plan, client, store, on_progress=None):
         client.cancel(futures)
         return CampaignOutcome(total=total, computed=computed, reused=reused, interrupted=True)
     return CampaignOutcome(total=total, computed=computed, reused=reused)
+
+
+def task_parameters(task):
+    """A task's inputs as a JSON-ready dict (stored in its fragment's metadata).
+
+    Parameters
+    ----------
+    task : pptnc_proof.analysis.sweep.tasks.SweepTask or pptnc_proof.analysis.sweep.tasks.AuditTask
+
+    Returns
+    -------
+    dict
+    """
+    import dataclasses
+
+    out = {}
+    for item in dataclasses.fields(task):
+        value = getattr(task, item.name)
+        out[item.name] = dict(value) if item.name == "point" else value
+    return out
 
 
 def gather_tables(plan, store):

@@ -8,39 +8,52 @@ Layout of ``--out DIR``::
     DIR/samples.parquet, DIR/samples.csv  one row per (grid point, initial state)
     DIR/*.png, DIR/*.pdf                  the plots
 
+    DIR/sweep.lock                        held while a sweep runs (pid, host)
+
 Each fragment's name is the hash of every input of its task
 (:class:`pptnc_proof.analysis.sweep.tasks.SweepTask` ``key``), so a re-run with the
 same ``--out`` skips the tasks whose fragment exists, and a run whose inputs
 changed (another scenario, seed, tolerance, sample count) cannot pick up stale
-results. Fragments are written to a temporary name and renamed, so an
-interrupted write never leaves a truncated fragment. The provenance (version,
-file hash, seed, grid, conventions) is stored in the Parquet schema metadata
-under the key ``pptnc``.
+results. A fragment is not trusted for its name: it carries its task key,
+parameters, the code fingerprint and the SHA-256 of its content, and
+:class:`FragmentStore` reuses it only when all of them check out (a
+truncated, empty, foreign or edited fragment is recomputed, and the store
+says which and why). Fragments are written through :mod:`pptnc_proof.output`
+(temporary name, fsync, rename), so an interrupted write never leaves a
+truncated fragment. The provenance of the final tables (version, file hash,
+seed, grid, conventions) is stored in their Parquet schema metadata under
+the key ``pptnc``. A :class:`DirectoryLock` keeps two sweeps out of one directory.
 
-This is the one module of :mod:`pptnc_proof.analysis.sweep` that touches files: the
-campaign's resume contract (issue 8) needs its fragments written as tasks
-finish, not only by the CLI at the end.
+The campaign's resume contract needs fragments written as tasks finish, not
+only by the CLI at the end, so the campaign saves them through this module.
 """
 
+import hashlib
 import json
 import os
 from pathlib import Path
 
 import numpy as np
 
-from pptnc_proof.errors import InputError
+from pptnc_proof import __version__
+from pptnc_proof.output import OutputError, atomic_write, check_writable, parquet_writer, source_fingerprint
 
 __all__ = [
     "PROVENANCE_KEY",
+    "FRAGMENT_KEY",
     "FragmentStore",
+    "DirectoryLock",
     "columns_to_table",
     "table_to_columns",
+    "content_digest",
     "write_table",
     "read_provenance",
 ]
 
 #: Key of the provenance JSON in the Parquet schema metadata.
 PROVENANCE_KEY = b"pptnc"
+#: Key of a fragment's own metadata (kind, task key, parameters, code fingerprint, content SHA-256).
+FRAGMENT_KEY = b"pptnc-fragment"
 
 
 def columns_to_table(columns, provenance=None):
@@ -81,7 +94,7 @@ def table_to_columns(table):
 
 
 def write_table(table, path_stem):
-    """Write a table as ``<stem>.parquet`` and ``<stem>.csv``.
+    """Write a table as ``<stem>.parquet`` and ``<stem>.csv`` (each atomically).
 
     Parameters
     ----------
@@ -94,14 +107,22 @@ def write_table(table, path_stem):
     list of str
         The two files written.
     """
-    import pyarrow.csv as pacsv
-    import pyarrow.parquet as pq
-
     stem = Path(path_stem)
     parquet, csv = stem.with_suffix(".parquet"), stem.with_suffix(".csv")
-    _atomic(parquet, lambda tmp: pq.write_table(table, tmp))
-    _atomic(csv, lambda tmp: pacsv.write_csv(table, tmp))
+    atomic_write(parquet, parquet_writer(table))
+    atomic_write(csv, _csv_writer(table))
     return [str(parquet), str(csv)]
+
+
+def _csv_writer(table):
+    """A writer of a pyarrow table as CSV."""
+    def write(handle):
+        """Write the table into ``handle``."""
+        import pyarrow.csv as pacsv
+
+        pacsv.write_csv(table, handle)
+
+    return write
 
 
 def read_provenance(path):
@@ -123,29 +144,60 @@ def read_provenance(path):
     return json.loads(raw) if raw else {}
 
 
+def content_digest(table):
+    """SHA-256 of a table's column names, types and values (not its metadata).
+
+    Parameters
+    ----------
+    table : pyarrow.Table
+
+    Returns
+    -------
+    str
+    """
+    digest = hashlib.sha256()
+    for name in table.column_names:
+        column = table.column(name)
+        digest.update(json.dumps([name, str(column.type)]).encode())
+        digest.update(json.dumps(column.to_pylist(), default=repr).encode())
+    return digest.hexdigest()
+
+
 class FragmentStore:
-    """Result fragments of a sweep under ``DIR/fragments``, keyed by task hash.
+    """Result fragments of a sweep under ``DIR/fragments``, keyed by task hash, verified on reuse.
+
+    Every fragment carries, in its Parquet metadata under
+    :data:`FRAGMENT_KEY`, its kind, its task key, the task's parameters, the
+    toolkit's code fingerprint (:func:`pptnc_proof.output.source_fingerprint`)
+    and the SHA-256 of its columns (:func:`content_digest`). A fragment is
+    reused only when it can be read and all of these match; otherwise it is
+    counted in :attr:`rejected` with the reason, and its task is computed
+    again (its file is replaced when the new result is saved).
 
     Parameters
     ----------
     out_dir : str or pathlib.Path
         The sweep's ``--out`` directory (created when missing).
+    fingerprint : str, optional
+        Code fingerprint to require (default: this toolkit's).
+
+    Attributes
+    ----------
+    rejected : dict of str to str
+        File name -> why the fragment was not reused.
 
     Raises
     ------
-    InputError
-        If ``out_dir`` exists and is not a directory, or cannot be created.
+    pptnc_proof.output.OutputError
+        If ``out_dir`` exists and is not a directory, or cannot be written.
     """
 
-    def __init__(self, out_dir):
-        self.out_dir = Path(out_dir)
-        self.fragments = self.out_dir / "fragments"
-        if self.out_dir.exists() and not self.out_dir.is_dir():
-            raise InputError(f"--out {self.out_dir}: exists and is not a directory", code="bad-out")
-        try:
-            self.fragments.mkdir(parents=True, exist_ok=True)
-        except OSError as error:
-            raise InputError(f"--out {self.out_dir}: cannot create ({error.strerror})", code="bad-out") from None
+    def __init__(self, out_dir, fingerprint=None):
+        self.out_dir = check_writable(Path(out_dir))
+        self.fragments = check_writable(self.out_dir / "fragments")
+        self.fingerprint = fingerprint or source_fingerprint()
+        self.rejected = {}
+        self._verified = {}
 
     def path(self, kind, key):
         """The fragment file of a task.
@@ -153,7 +205,7 @@ class FragmentStore:
         Parameters
         ----------
         kind : str
-            ``"check"`` or ``"simulate"``.
+            ``"check"``, ``"simulate"`` or ``"audit"``.
         key : str
             The task's hash.
 
@@ -163,8 +215,43 @@ class FragmentStore:
         """
         return self.fragments / f"{kind}-{key}.parquet"
 
+    def _read(self, kind, key):
+        """The verified columns of a fragment, or None (recording why in :attr:`rejected`)."""
+        import pyarrow.parquet as pq
+
+        path = self.path(kind, key)
+        if not path.exists():
+            return None
+        try:
+            table = pq.read_table(path)
+            meta = json.loads((table.schema.metadata or {})[FRAGMENT_KEY])
+        except KeyError:
+            return self._reject(path, "carries no fragment metadata (not written by this version)")
+        except Exception as error:  # noqa: BLE001 -- pyarrow raises several types for damaged files
+            return self._reject(path, f"unreadable ({type(error).__name__}: {str(error)[:80]})")
+        if not isinstance(meta, dict):
+            return self._reject(path, "damaged metadata")
+        if meta.get("kind") != kind or meta.get("key") != key:
+            return self._reject(path, f"belongs to another task ({meta.get('kind')}-{str(meta.get('key'))[:12]})")
+        if meta.get("code") != self.fingerprint:
+            return self._reject(path, "computed by other code (code fingerprint differs)")
+        if meta.get("content_sha256") != content_digest(table):
+            return self._reject(path, "content does not match its SHA-256 (edited or corrupted)")
+        return table_to_columns(table.replace_schema_metadata(None))
+
+    def _reject(self, path, reason):
+        """Record a fragment that is not reused."""
+        self.rejected[path.name] = reason
+        return None
+
+    def _lookup(self, kind, key):
+        """Verified columns, read once per run."""
+        if (kind, key) not in self._verified:
+            self._verified[(kind, key)] = self._read(kind, key)
+        return self._verified[(kind, key)]
+
     def has(self, kind, key):
-        """Whether the task's fragment exists (the task is finished).
+        """Whether the task's fragment exists and passes verification.
 
         Parameters
         ----------
@@ -175,24 +262,29 @@ class FragmentStore:
         -------
         bool
         """
-        return self.path(kind, key).exists()
+        return self._lookup(kind, key) is not None
 
-    def save(self, kind, key, columns):
-        """Write a task's result columns as its fragment (atomically).
+    def save(self, kind, key, columns, parameters=None):
+        """Write a task's result columns as its fragment (atomically), with its metadata.
 
         Parameters
         ----------
         kind : str
         key : str
         columns : dict of array_like
+        parameters : dict, optional
+            The task's inputs (JSON-serialisable), stored for reference.
         """
-        import pyarrow.parquet as pq
-
         table = columns_to_table(columns)
-        _atomic(self.path(kind, key), lambda tmp: pq.write_table(table, tmp))
+        meta = {"kind": kind, "key": key, "parameters": parameters or {}, "code": self.fingerprint,
+                "version": __version__, "content_sha256": content_digest(table)}
+        table = table.replace_schema_metadata({FRAGMENT_KEY: json.dumps(meta, default=str)})
+        atomic_write(self.path(kind, key), parquet_writer(table))
+        self.rejected.pop(self.path(kind, key).name, None)
+        self._verified[(kind, key)] = table_to_columns(table.replace_schema_metadata(None))
 
     def load(self, kind, key):
-        """A task's result columns.
+        """A task's verified result columns.
 
         Parameters
         ----------
@@ -202,10 +294,140 @@ class FragmentStore:
         Returns
         -------
         dict of numpy.ndarray
-        """
-        import pyarrow.parquet as pq
 
-        return table_to_columns(pq.read_table(self.path(kind, key)))
+        Raises
+        ------
+        KeyError
+            The fragment is missing or failed verification (check :meth:`has` first).
+        """
+        columns = self._lookup(kind, key)
+        if columns is None:
+            raise KeyError(f"{kind}-{key}")
+        return dict(columns)
+
+    def lock(self, command="pptnc sweep"):
+        """A lock on the output directory for the duration of a run.
+
+        Parameters
+        ----------
+        command : str, optional
+            Recorded in the lock file.
+
+        Returns
+        -------
+        DirectoryLock
+        """
+        return DirectoryLock(self.out_dir, command)
+
+
+class DirectoryLock:
+    """An exclusive lock on a sweep's output directory: ``DIR/sweep.lock``.
+
+    Taken with ``O_CREAT | O_EXCL`` (atomic on local file systems); the file
+    holds the holder's pid, host name, start time and command. A lock left by
+    a process that no longer runs on this host is stale: it is removed and
+    :attr:`stale` says whose it was. A live holder, or one on another host
+    (whose liveness cannot be checked), makes :meth:`acquire` raise an
+    :class:`~pptnc_proof.output.OutputError` naming it (exit 2).
+
+    Parameters
+    ----------
+    directory : pathlib.Path
+    command : str
+        What holds the lock (recorded for others to see).
+    """
+
+    def __init__(self, directory, command="pptnc sweep"):
+        self.path = Path(directory) / "sweep.lock"
+        self.command = command
+        self.stale = None
+        self._held = False
+
+    def _holder(self):
+        """The lock file's content, or None when unreadable."""
+        try:
+            data = json.loads(self.path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return data if isinstance(data, dict) else None
+
+    def acquire(self):
+        """Take the lock.
+
+        Returns
+        -------
+        DirectoryLock
+
+        Raises
+        ------
+        pptnc_proof.output.OutputError
+            Another live sweep holds it (or one on another host).
+        """
+        import datetime
+        import socket
+
+        record = {"pid": os.getpid(), "host": socket.gethostname(), "command": self.command,
+                  "started": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+        for _ in range(3):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                holder = self._holder()
+                if holder is not None and not self._is_stale(holder):
+                    raise OutputError(
+                        f"{self.path.parent} is in use by another sweep (pid {holder.get('pid')} on host "
+                        f"{holder.get('host')}, started {holder.get('started')}); wait for it, or use another "
+                        f"--out; if no such process runs, delete {self.path}", code="locked") from None
+                self.stale = holder or {"pid": None, "host": None}
+                self.path.unlink(missing_ok=True)
+                continue
+            except OSError as error:
+                raise OutputError(f"cannot lock {self.path.parent} ({error.strerror})", code="bad-out") from None
+            with os.fdopen(fd, "w", encoding="utf-8") as handle:
+                json.dump(record, handle)
+            self._held = True
+            return self
+        raise OutputError(f"cannot lock {self.path.parent}: the lock file keeps reappearing", code="locked")
+
+    @staticmethod
+    def _is_stale(holder):
+        """A holder on this host whose process no longer runs (an unreadable lock is stale too)."""
+        import socket
+
+        pid = holder.get("pid")
+        if holder.get("host") != socket.gethostname():
+            return False
+        if not isinstance(pid, int) or pid <= 0:
+            return True
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        except PermissionError:
+            return False
+        return False
+
+    def release(self):
+        """Remove the lock file (only if this object holds it)."""
+        if self._held:
+            holder = self._holder()
+            if holder is None or holder.get("pid") == os.getpid():
+                self.path.unlink(missing_ok=True)
+            self._held = False
+
+    def __enter__(self):
+        """Acquire the lock.
+
+        Returns
+        -------
+        DirectoryLock
+        """
+        return self.acquire()
+
+    def __exit__(self, kind, value, traceback):
+        """Release the lock."""
+        self.release()
+        return False
 
 
 def _plain(values):
@@ -213,11 +435,3 @@ def _plain(values):
     if isinstance(values, np.ndarray):
         return values.tolist()
     return [value.item() if isinstance(value, np.generic) else value for value in values]
-
-
-def _atomic(path, write):
-    """Call ``write(tmp)`` then rename ``tmp`` to ``path``."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    write(str(tmp))
-    os.replace(tmp, path)

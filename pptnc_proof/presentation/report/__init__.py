@@ -6,11 +6,12 @@ Pipeline of :func:`build_report`:
    file: the flagship ``paper-2dof`` report shows the published and the
    tuned gains side by side);
 2. for each variant, run — or reuse from the output directory's cache,
-   keyed by the file's SHA-256 and the options — the checker, the
+   keyed by the content of every input and verified on reuse
+   (:mod:`pptnc_proof.presentation.report.cache`) — the checker, the
    certified constants, the nominal simulation, the audit (the same
    computation as ``pptnc audit --json`` with the same samples and seed) and,
    when the checker finds a violation, ``pptnc check --suggest``
-   (:mod:`pptnc_proof.presentation.report.collect`, :mod:`pptnc_proof.presentation.report.output`);
+   (:mod:`pptnc_proof.presentation.report.collect`, :mod:`pptnc_proof.presentation.report.cache`);
 3. discharge the lemma obligations and take the theorem's formulas from its
    sympy objects (:mod:`pptnc_proof.presentation.report.formulas`);
 4. render ``report.tex.j2`` with every user string escaped
@@ -19,15 +20,19 @@ Pipeline of :func:`build_report`:
 5. compile with latexmk, safely, when TeX is installed
    (:mod:`pptnc_proof.presentation.report.build`).
 
-Files: ``DIR/<stem>.tex``, ``DIR/<stem>.pdf``, the figures
-``DIR/<stem>-<kind>.pdf`` and the cache ``DIR/<stem>.results.json`` per
-variant, where ``<stem>`` is the scenario name reduced to ``[A-Za-z0-9._-]``.
+Files (default ``DIR = pptnc-runs/report/<stem>``): ``DIR/<stem>.tex``,
+``DIR/<stem>.pdf``, the figures ``DIR/<stem>-<kind>.pdf`` and the cache
+``DIR/<stem>.results.json`` per variant, where ``<stem>`` is the scenario
+name reduced by :func:`pptnc_proof.output.safe_stem`. Every file is written
+atomically; the PDF is built in a scratch folder and renamed into place only
+when complete, with ``SOURCE_DATE_EPOCH`` set to the date of the newest
+results, so an unchanged report is rebuilt byte for byte.
 """
 
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "ReportResult", "companions", "report_variants", "render_report", "build_report"]
+__all__ = ["MAX_DESCRIPTION", "DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "ReportResult", "companions", "report_variants", "render_report", "build_report"]
 
 #: Default Monte Carlo initial states of a report's audits.
 DEFAULT_SAMPLES = 50
@@ -50,7 +55,11 @@ class ReportResult:
     variants : tuple of VariantResult
         The columns of the report.
     reused : tuple of bool
-        Per variant, whether the cached results were reused.
+        Per variant, whether the verified cached results were reused.
+    cache_status : tuple of str
+        Per variant, ``"reused"``, or why the results were computed
+        (``"no cache"``, ``"other inputs"``, ``"results edited or corrupted"``,
+        ``"figure missing or changed"``, ...).
     """
 
     tex: Path
@@ -58,6 +67,7 @@ class ReportResult:
     build: object
     variants: tuple
     reused: tuple
+    cache_status: tuple = ()
 
 
 def companions(scenario):
@@ -89,28 +99,32 @@ def _main_label(scenario, has_companion):
 
 
 def _variant(label, scenario, out_dir, samples, seed):
-    """Compute (or reuse) one variant and save its figures; returns (VariantResult, reused)."""
-    from pptnc_proof.presentation.report import output
+    """Compute (or reuse) one variant and save its figures; returns (VariantResult, reuse status).
+
+    The status is :func:`pptnc_proof.presentation.report.cache.cache_status`'s
+    reason (``"reused"`` when the cached results were verified and reused).
+    """
+    from pptnc_proof.output import safe_stem
+    from pptnc_proof.presentation.report import cache
     from pptnc_proof.presentation.report.collect import compute_variant
     from pptnc_proof.presentation.report.provenance import Provenance, collect_provenance
     from pptnc_proof.presentation.report.results import VariantResult
 
-    stem = output.safe_stem(scenario.name)
-    cache = out_dir / f"{stem}.results.json"
-    key = output.cache_key(scenario, samples, seed)
-    data = output.load_cached(cache, key) if scenario.sha256 else None
-    reused = data is not None
+    stem = safe_stem(scenario.name)
+    path = out_dir / f"{stem}.results.json"
+    key = cache.cache_key(scenario, samples, seed)
+    data, status = cache.cache_status(path, key) if scenario.sha256 else (None, "not read from a file")
     if data is None:
         computed = compute_variant(scenario, samples, seed)
-        figures = output.save_figures(computed.figures, out_dir, stem)
+        figures = cache.save_figures(computed.figures, out_dir, stem)
         provenance = collect_provenance(scenario, seed, samples)
         data = {**computed.results, "figures": figures, "provenance": provenance.as_dict()}
-        output.store_cached(cache, key, data)
+        cache.store_cached(path, key, data)
     variant = VariantResult(label=label, scenario=scenario, provenance=Provenance(**data["provenance"]),
                             check=data["check"], certified=data["certified"], audit=data["audit"],
                             metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
-                            failure=data["failure"])
-    return variant, reused
+                            failure=data["failure"], reused=status == "reused")
+    return variant, status
 
 
 def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress=None):
@@ -128,8 +142,9 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
 
     Returns
     -------
-    tuple (list of VariantResult, list of bool)
-        Variants and, per variant, whether the cache was reused.
+    tuple (list of VariantResult, list of str)
+        Variants and, per variant, the cache status (``"reused"``, or why
+        the results were computed: ``"no cache"``, ``"other inputs"``, ...).
     """
     extra = companions(scenario)
     pairs = [(_main_label(scenario, bool(extra)), scenario)] + extra
@@ -143,11 +158,23 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
     return variants, reused
 
 
+#: Longest description printed in a report (characters); longer ones are cut, saying so.
+MAX_DESCRIPTION = 2000
+
+
+def _shortened(text):
+    """A description cut to :data:`MAX_DESCRIPTION` characters, saying how long it was."""
+    text = " ".join(str(text).split())
+    if len(text) <= MAX_DESCRIPTION:
+        return text
+    return f"{text[:MAX_DESCRIPTION]}... (description shortened: {len(text)} characters)"
+
+
 def _intro(variants):
     """The opening paragraph (descriptions are user text: escaped)."""
     from pptnc_proof.presentation.report.latex import LatexSafe, escape_latex
 
-    described = "; ".join(f"{v.label}: {v.scenario.description or v.scenario.name}" for v in variants)
+    described = "; ".join(f"{v.label}: {_shortened(v.scenario.description or v.scenario.name)}" for v in variants)
     return LatexSafe(
         r"This report checks the stability claims of the adaptive practical predefined-time neural controller "
         r"(PPTNC) of Sai, Xu \& Zhang, \emph{Neural Computing and Applications} 35:20423--20440 (2023), for "
@@ -199,7 +226,7 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
     target : str or pathlib.Path or pptnc_proof.input.params.Scenario
         A bundled scenario name, a TOML file, or a loaded scenario.
     out_dir : str or pathlib.Path, optional
-        Output directory (created); default ``report-<stem>`` in the current directory.
+        Output directory (created); default ``pptnc-runs/report/<stem>`` in the current directory.
     samples : int, optional
         Monte Carlo initial states of each audit.
     seed : int, optional
@@ -217,27 +244,28 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
     """
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.params import Scenario
-    from pptnc_proof.presentation.report import output
-    from pptnc_proof.presentation.report.build import build_pdf
-    from pptnc_proof.presentation.report.collect import lemma_obligations
     from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.output import output_dir, safe_stem
+    from pptnc_proof.presentation.report.build import build_pdf, source_date_epoch
+    from pptnc_proof.presentation.report.cache import write_text
+    from pptnc_proof.presentation.report.collect import lemma_obligations
 
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 0:
         raise InputError(f"--samples must be an integer >= 0, got {samples!r}", code="out-of-range")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"--seed must be an integer >= 0, got {seed!r}", code="out-of-range")
     scenario = target if isinstance(target, Scenario) else resolve_scenario(target)
-    stem = output.safe_stem(scenario.name)
-    out_dir = Path(out_dir) if out_dir is not None else Path(f"report-{stem}")
-    if out_dir.exists() and not out_dir.is_dir():
-        raise InputError(f"--out {out_dir}: exists and is not a directory", code="out-of-range")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    stem = safe_stem(scenario.name)
+    out_dir = output_dir(out_dir, "report", stem)
     variants, reused = report_variants(scenario, out_dir, samples, seed, progress)
     if progress is not None:
         progress("lemma obligations, formulas, LaTeX")
-    tex = output.write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED)))
+    tex = write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED)))
     build = None
     if pdf:
         if progress is not None:
             progress("latexmk")
-        build = build_pdf(tex, timeout=timeout)
+        build = build_pdf(tex, timeout=timeout, epoch=source_date_epoch(v.provenance.date for v in variants))
     return ReportResult(tex=tex, pdf=build.pdf if build is not None and build.ok else None, build=build,
-                        variants=tuple(variants), reused=tuple(reused))
+                        variants=tuple(variants), reused=tuple(status == "reused" for status in reused),
+                        cache_status=tuple(reused))

@@ -17,8 +17,8 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["INSTALL_HINT", "LATEXMK_ARGS", "AUX_SUFFIXES", "BuildResult", "tex_available", "latexmk_command",
-           "build_pdf"]
+__all__ = ["INSTALL_HINT", "LATEXMK_ARGS", "BuildResult", "tex_available", "latexmk_command",
+           "source_date_epoch", "build_pdf"]
 
 #: How to get TeX on Debian/Ubuntu (the packages the report template needs).
 INSTALL_HINT = ("TeX is not installed, so only the .tex was written. To build the PDF, install "
@@ -28,10 +28,6 @@ INSTALL_HINT = ("TeX is not installed, so only the .tex was written. To build th
 
 #: latexmk options: PDF via pdflatex, never interactive, stop at the first error, no shell escape.
 LATEXMK_ARGS = ("-norc", "-pdf", "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape")
-
-
-#: Build products removed after a successful build (the ``.log`` stays when the build fails).
-AUX_SUFFIXES = (".aux", ".fls", ".fdb_latexmk", ".out", ".log", ".toc")
 
 
 @dataclass(frozen=True)
@@ -67,19 +63,22 @@ def tex_available():
     return shutil.which("latexmk") is not None and shutil.which("pdflatex") is not None
 
 
-def latexmk_command(tex_name):
+def latexmk_command(tex_name, outdir=None):
     """The latexmk command line for a ``.tex`` file in the current directory.
 
     Parameters
     ----------
     tex_name : str
         The file's base name (a safe name chosen by the report, not user text).
+    outdir : str, optional
+        A relative scratch folder for every file latexmk writes.
 
     Returns
     -------
     list of str
     """
-    return ["latexmk", *LATEXMK_ARGS, tex_name]
+    extra = [f"-outdir={outdir}"] if outdir else []
+    return ["latexmk", *LATEXMK_ARGS, *extra, tex_name]
 
 
 def _tail(text, lines=25):
@@ -87,14 +86,51 @@ def _tail(text, lines=25):
     return "\n".join(text.splitlines()[-lines:])
 
 
-def _remove_aux(tex_path):
-    """Delete the auxiliary files of a successful build."""
-    for suffix in AUX_SUFFIXES:
-        tex_path.with_suffix(suffix).unlink(missing_ok=True)
+def _decode(data):
+    """TeX's output as text: UTF-8 where it is, replacement characters where a line break split a character."""
+    return (data or b"").decode("utf-8", errors="replace")
 
 
-def build_pdf(tex_path, timeout=180.0):
-    """Compile ``tex_path`` into a PDF beside it.
+def source_date_epoch(dates):
+    """``SOURCE_DATE_EPOCH`` for a build: the newest of the results' dates, as Unix seconds.
+
+    A report whose results are unchanged (reused from the cache) is thereby
+    built with the same time stamps, so its PDF is byte-identical.
+    ``SOURCE_DATE_EPOCH`` already in the environment wins.
+
+    Parameters
+    ----------
+    dates : iterable of str
+        Provenance dates (``"%Y-%m-%d %H:%M UTC"``); unparsable ones are ignored.
+
+    Returns
+    -------
+    int or None
+        None when no date parses and the environment sets none.
+    """
+    import datetime
+
+    if os.environ.get("SOURCE_DATE_EPOCH", "").isdigit():
+        return int(os.environ["SOURCE_DATE_EPOCH"])
+    epochs = []
+    for text in dates:
+        try:
+            when = datetime.datetime.strptime(str(text), "%Y-%m-%d %H:%M UTC")
+        except ValueError:
+            continue
+        epochs.append(int(when.replace(tzinfo=datetime.timezone.utc).timestamp()))
+    return max(epochs) if epochs else None
+
+
+def build_pdf(tex_path, timeout=180.0, epoch=None):
+    """Compile ``tex_path`` into a PDF beside it, atomically and reproducibly.
+
+    latexmk writes into a scratch folder ``<stem>.build/`` beside the
+    ``.tex`` (``-outdir``); only a complete PDF is renamed over
+    ``<stem>.pdf``, so a failed build or a full disk never leaves a partial
+    or empty PDF, and the scratch folder is removed. With ``epoch``
+    (``SOURCE_DATE_EPOCH``, ``FORCE_SOURCE_DATE=1``) pdfTeX's dates and the
+    PDF trailer ID are fixed, so the same ``.tex`` gives the same bytes.
 
     Parameters
     ----------
@@ -102,26 +138,46 @@ def build_pdf(tex_path, timeout=180.0):
         The ``.tex`` file; its directory is the working directory of latexmk.
     timeout : float, optional
         Seconds before latexmk is stopped (the build then counts as failed).
+    epoch : int, optional
+        Unix time of the build's time stamps.
 
     Returns
     -------
     BuildResult
-        On success the auxiliary files (:data:`AUX_SUFFIXES`) are removed.
+        On failure the log is kept as ``<stem>.log`` beside the ``.tex``.
     """
+    from pptnc_proof.output import OutputError, atomic_write_bytes
+
     tex_path = Path(tex_path).resolve()
     if not tex_available():
         return BuildResult(ok=False, pdf=None, tex_missing=True, log_tail=INSTALL_HINT)
     env = dict(os.environ, openin_any="p", openout_any="p")
-    try:
-        done = subprocess.run(latexmk_command(tex_path.name), cwd=tex_path.parent, env=env,
-                              capture_output=True, text=True, timeout=timeout, check=False,
-                              stdin=subprocess.DEVNULL)
-    except subprocess.TimeoutExpired:
-        return BuildResult(ok=False, pdf=None, tex_missing=False,
-                           log_tail=f"latexmk did not finish within {timeout:g} s")
+    if epoch is not None:
+        env.update(SOURCE_DATE_EPOCH=str(int(epoch)), FORCE_SOURCE_DATE="1")
+    scratch_name = f"{tex_path.stem}.build"
+    scratch = tex_path.parent / scratch_name
+    shutil.rmtree(scratch, ignore_errors=True)
     pdf = tex_path.with_suffix(".pdf")
-    ok = done.returncode == 0 and pdf.exists()
-    if ok:
-        _remove_aux(tex_path)
-    return BuildResult(ok=ok, pdf=pdf if ok else None, tex_missing=False,
-                       log_tail=_tail(done.stdout + done.stderr))
+    try:
+        scratch.mkdir()
+        try:
+            done = subprocess.run(latexmk_command(tex_path.name, scratch_name), cwd=tex_path.parent, env=env,
+                                  capture_output=True, timeout=timeout, check=False, stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired:
+            return BuildResult(ok=False, pdf=None, tex_missing=False,
+                               log_tail=f"latexmk did not finish within {timeout:g} s")
+        log_text = _decode(done.stdout) + _decode(done.stderr)
+        built = scratch / pdf.name
+        ok = done.returncode == 0 and built.is_file() and built.stat().st_size > 0
+        if ok:
+            os.replace(built, pdf)
+            tex_path.with_suffix(".log").unlink(missing_ok=True)  # a failed build's log is stale now
+        else:
+            log = scratch / f"{tex_path.stem}.log"
+            if log.is_file():
+                atomic_write_bytes(tex_path.with_suffix(".log"), log.read_bytes())
+        return BuildResult(ok=ok, pdf=pdf if ok else None, tex_missing=False, log_tail=_tail(log_text))
+    except OSError as error:
+        raise OutputError(f"cannot build {pdf} ({error.strerror or error})", code="write-failed") from None
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)

@@ -24,6 +24,7 @@ __all__ = [
     "summary_rows",
     "findings",
     "provenance_rows",
+    "provenance_note",
     "audit_block",
     "settling_rows",
     "figure_rows",
@@ -477,6 +478,32 @@ def provenance_rows(variants):
     return rows
 
 
+def provenance_note(variants):
+    """The sentence under the provenance table: which results this run computed and which it reused.
+
+    Parameters
+    ----------
+    variants : list of VariantResult
+
+    Returns
+    -------
+    LatexSafe
+    """
+    parts = []
+    for v in variants:
+        revision = v.provenance.git_revision or "(not a git checkout)"
+        if v.reused:
+            parts.append(f"{v.label}: reused results computed at revision {revision} on {v.provenance.date} "
+                         "(from the cache of an earlier run; the SHA-256 of every input file, of the toolkit's "
+                         "sources and of the cached results were checked)")
+        else:
+            parts.append(f"{v.label}: computed by this run (revision {revision}, {v.provenance.date})")
+    return LatexSafe("Where the numbers come from --- " + escape_latex("; ".join(parts)) + ". They are computed "
+                     "from the parameter files named above (their SHA-256 identifies the exact bytes); the step "
+                     "size, integration mode and seeds are those listed. Numbers are printed with four "
+                     "significant digits unless stated.")
+
+
 _STEP_KEYS = ("holds_fraction", "worst_margin", "worst_time")
 _RESIDUAL_ROWS = (
     ("sigma", r"$\sigma = \|W\|^2$ at the best point of the $\sigma$--$\delta$ trade-off"),
@@ -756,7 +783,8 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
         "date": variants[0].provenance.date if variants else "", "variants": blocks,
         "column_width": width, "figure_width": round(0.96 / max(len(variants), 1), 3),
         "summary_rows": summary_rows(variants), "findings": findings(variants),
-        "provenance_rows": provenance_rows(variants), "parameter_rows": parameter_rows(variants),
+        "provenance_rows": provenance_rows(variants), "provenance_note": provenance_note(variants),
+        "parameter_rows": parameter_rows(variants),
         "constant_rows": constant_rows(variants), "formulas": formula_rows(expressions),
         "lemma_rows": lemma_rows(obligations),
         "simulation_figures": figure_rows(variants, SIMULATION_FIGURES),

@@ -39,6 +39,9 @@ class VariantResult:
         The TOML snippet of ``pptnc check --suggest`` (None when there is nothing to suggest).
     failure : str or None
         Why the simulation or audit is missing (e.g. the run diverged at t = ...).
+    reused : bool
+        The results were reused from the report's verified cache (computed
+        earlier, at the revision and date of ``provenance``), not by this run.
     """
 
     label: str
@@ -51,3 +54,4 @@ class VariantResult:
     figures: dict = field(default_factory=dict)
     suggestion: str | None = None
     failure: str | None = None
+    reused: bool = False

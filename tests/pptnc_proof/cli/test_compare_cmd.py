@@ -38,11 +38,13 @@ def test_json_contract_with_load_change(tmp_path, capsys):
     assert by_name["dafc"]["guarantee"] is None
     files = doc["files"]
     assert all(Path(f).exists() for f in files)
-    assert any(f.endswith("compare_load_change.png") for f in files)
-    assert any(f.endswith("compare_end_effector.pdf") for f in files)
-    rows = list(csv.DictReader((tmp_path / "compare.csv").open()))
+    run = "paper-2dof-load-digital"
+    assert any(f.endswith(f"{run}_load_change.png") for f in files)
+    assert any(f.endswith(f"{run}_end_effector.pdf") for f in files)
+    rows = list(csv.DictReader((tmp_path / f"{run}.csv").open()))
     assert len(rows) == 6 and rows[0]["controller"] == "pptnc"
-    assert json.loads((tmp_path / "compare.json").read_text())["controllers"][1]["name"] == "sopsmc"
+    saved = json.loads((tmp_path / f"{run}.json").read_text())
+    assert saved["controllers"][1]["name"] == "sopsmc" and saved["files"] == files
 
 
 def test_table_output_without_figures(tmp_path, capsys):
@@ -51,7 +53,9 @@ def test_table_output_without_figures(tmp_path, capsys):
                       "--out", str(tmp_path), "--no-figures"], capsys)
     assert code == 0
     assert "sfsmc" in out.out and "pptnc" in out.out and "[recon]" in out.out
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["compare.csv", "compare.json"]
+    run = "paper-2dof-tuned-digital"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{run}.csv", f"{run}.json", f"{run}.manifest.json"]
+    assert f"wrote 3 file(s) to {tmp_path}" in out.out
 
 
 @pytest.mark.parametrize("bad, nearest", [("sopsmx", "sopsmc"), ("pid,arbfn", "arbfnn")])

@@ -44,7 +44,7 @@ def test_divergence_exit_3_with_partial_record(tmp_path, capsys):
     assert code == 3
     error = json.loads(out.out)["error"]
     assert error["code"] == "divergence" and "joint" in error["message"] and "t = " in error["message"]
-    saved = np.load(tmp_path / "paper-2dof.npz")
+    saved = np.load(tmp_path / "paper-2dof-continuous.npz")
     assert "diverged" in saved.files and saved["t"].size >= 1
 
 
@@ -56,3 +56,112 @@ def test_bad_input_exit_2(argv, capsys):
     code, out = _run(argv + ["--json"], capsys)
     assert code == 2
     assert "error" in json.loads(out.out)
+
+
+# ------------------------------------------------------------ robustness: names, outputs, Ctrl-C
+
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+
+from pptnc_proof.input.scenarios import EXAMPLES_DIR
+
+TUNED = (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text()
+
+
+def _named(tmp_path, name, **simulation):
+    """The tuned two-joint file with another name (and [simulation] overrides) in tmp_path/in/."""
+    text = TUNED.replace('name = "paper-2dof-tuned"', f"name = {json.dumps(name)}")
+    folder = tmp_path / "in"
+    folder.mkdir(exist_ok=True)
+    path = folder / "scenario.toml"
+    path.write_text(text)
+    return path
+
+
+def _pptnc(args, cwd, limit_file_size=None, **popen):
+    """The CLI in a subprocess (optionally with a file-size limit, which makes writes fail like a full disk)."""
+    def limit():
+        if limit_file_size is not None:
+            resource.setrlimit(resource.RLIMIT_FSIZE, (limit_file_size, limit_file_size))
+
+    return subprocess.Popen([sys.executable, "-m", "pptnc_proof", *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=limit, **popen)
+
+
+@pytest.mark.parametrize("name", ["x/../../../../elsewhere"] + [pytest.param(n, marks=pytest.mark.slow)
+                                                                  for n in ("..", ".", "../.hidden")])
+def test_hostile_names_stay_in_the_default_folder(tmp_path, monkeypatch, capsys, name):
+    """A scenario name with separators or dots writes only under pptnc-runs/simulate/<safe stem>/ of the
+    working directory: nothing outside it, no hidden files."""
+    path = _named(tmp_path, name)
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    code, out = _run(["simulate", str(path), "--duration", "0.05", "--json"], capsys)
+    assert code == 0, out.err
+    files = [Path(f).resolve() for f in json.loads(out.out)["files"]]
+    root = (work / "pptnc-runs" / "simulate").resolve()
+    assert files and all(f.parent.parent == root and not f.name.startswith(".") for f in files)
+    everything = [p for p in tmp_path.rglob("*") if p.is_file()]
+    assert all(p.resolve().is_relative_to(root) or p == path for p in everything), everything
+
+
+def test_out_naming_a_file_is_exit_2_without_traceback(tmp_path, capsys):
+    """--out naming an existing file: one line, exit 2, before any simulation."""
+    target = tmp_path / "a-file"
+    target.write_text("keep")
+    code, out = _run(["simulate", "paper-2dof-tuned", "--out", str(target)], capsys)
+    assert code == 2 and "exists and is a file" in out.err and "Traceback" not in out.err
+    assert len(out.err.strip().splitlines()) == 1 and target.read_text() == "keep"
+    code, out = _run(["simulate", "paper-2dof-tuned", "--out", "/dev/full", "--json"], capsys)
+    assert code == 2 and json.loads(out.out)["error"]["code"] == "bad-out"
+
+
+@pytest.mark.slow
+def test_full_disk_is_exit_2_and_leaves_no_partial_files(tmp_path):
+    """Writes failing like a full disk (a 40 kB file-size limit): one line naming the file, exit 2, and no
+    0-byte, half-written or temporary files; an earlier complete run in the folder is untouched."""
+    out = tmp_path / "o"
+    first = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.05", "--out", str(out)], tmp_path)
+    assert first.wait(timeout=120) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    proc = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.5", "--out", str(out)], tmp_path,
+                  limit_file_size=40_000)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 2, stderr
+    assert "File too large" in stderr and "Traceback" not in stderr and len(stderr.strip().splitlines()) == 1
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_continuous_divergence_keeps_the_digital_record(tmp_path, capsys):
+    """A diverging continuous run of a scenario writes its own record; the digital run's files stay."""
+    code, _ = _run(["simulate", "paper-2dof", "--duration", "0.05", "--out", str(tmp_path), "--json"], capsys)
+    assert code == 0
+    digital = {p.name: p.read_bytes() for p in tmp_path.glob("paper-2dof-digital*")}
+    assert "paper-2dof-digital.npz" in digital
+    code, _ = _run(["simulate", "paper-2dof", "--mode", "continuous", "--dt", "2e-5", "--duration", "0.001",
+                    "--out", str(tmp_path), "--json"], capsys)
+    assert code == 3
+    assert {p.name: p.read_bytes() for p in tmp_path.glob("paper-2dof-digital*")} == digital
+    assert (tmp_path / "paper-2dof-continuous.npz").exists()
+
+
+@pytest.mark.slow
+def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
+    """Ctrl-C during a long simulation: exit 130, a line saying nothing of this run was written, and the
+    previous run's files byte for byte, with no temporary files."""
+    out = tmp_path / "o"
+    first = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.05", "--out", str(out)], tmp_path)
+    assert first.wait(timeout=120) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    proc = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "400", "--out", str(out), "--quiet"], tmp_path)
+    time.sleep(4.0)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

@@ -50,7 +50,7 @@ def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
                 "tasks", "interrupted", "files", "plots_skipped", "table"):
         assert key in data, key
     assert data["points"] == {"total": 4, "simulated": 2, "invalid": 2, "incomplete": 0}
-    assert data["tasks"] == {"total": 4, "computed": 4, "reused": 0} and data["interrupted"] is False
+    assert data["tasks"] == {"total": 4, "computed": 4, "reused": 0, "rejected": []} and data["interrupted"] is False
     rows = {(row["grid"]["Tc"], row["grid"]["rho"]): row for row in data["table"]}
     assert "rho-range" in rows[(4.0, 0.7)]["codes"] and rows[(4.0, 0.7)]["samples"] == 0
     assert rows[(4.0, 0.7)]["gamma"] is None                     # NaN becomes null
@@ -60,7 +60,7 @@ def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
     assert (out / "points.parquet").exists() and (out / "samples.csv").exists()
     assert read_provenance(out / "points.parquet")["grid"] == ["Tc=4,6", "rho=0.5,0.7"]
     code, stdout, _ = run(_args(tiny_file, out, scheduler, "--json"), capsys)
-    assert code == 0 and json.loads(stdout)["tasks"] == {"total": 4, "computed": 0, "reused": 4}
+    assert code == 0 and json.loads(stdout)["tasks"] == {"total": 4, "computed": 0, "reused": 4, "rejected": []}
 
 
 def test_human_output(tiny_file, tmp_path, scheduler, capsys):

@@ -4,7 +4,8 @@ from pptnc_proof.input.params import load_scenario
 from pptnc_proof.presentation.report import render_report
 from pptnc_proof.presentation.report.build import build_pdf
 from pptnc_proof.presentation.report.latex import escape_latex
-from pptnc_proof.presentation.report.output import safe_stem, write_text
+from pptnc_proof.output import safe_stem
+from pptnc_proof.presentation.report.cache import write_text
 from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
 from .conftest import needs_tex, pdf_text

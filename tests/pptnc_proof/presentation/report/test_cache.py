@@ -1,6 +1,6 @@
-"""Tests of the report cache key (pptnc_proof.presentation.report.output)."""
+"""Tests of the report cache key (pptnc_proof.presentation.report.cache)."""
 
-from pptnc_proof.presentation.report import output
+from pptnc_proof.presentation.report import cache as output
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
