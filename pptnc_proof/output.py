@@ -249,25 +249,33 @@ def output_dir(out, command, stem, root=DEFAULT_ROOT):
 
 @contextlib.contextmanager
 def holding_interrupts():
-    """Hold SIGINT back for the duration of the block (delivered when it ends).
+    """Hold SIGINT back for the duration of the block (acted on when it ends).
 
     Used around the renames of :meth:`RunOutputs.commit`, so that Ctrl-C
-    lands before or after the set of renames, never in the middle. Outside
-    the main thread, or where signal masks do not exist, it does nothing.
+    lands before or after the set of renames, never in the middle. While the
+    block runs, SIGINT's Python handler only records the signal (Python runs
+    handlers in the main thread, whichever thread the signal reached); when
+    the block ends the previous handler is restored and called with it.
+    Outside the main thread it does nothing.
 
     Yields
     ------
     None
     """
-    usable = (hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread())
-    if not usable:
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    caught = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append((signum, frame)))
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        signal.signal(signal.SIGINT, previous)
+        if caught:
+            if callable(previous):
+                previous(*caught[0])
+            elif previous == signal.SIG_DFL:
+                raise KeyboardInterrupt
 
 
 def _fsync_dir(directory):

@@ -6,6 +6,7 @@ message names the first failing step); 2 bad input; 3 the nominal run diverges.
 """
 
 import json
+import math
 from pathlib import Path
 
 import typer
@@ -121,10 +122,15 @@ def audit_command(
 
     from pptnc_proof.analysis.audit import audit
     from pptnc_proof.cli.common import StageProgress, check_seed, print_written
+    from pptnc_proof.errors import InputError
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
     check_seed(seed)
+    if isinstance(samples, bool) or samples < 0:
+        raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")
+    if not (math.isfinite(tol) and tol > 0):
+        raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     resolved = resolve_scenario(scenario)
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)

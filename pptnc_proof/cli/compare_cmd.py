@@ -15,6 +15,7 @@ contract instead of the table.
 """
 
 import json
+import math
 from pathlib import Path
 
 import typer
@@ -141,10 +142,13 @@ def compare_command(
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
     from pptnc_proof.cli.common import StageProgress
+    from pptnc_proof.errors import InputError
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.dynamics.simulate import build_plant
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
+    if not (math.isfinite(tol) and tol > 0):
+        raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     names = resolve_controller_names(controllers)
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
     out_dir = output_dir(out, "compare", safe_stem(scenario.name))

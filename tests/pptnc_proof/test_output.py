@@ -4,6 +4,8 @@ import json
 import os
 import re
 import signal
+import threading
+import time
 
 import pytest
 from hypothesis import given, settings
@@ -203,6 +205,8 @@ def test_sigint_is_held_back_during_the_renames(tmp_path, monkeypatch):
             os.kill(os.getpid(), signal.SIGINT)
 
     monkeypatch.setattr(output.os, "replace", replace_and_interrupt)
+    other = threading.Thread(target=time.sleep, args=(2.0,), daemon=True)  # the kernel may pick this thread
+    other.start()
     with pytest.raises(KeyboardInterrupt), RunOutputs(tmp_path, "r") as run:
         for i in range(4):
             run.add_text(f"r{i}.txt", str(i))
@@ -212,7 +216,7 @@ def test_sigint_is_held_back_during_the_renames(tmp_path, monkeypatch):
 
 
 def test_holding_interrupts_without_a_signal_changes_nothing():
-    """The block runs normally when no signal arrives (and restores the mask)."""
+    """The block runs normally when no signal arrives (and restores the handler)."""
     with holding_interrupts():
         value = 1 + 1
-    assert value == 2 and signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, [])
+    assert value == 2 and signal.getsignal(signal.SIGINT) is signal.default_int_handler

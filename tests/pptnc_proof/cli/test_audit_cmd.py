@@ -1,6 +1,7 @@
 """Tests of ``pptnc audit``: the JSON contract on a short run, tables and figures, exit codes."""
 
 import json
+from pathlib import Path
 import math
 
 import pytest
@@ -50,14 +51,21 @@ def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys):
     assert code == (0 if data["holds"] and not data["vacuous"] else 1)
     assert data["constants"]["basis_condition_number"] > 1e10  # the diagonal centres' weakness
     assert math.isfinite(data["observed_max_abs_error_after_Tc"]) and data["observed_max_abs_error_after_Tc"] < 0.05
-    for name in ("steps.csv", "gaps.csv", "tradeoff.csv", "monte_carlo.csv", "audit.json",
-                 "lyapunov.png", "margins.png", "tradeoff.png", "residual.png", "settling.png"):
+    names = ("steps.csv", "gaps.csv", "tradeoff.csv", "monte_carlo.csv", "audit.json",
+             "lyapunov.png", "margins.png", "tradeoff.png", "residual.png", "settling.png")
+    for name in names:
         assert (tmp_path / name).stat().st_size > 0, name
+    assert sorted(Path(f).name for f in data["files"]) == sorted(names + ("audit.manifest.json",))
 
 
-def test_bad_input_exit_2(capsys):
-    """A missing file and a negative --samples both exit 2 with an error object."""
+def test_bad_input_exit_2(capsys, tmp_path, monkeypatch):
+    """A missing file, a negative --samples and a negative --seed exit 2 with an error object, before any
+    output directory is made."""
+    monkeypatch.chdir(tmp_path)
     code, out, _ = run(["audit", "no-such-scenario.toml", "--json"], capsys)
     assert code == 2 and "error" in json.loads(out)
     code, out, _ = run(["audit", "paper-2dof-tuned", "--samples", "-1", "--json"], capsys)
     assert code == 2 and json.loads(out)["error"]["code"] == "out-of-range"
+    code, out, err = run(["audit", "paper-2dof-tuned", "--seed", "-1"], capsys)
+    assert code == 2 and "--seed must be an integer >= 0, got -1" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())

@@ -49,7 +49,7 @@ def _audit_numbers(data):
 def flagship(tmp_path_factory):
     """``pptnc audit paper-2dof --json`` and ``pptnc report paper-2dof`` with the same few samples and seed."""
     out = tmp_path_factory.mktemp("report") / "paper-2dof"
-    audit = _pptnc("audit", "paper-2dof", "--json", "--samples", SAMPLES, "--seed", "0")
+    audit = _pptnc("audit", "paper-2dof", "--json", "--samples", SAMPLES, "--seed", "0", "--out", str(out.parent / "audit"))
     assert audit.returncode in (0, 1), audit.stderr
     report = _pptnc("report", "paper-2dof", "--out", str(out), "--samples", SAMPLES, "--seed", "0")
     return json.loads(audit.stdout), report, out

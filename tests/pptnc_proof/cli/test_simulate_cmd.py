@@ -92,8 +92,8 @@ def _pptnc(args, cwd, limit_file_size=None, **popen):
                             stderr=subprocess.PIPE, text=True, preexec_fn=limit, **popen)
 
 
-@pytest.mark.parametrize("name", ["x/../../../../elsewhere"] + [pytest.param(n, marks=pytest.mark.slow)
-                                                                  for n in ("..", ".", "../.hidden")])
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["x/../../../../elsewhere", "..", ".", "../.hidden"])
 def test_hostile_names_stay_in_the_default_folder(tmp_path, monkeypatch, capsys, name):
     """A scenario name with separators or dots writes only under pptnc-runs/simulate/<safe stem>/ of the
     working directory: nothing outside it, no hidden files."""
@@ -137,6 +137,21 @@ def test_full_disk_is_exit_2_and_leaves_no_partial_files(tmp_path):
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+def test_run_names_carry_the_mode():
+    """The files of a run are named after the scenario's safe stem and its mode."""
+    from dataclasses import replace
+
+    from pptnc_proof.cli.simulate_cmd import run_name
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    scenario = resolve_scenario("paper-2dof")
+    hostile = replace(scenario, name="../x")
+    assert run_name(scenario.with_simulation(mode="digital")) == "paper-2dof-digital"
+    assert run_name(scenario.with_simulation(mode="continuous")) == "paper-2dof-continuous"
+    assert run_name(hostile.with_simulation(mode="digital")) == "x-digital"
+
+
+@pytest.mark.slow
 def test_continuous_divergence_keeps_the_digital_record(tmp_path, capsys):
     """A diverging continuous run of a scenario writes its own record; the digital run's files stay."""
     code, _ = _run(["simulate", "paper-2dof", "--duration", "0.05", "--out", str(tmp_path), "--json"], capsys)
