@@ -144,7 +144,7 @@ def compare_command(
     from pptnc_proof.cli.common import StageProgress
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import resolve
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
     if not (math.isfinite(tol) and tol > 0):
@@ -157,7 +157,7 @@ def compare_command(
         document = comparison_json(comparison)
         progress("writing tables and figures")
         with RunOutputs(out_dir, f"{safe_stem(scenario.name)}-{scenario.simulation.mode}", "compare") as run:
-            document["files"] = write_outputs(comparison, document, build_plant(scenario)[0], run, figures)
+            document["files"] = write_outputs(comparison, document, resolve(scenario).arm, run, figures)
     if as_json:
         typer.echo(json.dumps(document))
     else:

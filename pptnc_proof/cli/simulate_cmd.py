@@ -121,11 +121,11 @@ def _loop_gain_hint(scenario, dt):
 
 def _loop_gain_factor(scenario):
     """``s = γ/T_c`` of the scenario, or None when γ is undefined."""
+    from pptnc_proof.dynamics.plant import loop_gain
     from pptnc_proof.errors import PPTNCError
-    from pptnc_proof.theory.theorem import theorem_constants
 
     try:
-        return theorem_constants(scenario.controller).s
+        return loop_gain(scenario.controller)
     except PPTNCError:
         return None
 
@@ -275,19 +275,21 @@ def simulate_command(
     from pptnc_proof.presentation.figures import simulation_figures
     from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
     from pptnc_proof.input.scenarios import resolve_scenario
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
     if not (tol > 0):
         raise InputError(f"--tol must be > 0, got {tol}", code="out-of-range")
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
-    arm, events = build_plant(scenario)
+    plant = resolve(scenario)
+    arm, events = plant.arm, plant.events
     out_dir = output_dir(out, "simulate", safe_stem(scenario.name))
     name = run_name(scenario)
     progress = None if (quiet or as_json) else _LazyProgress(f"simulating {scenario.name}")
     with RunOutputs(out_dir, name, "simulate") as run:
         try:
-            record = simulate(scenario, progress=progress)
+            record = simulate(plant, progress=progress)
         except DivergenceError as error:
             _stage_record(run, error.partial, name)
             files = run.commit()

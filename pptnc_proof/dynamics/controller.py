@@ -1,525 +1,33 @@
-"""The PPTNC law, per joint, vectorised over joints and a batch of trajectories.
+"""The PPTNC controller: its state, its stepping in both simulation modes, its diagnostics.
 
-Sai, Xu & Zhang 2023, eqs. (25)–(37) and the non-singular variant (64).
-The displayed equations of the paper are lost; (26), (27), (30), (32), (34),
-(35), (36), (37) and (64) below are the project's **reconstructions** [recon]
-(spec "Controller, per joint (25)–(37)"), checked by the audit rather than
-trusted. With ``s = γ/T_c``::
-
-    e1  = x1 − y_d                                                  (25) [text]
-    ξ̄1 = s (k1 sig^{1/2}(e1) + (c1/2) e1³)                         (27) [recon]
-    ξ1  = −ξ̄1 tanh(e1 ξ̄1 / l1)                                     (26) [recon]
-    s2  = x2 − ẏ_d − ξ1 − η                                         (35) [recon]
-    σ̂̇ = λ/(2a²) s2² ‖Ψ‖² − s (r1 σ̂ + (r2/λ) σ̂³)                  (30) [recon]
-    g(τ) = τ_max tanh(τ/τ_max)                                      (32) [recon]
-    κ_η = s (k2 sig^{1/2}(η) + (c2/2) η³)
-    η̇  = −κ_η + (g(τ) − τ)     [or sat(τ) − τ: eta_drive = "sat"]  (34) [recon]
-    ξ̄2 = s (k2 sig^{1/2}(s2) + (c2/2) s2³) + σ̂ s2 ‖Ψ‖²/(2a²) + (3/2) s2 + κ_η  (37) [recon]
-    τ   = −ξ̄2 tanh(s2 ξ̄2 / l2)                                     (36) [recon]
-
-(64) [recon]: with ``s0 > 0``, ``sig^{1/2}(s2)`` in (37) becomes
-``s2 (s2² + s0²)^{−1/4}``.
-
-Digital form: σ̂ and η are updated by backward Euler, solved exactly — the
-cubic of (30) in closed form (hyperbolic Cardano) with a Newton polish, the
-equation of (34) by Newton from a tight upper bound with a per-entry
-convergence certificate (:func:`solve_sigma_hat_backward_euler`,
-:func:`solve_eta_backward_euler`).
+Sai, Xu & Zhang 2023, eqs. (25)–(37) [recon] and (64) when ``s0 > 0``. The
+formulas are those of :mod:`pptnc_proof.dynamics.law` (symbolic source
+:mod:`pptnc_proof.theory.law`); :meth:`PPTNCController._core` evaluates them
+with their constant factors folded (the simulator's hot path) and is tested
+against both. Digital form: σ̂ and η by exact backward Euler
+(:mod:`pptnc_proof.dynamics.solvers`).
 
 Arrays are ``(B, n)`` (batch, joint); the controller state is
 ``[σ̂_1..σ̂_n, η_1..η_n]`` of shape ``(B, 2n)``. The controller never reads the
-arm model (only ``τ_max`` for g and sat).
+arm model (only ``τ_max`` for g and sat) and is given the loop-gain factor
+``s = γ/T_c`` by its caller.
 """
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
 from pptnc_proof.dynamics.network import RBFNetwork, diagonal_coefficients, diagonal_norm2_from
+from pptnc_proof.dynamics.protocol import ControlOutput
+from pptnc_proof.dynamics.solvers import eta_constants, sigma_hat_constants, solve_eta, solve_sigma_hat
 from pptnc_proof.input.params import per_joint
 
-__all__ = [
-    "ControlOutput",
-    "PPTNCController",
-    "sig",
-    "xi1_bar",
-    "xi1",
-    "xi1_derivative",
-    "s2_error",
-    "sigma_hat_dot",
-    "g_smooth",
-    "saturate",
-    "kappa_eta",
-    "eta_dot",
-    "xi2_bar",
-    "tau_law",
-    "solve_sigma_hat_backward_euler",
-    "solve_eta_backward_euler",
-    "DIAGNOSTICS",
-]
+__all__ = ["PPTNCController", "DIAGNOSTICS"]
 
 #: Names of the ``(B, n)`` diagnostics every PPTNC output carries.
 DIAGNOSTICS = ("e1", "xi1_bar", "xi1", "xi1_dot", "s2", "xi2_bar", "psi_norm2", "g_tau",
                "kappa_eta", "eta", "sigma_hat", "network_term")
-
-_NEWTON_ITERATIONS = 100
-_ETA_EXTRA_ITERATIONS = 6
-
-
-@dataclass(frozen=True)
-class ControlOutput:
-    """What a controller returns at one instant.
-
-    Attributes
-    ----------
-    tau : numpy.ndarray
-        ``(B, n)`` commanded torque (before the actuator saturation (20)).
-    state_dot : numpy.ndarray
-        ``(B, n_states)`` controller-state derivative (continuous mode).
-    diagnostics : dict of str to numpy.ndarray
-        ``(B, n)`` internal signals (see :data:`DIAGNOSTICS` for PPTNC).
-    """
-
-    tau: np.ndarray
-    state_dot: np.ndarray
-    diagnostics: dict = field(default_factory=dict)
-
-
-# ---------------------------------------------------------------- formulas
-
-
-def sig(x, power):
-    """``sig^a(x) = |x|^a sign(x)`` (Sai, Xu & Zhang 2023, notation of Sect. 2).
-
-    Parameters
-    ----------
-    x : numpy.ndarray
-    power : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return np.sign(x) * np.abs(x) ** power
-
-
-def xi1_bar(e1, s, k1, c1):
-    """``ξ̄1 = s (k1 sig^{1/2}(e1) + (c1/2) e1³)`` (Sai, Xu & Zhang 2023, eq. (27) [recon]).
-
-    Parameters
-    ----------
-    e1 : numpy.ndarray
-        ``(B, n)`` tracking error (25).
-    s : float
-        ``γ/T_c``.
-    k1, c1 : numpy.ndarray
-        ``(n,)`` gains.
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return s * (k1 * sig(e1, 0.5) + 0.5 * c1 * e1 ** 3)  # (27)
-
-
-def xi1(e1, xi1_bar_value, l1):
-    """Virtual control ``ξ1 = −ξ̄1 tanh(e1 ξ̄1 / l1)`` (Sai, Xu & Zhang 2023, eq. (26) [recon]).
-
-    Parameters
-    ----------
-    e1, xi1_bar_value : numpy.ndarray
-        ``(B, n)``.
-    l1 : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return -xi1_bar_value * np.tanh(e1 * xi1_bar_value / l1)  # (26)
-
-
-def xi1_derivative(e1, de1, s, k1, c1, l1):
-    """``ξ̇1 = (∂ξ1/∂e1) ė1`` of (26)–(27) [recon], finite at ``e1 = 0``.
-
-    ``∂ξ1/∂e1 = −[ξ̄1' tanh(u) + ξ̄1 sech²(u) (ξ̄1 + e1 ξ̄1')/l1]`` with
-    ``u = e1 ξ̄1/l1``; ``ξ̄1' tanh(u)`` is evaluated as ``(e1 ξ̄1')·tanh(u)/e1``
-    (``→ 0`` as ``e1 → 0``). Needed for ``F(Z) = f − ÿ_d − ξ̇1 + e1`` (29).
-
-    Parameters
-    ----------
-    e1, de1 : numpy.ndarray
-        ``(B, n)`` error and its derivative ``ė1 = x2 − ẏ_d``.
-    s : float
-    k1, c1 : numpy.ndarray
-        ``(n,)``.
-    l1 : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    bar = xi1_bar(e1, s, k1, c1)
-    e1_dbar = s * (0.5 * k1 * sig(e1, 0.5) + 1.5 * c1 * e1 ** 3)  # e1 · dξ̄1/de1 of (27)
-    u = e1 * bar / l1
-    nonzero = e1 != 0
-    ratio = np.where(nonzero, np.tanh(u) / np.where(nonzero, e1, 1.0), bar / l1)
-    decay = np.exp(-2 * np.abs(u))
-    sech2 = 4 * decay / (1 + decay) ** 2  # sech²(u) without overflow
-    slope = -(e1_dbar * ratio + bar * (bar + e1_dbar) * sech2 / l1)  # d(26)/de1
-    return slope * de1
-
-
-def s2_error(dq, dq_d, xi1_value, eta):
-    """``s2 = x2 − ẏ_d − ξ1 − η`` (Sai, Xu & Zhang 2023, eq. (35) [recon]).
-
-    Parameters
-    ----------
-    dq, dq_d, xi1_value, eta : numpy.ndarray
-        ``(B, n)`` (``dq_d`` may be ``(n,)``).
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return dq - dq_d - xi1_value - eta  # (35)
-
-
-def sigma_hat_dot(sigma_hat, s2, psi_norm2, s, a, lam, r1, r2):
-    """Adaptive law ``σ̂̇ = λ/(2a²) s2² ‖Ψ‖² − s (r1 σ̂ + (r2/λ) σ̂³)`` (Sai, Xu & Zhang 2023, eq. (30) [recon]).
-
-    Parameters
-    ----------
-    sigma_hat, s2 : numpy.ndarray
-        ``(B, n)``.
-    psi_norm2 : numpy.ndarray
-        ``(B, 1)`` ``‖Ψ(Z)‖²``.
-    s, a, lam, r1, r2 : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return lam / (2 * a * a) * s2 * s2 * psi_norm2 - s * (r1 * sigma_hat + r2 / lam * sigma_hat ** 3)  # (30)
-
-
-def g_smooth(tau, tau_max):
-    """Smooth saturation model ``g(τ) = τ_max tanh(τ/τ_max)`` (Sai, Xu & Zhang 2023, eq. (32) [recon]).
-
-    Parameters
-    ----------
-    tau : numpy.ndarray
-        ``(B, n)``.
-    tau_max : numpy.ndarray
-        ``(n,)``.
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return tau_max * np.tanh(tau / tau_max)  # (32)
-
-
-def saturate(tau, tau_max):
-    """Actuator saturation ``sat(τ_i) = clip(τ_i, −τ_max,i, τ_max,i)`` (Sai, Xu & Zhang 2023, eq. (20) [text]).
-
-    Parameters
-    ----------
-    tau : numpy.ndarray
-        ``(B, n)``.
-    tau_max : numpy.ndarray
-        ``(n,)``.
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return np.clip(tau, -tau_max, tau_max)  # (20)
-
-
-def kappa_eta(eta, s, k2, c2):
-    """``κ_η = s (k2 sig^{1/2}(η) + (c2/2) η³)``, the decay of η in (34) (Sai, Xu & Zhang 2023 [recon]).
-
-    Parameters
-    ----------
-    eta : numpy.ndarray
-        ``(B, n)``.
-    s : float
-    k2, c2 : numpy.ndarray
-        ``(n,)``.
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return s * (k2 * sig(eta, 0.5) + 0.5 * c2 * eta ** 3)  # (34)
-
-
-def eta_dot(kappa, tau, drive):
-    """``η̇ = −κ_η + drive(τ)`` with ``drive = g(τ) − τ`` or ``sat(τ) − τ`` (Sai, Xu & Zhang 2023, eq. (34) [recon]).
-
-    Parameters
-    ----------
-    kappa : numpy.ndarray
-        ``(B, n)`` :func:`kappa_eta`.
-    tau : numpy.ndarray
-        ``(B, n)`` commanded torque.
-    drive : numpy.ndarray
-        ``(B, n)`` ``g(τ)`` (the paper's form) or ``sat(τ)`` (the spec's variant).
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return -kappa + (drive - tau)  # (34)
-
-
-def xi2_bar(s2, sigma_hat, psi_norm2, kappa, s, k2, c2, a, s0=0.0):
-    """``ξ̄2`` of (37), or of the non-singular variant (64) when ``s0 > 0`` (Sai, Xu & Zhang 2023 [recon]).
-
-    ``ξ̄2 = s (k2 sig^{1/2}(s2) + (c2/2) s2³) + σ̂ s2 ‖Ψ‖²/(2a²) + (3/2) s2 + κ_η``;
-    with ``s0 > 0``, ``sig^{1/2}(s2) → s2 (s2² + s0²)^{−1/4}``.
-
-    Parameters
-    ----------
-    s2, sigma_hat, kappa : numpy.ndarray
-        ``(B, n)``.
-    psi_norm2 : numpy.ndarray
-        ``(B, 1)``.
-    s : float
-    k2, c2 : numpy.ndarray
-        ``(n,)``.
-    a, s0 : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    root = sig(s2, 0.5) if s0 == 0 else s2 * (s2 * s2 + s0 * s0) ** -0.25  # (37) / (64)
-    return (s * (k2 * root + 0.5 * c2 * s2 ** 3) + sigma_hat * s2 * psi_norm2 / (2 * a * a)
-            + 1.5 * s2 + kappa)  # (37)
-
-
-def tau_law(s2, xi2_bar_value, l2):
-    """Control torque ``τ = −ξ̄2 tanh(s2 ξ̄2 / l2)`` (Sai, Xu & Zhang 2023, eq. (36) [recon]).
-
-    Parameters
-    ----------
-    s2, xi2_bar_value : numpy.ndarray
-        ``(B, n)``.
-    l2 : float
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return -xi2_bar_value * np.tanh(s2 * xi2_bar_value / l2)  # (36)
-
-
-# ---------------------------------------------------------------- backward Euler
-
-
-def _monotone_newton(phi, dphi, start):
-    """Newton iterations from an upper bound of the root of a convex increasing function.
-
-    From ``start ≥ root`` Newton's iterates decrease monotonically to the root
-    (convexity), so no step overshoots. An entry stops (is frozen) once its
-    step is below 4 ulp, so each entry's result does not depend on the other
-    entries of the batch; at most 100 iterations. The fallback of the fast
-    solves below for the rare entries they do not certify.
-    """
-    x = start
-    tol = 4 * np.finfo(float).eps
-    active = np.ones(np.shape(x), dtype=bool)
-    for _ in range(_NEWTON_ITERATIONS):
-        step = phi(x) / dphi(x)
-        step = np.where(np.isfinite(step) & active, step, 0.0)
-        new = np.maximum(x - step, 0.0)
-        active &= np.abs(new - x) > tol * np.abs(x)
-        x = new
-        if not active.any():
-            break
-    return x
-
-
-def solve_sigma_hat_backward_euler(sigma_hat, drive, h, s, r1, r2, lam):
-    """Backward-Euler update of the adaptive law (30) [recon], solved exactly.
-
-    Solves ``x = σ̂_k + h (drive − s (r1 x + (r2/λ) x³))`` with
-    ``drive = λ/(2a²) s2² ‖Ψ‖²``, i.e. the monotone cubic
-    ``A x³ + B x = C`` with ``A = h s r2/λ ≥ 0``, ``B = 1 + h s r1 > 0``,
-    ``C = σ̂_k + h·drive``. Its one real root in closed form (hyperbolic form
-    of Cardano's formula for a depressed cubic with positive linear
-    coefficient)::
-
-        x = 2 √(B/(3A)) · sinh( asinh( (3C/(2B)) √(3A/B) ) / 3 )
-
-    followed by one Newton polish; the result is certified by its Newton
-    step (``|Δ| ≤ 1e-8 |x|`` ⇒ relative error ``≲ 1e-16`` after the polish,
-    quadratic convergence) and any entry that fails (or is not finite) is
-    re-solved by monotone Newton from the upper bound
-    ``min(|C|/B, (|C|/A)^{1/3})``. Vectorised, no Python loop per joint
-    (Sai, Xu & Zhang 2023, eq. (30) [recon], digital form of the spec).
-
-    Parameters
-    ----------
-    sigma_hat, drive : numpy.ndarray
-        ``(B, n)`` ``σ̂_k`` and ``λ/(2a²) s2² ‖Ψ‖²`` at the period start.
-    h : float
-        Control period.
-    s, r1, r2, lam : float
-
-    Returns
-    -------
-    numpy.ndarray
-        ``(B, n)`` ``σ̂_{k+1}``.
-    """
-    C = sigma_hat + h * drive  # (30), backward Euler
-    return _solve_sigma_hat(C, *_sigma_hat_constants(h, s, r1, r2, lam))
-
-
-def _sigma_hat_constants(h, s, r1, r2, lam):
-    """``(A, B, 2√(B/(3A)), (3/(2B))√(3A/B))`` of :func:`solve_sigma_hat_backward_euler` (0 factors when A ≤ 0)."""
-    A = h * s * r2 / lam
-    B = 1.0 + h * s * r1
-    if A > 0 and B > 0:
-        return A, B, 2.0 * math.sqrt(B / (3.0 * A)), 1.5 / B * math.sqrt(3.0 * A / B)
-    return A, B, 0.0, 0.0
-
-
-def _solve_sigma_hat(C, A, B, scale, inner):
-    """The real root of ``A x³ + B x = C`` (see :func:`solve_sigma_hat_backward_euler`; eq. (30) [recon])."""
-    if not (A >= 0 and B > 0):  # gains outside the theorem: the cubic may not be monotone
-        return _sigma_hat_monotone(C, A, B)
-    if A == 0:
-        return C / B
-    x = scale * np.sinh(np.arcsinh(C * inner) / 3.0)  # Cardano, hyperbolic form
-    x2 = x * x
-    step = ((A * x2 + B) * x - C) / (3.0 * A * x2 + B)  # Newton polish of A x³ + B x − C
-    x = x - step
-    certified = np.abs(step) <= 1e-8 * np.abs(x)  # relative error after the polish ≲ 1e-16
-    if certified.all():
-        return x
-    return np.where(certified, x, _sigma_hat_monotone(C, A, B))
-
-
-def _sigma_hat_monotone(C, A, B):
-    """``A x³ + B x = C`` by monotone Newton on ``|x|`` from ``min(|C|/B, (|C|/A)^{1/3})`` (eq. (30) [recon])."""
-    size = np.abs(C)
-    start = size / B
-    if A > 0:
-        start = np.minimum(start, np.cbrt(size / A))
-    root = _monotone_newton(lambda x: A * x ** 3 + B * x - size, lambda x: 3 * A * x * x + B, start)
-    return np.sign(C) * root
-
-
-def _eta_upper_bound(size, lin, six, lin2):
-    """``u_q = 2|R|/(lin + √(lin² + 4|R|))`` (root of the quadratic part), capped by ``(|R|/six)^{1/6}``.
-
-    ``u² + lin u + six u⁶ = |R|``: dropping ``six u⁶ ≥ 0`` (or the other terms)
-    can only raise the root, so both are upper bounds.
-    """
-    bound = 2.0 * size / (lin + np.sqrt(lin2 + 4.0 * size))
-    if (six > 0).all():
-        return np.minimum(bound, (size / six) ** (1 / 6))
-    positive = six > 0
-    return np.where(positive, np.minimum(bound, (size / np.where(positive, six, 1.0)) ** (1 / 6)), bound)
-
-
-def solve_eta_backward_euler(eta, forcing, h, s, k2, c2, iterations=2):
-    """Backward-Euler update of the auxiliary system (34) [recon], solved exactly.
-
-    Solves ``x + h s (k2 sig^{1/2}(x) + (c2/2) x³) = R`` with
-    ``R = η_k + h·forcing`` (``forcing = g(τ) − τ`` or ``sat(τ) − τ``, τ held
-    over the period). With ``x = sign(R) u²``, ``u ≥ 0`` solves
-    ``φ(u) = u² + lin u + six u⁶ − |R| = 0`` (``lin = h s k2``,
-    ``six = h s c2/2``) — convex and increasing in u, so Newton from an upper
-    bound converges monotonically. The start is the root of the quadratic
-    part, ``2|R|/(lin + √(lin² + 4|R|))``, capped by ``(|R|/six)^{1/6}`` —
-    exact when the sextic term is negligible (|η| small, the usual case).
-    Every entry gets ``iterations`` (default 2) Newton steps, then up to 6
-    more until its last step is below ``1e-8 u`` (relative error then
-    ``≲ 2.5e-16``, quadratic convergence with ``φ'' u/φ' ≤ 5``); certified
-    entries are frozen, so each entry's result depends on that entry only
-    (batch independence). On the bundled scenarios no entry needed more
-    than 5 steps; one that is not certified after 8 is re-solved by monotone
-    Newton to 4 ulp. Vectorised over batch and
-    joints (Sai, Xu & Zhang 2023, eq. (34) [recon], digital form of the spec).
-
-    Parameters
-    ----------
-    eta, forcing : numpy.ndarray
-        ``(B, n)``.
-    h, s : float
-    k2, c2 : numpy.ndarray
-        ``(n,)``.
-    iterations : int, optional
-        Fixed Newton steps before the certificate.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``(B, n)`` ``η_{k+1}``.
-    """
-    R = eta + h * forcing  # (34), backward Euler
-    return _solve_eta(R, *_eta_constants(h, s, k2, c2), iterations=iterations)
-
-
-def _eta_constants(h, s, k2, c2):
-    """``(lin, six, lin², monotone)`` of :func:`solve_eta_backward_euler` for one period and gains."""
-    lin = h * s * np.asarray(k2, dtype=float)
-    six = h * s * 0.5 * np.asarray(c2, dtype=float)
-    return lin, six, lin * lin, bool((lin > 0).all() and (six >= 0).all())
-
-
-def _solve_eta(R, lin, six, lin2, monotone, iterations=2):
-    """``x + h s (k2 sig^{1/2}(x) + (c2/2) x³) = R`` (see :func:`solve_eta_backward_euler`; eq. (34) [recon])."""
-    size = np.abs(R)
-    if not monotone:  # gains outside the theorem
-        return _eta_monotone(R, size, lin, six)
-    start = _eta_upper_bound(size, lin, six, lin2)
-    u, step = start, None
-    for _ in range(iterations):
-        step = _eta_newton_step(u, size, lin, six)
-        u = u - step
-    done = np.abs(step) <= 1e-8 * u if step is not None else size == 0
-    for _ in range(_ETA_EXTRA_ITERATIONS):
-        if done.all():
-            break
-        step = _eta_newton_step(u, size, lin, six)
-        np.subtract(u, step, out=u, where=~done)  # certified entries are left alone (batch independence)
-        done |= np.abs(step) <= 1e-8 * u
-    x = np.sign(R) * u * u
-    if not done.all():
-        x = np.where(done, x, _eta_monotone(R, size, lin, six))
-    return x
-
-
-def _eta_newton_step(u, size, lin, six):
-    """Newton step ``φ(u)/φ'(u)`` for ``φ(u) = u² + lin u + six u⁶ − |R|`` (eq. (34) [recon], backward Euler).
-
-    With ``t = six u⁵`` and ``w = u + lin + t``: ``φ = u w − |R|``, ``φ' = w + u + 5t``.
-    """
-    u2 = u * u
-    t = six * (u2 * u2 * u)
-    w = u + lin + t
-    return (u * w - size) / (w + u + 5.0 * t)
-
-
-def _eta_monotone(R, size, lin, six):
-    """``u² + lin u + six u⁶ = |R|`` by monotone Newton from ``min(√|R|, |R|/lin, (|R|/six)^{1/6})`` (eq. (34) [recon])."""
-    lin = np.broadcast_to(lin, size.shape)
-    six = np.broadcast_to(six, size.shape)
-    start = np.sqrt(size)
-    start = np.where(lin > 0, np.minimum(start, size / np.where(lin > 0, lin, 1.0)), start)
-    start = np.where(six > 0, np.minimum(start, (size / np.where(six > 0, six, 1.0)) ** (1 / 6)), start)
-    u = _monotone_newton(lambda u: u * u + lin * u + six * u ** 6 - size,
-                         lambda u: 2 * u + lin + 6 * six * u ** 5, start)
-    return np.sign(R) * u * u
-
-
-# ---------------------------------------------------------------- controller
 
 
 @dataclass(frozen=True)
@@ -602,14 +110,14 @@ class PPTNCController:
         ``(n,)`` torque limits (used only by g (32) and sat (20)).
     n : int
         Number of joints.
-    s : float, optional
-        The loop-gain factor ``γ/T_c``; default from
-        :func:`pptnc_proof.theory.theorem.theorem_constants` (γ of (28)).
+    s : float
+        The loop-gain factor ``γ/T_c`` (γ of (28)); a resolved scenario
+        carries it (:attr:`pptnc_proof.dynamics.plant.ResolvedScenario.s`).
     """
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s):
         self.params = controller_params
         self.n = int(n)
         self.n_states = 2 * self.n
@@ -617,14 +125,10 @@ class PPTNCController:
         self.tau_max = np.asarray(per_joint(tuple(np.atleast_1d(tau_max)), self.n))
         self.k1, self.k2, self.c1, self.c2 = (np.asarray(per_joint(getattr(controller_params, key), self.n))
                                               for key in ("k1", "k2", "c1", "c2"))
-        if s is None:
-            from pptnc_proof.theory.theorem import theorem_constants
-
-            s = theorem_constants(controller_params).s
         self.s = float(s)
         self._rbf = diagonal_coefficients(5 * self.n, self.network.centers, self.network.width)
         self._tau_min = -self.tau_max
-        self._eta_constants = self._sigma_constants = None  # per control period h, see digital_step
+        self.eta_constants = self._sigma_constants = None  # per control period h, see digital_step
         self._coefficients = _LawCoefficients.build(controller_params, self.s, self.k1, self.k2, self.c1,
                                                     self.c2, self.tau_max, self.n)
 
@@ -867,9 +371,9 @@ class PPTNCController:
         sigma_drive = self._coefficients.sigma_gain * (s2 * s2 * core.psi2)  # (30), first term
         forcing = core.drive - core.tau  # (34), held over the period
         new_state = np.empty_like(state)
-        if self._eta_constants is None or self._eta_constants[0] != h:
-            self._eta_constants = (h,) + _eta_constants(h, self.s, self.k2, self.c2)
-            self._sigma_constants = _sigma_hat_constants(h, self.s, p.r1, p.r2, p.lam)
-        new_state[:, :n] = _solve_sigma_hat(state[:, :n] + h * sigma_drive, *self._sigma_constants)  # (30)
-        new_state[:, n:] = _solve_eta(state[:, n:] + h * forcing, *self._eta_constants[1:])  # (34)
+        if self.eta_constants is None or self.eta_constants[0] != h:
+            self.eta_constants = (h,) + eta_constants(h, self.s, self.k2, self.c2)
+            self._sigma_constants = sigma_hat_constants(h, self.s, p.r1, p.r2, p.lam)
+        new_state[:, :n] = solve_sigma_hat(state[:, :n] + h * sigma_drive, *self._sigma_constants)  # (30)
+        new_state[:, n:] = solve_eta(state[:, n:] + h * forcing, *self.eta_constants[1:])  # (34)
         return core, sigma_drive, forcing, new_state

@@ -6,7 +6,7 @@ and the σ–δ trade-off; form Λ1, Λ2 and the residual set of (62) at the bes
 trade-off point, at ``W = 0`` and with the empirical Λ; check every step of
 the proof pointwise; measure settling on the nominal run and on a Monte Carlo
 batch of initial states. Everything the proof uses that the paper lost is a
-reconstruction [recon] (spec); the audit checks it rather than trusting it.
+reconstruction [recon] (docs/reconstruction.md); the audit checks it rather than trusting it.
 
 Rule for "the residual bound is not vacuous": the bound on ``|e1|`` at the
 best trade-off point is finite and below π rad (:data:`VACUOUS_E1`).
@@ -80,7 +80,7 @@ class AuditResult:
     timing: dict = field(default_factory=dict)
 
     def to_json(self):
-        """The issue's JSON object (NaN and inf become null).
+        """The audit's JSON object (NaN and inf become null).
 
         Returns
         -------
@@ -120,9 +120,10 @@ def _json_safe(value):
 def _per_joint_bounds(scenario, record, loop, n):
     """Stated d̄ per joint (checked against τ_d), the |d| bound used, Δ̄ per joint, notes."""
     from pptnc_proof.input.params import per_joint
-    from pptnc_proof.theory.theorem import Delta_bar, scenario_bounds
+    from pptnc_proof.dynamics.plant import scenario_d_bar
+    from pptnc_proof.theory.theorem import Delta_bar
 
-    stated = scenario_bounds(scenario)["d_bar"]
+    stated = scenario_d_bar(scenario)
     d_bar = np.zeros(n) if not stated else np.asarray(per_joint(stated, n))
     observed = np.max(np.abs(record.tau_d[:, 0, :]), axis=0)
     b_max = np.max(loop.b, axis=0)
@@ -130,7 +131,7 @@ def _per_joint_bounds(scenario, record, loop, n):
     notes = [f"d_bar stated {d_bar.tolist()} N m, max |tau_d| recorded {observed.tolist()}"
              + (" (exceeds the stated bound)" if np.any(observed > d_bar * (1 + 1e-12)) else " (within)"),
              f"|d| = M_ii^-1 |tau_d| <= b_bar*d_bar with observed b_bar = {b_max.tolist()}; Lambda1 uses "
-             f"max(1, b_bar)*d_bar = {used.tolist()} (the stated d_bar when b_bar <= 1, as the spec's Lambda1)"]
+             f"max(1, b_bar)*d_bar = {used.tolist()} (the stated d_bar when b_bar <= 1, as in Lambda1)"]
     return used, np.asarray(Delta_bar(np.asarray(record.tau_max))), notes
 
 
@@ -228,10 +229,11 @@ def _settling_claim(t_settle, Tc, t_worst_label):
 
 def _simulate_nominal(scenario):
     """The nominal run (DivergenceError propagates: exit 3)."""
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
-    arm, events = build_plant(scenario)
-    return arm, events, simulate(scenario)
+    plant = resolve(scenario)
+    return plant.arm, plant.events, simulate(plant)
 
 
 def _basis(scenario, record):

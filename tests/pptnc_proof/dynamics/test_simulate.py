@@ -5,7 +5,8 @@ import pytest
 
 from pptnc_proof.errors import DivergenceError, InputError
 from pptnc_proof.input.scenarios import resolve_scenario
-from pptnc_proof.dynamics.simulate import SIGNALS, build_plant, simulate
+from pptnc_proof.dynamics.plant import build_plant
+from pptnc_proof.dynamics.simulate import SIGNALS, simulate
 
 
 def test_record_shapes_and_contents():
@@ -106,7 +107,8 @@ def test_bad_keep_and_initial_state():
 
 from scipy.optimize import brentq  # noqa: E402
 
-from pptnc_proof.dynamics import controller as law  # noqa: E402
+from pptnc_proof.dynamics import law  # noqa: E402
+from pptnc_proof.input.params import per_joint  # noqa: E402
 from pptnc_proof.dynamics.network import RBFNetwork, network_input  # noqa: E402
 from pptnc_proof.input.reference import Reference, ReferenceSample  # noqa: E402
 from pptnc_proof.theory.theorem import theorem_constants  # noqa: E402
@@ -125,7 +127,7 @@ def _transcribed_controls(scenario, n):
     """Per-step closures of the plain PPTNC transcription (25)-(37) with scalar backward Euler."""
     p = scenario.controller
     s = theorem_constants(p).s
-    k1, k2, c1, c2 = (np.asarray(law.per_joint(getattr(p, key), n)) for key in ("k1", "k2", "c1", "c2"))
+    k1, k2, c1, c2 = (np.asarray(per_joint(getattr(p, key), n)) for key in ("k1", "k2", "c1", "c2"))
     network = RBFNetwork.from_params(scenario.network)
 
     def evaluate(q, dq, ref, sigma_hat, eta, tau_max):
@@ -264,6 +266,7 @@ def test_rebuilt_diagnostics_equal_per_step_ones(mode):
     dq0 = np.array([[0.0, 0.0], [0.1, 0.0], [0.0, -0.1]])
     lean = simulate(scenario, batch_initial=(q0, dq0))
     bare = simulate(scenario, batch_initial=(q0, dq0), controller=_ProtocolOnly(
-        PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n)))
+        PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n,
+                        s=theorem_constants(scenario.controller).s)))
     for key in SIGNALS:
         np.testing.assert_array_equal(getattr(lean, key), getattr(bare, key), err_msg=key)
