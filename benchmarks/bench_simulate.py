@@ -25,7 +25,7 @@ Prints, measured in one run:
    1000 is **extrapolated** from those N and printed as the ratio to the
    batch's wall time.
 
-Targets (issue 4, this 2-core machine): nine-joint ≥ 20× faster than real
+Targets (this 2-core machine): nine-joint ≥ 20× faster than real
 time; the 1000-trajectory batch ≥ 50× faster than the solve_ivp loop.
 ``--quick`` shortens everything (2 s runs, 200 trajectories, 1 solve_ivp
 sample capped at 10 s) for a smoke run.
