@@ -85,6 +85,9 @@ class Comparison:
     event_time : float or None
         Time of the first ``[[arm.events]]`` entry.
     runs : tuple of ControllerRun
+    pptnc_system : str
+        Which PPTNC system ran: the law at a fixed RK4 step, or the
+        implementation (control period and update scheme).
     """
 
     scenario: str
@@ -94,6 +97,7 @@ class Comparison:
     Tc: float
     event_time: float | None
     runs: tuple
+    pptnc_system: str = ""
 
 
 def resolve_controller_names(text):
@@ -308,8 +312,11 @@ def run_comparison(scenario, names=None, tol=None, progress=None):
         controller = COMPARATORS[name](scenario)
         runs.append(_run(name, controller, plant, tol, event_time, _info(controller)))
     sim = scenario.simulation
+    system = (f"the law (continuous, RK4 at h = {sim.dt:g} s)" if sim.mode == "continuous" else
+              f"the {sim.dt * 1e3:g} ms implementation, scheme {pptnc.scheme}")
     return Comparison(scenario=scenario.name, tol=tol, mode=sim.mode, dt=float(sim.dt),
-                      Tc=float(scenario.controller.Tc), event_time=event_time, runs=tuple(runs))
+                      Tc=float(scenario.controller.Tc), event_time=event_time, runs=tuple(runs),
+                      pptnc_system=system)
 
 
 def comparison_rows(comparison):
@@ -360,5 +367,6 @@ def comparison_json(comparison):
         controllers.append({"name": run.name, "joints": joints, "guarantee": run.guarantee,
                             "diverged": run.diverged, "info": run.info})
     return {"scenario": comparison.scenario, "mode": comparison.mode, "dt": comparison.dt,
+            "pptnc_system": comparison.pptnc_system,
             "Tc": comparison.Tc, "tol": comparison.tol, "event_time": comparison.event_time,
             "controllers": controllers}

@@ -26,6 +26,7 @@ COMMAND_MODULES = (
     "pptnc_proof.cli.audit_cmd",
     "pptnc_proof.cli.simulate_cmd",
     "pptnc_proof.cli.compare_cmd",
+    "pptnc_proof.cli.fidelity_cmd",
     "pptnc_proof.cli.sweep_cmd",
     "pptnc_proof.cli.report_cmd",
 )

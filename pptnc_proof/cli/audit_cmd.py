@@ -111,6 +111,10 @@ def audit_command(
                              "(default pptnc-runs/audit/<scenario>)."),
     tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| (rad)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON object (with the files written)."),
+    eta_update: str = typer.Option(None, "--eta-update",
+                                   help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),
+    sigma_update: str = typer.Option(None, "--sigma-update",
+                                     help="Digital scheme of sigma_hat (default: the eta scheme)."),
 ):
     """Audit Theorem 1: every proof step pointwise, the constants, the settling claims.
 
@@ -131,7 +135,9 @@ def audit_command(
         raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")
     if not (math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
-    resolved = resolve_scenario(scenario)
+    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+
+    resolved = resolve_scenario(scenario).with_simulation(**scheme_overrides(eta_update, sigma_update))
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():

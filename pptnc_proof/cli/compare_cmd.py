@@ -128,6 +128,10 @@ def compare_command(
     duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures (PDF and PNG)."),
+    eta_update: str = typer.Option(None, "--eta-update",
+                                   help="Digital scheme of PPTNC's eta: held | implicit | explicit."),
+    sigma_update: str = typer.Option(None, "--sigma-update",
+                                     help="Digital scheme of PPTNC's sigma_hat (default: the eta scheme)."),
 ):
     """Compare the PPTNC law with PID, ARBFNN, AFBTC, DAFC, SOPSMC and SFSMC on one scenario.
 
@@ -137,7 +141,7 @@ def compare_command(
 
     Parameters
     ----------
-    scenario_name, controllers, out, as_json, tol, dt, duration, mode, figures
+    scenario_name, controllers, out, as_json, tol, dt, duration, mode, figures, eta_update, sigma_update
         The command-line arguments and options (see ``pptnc compare --help``).
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
@@ -150,7 +154,10 @@ def compare_command(
     if not (math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     names = resolve_controller_names(controllers)
-    scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
+    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+
+    scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode,
+                                                               **scheme_overrides(eta_update, sigma_update))
     out_dir = output_dir(out, "compare", safe_stem(scenario.name))
     with StageProgress(f"compare {scenario.name}", enabled=not as_json) as progress:
         comparison = run_comparison(scenario, names, tol=tol, progress=progress)

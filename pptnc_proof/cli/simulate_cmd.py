@@ -20,7 +20,8 @@ from pathlib import Path
 
 import typer
 
-__all__ = ["register", "simulate_command", "summary", "warnings_for", "csv_table", "run_name"]
+__all__ = ["register", "simulate_command", "summary", "warnings_for", "attribution", "settles", "csv_table",
+           "run_name", "scheme_overrides", "reference_verdict"]
 
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
@@ -43,11 +44,14 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
     -------
     dict
     """
+    warnings = warnings_for(scenario, record, joint_metrics, tol)
     out = {
         "scenario": scenario.name, "dt": record.dt, "duration": record.duration, "Tc": record.Tc,
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
+        "system": record.system, "eta_update": record.eta_update, "sigma_update": record.sigma_update,
         "joints": joint_metrics,
-        "warnings": warnings_for(scenario, record, joint_metrics, tol),
+        "warnings": warnings,
+        "attribution": attribution(record, joint_metrics, tol),
         "files": files,
     }
     if ee_errors is not None:
@@ -55,6 +59,49 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
                                "max_position_error": ee_errors["max_position_error"],
                                "max_attitude_error_deg": ee_errors["max_attitude_error_deg"]}
     return out
+
+
+def settles(joint_metrics, Tc):
+    """True when every joint is within the tolerance from some time ≤ T_c to the end of the run.
+
+    Parameters
+    ----------
+    joint_metrics : list of dict
+        From :func:`pptnc_proof.dynamics.metrics.metrics`.
+    Tc : float
+
+    Returns
+    -------
+    bool
+    """
+    return all(m["settling_time"] is not None and m["settling_time"] <= Tc for m in joint_metrics)
+
+
+def attribution(record, joint_metrics, tol):
+    """Which system the run's result is about, in one sentence.
+
+    A digital run is one implementation of the law (a control period and a
+    named update scheme); whether a failure to settle belongs to that
+    implementation or to the law itself is decided by the law's converged
+    reference (``--reference``, or ``pptnc fidelity``).
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.record.SimulationRecord
+    joint_metrics : list of dict
+    tol : float
+
+    Returns
+    -------
+    str
+    """
+    if settles(joint_metrics, record.Tc):
+        return f"{record.system}: settles within {tol:g} rad by T_c = {record.Tc:g} s"
+    text = f"{record.system}: does not settle within {tol:g} rad by T_c = {record.Tc:g} s"
+    if record.mode == "digital":
+        return (text + "; this is a finding about this implementation, not yet about the law: "
+                "`pptnc simulate --reference` replays the start on the law's converged reference")
+    return text + " (a fixed step: `pptnc simulate --reference` certifies a step for the law)"
 
 
 def warnings_for(scenario, record, joint_metrics, tol):
@@ -85,6 +132,87 @@ def warnings_for(scenario, record, joint_metrics, tol):
         if hint:
             messages.append(hint)
     return messages
+
+
+def scheme_overrides(eta_update, sigma_update):
+    """The ``[simulation]`` overrides of ``--eta-update`` / ``--sigma-update`` (validated).
+
+    Parameters
+    ----------
+    eta_update, sigma_update : str or None
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    InputError
+        A value that is not a scheme (the message names the option and the choices).
+    """
+    from pptnc_proof.errors import InputError
+    from pptnc_proof.input.params import UPDATE_SCHEMES
+
+    out = {}
+    for option, value in (("--eta-update", eta_update), ("--sigma-update", sigma_update)):
+        if value is None:
+            continue
+        if value not in UPDATE_SCHEMES:
+            raise InputError(f"{option}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
+                             code="out-of-range")
+        out[option[2:].replace("-", "_")] = value
+    return out
+
+
+def reference_verdict(plant, record, joint_metrics, tol, budget, progress=None):
+    """The law's converged reference from the run's start, and what it says about the run.
+
+    Parameters
+    ----------
+    plant : pptnc_proof.dynamics.plant.ResolvedScenario
+    record : pptnc_proof.dynamics.record.SimulationRecord
+        The run (its start is the first row).
+    joint_metrics : list of dict
+    tol : float
+    budget : float
+        Wall seconds for the reference.
+    progress : callable, optional
+
+    Returns
+    -------
+    dict
+        ``reference`` (:meth:`pptnc_proof.analysis.fidelity.ConvergedRun.to_json`),
+        ``verdict`` (``"agree"``, ``"discretization"``, ``"law"``,
+        ``"implementation settles, law does not"``, ``"cannot tell"``) and a
+        one-line ``statement``.
+    """
+    from pptnc_proof.analysis.fidelity import converged_reference
+
+    start = (record.q[:1, 0], record.dq[:1, 0])
+    ref = converged_reference(plant, start, tol, max_seconds=budget, progress=progress)
+    run_settles = settles(joint_metrics, record.Tc)
+    law = ref.settles()[0]
+    if law is None:
+        verdict = "cannot tell"
+        statement = (f"{ref.system}: the reference did not converge ({ref.reason}); whether the law settles "
+                     "from this start cannot be told")
+    elif law == run_settles:
+        verdict = "agree"
+        statement = (f"{ref.system} {'settles' if law else 'does not settle'} from this start too: "
+                     f"{record.system} agrees with the law")
+    elif law:
+        verdict = "discretization"
+        statement = (f"{ref.system} settles from this start: the failure belongs to {record.system}, "
+                     "not to the law")
+    else:
+        verdict = "implementation settles, law does not"
+        statement = f"{ref.system} does not settle from this start, although {record.system} does"
+    return {"reference": ref.to_json(), "verdict": verdict, "statement": statement}
+
+
+def _say(message):
+    """Progress of ``--reference`` on stderr."""
+    typer.echo(f"reference: {message}", err=True)
 
 
 def _loop_gain_hint(scenario, dt):
@@ -229,7 +357,7 @@ def _print_table(result):
     from pptnc_proof.cli.common import make_console, print_table, print_written
 
     console = make_console()
-    table = Table(title=escape(f"{result['scenario']}: {result['mode']}, dt = {result['dt']:g} s, "
+    table = Table(title=escape(f"{result['scenario']}: {result['system']}, "
                                f"duration {result['duration']:g} s, T_c = {result['Tc']:g} s, "
                                f"tol = {result['tol']:g} rad"))
     for col in ("joint", "max|e1| t>=Tc", "rms e1 t>=Tc", "settling", "saturated", "max|tau| cmd",
@@ -252,6 +380,10 @@ def _print_table(result):
                       + " deg", markup=False)
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
+    console.print(result["attribution"], markup=False)
+    reference = result.get("reference")
+    if reference is not None:
+        console.print(reference["statement"], markup=False)
     print_written(result["files"], console)
 
 
@@ -263,13 +395,27 @@ def simulate_command(
     duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
     tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| in rad."),
+    eta_update: str = typer.Option(None, "--eta-update",
+                                   help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),
+    sigma_update: str = typer.Option(None, "--sigma-update",
+                                     help="Digital scheme of sigma_hat (default: the eta scheme)."),
+    reference: bool = typer.Option(False, "--reference",
+                                   help="Also run the law's converged reference from the same start and say "
+                                        "which system a failure belongs to."),
+    reference_budget: float = typer.Option(300.0, "--reference-budget",
+                                           help="Wall-time budget of --reference in s."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
     as_json: bool = typer.Option(False, "--json", help="Print the results as JSON (implies --quiet)."),
 ):
     """Simulate a scenario: write the record (.npz, .csv) and figures, print per-joint metrics.
 
-    The files are named after the scenario and the mode (a continuous run
-    never overwrites a digital one) and renamed into place as one set.
+    The output names the system it is about: the law (continuous, at the
+    step used) or the implementation (control period and update scheme).
+    With ``--reference`` the same start is also run on the law's converged
+    reference (RK4, step halved until two resolutions agree), which says
+    whether a failure belongs to the implementation or to the law. The files
+    are named after the scenario and the mode (a continuous run never
+    overwrites a digital one) and renamed into place as one set.
     """
     from pptnc_proof.errors import DivergenceError, InputError
     from pptnc_proof.presentation.figures import simulation_figures
@@ -281,7 +427,8 @@ def simulate_command(
 
     if not (tol > 0):
         raise InputError(f"--tol must be > 0, got {tol}", code="out-of-range")
-    scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode)
+    scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode,
+                                                               **scheme_overrides(eta_update, sigma_update))
     plant = resolve(scenario)
     arm, events = plant.arm, plant.events
     out_dir = output_dir(out, "simulate", safe_stem(scenario.name))
@@ -304,6 +451,9 @@ def simulate_command(
         _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
     result = summary(scenario, record, joint_metrics, ee_errors, files, tol)
+    if reference:
+        result["reference"] = reference_verdict(plant, record, joint_metrics, tol, reference_budget,
+                                                progress=None if (quiet or as_json) else _say)
     if as_json:
         typer.echo(json.dumps(result))
     else:

@@ -22,7 +22,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["SCENARIOS", "COMMANDS", "run_command", "main"]
+__all__ = ["SCENARIOS", "COMMANDS", "PINNED", "run_command", "main"]
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -40,13 +40,22 @@ COMMANDS = {
 }
 
 
+#: ``variant -> (golden command, scenarios, extra arguments)``: a default changed on purpose still
+#: reproduces the golden numbers when the old behaviour is selected explicitly. The two-joint tuned
+#: scenarios moved to ``eta_update = "implicit"``; with ``--eta-update held`` they are as before.
+PINNED = {
+    f"{command}-held": (command, ("paper-2dof-tuned", "paper-2dof-load"), ["--eta-update", "held"])
+    for command in ("simulate", "audit", "compare")
+}
+
+
 def run_command(command, scenario, source=ROOT, extra=()):
     """Run one command on one scenario and return ``(exit_code, parsed JSON or None, stderr)``.
 
     Parameters
     ----------
     command : str
-        A key of :data:`COMMANDS`.
+        A key of :data:`COMMANDS` or of :data:`PINNED`.
     scenario : str
         A bundled scenario name.
     source : pathlib.Path
@@ -58,6 +67,9 @@ def run_command(command, scenario, source=ROOT, extra=()):
     -------
     tuple
     """
+    if command in PINNED:
+        command, _, pinned = PINNED[command]
+        extra = list(pinned) + list(extra)
     with tempfile.TemporaryDirectory() as out:
         args = [a.format(scenario=scenario, out=out) for a in COMMANDS[command]] + list(extra)
         env = dict(os.environ, PYTHONPATH=str(source), COLUMNS="200")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from regenerate import COMMANDS, SCENARIOS, run_command
+from regenerate import COMMANDS, PINNED, SCENARIOS, run_command
 
 __all__ = []
 
@@ -31,10 +31,15 @@ TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note"
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 _HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
          "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
+_IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
+             "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
+             "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
 DELIBERATE = {
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
+    **{(command, scenario, ""): _IMPLICIT for command in ("simulate", "audit", "compare")
+       for scenario in ("paper-2dof-tuned", "paper-2dof-load")},
 }
 
 
@@ -112,4 +117,17 @@ def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
              if _deliberate(command, scenario, p) is None]
     if _deliberate(command, scenario, ".exit_code") is None:
         assert code == golden["exit_code"], err[-2000:]
+    assert not diffs, "\n".join(f"{p}: {g!r} -> {f!r}" for p, g, f in diffs[:20])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant, scenario", [(v, s) for v, (_, scenarios, _) in PINNED.items() for s in scenarios])
+def test_pinned_old_behaviour_reproduces_the_golden_copy(variant, scenario):
+    """A default changed on purpose: selecting the old behaviour explicitly gives the golden numbers again."""
+    command = PINNED[variant][0]
+    golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
+    code, data, err = run_command(variant, scenario)
+    assert data is not None, err[-2000:]
+    diffs = compare(golden["output"], data)
+    assert code == golden["exit_code"], err[-2000:]
     assert not diffs, "\n".join(f"{p}: {g!r} -> {f!r}" for p, g, f in diffs[:20])

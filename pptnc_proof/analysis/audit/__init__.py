@@ -62,6 +62,9 @@ class AuditResult:
         How numbers were obtained (step sizes, tolerances, subsets, choices).
     timing : dict
         Wall seconds per stage.
+    system : str
+        Which system the nominal run and the Monte Carlo batch are (the law at
+        a fixed RK4 step, or an implementation: control period and scheme).
     """
 
     scenario: str
@@ -78,6 +81,7 @@ class AuditResult:
     series: dict = field(repr=False, default_factory=dict)
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
+    system: str = ""
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -87,7 +91,7 @@ class AuditResult:
         dict
         """
         return _json_safe({
-            "scenario": self.scenario, "holds": self.holds, "vacuous": self.vacuous,
+            "scenario": self.scenario, "system": self.system, "holds": self.holds, "vacuous": self.vacuous,
             "first_failure": self.first_failure, "constants": self.constants,
             "steps": [step.as_dict() for step in self.step_results],
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
@@ -363,7 +367,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         scenario=scenario.name, holds=holds, vacuous=vacuous, first_failure=first, constants=constants,
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
-        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock)
+        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock, system=record.system)
 
 
 def _empirical_stage(series, consts, slope, decay):
@@ -439,7 +443,8 @@ def _settling_json(scenario, consts, physical, nominal_tol, nominal_res, mc, sam
 def _audit_notes(record, loop, max_fit_samples, grid):
     """How the numbers were obtained: step size, solver, thinning, tolerances, rules."""
     return [
-        f"simulation: {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, duration = {record.duration:g} s",
+        f"simulation: {record.system}; {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, "
+        f"duration = {record.duration:g} s (the Monte Carlo batch runs the same system)",
         f"fits: CLARABEL, evenly thinned subsets of <= {max_fit_samples} of {loop.t.size} samples; "
         "delta re-evaluated on every sample; sigma_max grid "
         f"{grid[0]:.3g}..{grid[-1]:.3g} ({grid.size} log-spaced points)",

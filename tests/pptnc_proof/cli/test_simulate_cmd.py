@@ -180,3 +180,30 @@ def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
     assert proc.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_scheme_named_in_the_output_and_overridable(tmp_path, capsys):
+    """The JSON names the system (control period and scheme); --eta-update selects another scheme; the held
+    scheme from the first start of the law-vs-implementation finding fails and says it is the implementation."""
+    scenario = tmp_path / "start.toml"
+    text = Path(__file__).resolve().parents[3].joinpath("pptnc_proof", "examples", "paper_2dof_tuned.toml")
+    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", "q = [1.0, -0.6]"))
+    code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json"], capsys)
+    result = json.loads(out.out)
+    assert code == 0 and result["eta_update"] == "implicit" and result["sigma_update"] == "implicit"
+    assert result["system"] == "the 5 ms implementation, scheme implicit"
+    assert result["attribution"].endswith("settles within 0.01 rad by T_c = 4 s")
+    code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json",
+                      "--eta-update", "held"], capsys)
+    result = json.loads(out.out)
+    assert result["system"] == "the 5 ms implementation, scheme held"
+    assert "does not settle" in result["attribution"] and "not yet about the law" in result["attribution"]
+    assert max(j["max_abs_error_after_Tc"] for j in result["joints"]) > 1.0
+
+
+@pytest.mark.parametrize("option", ["--eta-update", "--sigma-update"])
+def test_unknown_scheme_exit_2_naming_the_option_and_choices(option, capsys):
+    """An unknown scheme is exit 2 with one line naming the option and the valid choices."""
+    code, out = _run(["simulate", "paper-2dof-tuned", option, "backward", "--json"], capsys)
+    message = json.loads(out.out)["error"]["message"]
+    assert code == 2 and message == f"{option}: 'backward' is not one of held, implicit, explicit"
