@@ -141,6 +141,28 @@ def _transcribed_controls(scenario, n):
         sigma_dot = law.sigma_hat_dot(sigma_hat, s2, psi2, s, p.a, p.lam, p.r1, p.r2)
         return tau, drive, kappa, psi2, s2, sigma_dot, law.eta_dot(kappa, tau, drive)
 
+    def implicit_eta(q, dq, ref, sigma_hat, eta, tau_max, h):
+        """η_{k+1} of the implicit scheme, entry by entry: brentq on x − η_k − h η̇(x) over [A, η_L]."""
+        new_eta = np.empty_like(eta)
+        for (b, i), value in np.ndenumerate(eta):
+            def G(x, b=b, i=i):
+                trial = eta[b:b + 1].copy()
+                trial[0, i] = x
+                rate = evaluate(q[b:b + 1], dq[b:b + 1], ref, sigma_hat[b:b + 1], trial, tau_max)[6]
+                return x - value - h * rate[0, i]
+
+            eta_L = _brent_root(lambda x: x + h * s * (k2[i] * np.sign(x) * np.sqrt(abs(x)) + c2[i] / 2 * x ** 3),
+                                value)
+            A = evaluate(q[b:b + 1], dq[b:b + 1], ref, sigma_hat[b:b + 1], np.zeros_like(eta[b:b + 1]),
+                         tau_max)[4][0, i]  # s2 at η = 0 is A
+            lo, hi = sorted((A, eta_L))
+            g_lo, g_hi = G(lo), G(hi)
+            if g_lo == 0 or g_hi == 0 or g_lo * g_hi > 0:
+                new_eta[b, i] = lo if abs(g_lo) <= abs(g_hi) else hi
+            else:
+                new_eta[b, i] = brentq(G, lo, hi, xtol=1e-300, rtol=8.9e-16, maxiter=500)
+        return new_eta
+
     def backward_euler(sigma_hat, eta, s2, psi2, tau, drive, h):
         new_sigma, new_eta = np.empty_like(sigma_hat), np.empty_like(eta)
         for (b, i), value in np.ndenumerate(sigma_hat):
@@ -151,7 +173,7 @@ def _transcribed_controls(scenario, n):
                 lambda x: x + h * s * (k2[i] * np.sign(x) * np.sqrt(abs(x)) + c2[i] / 2 * x ** 3), target)
         return new_sigma, new_eta
 
-    return evaluate, backward_euler
+    return evaluate, backward_euler, implicit_eta
 
 
 def _transcribed_run(scenario, q0, dq0):
@@ -161,7 +183,8 @@ def _transcribed_run(scenario, q0, dq0):
     steps, h = int(round(sim.duration / sim.dt)), sim.dt
     m = sim.substeps if sim.mode == "digital" else 1
     reference = Reference.from_scenario(scenario, n)
-    evaluate, backward_euler = _transcribed_controls(scenario, n)
+    evaluate, backward_euler, implicit_eta = _transcribed_controls(scenario, n)
+    implicit = sim.mode == "digital" and sim.eta_update == "implicit"
     q, dq = np.array(q0, dtype=float), np.array(dq0, dtype=float)
     sigma_hat = np.full(q.shape, scenario.controller.sigma_hat0)
     eta = np.full(q.shape, scenario.controller.eta0)
@@ -177,6 +200,8 @@ def _transcribed_run(scenario, q0, dq0):
         for time, changed in events:
             if (k + 0.5) * h > time:
                 current = changed
+        if implicit:  # η of the instant whose torque is applied, then the law at it
+            eta = implicit_eta(q, dq, ref_at(t), sigma_hat, eta, current.tau_max, h)
         tau, drive, kappa, psi2, s2, sigma_dot, eta_rate = evaluate(q, dq, ref_at(t), sigma_hat, eta,
                                                                     current.tau_max)
         rows.append((q - ref_at(t).q_d, tau, sigma_hat.copy(), eta.copy()))
@@ -194,7 +219,10 @@ def _transcribed_run(scenario, q0, dq0):
                 a4 = current.forward_dynamics(q + hs * (dq + hs / 2 * a2), dq + hs * a3, f[3])
                 v2, v3, v4 = dq + hs / 2 * a1, dq + hs / 2 * a2, dq + hs * a3
                 q, dq = q + hs / 6 * (dq + 2 * v2 + 2 * v3 + v4), dq + hs / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-            sigma_hat, eta = backward_euler(sigma_hat, eta, s2, psi2, tau, drive, h)
+            if implicit:  # σ̂ with the s2 of that instant; η already advanced
+                sigma_hat = backward_euler(sigma_hat, eta, s2, psi2, tau, drive, h)[0]
+            else:
+                sigma_hat, eta = backward_euler(sigma_hat, eta, s2, psi2, tau, drive, h)
         else:
             def rate(tc, x):
                 qs, dqs, sig, et = np.split(x, 4, axis=1)
@@ -212,10 +240,12 @@ def _transcribed_run(scenario, q0, dq0):
 
 
 @pytest.mark.parametrize("name, changes, batch", [
-    ("paper-2dof-tuned", dict(duration=3.0), 1),
-    ("paper-2dof-tuned", dict(duration=1.0), 5),
+    ("paper-2dof-tuned", dict(duration=3.0, eta_update="held"), 1),
+    ("paper-2dof-tuned", dict(duration=1.0, eta_update="held"), 5),
+    ("paper-2dof-tuned", dict(duration=1.0, eta_update="implicit"), 1),
+    ("paper-2dof-tuned", dict(duration=0.3, eta_update="implicit"), 5),
     ("paper-2dof-tuned", dict(duration=0.4, mode="continuous"), 1),
-    ("paper-2dof-load", dict(duration=5.5), 1),
+    ("paper-2dof-load", dict(duration=5.5, eta_update="held"), 1),
     ("paper-9dof", dict(duration=0.15), 1),
     ("paper-experiment-tuned", dict(duration=1.0), 1),
 ])
@@ -254,19 +284,22 @@ class _ProtocolOnly:
         return self.inner.digital_step(t, q, dq, ref, state, h)
 
 
-@pytest.mark.parametrize("mode", ["digital", "continuous"])
-def test_rebuilt_diagnostics_equal_per_step_ones(mode):
+@pytest.mark.parametrize("mode, scheme", [("digital", "held"), ("digital", "implicit"), ("digital", "explicit"),
+                                          ("continuous", "held")])
+def test_rebuilt_diagnostics_equal_per_step_ones(mode, scheme):
     """Diagnostics rebuilt for the whole record after the run (lean hot path) are bit for bit those a
-    controller with only the bare protocol reports at every step, for every signal, batch of 3."""
+    controller with only the bare protocol reports at every step, for every signal, batch of 3, for each
+    digital scheme (the implicit one stores the state its torque comes from)."""
     from pptnc_proof.dynamics.controller import PPTNCController
 
-    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.5, mode=mode)
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.5 if scheme != "explicit" else 0.02,
+                                                                    mode=mode, eta_update=scheme)
     arm, _ = build_plant(scenario)
     q0 = np.array([[0.0, 0.4], [0.1, 0.3], [0.25, 0.15]])
     dq0 = np.array([[0.0, 0.0], [0.1, 0.0], [0.0, -0.1]])
     lean = simulate(scenario, batch_initial=(q0, dq0))
     bare = simulate(scenario, batch_initial=(q0, dq0), controller=_ProtocolOnly(
         PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n,
-                        s=theorem_constants(scenario.controller).s)))
+                        s=theorem_constants(scenario.controller).s, eta_update=scheme)))
     for key in SIGNALS:
         np.testing.assert_array_equal(getattr(lean, key), getattr(bare, key), err_msg=key)
