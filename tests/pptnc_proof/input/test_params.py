@@ -1,5 +1,7 @@
 """Tests of pptnc_proof.input.params: every kind of bad input is an InputError with a specific reason."""
 
+import tomllib
+
 import pytest
 
 from pptnc_proof.errors import InputError
@@ -136,3 +138,26 @@ def test_per_joint_broadcast():
     assert per_joint((2.0,), 3) == [2.0, 2.0, 2.0]
     with pytest.raises(InputError):
         per_joint((1.0, 2.0), 3)
+
+
+@pytest.mark.parametrize("k1, k2, want", [((0.3, 0.47), (5.0, 3.1), 0.3), ((0.3, 0.47), (5.0, 0.01), 0.01),
+                                          ((2.0,), (0.7, 0.9), 0.7)])
+def test_k_min_is_the_smallest_k_of_both_loops_and_every_joint(k1, k2, want):
+    """k_min = min{k1, k2} over every joint: the minimum may sit in k1 or in k2, at any joint."""
+    c = resolve_scenario("paper-2dof-tuned").with_controller(k1=list(k1), k2=list(k2)).controller
+    assert c.k_min == want
+
+
+@pytest.mark.parametrize("c1, c2, want", [((0.2, 0.37), (0.23, 0.11), 0.11), ((0.05, 0.37), (0.23, 0.11), 0.05),
+                                          ((1.7,), (0.9, 0.4), 0.4)])
+def test_c_min_is_the_smallest_c_of_both_loops_and_every_joint(c1, c2, want):
+    """c_min = min{c1, c2} over every joint: the minimum may sit in c1 or in c2, at any joint."""
+    c = resolve_scenario("paper-2dof-tuned").with_controller(c1=list(c1), c2=list(c2)).controller
+    assert c.c_min == want
+
+
+def test_per_joint_gains_keep_their_order():
+    """A per-joint list is kept joint by joint (k2 = [6, 2] is not sorted or broadcast)."""
+    text = TUNED.replace("k2 = 5.0", "k2 = [6.0, 2.0]").replace("c1 = 0.2", "c1 = [0.3, 0.1]")
+    c = parse_scenario(tomllib.loads(text)).controller
+    assert c.k2 == (6.0, 2.0) and c.c1 == (0.3, 0.1) and c.k1 == (0.3,)

@@ -31,6 +31,14 @@ def paper_2dof():
     return resolve_scenario("paper-2dof")
 
 
+@pytest.fixture(scope="module")
+def asymmetric(paper_2dof):
+    """Sect. 4.1 with every pair of gains made different (l1 ≠ l2, r1 ≠ r2 ≠ λ, a ≠ 2, k1 ≠ k2, c1 ≠ c2),
+    so a formula that uses one for the other gives another number."""
+    return paper_2dof.with_controller(l1=0.013, l2=0.021, r1=0.1, r2=0.17, lam=0.07, a=2.3, k1=[20.0, 18.0],
+                                      k2=[15.0, 16.0], c1=[1.7, 1.9], c2=[1.75, 2.1])
+
+
 @pytest.mark.parametrize("name", ["paper-2dof", "paper-9dof", "paper-experiment"])
 def test_gamma_matches_quadrature(name):
     """γ (28) equals ∫ dV/(φαV^p + φβV^q) and γ_required equals ∫ dV/(φαV^{3/4} + φ(β/3)V²), to 1e-9 relative."""
@@ -69,26 +77,31 @@ def test_guaranteed_time_definition(paper_2dof):
     assert k.guaranteed_settling_time == pytest.approx(T, rel=1e-9)
 
 
-def test_delta_bar_and_lambda1(paper_2dof):
-    """Δ̄ = τ_max(1 − tanh 1); Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²), and the 'sat' variant drops Δ̄²."""
-    c = paper_2dof.controller
-    assert Delta_bar([300.0, 100.0]) == pytest.approx((300 * (1 - math.tanh(1)), 100 * (1 - math.tanh(1))))
+def test_delta_bar_and_lambda1(asymmetric):
+    """Δ̄_i = τ_max,i(1 − tanh 1) per joint; Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²) (l1 ≠ l2, a ≠ d̄ ≠ δ), and the
+    'sat' variant drops Δ̄²."""
+    c = asymmetric.controller
+    assert Delta_bar([100.0, 300.0]) == pytest.approx((100 * (1 - math.tanh(1)), 300 * (1 - math.tanh(1))))
     assert TANH_GAP == pytest.approx(0.2384058440442351)
-    lam_g = Lambda1(c, 71.5, 2.0, 0.3)
-    assert lam_g == pytest.approx(0.01 + 0.01 + 0.5 * (4.0 + 71.5 ** 2 + 4.0 + 0.09))
-    sat = paper_2dof.with_controller(eta_drive="sat").controller
-    assert Lambda1(sat, 71.5, 2.0, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
-    assert Lambda1(sat, None, 2.0, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
+    lam_g = Lambda1(c, 71.5, 1.5, 0.3)
+    assert lam_g == pytest.approx(0.013 + 0.021 + 0.5 * (2.3 ** 2 + 71.5 ** 2 + 1.5 ** 2 + 0.09), rel=1e-14)
+    assert Lambda1(c, 71.5, 1.5, 0.3, a=1.1) == pytest.approx(lam_g - 0.5 * (2.3 ** 2 - 1.1 ** 2), rel=1e-14)
+    sat = asymmetric.with_controller(eta_drive="sat").controller
+    assert Lambda1(sat, 71.5, 1.5, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
+    assert Lambda1(sat, None, 1.5, 0.3) == pytest.approx(lam_g - 0.5 * 71.5 ** 2)
 
 
-def test_lambda2_and_residual_bounds(paper_2dof):
-    """Λ2 follows Theorem 1 term by term; the residual bound is (7) with the controller's γ (T_c' = guaranteed time)."""
-    c = paper_2dof.controller
-    k = theorem_constants(c, tau_max=(300.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
-    s = k.gamma / c.Tc
-    lam1 = c.l1 + c.l2 + 0.5 * (c.a ** 2 + (300 * TANH_GAP) ** 2 + 4.0 + 0.01)
-    lam2 = (s / 2 * c.r1 / c.lam * 0.25 + s / 4 * c.r1 * 27 / 64 + s / 12 * c.r2 / c.lam ** 2 * 0.0625
-            + 3 * s / 4 * c.r2 / (c.lam ** 2 * c.rho ** 4) * 0.0625 + lam1)
+def test_lambda2_and_residual_bounds(asymmetric):
+    """Λ2 follows Theorem 1 term by term (r1 ≠ r2 ≠ λ, l1 ≠ l2, the larger τ_max and d̄ on the second joint);
+    the residual bound is (7) with the controller's γ (T_c' = guaranteed time)."""
+    c = asymmetric.controller
+    k = theorem_constants(c, tau_max=(210.0, 300.0), d_bar=(1.5, 2.0), sigma=0.5, delta=0.1)
+    s = k.gamma / 4.0
+    r1, r2, lam, rho = 0.1, 0.17, 0.07, 0.5
+    lam1 = 0.013 + 0.021 + 0.5 * (2.3 ** 2 + (300 * TANH_GAP) ** 2 + 2.0 ** 2 + 0.1 ** 2)
+    lam2 = (s / 2 * r1 / lam * 0.5 ** 2 + s / 4 * r1 * 27 / 64 + s / 12 * r2 / lam ** 2 * 0.5 ** 4
+            + 3 * s / 4 * r2 / (lam ** 2 * rho ** 4) * 0.5 ** 4 + lam1)
+    assert k.Delta_bar == pytest.approx((210 * TANH_GAP, 300 * TANH_GAP), rel=1e-14) and k.d_bar == 2.0
     assert k.Lambda1 == pytest.approx(lam1, rel=1e-12)
     assert k.Lambda2 == pytest.approx(lam2, rel=1e-12)
     V = min((lam2 * c.Tc / ((1 - c.phi) * k.alpha * k.gamma)) ** (4 / 3),
@@ -138,18 +151,58 @@ def test_certified_enclosures(paper_2dof):
     assert cert["gamma"]["lower"] < cert["gamma"]["upper"]
 
 
-def test_symbolic_matches_numeric(paper_2dof):
-    """constants_expr() evaluated at Sect. 4.1's values gives the numeric γ, γ_required and Λ2."""
-    c = paper_2dof.controller
+def test_symbolic_matches_numeric(asymmetric):
+    """constants_expr() evaluated at asymmetric values (l1 ≠ l2, r1 ≠ r2 ≠ λ) gives the numeric γ, γ_required and Λ2."""
+    c = asymmetric.controller
     expr = constants_expr()
     S = expr["symbols"]
     values = {S["p"]: c.p, S["q"]: c.q, S["phi"]: c.phi, S["rho"]: c.rho, S["k_min"]: c.k_min,
               S["c_min"]: c.c_min, S["r1"]: c.r1, S["r2"]: c.r2, S["Tc"]: c.Tc, S["lam"]: c.lam, S["a"]: c.a,
               S["l1"]: c.l1, S["l2"]: c.l2, S["Delta_bar"]: 300 * TANH_GAP, S["d_bar"]: 2.0, S["delta"]: 0.1,
               S["sigma"]: 0.5}
-    k = theorem_constants(c, tau_max=(300.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
+    k = theorem_constants(c, tau_max=(210.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
     assert float(expr["gamma"].subs(values)) == pytest.approx(k.gamma, rel=1e-12)
     assert float(expr["gamma_required"].subs(values)) == pytest.approx(k.gamma_required, rel=1e-12)
     assert float(expr["Lambda2"].subs(values)) == pytest.approx(k.Lambda2, rel=1e-12)
     sat = constants_expr("sat")
     assert S["Delta_bar"] not in sat["Lambda1"].free_symbols
+
+
+@pytest.mark.parametrize("changes, k_min, alpha_value, branch", [
+    ({"k2": 0.01}, 0.01, 2 ** 0.75 * 0.01, "k_min"),                      # k_min in k2
+    ({"k1": [20.0, 0.02]}, 0.02, 2 ** 0.75 * 0.02, "k_min"),              # k_min in k1 of the second joint
+    ({"k2": 1.0001 * 0.1 / 2 ** 0.75}, 1.0001 * 0.1 / 2 ** 0.75, 0.1, "r1"),  # just above the threshold
+    ({"k2": 0.9999 * 0.1 / 2 ** 0.75}, 0.9999 * 0.1 / 2 ** 0.75, 0.9999 * 0.1, "k_min"),  # just below it
+])
+def test_alpha_branches(paper_2dof, changes, k_min, alpha_value, branch):
+    """α = min{2^{3/4} k_min, r1}: each branch active on its side of k_min = r1/2^{3/4}, with k_min taken over
+    k1, k2 and every joint; γ then equals the quadrature of (28) with that α (k2 = 0.01 gives γ ≈ 357.7, not 175.3)."""
+    c = paper_2dof.with_controller(**changes).controller
+    k = theorem_constants(c)
+    assert k.k_min == pytest.approx(k_min, rel=1e-15)
+    assert (k.alpha, k.alpha_branch) == (pytest.approx(alpha_value, rel=1e-14), branch)
+    assert k.gamma == pytest.approx(settling_integral(c.phi * alpha_value, c.phi * k.beta, c.p, c.q), rel=1e-9)
+    if changes == {"k2": 0.01}:
+        assert round(k.gamma, 1) == 357.7
+
+
+@pytest.mark.parametrize("changes, c_min, beta_value, branch", [
+    ({"c2": 0.005}, 0.005, 0.01, "c_min"),                                # c_min in c2
+    ({"c1": [1.7, 0.004]}, 0.004, 0.008, "c_min"),                        # c_min in c1 of the second joint
+    ({"c2": 1.0001 * 0.021417381653577 / 2}, 1.0001 * 0.021417381653577 / 2, 0.021417381653577, "r2"),
+    ({"c2": 0.9999 * 0.021417381653577 / 2}, 0.9999 * 0.021417381653577 / 2, 0.9999 * 0.021417381653577, "c_min"),
+])
+def test_beta_branches(paper_2dof, changes, c_min, beta_value, branch):
+    """β = min{2 c_min, 2r2 − (9/2)ρ^{4/3} r2}: each branch active on its side of c_min = (2r2 − 4.5ρ^{4/3}r2)/2,
+    c_min over c1, c2 and every joint; γ equals the quadrature of (28) with that β."""
+    c = paper_2dof.with_controller(**changes).controller
+    k = theorem_constants(c)
+    assert k.c_min == pytest.approx(c_min, rel=1e-15)
+    assert (k.beta, k.beta_branch) == (pytest.approx(beta_value, rel=1e-12), branch)
+    assert k.gamma == pytest.approx(settling_integral(c.phi * k.alpha, c.phi * beta_value, c.p, c.q), rel=1e-9)
+
+
+def test_beta_leakage_branch_by_hand():
+    """The leakage branch 2r2 − (9/2)ρ^{4/3} r2 at r2 = 0.17, ρ = 0.5 (not r1's or λ's value)."""
+    c = resolve_scenario("paper-2dof").with_controller(r1=0.1, r2=0.17, lam=0.07).controller
+    assert beta(c) == pytest.approx(2 * 0.17 - 4.5 * 0.5 ** (4 / 3) * 0.17, rel=1e-14)
