@@ -1,0 +1,121 @@
+"""Figures of a run draw the record's own signals: the chosen trajectory, each joint in its own panel, the
+limits and T_c where they belong. Checked on a hand-made record whose every signal, member and joint differ."""
+
+import numpy as np
+import pytest
+
+from pptnc_proof.dynamics.record import SIGNALS, SimulationRecord
+from pptnc_proof.presentation import figures
+
+T, B, N = 7, 2, 4
+
+
+def _record(n=N):
+    """Signals filled with distinct numbers: value = signal code + 10·member + joint + t/100."""
+    t = np.linspace(0.0, 6.0, T)
+    arrays = {}
+    for code, key in enumerate(SIGNALS, start=1):
+        member = np.arange(B)[None, :, None] * 10.0
+        joint = np.arange(n)[None, None, :] * 1.0
+        arrays[key] = code * 100.0 + member + joint + t[:, None, None] / 100.0
+    arrays["psi_norm2"] = np.broadcast_to(arrays["psi_norm2"][:, :, :1], (T, B, n)).copy()
+    return SimulationRecord(t=t, scenario="hand", mode="digital", dt=0.005, Tc=4.0,
+                            tau_max=np.array([300.0, 210.0, 90.0, 45.0])[:n], duration=6.0, **arrays)
+
+
+def _visible(fig):
+    return [ax for ax in fig.axes if ax.get_visible()]
+
+
+def _ydata(ax):
+    return [np.asarray(line.get_ydata(), dtype=float) for line in ax.get_lines()]
+
+
+def test_tracking_draws_q_and_q_d_of_the_chosen_member_per_joint():
+    """One panel per joint; panel i shows q_d[:, b, i] and q[:, b, i] of member b (here b = 1)."""
+    rec = _record()
+    fig = figures.tracking_figure(rec, b=1)
+    axes = _visible(fig)
+    assert len(axes) == N
+    for i, ax in enumerate(axes):
+        lines = _ydata(ax)
+        np.testing.assert_array_equal(lines[0], rec.q_d[:, 1, i])
+        np.testing.assert_array_equal(lines[1], rec.q[:, 1, i])
+
+
+def test_error_figure_marks_tc():
+    """Panel i shows e1[:, b, i] and a vertical line at T_c."""
+    rec = _record()
+    for i, ax in enumerate(_visible(figures.error_figure(rec))):
+        lines = ax.get_lines()
+        np.testing.assert_array_equal(lines[0].get_ydata(), rec.e1[:, 0, i])
+        assert any(len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), [4.0, 4.0]) for line in lines)
+
+
+def test_torque_figure_shows_each_joints_own_limits():
+    """Panel i shows sat(τ)[:, b, i] with ±τ_max,i of that joint (not of joint 1)."""
+    rec = _record()
+    for i, ax in enumerate(_visible(figures.torque_figure(rec))):
+        lines = _ydata(ax)
+        np.testing.assert_array_equal(lines[0], rec.tau_sat[:, 0, i])
+        levels = {float(y[0]) for y in lines[1:] if np.ptp(y) == 0}
+        assert {rec.tau_max[i], -rec.tau_max[i]} <= levels
+
+
+def test_sigma_hat_and_psi_figures():
+    """σ̂ per joint; ‖Ψ‖ = sqrt(psi_norm2) (one panel, the same Z for every joint)."""
+    rec = _record()
+    for i, ax in enumerate(_visible(figures.sigma_hat_figure(rec, b=1))):
+        np.testing.assert_array_equal(_ydata(ax)[0], rec.sigma_hat[:, 1, i])
+    (ax,) = _visible(figures.psi_figure(rec))
+    np.testing.assert_allclose(_ydata(ax)[0], np.sqrt(rec.psi_norm2[:, 0, 0]))
+
+
+def test_network_figure_pairs_f_with_the_network_term_per_joint():
+    """Panel i shows F[:, i] and the network term σ̂ s2‖Ψ‖²/(2a²) of joint i."""
+    rec = _record()
+    F = np.arange(T * N, dtype=float).reshape(T, N)
+    for i, ax in enumerate(_visible(figures.network_figure(rec, F, b=1))):
+        lines = _ydata(ax)
+        np.testing.assert_array_equal(lines[0], F[:, i])
+        np.testing.assert_array_equal(lines[1], rec.network_term[:, 1, i])
+
+
+def test_layout_one_column_up_to_three_joints():
+    """Up to 3 joints: one column (n axes); more: three columns with the spare panels hidden."""
+    assert len(figures.tracking_figure(_record(3)).axes) == 3
+    fig = figures.tracking_figure(_record(4))
+    assert len(fig.axes) == 6 and len(_visible(fig)) == 4
+
+
+def test_simulation_figures_adds_network_and_end_effector_only_when_given():
+    """Without an arm: the five run figures; with end-effector errors: that figure too."""
+    rec = _record()
+    assert set(figures.simulation_figures(rec)) == {"tracking", "errors", "torques", "sigma_hat", "psi_norm"}
+    ee = {"position_error": np.zeros((T, 3)), "attitude_error_deg": np.ones((T, 3))}
+    out = figures.simulation_figures(rec, ee_errors=ee)
+    assert "end_effector" in out and "network" not in out
+    top, bottom = out["end_effector"].axes
+    np.testing.assert_array_equal(_ydata(bottom)[0], np.ones(T))
+
+
+def test_true_f_is_29_for_the_chosen_member():
+    """true_F(record, arm, b) = f − ÿ_d − ξ̇1 + e1 of member b, with f_i = −M_ii⁻¹(Σ_{j≠i} M_ij q̈_j + (Cq̇)_i + G_i)
+    computed here from the arm; member 1 differs from member 0."""
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    plant = resolve(resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.05))
+    q0 = np.array([[0.0, 0.4], [0.3, -0.2]])
+    rec = simulate(plant, batch_initial=(q0, np.zeros_like(q0)))
+    arm, b = plant.arm, 1
+    q, dq, ddq = rec.q[:, b], rec.dq[:, b], rec.ddq[:, b]
+    M, cdq, G = arm.mass_matrix(q), arm.coriolis_times_dq(q, dq), arm.gravity(q)
+    f = np.empty_like(q)
+    for i in range(2):
+        other = sum(M[:, i, j] * ddq[:, j] for j in range(2) if j != i)
+        f[:, i] = -(other + cdq[:, i] + G[:, i]) / M[:, i, i]
+    want = f - rec.ddq_d[:, b] - rec.xi1_dot[:, b] + rec.e1[:, b]
+    np.testing.assert_allclose(figures.true_F(rec, arm, b=b), want, rtol=1e-9, atol=1e-9)
+    assert not np.allclose(figures.true_F(rec, arm, b=0), want)
