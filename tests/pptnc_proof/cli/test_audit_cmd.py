@@ -31,6 +31,7 @@ CONSTANT_KEYS = ("alpha", "beta", "gamma", "gamma_required", "guaranteed_settlin
                  "empirical_Lambda", "empirical_residual_bound_e1", "basis_condition_number")
 
 
+@pytest.mark.slow
 def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys):
     """--json prints the issue's object (all keys, JSON-safe), writes tables/figures, and exits 0 or 1 consistently."""
     code, out, _ = run(["audit", str(short_tuned), "--samples", "4", "--seed", "1", "--json",

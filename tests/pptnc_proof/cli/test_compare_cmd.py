@@ -15,6 +15,7 @@ def _run(argv, capsys):
     return done.value.code, capsys.readouterr()
 
 
+@pytest.mark.slow
 def test_json_contract_with_load_change(tmp_path, capsys):
     """Under the load change the JSON lists pptnc first, per-joint metrics with peak error and
     recovery after t = 5 s, the bounds of PPTNC/SOPSMC, and every file it names exists."""

@@ -40,6 +40,7 @@ def _args(tiny_file, out, scheduler, *extra):
             "--batch-size", "2", "--duration", "0.5", "--out", str(out), "--scheduler", scheduler, *extra]
 
 
+@pytest.mark.slow
 def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
     """--json prints the documented keys; a second run with the same --out computes no task."""
     out = tmp_path / "out"

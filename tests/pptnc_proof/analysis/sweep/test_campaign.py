@@ -38,6 +38,7 @@ def test_invalid_points_recorded_not_simulated(plan):
     assert {task.point_id for task in plan.audits} == simulated
 
 
+@pytest.mark.slow
 def test_sweep_on_cluster_equals_direct_runs_and_resumes(plan, client, tmp_path):
     """The gathered table equals direct in-process runs of the same tasks; a re-run computes nothing."""
     store = FragmentStore(tmp_path)
@@ -64,6 +65,7 @@ def test_sweep_on_cluster_equals_direct_runs_and_resumes(plan, client, tmp_path)
     assert np.array_equal(again["settling_over_Tc"], points["settling_over_Tc"], equal_nan=True)
 
 
+@pytest.mark.slow
 def test_partial_store_resumes_only_missing_tasks(plan, client, tmp_path):
     """With one fragment present, a run computes exactly the other tasks."""
     store = FragmentStore(tmp_path)
@@ -115,6 +117,7 @@ def test_changed_inputs_change_task_keys(tiny):
                                                        [(0, {"k1": 1.0})], 0, 4, 2, 0.01)})
 
 
+@pytest.mark.slow
 def test_interrupt_keeps_finished_and_resume_completes(plan, client, tmp_path):
     """A KeyboardInterrupt mid-run (here from the progress callback) cancels the rest, keeps what finished,
     and a re-run computes only the remainder."""

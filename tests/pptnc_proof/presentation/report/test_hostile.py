@@ -1,5 +1,7 @@
 """Hostile user strings reach the .tex only escaped, and the PDF prints them literally."""
 
+import pytest
+
 from pptnc_proof.input.params import load_scenario
 from pptnc_proof.presentation.report import render_report
 from pptnc_proof.presentation.report.build import build_pdf
@@ -43,6 +45,7 @@ def test_tex_contains_user_strings_only_escaped(tmp_path, variant_factory, oblig
     assert escape_latex(HOSTILE_COMMENT) in tex
 
 
+@pytest.mark.slow
 @needs_tex
 def test_pdf_builds_and_shows_them_literally(tmp_path, variant_factory, obligations):
     """The PDF compiles, shows the hostile strings as text, and no command was executed."""

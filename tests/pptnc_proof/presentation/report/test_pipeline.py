@@ -3,6 +3,8 @@
 import json
 
 import matplotlib
+import pytest
+
 from matplotlib.figure import Figure
 
 from pptnc_proof.presentation.report import build_report, collect, companions
@@ -33,6 +35,7 @@ def test_companion_of_the_flagship():
     assert companions(resolve_scenario("paper-2dof-tuned")) == []
 
 
+@pytest.mark.slow
 def test_cache_is_reused_and_invalidated(tmp_path, monkeypatch, obligations):
     """A second run with the same file and options reuses the results; other samples or bytes recompute."""
     calls = []

@@ -1,0 +1,33 @@
+"""``pptnc scenarios``: every bundled scenario, by the name other commands accept, in JSON and as a table."""
+
+import json
+
+import pytest
+
+from pptnc_proof.cli import main
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+
+
+def _run(args, capsys):
+    with pytest.raises(SystemExit) as done:
+        main(args)
+    out = capsys.readouterr()
+    return done.value.code, out.out, out.err
+
+
+def test_json_lists_every_bundled_scenario_with_its_description(capsys):
+    """--json: a list of {name, description} equal to list_scenarios(), exit 0, each name resolvable."""
+    code, out, _ = _run(["scenarios", "--json"], capsys)
+    rows = json.loads(out)
+    assert code == 0 and rows == [{"name": n, "description": d} for n, d in list_scenarios()]
+    assert not any(row["name"].startswith("broken") for row in rows)
+    for row in rows:
+        assert resolve_scenario(row["name"]).name == row["name"]
+
+
+def test_table_shows_each_name(capsys):
+    """Without --json: a table with every name (descriptions may wrap)."""
+    code, out, _ = _run(["scenarios"], capsys)
+    assert code == 0 and "Bundled scenarios" in out
+    for name, _ in list_scenarios():
+        assert name in out
