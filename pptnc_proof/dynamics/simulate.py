@@ -10,8 +10,9 @@ Two implementations, selected by ``[simulation] mode``:
   states (σ̂, η) are part of the ODE state and the controller is evaluated in
   every RK4 stage.
 - ``digital`` — the controller runs once per control period ``dt`` with
-  zero-order hold on τ; σ̂ and η are updated by backward Euler (exact solves,
-  :meth:`pptnc_proof.dynamics.controller.PPTNCController.digital_step`); the arm is
+  zero-order hold on τ; σ̂ and η are updated by the named scheme of
+  ``[simulation] eta_update`` / ``sigma_update`` (``held``, ``implicit``,
+  ``explicit``: :mod:`pptnc_proof.dynamics.controller`); the arm is
   integrated by RK4 with ``substeps`` steps per period (τ_d is evaluated at
   the RK4 stage times).
 
@@ -28,7 +29,10 @@ the event's arm for steps whose midpoint lies after the event time
 the batch member, carrying the partial record.
 
 A batch of trajectories (``batch_initial``) advances as one set of
-``(B, n)`` arrays.
+``(B, n)`` arrays. With ``on_divergence="drop"`` a diverging member is
+removed from the batch (its time is in ``record.divergence_time``, its later
+rows are NaN) and the others go on; ``record_every`` keeps every k-th row
+only (long fine-step runs).
 
 Hot path: the initial state is validated once; every step then runs with
 the arm's unchecked forward dynamics
@@ -83,7 +87,8 @@ def _divergence(recorder, metadata, blowup, t, mode, dt):
     return error
 
 
-def simulate(scenario, controller=None, batch_initial=None, progress=None, *, arm=None, keep=None):
+def simulate(scenario, controller=None, batch_initial=None, progress=None, *, arm=None, keep=None,
+             on_divergence="raise", record_every=1):
     """Simulate a scenario in its ``[simulation]`` mode (see the module docstring).
 
     Parameters
@@ -106,6 +111,13 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
     keep : iterable of str, optional
         Signals to record (default all of :data:`SIGNALS`); a big batch may
         keep only a few.
+    on_divergence : {"raise", "drop"}, optional
+        ``"raise"`` (default): the first diverging member stops the run.
+        ``"drop"``: it is removed from the batch and the run goes on; the
+        record's ``divergence_time`` says when (the run still raises when
+        every member has diverged).
+    record_every : int, optional
+        Record every k-th step only (``N`` must be a multiple of it).
 
     Returns
     -------
@@ -117,7 +129,7 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
         NaN/inf or ``|q̇| > dq_max``; ``.partial`` holds the record so far,
         ``.time`` and ``.joint`` (0-based) say where, ``.member`` which trajectory.
     InputError
-        Bad scenario, initial state or ``keep`` names.
+        Bad scenario, initial state, ``keep`` names or ``record_every``.
     """
     if arm is None:
         plant = resolve(scenario)
@@ -131,58 +143,98 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
     q, dq = initial_conditions(scenario, n, batch_initial)
     if controller is None:
         s = plant.s if plant is not None else loop_gain(scenario.controller)
-        controller = PPTNCController(scenario.controller, scenario.network, arm.tau_max, n, s=s)
+        controller = PPTNCController(scenario.controller, scenario.network, arm.tau_max, n, s=s,
+                                     eta_update=sim.eta_update, sigma_update=sim.sigma_update)
+    if on_divergence not in ("raise", "drop"):
+        raise InputError(f"on_divergence must be 'raise' or 'drop', got {on_divergence!r}", code="out-of-range")
     keep = SIGNALS if keep is None else tuple(keep)
     unknown = sorted(set(keep) - set(SIGNALS))
     if unknown:
         raise InputError(f"unknown signal(s) {unknown} (valid: {', '.join(SIGNALS)})", code="unknown-key")
     steps, h = _step_count(sim), float(sim.dt)
+    every = int(record_every)
+    if every < 1 or steps % every:
+        raise InputError(f"record_every = {record_every} must be >= 1 and divide the {steps} steps",
+                         code="out-of-range")
     m = int(sim.substeps) if sim.mode == "digital" else 1
     half_grid = np.arange(2 * m * (steps + 1) + 1) * (h / (2 * m))
     grid, tau_d = reference.sample(half_grid), reference.disturbance(half_grid)
-    c = controller.initial_state(q.shape[0])
-    control_grid = ReferenceSample(grid.q_d[::2 * m], grid.dq_d[::2 * m], grid.ddq_d[::2 * m])
-    recorder = Recorder(steps + 1, q.shape[0], n, keep,
-                         rebuild=(controller, control_grid) if is_lean(controller) else None,
-                         n_states=controller.n_states)
+    batch = q.shape[0]
+    c = controller.initial_state(batch)
+    stride = 2 * m * every
+    control_grid = ReferenceSample(grid.q_d[::stride], grid.dq_d[::stride], grid.ddq_d[::stride])
+    recorder = Recorder(steps // every + 1, batch, n, keep,
+                        rebuild=(controller, control_grid) if is_lean(controller) else None,
+                        n_states=controller.n_states)
+    digital = sim.mode == "digital"
     metadata = dict(scenario=scenario.name, mode=sim.mode, controller=getattr(controller, "name", "controller"),
                     dt=h, substeps=m, duration=float(sim.duration), Tc=float(scenario.controller.Tc),
-                    tau_max=np.asarray(arm.tau_max, dtype=float))
+                    tau_max=np.asarray(arm.tau_max, dtype=float),
+                    eta_update=getattr(controller, "eta_update", None) if digital else None,
+                    sigma_update=getattr(controller, "sigma_update", None) if digital else None,
+                    record_every=every)
+    drop = on_divergence == "drop"
+    members = np.arange(batch)  # the members still simulated (all of them unless some were dropped)
+    dropped = np.full(batch, np.nan)
     sample_at, advance = STEPPERS[sim.mode]
     refs = reference_samples(grid)
     pairs = [stepper_pair(controller, a, refs, tau_d, h, m) for a in [arm] + [e[1] for e in events]]
     switch = event_steps(events, h)
-    every = max(1, steps // 200)
+    report = max(1, steps // 200)
     active, next_event = pairs[0], 0
     store = recorder.store
+
+    def finish():
+        if drop:
+            metadata["divergence_time"] = dropped
+        return recorder.record(**metadata)
+
+    def store_row(k, sample):
+        if k % every:
+            return
+        out, tau_sat, ddq, _ = sample
+        j = 2 * m * k
+        law_state = getattr(out, "law_state", None)
+        store(k // every, k * h, out.diagnostics, members=None if members.size == batch else members,
+              q=q, dq=dq, ddq=ddq, q_d=grid.q_d[j], dq_d=grid.dq_d[j], ddq_d=grid.ddq_d[j], tau=out.tau,
+              tau_sat=tau_sat, tau_d=tau_d[j], state=c if law_state is None else law_state)
+
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for k in range(steps + 1):
             while next_event < len(switch) and k >= switch[next_event]:
                 next_event += 1
                 active = pairs[next_event]
-            fast = fast_step(active, sample_at, advance, k, q, dq, c, sim.dq_max, k == steps)
-            if fast is None:  # redo the step checked: the same numbers, or the precise divergence
+            while True:  # one step; with on_divergence="drop", retried without each diverging member
+                fast = fast_step(active, sample_at, advance, k, q, dq, c, sim.dq_max, k == steps)
+                if fast is not None:
+                    sample, new_state = fast
+                    break
+                when = k * h  # redo the step checked: the same numbers, or the precise divergence
                 try:
                     sample = sample_at(active[0], k, q, dq, c)
+                    if k < steps:
+                        when = (k + 1) * h
+                        new_state = advance(active[0], k, q, dq, c, sample)
+                        first_bad(new_state, ("q", "dq", "controller state"), sim.dq_max)
+                    break
                 except Blowup as blowup:
-                    raise _divergence(recorder, metadata, blowup, k * h, sim.mode, h) from None
-            else:
-                sample, new_state = fast
-            out, tau_sat, ddq, _ = sample
-            j = 2 * m * k
-            store(k, k * h, out.diagnostics, q=q, dq=dq, ddq=ddq, q_d=grid.q_d[j], dq_d=grid.dq_d[j],
-                  ddq_d=grid.ddq_d[j], tau=out.tau, tau_sat=tau_sat, tau_d=tau_d[j], state=c)
+                    if not drop or members.size == 1:
+                        if when > k * h:  # the sample at t_k is fine: it is part of the partial record
+                            store_row(k, sample)
+                        blowup.member = int(members[blowup.member])
+                        if drop:
+                            dropped[blowup.member] = when
+                            metadata["divergence_time"] = dropped
+                        raise _divergence(recorder, metadata, blowup, when, sim.mode, h) from None
+                    dropped[members[blowup.member]] = when
+                    keep_rows = np.arange(members.size) != blowup.member
+                    members, q, dq, c = members[keep_rows], q[keep_rows], dq[keep_rows], c[keep_rows]
+            store_row(k, sample)
             if k == steps:
                 break
-            if fast is None:
-                try:
-                    new_state = advance(active[0], k, q, dq, c, sample)
-                    first_bad(new_state, ("q", "dq", "controller state"), sim.dq_max)
-                except Blowup as blowup:
-                    raise _divergence(recorder, metadata, blowup, (k + 1) * h, sim.mode, h) from None
             q, dq, c = new_state
-            if progress is not None and k % every == 0:
+            if progress is not None and k % report == 0:
                 progress(k, steps)
     if progress is not None:
         progress(steps, steps)
-    return recorder.record(**metadata)
+    return finish()
