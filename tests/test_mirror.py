@@ -38,14 +38,10 @@ ALLOWED = {
     "pptnc_proof/analysis/checker/*": "ladder: the checker's verdict ladder",
     "pptnc_proof/analysis/sweep/verdict.py": "ladder: sweep rows carry the verdict ladder",
     "pptnc_proof/dynamics/arms/urdf.py": "ladder: URDF parsing and validation",
-    "pptnc_proof/dynamics/solvers.py": "schemes: digital update schemes",
-    "pptnc_proof/analysis/fidelity.py": "schemes: fidelity study",
     "pptnc_proof/theory/lyapunov.py": "prover: the Lyapunov function, symbolic",
     "pptnc_proof/theory/proof/*": "prover: the step-by-step proof checker",
-    "pptnc_proof/output.py": "robust: the one module that writes files",
     "pptnc_proof/cli/common.py": "robust: shared CLI plumbing",
     "pptnc_proof/analysis/sweep/store.py": "robust: sweep fragments, store and resume",
-    "pptnc_proof/presentation/report/cache.py": "robust: report cache",
 }
 
 
@@ -121,10 +117,10 @@ def test_mirror_test_modules_hold_tests():
     assert not empty, f"mirror test modules without a test: {empty}"
 
 
-def stale_entries(modules, exists):
+def stale_entries(modules, exists, allow=None):
     """Allow-list entries all of whose matching modules have a mirror now (the entry can go)."""
     stale = []
-    for pattern in ALLOWED:
+    for pattern in ALLOWED if allow is None else allow:
         matched = [m for m in modules if fnmatch.fnmatchcase(m, pattern)]
         if matched and all(exists(mirror_of(m)) for m in matched):
             stale.append(pattern)
@@ -133,6 +129,7 @@ def stale_entries(modules, exists):
 
 def test_stale_entry_is_detected():
     """An allow-listed module that has its mirror now is reported as stale; one still without it is not."""
-    modules = ["pptnc_proof/output.py", "pptnc_proof/analysis/fidelity.py"]
+    modules = ["pptnc_proof/output.py", "pptnc_proof/analysis/fidelity.py", "pptnc_proof/theory/proof/step.py"]
+    allow = {"pptnc_proof/output.py": "x", "pptnc_proof/analysis/fidelity.py": "y", "pptnc_proof/theory/proof/*": "z"}
     exists = {"tests/pptnc_proof/test_output.py"}.__contains__
-    assert stale_entries(modules, exists) == ["pptnc_proof/output.py"]
+    assert stale_entries(modules, exists, allow) == ["pptnc_proof/output.py"]

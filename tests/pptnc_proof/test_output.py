@@ -43,6 +43,7 @@ def test_safe_stem_long_names_are_bounded_and_distinct():
     assert safe_stem("y" * MAX_STEM) == "y" * MAX_STEM  # exactly at the bound: unchanged
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(text=st.text(max_size=300))
 def test_safe_stem_property(text, tmp_path_factory):

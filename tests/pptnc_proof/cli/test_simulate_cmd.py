@@ -15,6 +15,7 @@ def _run(argv, capsys):
     return done.value.code, capsys.readouterr()
 
 
+@pytest.mark.slow
 def test_json_contract_and_files(tmp_path, capsys):
     """A completed run exits 0 and prints the documented JSON; every listed file exists."""
     code, out = _run(["simulate", "paper-2dof-tuned", "--duration", "4.5", "--out", str(tmp_path), "--json"],

@@ -64,6 +64,7 @@ def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
     assert code == 0 and json.loads(stdout)["tasks"] == {"total": 4, "computed": 0, "reused": 4, "rejected": []}
 
 
+@pytest.mark.slow
 def test_human_output(tiny_file, tmp_path, scheduler, capsys):
     """Without --json a table and the task counts are printed (--no-audit: simulation tasks only)."""
     code, stdout, _ = run(_args(tiny_file, tmp_path / "h", scheduler, "--no-plots", "--no-audit"), capsys)
