@@ -62,6 +62,9 @@ class AuditResult:
         How numbers were obtained (step sizes, tolerances, subsets, choices).
     timing : dict
         Wall seconds per stage.
+    system : str
+        Which system the nominal run and the Monte Carlo batch are (the law at
+        a fixed RK4 step, or an implementation: control period and scheme).
     """
 
     scenario: str
@@ -78,6 +81,7 @@ class AuditResult:
     series: dict = field(repr=False, default_factory=dict)
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
+    system: str = ""
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -87,7 +91,7 @@ class AuditResult:
         dict
         """
         return _json_safe({
-            "scenario": self.scenario, "holds": self.holds, "vacuous": self.vacuous,
+            "scenario": self.scenario, "system": self.system, "holds": self.holds, "vacuous": self.vacuous,
             "first_failure": self.first_failure, "constants": self.constants,
             "steps": [step.as_dict() for step in self.step_results],
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
@@ -120,9 +124,10 @@ def _json_safe(value):
 def _per_joint_bounds(scenario, record, loop, n):
     """Stated d̄ per joint (checked against τ_d), the |d| bound used, Δ̄ per joint, notes."""
     from pptnc_proof.input.params import per_joint
-    from pptnc_proof.theory.theorem import Delta_bar, scenario_bounds
+    from pptnc_proof.dynamics.plant import scenario_d_bar
+    from pptnc_proof.theory.theorem import Delta_bar
 
-    stated = scenario_bounds(scenario)["d_bar"]
+    stated = scenario_d_bar(scenario)
     d_bar = np.zeros(n) if not stated else np.asarray(per_joint(stated, n))
     observed = np.max(np.abs(record.tau_d[:, 0, :]), axis=0)
     b_max = np.max(loop.b, axis=0)
@@ -228,10 +233,11 @@ def _settling_claim(t_settle, Tc, t_worst_label):
 
 def _simulate_nominal(scenario):
     """The nominal run (DivergenceError propagates: exit 3)."""
-    from pptnc_proof.dynamics.simulate import build_plant, simulate
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
 
-    arm, events = build_plant(scenario)
-    return arm, events, simulate(scenario)
+    plant = resolve(scenario)
+    return plant.arm, plant.events, simulate(plant)
 
 
 def _basis(scenario, record):
@@ -361,7 +367,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         scenario=scenario.name, holds=holds, vacuous=vacuous, first_failure=first, constants=constants,
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
-        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock)
+        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock, system=record.system)
 
 
 def _empirical_stage(series, consts, slope, decay):
@@ -437,7 +443,8 @@ def _settling_json(scenario, consts, physical, nominal_tol, nominal_res, mc, sam
 def _audit_notes(record, loop, max_fit_samples, grid):
     """How the numbers were obtained: step size, solver, thinning, tolerances, rules."""
     return [
-        f"simulation: {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, duration = {record.duration:g} s",
+        f"simulation: {record.system}; {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, "
+        f"duration = {record.duration:g} s (the Monte Carlo batch runs the same system)",
         f"fits: CLARABEL, evenly thinned subsets of <= {max_fit_samples} of {loop.t.size} samples; "
         "delta re-evaluated on every sample; sigma_max grid "
         f"{grid[0]:.3g}..{grid[-1]:.3g} ({grid.size} log-spaced points)",
