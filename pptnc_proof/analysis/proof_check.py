@@ -105,7 +105,7 @@ class ScenarioProof:
             "scenario": self.name, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
             "exit_code": self.exit_code, "counts": self.counts(), "seconds": round(self.seconds, 3),
             "b_range": self.b_range, "eta_drive": first.setting.eta_drive, "options": first.options,
-            "constants_source": first.constants_source, "conclusion": first.conclusion,
+            "constants_source": first.constants_source, "conclusion": first.conclusion, "lemmas": first.lemmas,
             "derivative": {"Vdot_latex": first.Vdot_latex, "Vdot_proof_latex": first.Vdot_proof_latex,
                            "gap_terms": first.gap_terms},
             "groups": [{"label": r.setting.label, "joints": list(r.setting.joints), "verdict": r.verdict,
@@ -134,13 +134,14 @@ def input_gain_range(scenario, samples=1000, seed=0):
         ``(n, 2)``: ``[min, max]`` per joint.
     """
     from pptnc_proof.dynamics.arms.analysis import sample_poses
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import build_plant, plant_terms
 
     arm, events = build_plant(scenario)
     q = sample_poses(arm.n, samples, seed)
+    zeros = np.zeros_like(q)
     lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
     for current in [arm] + [later for _, later in events]:
-        b = 1.0 / np.diagonal(np.asarray(current.mass_matrix(q)), axis1=-2, axis2=-1)  # (24): b = M_ii⁻¹
+        _, b = plant_terms(current, q, zeros, zeros)  # (24): b = M_ii⁻¹
         lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
     return np.column_stack([lo, hi])
 
@@ -159,9 +160,10 @@ def scenario_settings(scenario, samples=1000, seed=0):
     tuple
         ``(settings, b_range, notes)``.
     """
+    from pptnc_proof.dynamics.plant import scenario_bounds
     from pptnc_proof.input.params import per_joint
     from pptnc_proof.theory.proof import ProofSetting, ProofSymbols
-    from pptnc_proof.theory.theorem import scenario_bounds, theorem_constants
+    from pptnc_proof.theory.theorem import theorem_constants
 
     c = scenario.controller
     consts = theorem_constants(c)

@@ -1,6 +1,6 @@
 """The closed loop of one joint as the prover sees it: symbols, V̇, the proof's model of it, its gaps.
 
-Variables (per joint, Sai, Xu & Zhang 2023, eqs. (24)–(38) [recon]):
+Variables per joint (Sai, Xu & Zhang 2023, eqs. (24) [text] and (25)–(38), see docs/reconstruction.md):
 
 * states — ``e1, s2, η`` (real), ``σ̃ = σ − σ̂`` (real);
 * unknowns — ``σ = ‖W*‖² ≥ 0``, ``P = ‖Ψ(Z)‖² ∈ [0, nodes]``, the network

@@ -32,8 +32,8 @@ from pptnc_proof.theory.proof.obligation import Obligation
 from pptnc_proof.theory.proof.steps import proof_steps
 from pptnc_proof.theory.proof.symbolic import identically_zero, plain
 
-__all__ = ["PROVED_MEANS", "ProofReport", "prove", "derivative_obligation", "assumed_obligations",
-           "lemma2_obligation", "exit_code"]
+__all__ = ["PROVED_MEANS", "ProofReport", "prove", "verify_lemmas", "derivative_obligation",
+           "assumed_obligations", "lemma2_obligation", "exit_code"]
 
 #: The two sentences every output carries.
 PROVED_MEANS = ("\"Proved\" means: the inequality holds for every state (and, with --general, for every "
@@ -158,6 +158,8 @@ class ProofReport:
     conclusion : dict
         What follows, under which assumptions.
     options : dict
+    lemmas : dict
+        The lemmas cited and their verification (:func:`verify_lemmas`).
     """
 
     setting: ProofSetting
@@ -170,6 +172,7 @@ class ProofReport:
     verdict: str
     conclusion: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
+    lemmas: dict = field(default_factory=dict)
 
     @property
     def exit_code(self):
@@ -215,7 +218,7 @@ class ProofReport:
                 "counts": self.counts(), "exit_code": self.exit_code,
                 "derivative": {"Vdot_latex": self.Vdot_latex, "Vdot_proof_latex": self.Vdot_proof_latex,
                                "gap_terms": self.gap_terms},
-                "constants_source": self.constants_source, "options": self.options,
+                "constants_source": self.constants_source, "options": self.options, "lemmas": self.lemmas,
                 "seconds": round(self.seconds, 3),
                 "obligations": [ob.as_dict() for ob in self.obligations]}
 
@@ -256,7 +259,25 @@ def _verdict_text(setting, obligations, gap_terms, eta_drive):
     return text
 
 
-def prove(setting, law=None, constants=None, options=None, progress=None):
+def verify_lemmas():
+    """Run the verification of every lemma the steps cite (once per process) and time it.
+
+    Returns
+    -------
+    dict
+        ``{"seconds", "lemmas": {key: {"name", "verified", "obligations"}}}``.
+    """
+    from pptnc_proof.theory.proof.lemma_use import lemma_status
+
+    start = time.perf_counter()
+    out = {}
+    for key in ("LEMMA3", "LEMMA4", "LEMMA5", "POWER_BOUND", "SIGMA_HAT_BOUND", "CUBIC_SPLIT_BOUND"):
+        ok, name, ids = lemma_status(key)
+        out[key] = {"name": name, "verified": ok, "obligations": list(ids)}
+    return {"seconds": round(time.perf_counter() - start, 3), "lemmas": out}
+
+
+def prove(setting, law=None, constants=None, options=None, progress=None, gaps=True):
     """Check the proof of Theorem 1 step by step (see the module docstring).
 
     Parameters
@@ -271,12 +292,16 @@ def prove(setting, law=None, constants=None, options=None, progress=None):
     options : Options, optional
     progress : callable, optional
         ``progress(obligation)`` after each obligation.
+    gaps : bool, optional
+        Also check the gaps and the actual loop (False: the steps, the chain
+        and (62) for the proof's model only — what a mutation test needs).
 
     Returns
     -------
     ProofReport
     """
     start = time.perf_counter()
+    lemma_check = verify_lemmas()  # first, so that no step's time includes it
     options = options or Options()
     say = progress or (lambda ob: None)
     symbols = ProofSymbols.make(law.symbols if law is not None else None)
@@ -296,11 +321,12 @@ def prove(setting, law=None, constants=None, options=None, progress=None):
     step_obs = [add(discharge(step, setting, model, options)) for step in steps]
     chain = add(chain_obligation(model, steps, setting, options))
     model_62 = add(conclusion_62(model, step_obs, chain, setting))
-    for ob in gap_obligations(model, setting, options):
-        add(ob)
-    for ob in actual_loop_obligations(model, setting, options, model_62.verdict):
-        add(ob)
-    add(eta_invariance(model, setting, options))
+    if gaps:
+        for ob in gap_obligations(model, setting, options):
+            add(ob)
+        for ob in actual_loop_obligations(model, setting, options, model_62.verdict):
+            add(ob)
+        add(eta_invariance(model, setting, options))
     add(lemma2_obligation(model, setting, options))
     gap_terms = [{"name": t.name, "latex": t.latex, "extra_assumption": t.assumption_text}
                  for t in model.gap_terms]
@@ -318,5 +344,5 @@ def prove(setting, law=None, constants=None, options=None, progress=None):
     return ProofReport(setting=setting, obligations=obligations, gap_terms=gap_terms,
                        Vdot_latex=sp.latex(model.Vdot_proof + model.gap), Vdot_proof_latex=sp.latex(model.Vdot_proof),
                        constants_source=model.constants.source, seconds=time.perf_counter() - start,
-                       verdict=verdict, conclusion=conclusion,
+                       verdict=verdict, conclusion=conclusion, lemmas=lemma_check,
                        options={"timeout": options.timeout, "cross_check": options.cross_check})

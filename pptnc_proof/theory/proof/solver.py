@@ -233,13 +233,53 @@ def _holds_at(relation, values):
             sp.Equality: sign == 0, sp.Unequality: sign in (1, -1)}[type(relation)]
 
 
+def _violated(goal, values):
+    """Whether ``goal`` certainly fails at the point (exact or arb), for relations and And/Or/Not of them."""
+    if goal is sp.true or goal is True:
+        return False
+    if goal is sp.false or goal is False:
+        return True
+    if isinstance(goal, sp.And):
+        return any(_violated(g, values) for g in goal.args)
+    if isinstance(goal, sp.Or):
+        return all(_violated(g, values) for g in goal.args)
+    if isinstance(goal, sp.Not):
+        return _holds_at(goal.args[0], values)
+    return _holds_at(goal.negated, values)
+
+
+def _float_violated(goal, values):
+    """The same question in floating point (None when it cannot be evaluated)."""
+    if isinstance(goal, sp.And):
+        parts = [_float_violated(g, values) for g in goal.args]
+        return None if None in parts else any(parts)
+    if isinstance(goal, sp.Or):
+        parts = [_float_violated(g, values) for g in goal.args]
+        return None if None in parts else all(parts)
+    if not isinstance(goal, sp.core.relational.Relational):
+        return None
+    m = _float_margin(goal, values)
+    if math.isnan(m):
+        return None
+    return {sp.LessThan: m > 0, sp.StrictLessThan: m >= 0, sp.GreaterThan: m < 0, sp.StrictGreaterThan: m <= 0,
+            sp.Equality: m != 0, sp.Unequality: m == 0}[type(goal)]
+
+
+def _float_margin(relation, values):
+    """``lhs − rhs`` of a relation in floating point (nan when it cannot be evaluated)."""
+    fvalues = {k: float(v) for k, v in values.items()}
+    try:
+        return float(sp.lambdify(list(fvalues), relation.lhs - relation.rhs, modules="math")(*fvalues.values()))
+    except (OverflowError, ValueError, ZeroDivisionError, TypeError):
+        return math.nan
+
+
 def replay(goal, hypotheses, values):
     """Evaluate ``hypotheses`` and ``¬goal`` at a point, exactly and in floating point.
 
     Parameters
     ----------
-    goal : sympy relation
-        ``lhs ≤ rhs`` (or ``<``, ``=``).
+    goal : sympy relation or And/Or of relations
     hypotheses : sequence of sympy relations
     values : dict of sympy.Symbol to sympy.Rational
 
@@ -247,28 +287,23 @@ def replay(goal, hypotheses, values):
     -------
     dict
         ``{"replayed", "exact_margin", "float_margin", "hypotheses_hold", "float_agrees"}``;
-        the margin is ``lhs − rhs``, a counterexample has a positive one (for
-        ``=``, a nonzero one).
+        ``replayed`` is True when the hypotheses certainly hold and the goal
+        certainly fails (exact rationals, or arb balls that exclude the
+        boundary); the margin is ``lhs − rhs`` of the goal when it is one relation.
     """
     held = all(_holds_at(h, values) for h in hypotheses)
-    margin_expr = sp.sympify(goal.lhs - goal.rhs).subs(values)
-    try:
-        text, sign = _exact_margin(margin_expr)
-    except ValueError as error:
-        text, sign = f"not evaluated exactly ({error})", None
-    fvalues = {k: float(v) for k, v in values.items()}
-    try:
-        fl = float(sp.lambdify(list(fvalues), goal.lhs - goal.rhs, modules="math")(*fvalues.values()))
-    except (OverflowError, ValueError, ZeroDivisionError, TypeError):
-        fl = math.nan
-    if isinstance(goal, sp.Equality):
-        violated = sign in (1, -1)
-        float_agrees = fl != 0
+    violated = _violated(goal, values)
+    if isinstance(goal, sp.core.relational.Relational):
+        try:
+            text, _ = _exact_margin(sp.sympify(goal.lhs - goal.rhs).subs(values))
+        except ValueError as error:
+            text = f"not evaluated exactly ({error})"
+        fl = _float_margin(goal, values)
     else:
-        violated = sign == 1 if isinstance(goal, sp.LessThan) else sign in (1, 0)
-        float_agrees = fl > 0 if isinstance(goal, sp.LessThan) else fl >= 0
+        text, fl = "compound goal", math.nan
+    float_violated = _float_violated(goal, values)
     return {"replayed": bool(held and violated), "exact_margin": text, "float_margin": fl,
-            "hypotheses_hold": held, "float_agrees": bool(float_agrees)}
+            "hypotheses_hold": held, "float_agrees": bool(float_violated) if float_violated is not None else False}
 
 
 def _query(goal, hypotheses, solver_name, timeout, simplify, slices=(), slices_only=False):

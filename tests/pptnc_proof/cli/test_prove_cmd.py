@@ -1,0 +1,47 @@
+"""``pptnc prove``: the JSON contract, the exit codes (0 proved, 1 refuted or unknown, 2 bad input)."""
+
+import json
+
+import pytest
+
+from pptnc_proof.cli import main
+
+
+def run(args, capsys):
+    """Run the CLI in-process; return (exit code, stdout, stderr)."""
+    with pytest.raises(SystemExit) as done:
+        main(args)
+    out = capsys.readouterr()
+    return done.value.code, out.out, out.err
+
+
+@pytest.mark.parametrize("args", [["prove"], ["prove", "paper-2dof", "--general"], ["prove", "--general",
+                                  "--timeout", "0"], ["prove", "no-such-scenario"], ["prove", "--general",
+                                  "--eta-drive", "tanh"]])
+def test_bad_input_exits_2(args, capsys):
+    """No scenario and no --general, both, a non-positive timeout, an unknown scenario, a bad drive: exit 2."""
+    code, out, err = run(args + ["--json"], capsys)
+    assert code == 2 and "error" in json.loads(out)
+
+
+@pytest.mark.slow
+def test_paper_2dof_json(capsys):
+    """Every non-gap step proved, the gaps refuted with replayed counterexamples; exit 1; the b range named."""
+    code, out, _ = run(["prove", "paper-2dof", "--json"], capsys)
+    data = json.loads(out)
+    assert code == 1 == data["exit_code"]
+    by_id = {ob["id"]: ob for ob in data["obligations"]}
+    assert by_id["step.62"]["verdict"] == "proved" and by_id["chain"]["method"] == "identity"
+    assert by_id["gap.e1*eta"]["verdict"] == "refuted" and by_id["gap.e1*eta"]["counterexample"]["replayed"]
+    assert by_id["step.62.actual.repaired"]["verdict"] == "proved"
+    assert data["b_range"][0][0] < 0.1 < 0.17 < data["b_range"][0][1]
+    assert "For this arm the proof does not cover b ∈ [0.0965" in data["verdict"]
+    assert data["counts"]["unknown"] == 0
+
+
+@pytest.mark.slow
+def test_general_text_output(capsys):
+    """The table, the gap terms, the verdict and what "proved" means are printed; exit 1 (the gaps)."""
+    code, out, _ = run(["prove", "--general", "--eta-drive", "sat"], capsys)
+    assert code == 1
+    assert "s2*(b-1)*sat(tau)" in out and "Verdict: Theorem 1 is proved" in out and "every state" in out
