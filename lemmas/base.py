@@ -13,6 +13,10 @@ method honestly:
 ``certified``
     a computer-assisted proof for specific numbers with ball arithmetic
     (python-flint / arb); the precision is stated in the detail;
+``smt``
+    z3 proves the statement (its polynomial encoding, at the instance the
+    proof uses) for every real assignment: the negation is unsat
+    (:mod:`lemmas.smt`);
 ``sampled``
     a seeded random counterexample search. It is *never* a proof: its detail
     reads "no counterexample in N samples". Each sampled search is paired with
@@ -38,8 +42,8 @@ __all__ = [
     "arb_precision",
 ]
 
-#: The three admissible obligation methods.
-METHODS = ("symbolic", "certified", "sampled")
+#: The admissible obligation methods.
+METHODS = ("symbolic", "certified", "smt", "sampled")
 
 
 @dataclass(frozen=True)
@@ -50,7 +54,7 @@ class Obligation:
     ----------
     id : str
         Stable identifier, e.g. ``"lemma1.symbolic.beta_substitution"``.
-    method : {"symbolic", "certified", "sampled"}
+    method : {"symbolic", "certified", "smt", "sampled"}
         How the obligation was discharged.
     ok : bool
         Whether it holds.
@@ -59,7 +63,7 @@ class Obligation:
     """
 
     id: str
-    method: Literal["symbolic", "certified", "sampled"]
+    method: Literal["symbolic", "certified", "smt", "sampled"]
     ok: bool
     detail: str
 
@@ -283,9 +287,12 @@ class Lemma:
         Returns
         -------
         tuple of Obligation
-            The results, symbolic first, then certified, then sampled.
+            The results, symbolic first, then certified, then sampled, then the
+            z3 checks of :mod:`lemmas.smt` (for the lemmas with a polynomial statement).
         """
-        return tuple(self._obligations(int(samples), int(seed)))
+        from lemmas.smt import smt_obligations
+
+        return tuple(self._obligations(int(samples), int(seed))) + tuple(smt_obligations(self))
 
     def __repr__(self):
         return f"<{type(self).__name__} {self.name!r}>"

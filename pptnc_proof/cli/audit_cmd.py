@@ -90,7 +90,8 @@ def _summary(result):
     for step in result.step_results:
         lines.append(f"  {step.equation:<26} {step.verdict:<12} holds {step.holds_fraction:7.2%}  "
                      f"worst margin {step.worst_margin:.3g} at t={step.worst_time:g}s joint {step.worst_joint + 1}"
-                     + (f"  tightness {step.tightness:.3g}" if step.tightness else ""))
+                     + (f"  tightness {step.tightness:.3g}" if step.tightness else "")
+                     + (f"  | for all states: {step.proof['verdict']} ({step.proof['method']})" if step.proof else ""))
     lines.append(f"  sigma={c['sigma']:.4g} delta={c['delta']:.4g} cond(Psi)={c['basis_condition_number']:.3g} "
                  f"Lambda1={c['Lambda1']:.4g} Lambda2={c['Lambda2']:.4g}")
     lines.append(f"  residual bound |e1| <= {c['residual_bound_e1']:.4g} rad (empirical Lambda: "

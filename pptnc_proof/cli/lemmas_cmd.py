@@ -64,7 +64,7 @@ def lemmas_command(
                                 help="Samples of each sampled counterexample search."),
     seed: int = typer.Option(0, "--seed", help="Seed of the random counterexample searches (>= 0)."),
 ):
-    """Verify Lemmas 1-5 and the proof's elementary bounds (symbolic, certified, sampled).
+    """Verify Lemmas 1-5 and the proof's elementary bounds (symbolic, certified, smt by z3, sampled).
 
     ``--latex`` alone prints the statements without verifying; with
     ``--json`` it adds a ``"latex"`` field to each entry.

@@ -59,4 +59,4 @@ def test_verify_all_obligations_hold():
     """Every Lemma 4 obligation holds; symbolic instances and sampled search with teeth."""
     obs = LEMMA4.verify(samples=100, seed=2)
     assert all(o.ok for o in obs), [o for o in obs if not o.ok]
-    assert {o.method for o in obs} == {"symbolic", "sampled"}
+    assert {o.method for o in obs} == {"symbolic", "smt", "sampled"}

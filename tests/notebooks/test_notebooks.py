@@ -28,10 +28,11 @@ def _kernel_manager(tmp_path):
     return KernelManager(kernel_name="python3", kernel_spec_manager=specs)
 
 
-def test_the_four_notebooks_exist():
-    """The four notebooks of the issue are present."""
+def test_the_notebooks_exist():
+    """The five notebooks are present (05: the step-by-step proof check)."""
     assert [p.name for p in NOTEBOOKS] == ["01_lemmas.ipynb", "02_theorem1_constants.ipynb",
-                                           "03_two_joint_audit.ipynb", "04_nine_joint.ipynb"]
+                                           "03_two_joint_audit.ipynb", "04_nine_joint.ipynb",
+                                           "05_proof_check.ipynb"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)

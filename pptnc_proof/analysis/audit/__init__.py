@@ -254,8 +254,29 @@ def _subset_sensitivity(Psi, F, sizes):
             for size in sizes}
 
 
+def _proof_label(step):
+    """The proof checker's label of an audit step (:data:`pptnc_proof.analysis.proof_check.AUDIT_KEYS`)."""
+    if step.equation == "(47)" and "varsigma" in step.description:
+        return "(47) saturation gap"
+    if step.equation == "(52)-(57)" and step.description.startswith("sigma_tilde*sigma^3"):
+        return "(52)-(57) AM-GM"
+    if step.equation == "(52)-(57)" and step.description.startswith("3*sigma_tilde^3"):
+        return "(52)-(57) Lemma 5"
+    return step.equation
+
+
+def _with_proof(step_results, controller):
+    """Each step with the proof checker's verdict for all states next to its sampled one (general mode, cached)."""
+    from dataclasses import replace
+
+    from pptnc_proof.analysis.proof_check import proof_verdicts
+
+    verdicts = proof_verdicts(controller.eta_drive, controller.s0 > 0)
+    return [replace(step, proof=verdicts.get(_proof_label(step))) for step in step_results]
+
+
 def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAULT_FIT_SAMPLES,
-          sigma_grid=None, subset_sizes=(), progress=None):
+          sigma_grid=None, subset_sizes=(), progress=None, proof=True):
     """Audit Theorem 1 for one scenario (see the module docstring).
 
     Parameters
@@ -277,6 +298,9 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         Extra minimax fits at these subset sizes, to show how δ depends on thinning.
     progress : callable, optional
         ``progress(stage_name)`` before each stage.
+    proof : bool, optional
+        Attach to each step the proof checker's verdict for all states
+        (``pptnc prove --general``, computed once per process).
 
     Returns
     -------
@@ -324,6 +348,9 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     mark = time.perf_counter()
     step_results, gaps, series, (slope, decay) = _step_stage(scenario, consts, loop, sigma, delta, d_bar,
                                                              Delta_bar, Lambda2)
+    if proof:
+        say("proof check")
+        step_results = _with_proof(step_results, scenario.controller)
     clock["steps"] = time.perf_counter() - mark
     emp_pointwise, emp_secant, emp, emp_e1 = _empirical_stage(series, consts, slope, decay)
     zero_e1 = [j["zero"][3] for j in joints]

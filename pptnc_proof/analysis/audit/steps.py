@@ -84,6 +84,11 @@ class StepResult:
         ``"holds"``, ``"holds-loose"`` or ``"fails"``.
     margins : numpy.ndarray
         ``(T, n)`` margins, for the figures (not serialised).
+    proof : dict or None
+        The proof checker's verdict on the same inequality for all states
+        (``{"verdict", "method", "mode", "obligations"}``, from
+        :func:`pptnc_proof.analysis.proof_check.proof_verdicts`), next to this
+        sampled one; None when not checked.
     """
 
     equation: str
@@ -99,6 +104,7 @@ class StepResult:
     tightness: float | None
     verdict: str
     margins: np.ndarray = field(repr=False, compare=False)
+    proof: dict | None = field(default=None, compare=False)
 
     @property
     def holds(self):
@@ -115,7 +121,7 @@ class StepResult:
         return {key: getattr(self, key) for key in (
             "equation", "description", "method", "holds_fraction", "worst_margin",
             "worst_relative_margin", "worst_time", "worst_joint", "constant",
-            "needed_constant", "tightness", "verdict")}
+            "needed_constant", "tightness", "verdict", "proof")}
 
 
 def _as2d(x, shape):

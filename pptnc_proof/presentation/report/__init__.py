@@ -123,7 +123,7 @@ def _variant(label, scenario, out_dir, samples, seed):
     variant = VariantResult(label=label, scenario=scenario, provenance=Provenance(**data["provenance"]),
                             check=data["check"], certified=data["certified"], audit=data["audit"],
                             metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
-                            failure=data["failure"], reused=status == "reused")
+                            failure=data["failure"], reused=status == "reused", proof=data.get("proof"))
     return variant, status
 
 

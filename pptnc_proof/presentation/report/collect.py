@@ -6,9 +6,10 @@ computation behind ``pptnc check --json``), the certified enclosures
 and its metrics and figures (:mod:`pptnc_proof.dynamics.simulate`,
 :mod:`pptnc_proof.dynamics.metrics`, :mod:`pptnc_proof.presentation.figures`), the audit
 (:func:`pptnc_proof.analysis.audit.audit`, the computation behind
-``pptnc audit --json``, with the same samples and seed), and, when the
-checker finds a violation, the parameter set ``pptnc check --suggest``
-proposes. Nothing is re-implemented here.
+``pptnc audit --json``, with the same samples and seed), the proof check
+(:func:`pptnc_proof.analysis.proof_check.prove_scenario`, behind ``pptnc prove
+--json``), and, when the checker finds a violation, the parameter set
+``pptnc check --suggest`` proposes. Nothing is re-implemented here.
 """
 
 from dataclasses import dataclass, field
@@ -16,7 +17,7 @@ from dataclasses import dataclass, field
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
 __all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "run_audit",
-           "run_suggest", "compute_variant"]
+           "run_suggest", "run_proof", "compute_variant"]
 
 
 @dataclass(frozen=True)
@@ -26,7 +27,7 @@ class VariantComputation:
     Attributes
     ----------
     results : dict
-        ``{"check", "certified", "metrics", "audit", "suggestion", "failure"}``.
+        ``{"check", "certified", "metrics", "audit", "suggestion", "failure", "proof"}``.
     figures : dict
         Figure kind -> matplotlib figure.
     """
@@ -181,6 +182,26 @@ def _toml_value(value):
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
+def run_proof(scenario):
+    """The proof check's JSON (the ``pptnc prove --json`` object) for the scenario's numbers.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    dict or None
+        None when the scenario's constants are undefined (the checker says why).
+    """
+    from pptnc_proof.analysis.proof_check import prove_scenario
+
+    try:
+        return prove_scenario(scenario).to_json()
+    except PPTNCError:
+        return None
+
+
 def compute_variant(scenario, samples, seed):
     """Every computation of one variant.
 
@@ -199,5 +220,6 @@ def compute_variant(scenario, samples, seed):
     audit_json, audit_figs, audit_failure = run_audit(scenario, samples, seed)
     failures = [text for text in (sim_failure, audit_failure) if text]
     results = {"check": check_json, "certified": certified, "metrics": metrics_, "audit": audit_json,
-               "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None}
+               "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None,
+               "proof": run_proof(scenario)}
     return VariantComputation(results=results, figures={**sim_figures, **audit_figs})

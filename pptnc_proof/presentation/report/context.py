@@ -26,6 +26,7 @@ __all__ = [
     "provenance_rows",
     "provenance_note",
     "audit_block",
+    "proof_block",
     "settling_rows",
     "figure_rows",
     "worst_member_rows",
@@ -537,12 +538,52 @@ JOINTS_PER_TABLE = 5
 
 
 def _step_row(step):
-    """One row of the proof-step table (joints printed 1-based)."""
+    """One row of the proof-step table (joints printed 1-based), with the proof's verdict for all states."""
     joint = step.get("worst_joint")
+    proof = step.get("proof") or {}
     return {"equation": step["equation"], "description": step["description"], "method": step["method"],
             **{key: format_number(step.get(key)) for key in _STEP_KEYS},
             "worst_joint": format_number(None if joint is None else joint + 1),
-            "verdict": step.get("verdict", "")}
+            "verdict": step.get("verdict", ""), "proof": proof.get("verdict", "—")}
+
+
+def _counterexample_text(ob):
+    """``e1 = 1, eta = 1`` (zeros left out) for a refuted obligation, else an empty string."""
+    cex = ob.get("counterexample") or {}
+    if ob.get("verdict") != "refuted" or not cex.get("values"):
+        return ""
+    shown = [f"{k} = {v}" for k, v in cex["values"].items() if v != "0"]
+    return ", ".join(shown) or "every variable 0"
+
+
+def proof_block(variant):
+    """The proof-check subsection of one variant (None when the proof check was not run).
+
+    Parameters
+    ----------
+    variant : VariantResult
+
+    Returns
+    -------
+    dict or None
+        ``{"verdict", "rows", "gap_terms", "counts", "seconds", "proved_means"}``.
+    """
+    proof = getattr(variant, "proof", None)
+    if not proof:
+        return None
+    rows = []
+    first_group = proof["groups"][0]["joints"] if proof.get("groups") else []
+    for ob in proof["obligations"]:
+        if ob.get("joints") and list(ob["joints"]) != list(first_group):
+            continue  # the first joint group stands for the table; the verdict names every group
+        rows.append({"equation": ob["equation"], "id": ob["id"], "method": ob["method"], "verdict": ob["verdict"],
+                     "counterexample": _counterexample_text(ob), "seconds": format_number(ob.get("seconds"))})
+    counts = proof.get("counts", {})
+    return {"verdict": proof["verdict"], "rows": rows, "proved_means": proof.get("proved_means", ""),
+            "gap_terms": [{"name": g["name"], "assumption": g["extra_assumption"]}
+                          for g in proof.get("derivative", {}).get("gap_terms", [])],
+            "counts": ", ".join(f"{counts.get(k, 0)} {k}" for k in ("proved", "refuted", "unknown", "assumed")),
+            "seconds": format_number(proof.get("seconds"))}
 
 
 def _per_joint_tables(per_joint):
@@ -775,6 +816,7 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
     for v in variants:
         blocks.append({"label": v.label, "name": v.scenario.name, "hypotheses": hypothesis_rows(v.check, v.scenario.controller),
                        "gamma_finding": gamma_finding(v.check["constants"]), "audit": audit_block(v),
+                       "proof": proof_block(v),
                        "audit_missing": v.failure or "The audit was not run.",
                        "simulation_note": _simulation_note(v), "settling_note": _settling_note(v),
                        "worst_members": worst_member_rows(v)})

@@ -60,7 +60,7 @@ _UNICODE_MATH = {
     "ς": r"\varsigma", "τ": r"\tau", "υ": r"\upsilon", "φ": r"\varphi", "ϕ": r"\phi",
     "χ": r"\chi", "ψ": r"\psi", "Ψ": r"\Psi", "ω": r"\omega", "Ω": r"\Omega",
     "ϖ": r"\varpi", "Σ": r"\Sigma", "Π": r"\Pi", "Φ": r"\Phi", "Θ": r"\Theta",
-    "≤": r"\le", "≥": r"\ge", "≠": r"\ne", "≈": r"\approx", "→": r"\to", "←": r"\leftarrow",
+    "≤": r"\le", "≥": r"\ge", "≠": r"\ne", "≡": r"\equiv", "≈": r"\approx", "→": r"\to", "←": r"\leftarrow",
     "×": r"\times", "·": r"\cdot", "−": "-", "±": r"\pm", "∞": r"\infty", "∈": r"\in",
     "∫": r"\int", "∑": r"\sum", "√": r"\surd", "‖": r"\|", "∂": r"\partial",
     "ℝ": r"\mathbb{R}", "𝟙": r"\mathbf{1}", "∀": r"\forall", "⇒": r"\Rightarrow",

@@ -39,6 +39,8 @@ class VariantResult:
         The TOML snippet of ``pptnc check --suggest`` (None when there is nothing to suggest).
     failure : str or None
         Why the simulation or audit is missing (e.g. the run diverged at t = ...).
+    proof : dict or None
+        ``pptnc prove --json`` object for the scenario's numbers (None when not computed).
     reused : bool
         The results were reused from the report's verified cache (computed
         earlier, at the revision and date of ``provenance``), not by this run.
@@ -55,3 +57,4 @@ class VariantResult:
     suggestion: str | None = None
     failure: str | None = None
     reused: bool = False
+    proof: dict | None = None

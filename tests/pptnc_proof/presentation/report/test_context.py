@@ -75,3 +75,30 @@ def test_missing_audit_is_stated(variant_factory):
     assert context.audit_block(variant) is None
     assert "diverged" in context.findings([variant])[1]
     assert AUDIT_FIXTURE["holds"] is False
+
+
+def test_proof_block_rows_and_counterexamples(variant_factory):
+    """The proof-check subsection lists every obligation of the first joint group, with refuted ones' points
+    (zeros left out), the verdict and what "proved" means; without a proof check it is None."""
+    from dataclasses import replace
+
+    variant = variant_factory(resolve_scenario("paper-2dof"))
+    assert context.proof_block(variant) is None
+    proof = {"verdict": "Theorem 1 is proved for plants with unit input gain (b = 1) and η ≡ 0.",
+             "proved_means": "\"Proved\" means: for every state.", "seconds": 12.5,
+             "counts": {"proved": 1, "refuted": 1, "unknown": 0, "assumed": 0},
+             "groups": [{"joints": [1, 2]}],
+             "derivative": {"gap_terms": [{"name": "e1*eta", "extra_assumption": "eta = 0"}]},
+             "obligations": [
+                 {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                  "joints": [1, 2], "seconds": 0.3, "counterexample": None},
+                 {"id": "gap.e1*eta", "equation": "(38)-(42)", "method": "smt", "verdict": "refuted", "kind": "gap",
+                  "joints": [1, 2], "seconds": 0.1,
+                  "counterexample": {"values": {"e1": "1", "eta": "1", "s2": "0"}}},
+                 {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                  "joints": [3], "seconds": 0.3, "counterexample": None}]}
+    block = context.proof_block(replace(variant, proof=proof))
+    assert [r["id"] for r in block["rows"]] == ["step.43", "gap.e1*eta"]
+    assert block["rows"][1]["counterexample"] == "e1 = 1, eta = 1" and block["rows"][0]["counterexample"] == ""
+    assert block["counts"] == "1 proved, 1 refuted, 0 unknown, 0 assumed"
+    assert block["gap_terms"] == [{"name": "e1*eta", "assumption": "eta = 0"}] and "η ≡ 0" in block["verdict"]
