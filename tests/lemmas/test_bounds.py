@@ -65,7 +65,7 @@ def test_rho_max():
 
 
 def test_verify_all_bounds_hold():
-    """Every obligation of every bound holds (the spec's bounds are all correct)."""
+    """Every obligation of every bound holds (every bound of the reconstruction, docs/reconstruction.md, is correct)."""
     for bound in BOUNDS:
         obs = bound.verify(samples=50, seed=6)
         assert all(o.ok for o in obs), [o for o in obs if not o.ok]

@@ -18,7 +18,7 @@ consts = st.tuples(st.floats(0.01, 10), st.floats(0.01, 10), st.floats(0.05, 0.9
 
 
 def test_paper_values_sect_4_1():
-    """Spec values for Sect. 4.1: γ(0.1, 0.021417, 0.7, 1.2, 0.95) = 175.30, γ̄(0.1, β/3, 3/4, 2) = 76.31."""
+    """The reconstruction's values for Sect. 4.1 (docs/reconstruction.md): γ(0.1, 0.021417, 0.7, 1.2, 0.95) = 175.30, γ̄(0.1, β/3, 3/4, 2) = 76.31."""
     assert gamma_bar(0.1, 0.021417, 0.7, 1.2, 0.95) == pytest.approx(175.30, abs=0.01)
     assert gamma_bar(0.1, 0.021417 / 3, 0.75, 2.0, 0.95) == pytest.approx(76.31, abs=0.01)
 

@@ -29,7 +29,7 @@ def _kernel_manager(tmp_path):
 
 
 def test_the_four_notebooks_exist():
-    """The four notebooks of the issue are present."""
+    """The four derivation notebooks are present."""
     assert [p.name for p in NOTEBOOKS] == ["01_lemmas.ipynb", "02_theorem1_constants.ipynb",
                                            "03_two_joint_audit.ipynb", "04_nine_joint.ipynb"]
 

@@ -56,7 +56,8 @@ def test_hypotheses_projection():
 
 
 def test_per_joint_gains_nine_link():
-    """The spec's per-joint formula on our nine-joint model: k1 = 9.94 as in the spec, k2 within 3 % of its values."""
+    """The per-joint gain formula of docs/reconstruction.md ("Sampled loops") on our nine-joint model: k1 = 9.94
+    and k2 within 3 % of the reconstruction's values."""
     scenario = resolve_scenario("paper-9dof")
     g = per_joint_gains(scenario, _build_arm(scenario)[0])
     assert g["k1"][0] == pytest.approx(9.94, abs=0.01)

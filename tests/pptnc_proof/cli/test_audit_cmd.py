@@ -34,7 +34,7 @@ CONSTANT_KEYS = ("alpha", "beta", "gamma", "gamma_required", "guaranteed_settlin
 
 @pytest.mark.slow
 def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys):
-    """--json prints the issue's object (all keys, JSON-safe), writes tables/figures, and exits 0 or 1 consistently."""
+    """--json prints the documented audit object (all keys, JSON-safe), writes tables/figures, and exits 0 or 1 consistently."""
     code, out, _ = run(["audit", str(short_tuned), "--samples", "4", "--seed", "1", "--json",
                         "--out", str(tmp_path)], capsys)
     data = json.loads(out, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))

@@ -20,7 +20,7 @@ def _sig(x, a):
 
 
 def _scalar_law(p, centers, width, tau_max, k1, k2, c1, c2, q, dq, qd, dqd, ddqd, sigma_hat, eta, i, s):
-    """Joint i of the spec's (25)-(37) / (64), written out with the math module, one number at a time."""
+    """Joint i of the reconstructed law (25)-(37) / (64) (docs/reconstruction.md), written out with the math module, one number at a time."""
     Z = list(q) + list(dq) + list(qd) + list(dqd) + list(ddqd)
     psi2 = sum(math.exp(-sum((z - c) ** 2 for z in Z) / width ** 2) ** 2 for c in centers)
     e1 = q[i] - qd[i]
@@ -38,9 +38,11 @@ def _scalar_law(p, centers, width, tau_max, k1, k2, c1, c2, q, dq, qd, dqd, ddqd
 
 @pytest.mark.parametrize("s0, drive", [(0.0, "g"), (0.05, "g"), (0.0, "sat")])
 def test_law_matches_scalar_transcription(s0, drive):
-    """tau, dsigma_hat/dt, deta/dt agree with the scalar formulas for random states and per-joint gains."""
+    """tau, dsigma_hat/dt, deta/dt agree with the scalar formulas for random states and per-joint gains, every
+    pair of gains different (k1 ≠ k2, c1 ≠ c2, l1 ≠ l2, r1 ≠ r2 ≠ λ, per joint too), so a swap shows."""
     scenario = resolve_scenario("paper-2dof-tuned")
-    params = replace(scenario.controller, k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), s0=s0, eta_drive=drive)
+    params = replace(scenario.controller, k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), c2=(0.23, 0.11), l1=0.013,
+                     l2=0.021, r1=0.1, r2=0.17, lam=0.07, a=2.3, s0=s0, eta_drive=drive)
     tau_max = np.array([300.0, 250.0])
     ctrl = PPTNCController(params, scenario.network, tau_max, 2, s=S)
     rng = np.random.default_rng(7)
@@ -53,7 +55,7 @@ def test_law_matches_scalar_transcription(s0, drive):
         for i in range(2):
             tau, sig_dot, eta_dot = _scalar_law(
                 params, ctrl.network.centers, 6.0, tau_max[i], params.k1[i], params.k2[i], params.c1[i],
-                params.c2[0], q[b], dq[b], ref.q_d, ref.dq_d, ref.ddq_d, state[b, i], state[b, 2 + i], i, S)
+                params.c2[i], q[b], dq[b], ref.q_d, ref.dq_d, ref.ddq_d, state[b, i], state[b, 2 + i], i, S)
             assert out.tau[b, i] == pytest.approx(tau, rel=1e-11, abs=1e-9)
             assert out.state_dot[b, i] == pytest.approx(sig_dot, rel=1e-11, abs=1e-9)
             assert out.state_dot[b, 2 + i] == pytest.approx(eta_dot, rel=1e-11, abs=1e-9)
@@ -76,12 +78,12 @@ def test_digital_step_holds_the_same_torque():
 def test_backward_euler_solves_their_equations(scale):
     """sigma_hat and eta updates satisfy their backward-Euler equations to ~1e-12 (relative)."""
     rng = np.random.default_rng(11)
-    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.1
+    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.07
     sigma, drive = rng.normal(size=(40, 9)) * scale, np.abs(rng.normal(size=(40, 9))) * scale
     x = solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, r2, lam)
     residual = x - (sigma + h * (drive - S * (r1 * x + r2 / lam * x ** 3)))
     assert np.max(np.abs(residual) / (1 + np.abs(sigma + h * drive))) < 1e-12
-    k2, c2 = np.linspace(0.5, 15, 9), np.full(9, 1.7)
+    k2, c2 = np.linspace(0.5, 15, 9), np.linspace(1.9, 0.3, 9)
     eta, forcing = rng.normal(size=(40, 9)) * scale, rng.normal(size=(40, 9)) * scale
     y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2)
     lhs = y + h * S * (k2 * np.sign(y) * np.sqrt(np.abs(y)) + c2 / 2 * y ** 3)

@@ -50,7 +50,7 @@ def test_gamma_matches_quadrature(name):
 
 
 def test_section_41_printed_values(paper_2dof):
-    """Sect. 4.1 reproduces the spec's printed α = 0.1, β = 0.021417, γ = 175.30, s = 43.83, γ̄ = 76.31, 1.74 s."""
+    """Sect. 4.1 reproduces the reconstruction's printed α = 0.1, β = 0.021417, γ = 175.30, s = 43.83, γ̄ = 76.31, 1.74 s."""
     k = constants_for_scenario(paper_2dof)
     assert k.alpha == pytest.approx(0.1, abs=5e-7)
     assert round(k.beta, 6) == 0.021417
@@ -62,7 +62,7 @@ def test_section_41_printed_values(paper_2dof):
 
 
 def test_section_42_violation():
-    """Sect. 4.2 (r2 = 2, Tc = 8) guarantees about 11.5 s > Tc; Sect. 5 about 14.4 s > 10 (spec)."""
+    """Sect. 4.2 (r2 = 2, Tc = 8) guarantees about 11.5 s > Tc; Sect. 5 about 14.4 s > 10 (docs/reconstruction.md, "Theorem 1")."""
     k42 = constants_for_scenario(resolve_scenario("paper-9dof"))
     k5 = constants_for_scenario(resolve_scenario("paper-experiment"))
     assert round(k42.guaranteed_settling_time, 1) == 11.5 and k42.guaranteed_settling_time > k42.Tc

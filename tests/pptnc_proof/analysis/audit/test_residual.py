@@ -46,8 +46,8 @@ def test_residual_bound_monotone_and_edge_cases():
     from pptnc_proof.input.params import ControllerParams
     from pptnc_proof.theory.theorem import theorem_constants
 
-    c = ControllerParams(p=0.7, q=1.2, phi=0.95, rho=0.5, k1=(0.3,), k2=(5.0,), c1=(0.2,), c2=(0.2,), a=2.0,
-                         l1=0.01, l2=0.01, r1=0.1, r2=0.1, lam=0.1, Tc=4.0, eta0=0.0, sigma_hat0=0.0)
+    c = ControllerParams(p=0.7, q=1.2, phi=0.95, rho=0.5, k1=(0.3,), k2=(5.0,), c1=(0.2,), c2=(0.23,), a=2.3,
+                         l1=0.013, l2=0.021, r1=0.1, r2=0.17, lam=0.07, Tc=4.0, eta0=0.0, sigma_hat0=0.0)
     consts = theorem_constants(c)
     small, large = residual.residual_bound(consts, 1.0), residual.residual_bound(consts, 100.0)
     assert 0 < small[1] < large[1]

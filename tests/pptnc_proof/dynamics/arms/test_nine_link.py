@@ -1,4 +1,4 @@
-"""The shipped nine-link arm (spec 'Nine-joint findings' workable model)."""
+"""The shipped nine-link arm (the workable model of docs/reconstruction.md, "Arms")."""
 
 import numpy as np
 import pinocchio as pin
@@ -28,7 +28,7 @@ def arm():
 
 
 def test_loads_with_paper_limits_and_armature(arm):
-    """n = 9, the Sect. 4.2 limits, the spec's masses and armature, no warnings, gravity −9.8 ẑ."""
+    """n = 9, the Sect. 4.2 limits, the model's masses and armature, no warnings, gravity −9.8 ẑ."""
     assert arm.n == 9 and arm.name == "nine_link" and arm.end_effector_frame == "tool0"
     assert np.array_equal(arm.tau_max, NINE_LINK_TAU_MAX)
     assert np.allclose(arm.masses, NINE_LINK_MASSES) and arm.masses.sum() == pytest.approx(23.9)
@@ -61,7 +61,7 @@ def test_reach_straight_up(arm):
 
 
 def test_holds_against_gravity_well_under_limits(arm):
-    """Worst |G_i(q)|/τ_max,i over 2000 random poses is ≤ 37 % (spec), attained at a pitch joint."""
+    """Worst |G_i(q)|/τ_max,i over 2000 random poses is ≤ 37 % (the reconstruction's sizing), attained at a pitch joint."""
     ratio = static_gravity_ratio(arm, samples=2000, seed=0)
     assert 0.30 < ratio.worst <= 0.37
     assert ratio.joint in (1, 3, 5, 7)
@@ -69,7 +69,7 @@ def test_holds_against_gravity_well_under_limits(arm):
 
 
 def test_mass_matrix_well_conditioned(arm):
-    """M is symmetric positive definite and cond(M) ≤ 260 over random poses (spec: ≤ ~250; seen ≈ 247)."""
+    """M is symmetric positive definite and cond(M) ≤ 260 over random poses (reconstruction: ≤ ~250; seen ≈ 247)."""
     q = np.random.default_rng(1).uniform(-np.pi, np.pi, (300, 9))
     m = arm.mass_matrix(q)
     assert np.allclose(m, np.swapaxes(m, 1, 2), atol=1e-12)
@@ -80,8 +80,8 @@ def test_mass_matrix_well_conditioned(arm):
 def test_armature_decides_conditioning(arm):
     """Armature governs cond(M): 0.005 kg·m² gives > 10× the shipped value (seen ≈ 2.8e3), zero > 1e4 (≈ 6.9e4).
 
-    The spec's prototype saw ~5e4 at 0.005 kg·m²; our thicker cylinders (radii
-    are not in the spec) carry more rotational inertia of their own.
+    The reconstruction's prototype saw ~5e4 at 0.005 kg·m²; our thicker cylinders (radii
+    are not in the reconstruction) carry more rotational inertia of their own.
     """
     base = mass_matrix_condition(arm, samples=2000, seed=0)
     assert mass_matrix_condition(arm.with_parameters(armature=[0.005] * 9), samples=2000, seed=0) > 10 * base

@@ -1,4 +1,4 @@
-"""Two-link arm: closed form (spec 'The paper's experiments') vs Pinocchio, and model properties."""
+"""Two-link arm: closed form (Sect. 4.1 of the paper) vs Pinocchio, and model properties."""
 
 import numpy as np
 import pytest

@@ -7,7 +7,7 @@ import pytest
 
 from lemmas.base import Obligation
 
-#: An audit result shaped like the ``pptnc audit --json`` contract (issue 5), with
+#: An audit result shaped like the ``pptnc audit --json`` contract, with
 #: distinctive numbers so that their rendering can be found in the PDF text.
 AUDIT_FIXTURE = {
     "scenario": "fixture", "holds": False, "vacuous": True, "first_failure": "(62)",
