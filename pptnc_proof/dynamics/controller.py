@@ -38,6 +38,14 @@ Arrays are ``(B, n)`` (batch, joint); the controller state is
 ``[σ̂_1..σ̂_n, η_1..η_n]`` of shape ``(B, 2n)``. The controller never reads the
 arm model (only ``τ_max`` for g and sat) and is given the loop-gain factor
 ``s = γ/T_c`` by its caller.
+
+Per-member parameters (``members=``): one controller can run a different
+design on every batch row — gains ``k1, k2, c1, c2`` of shape ``(B, n)``,
+``l1, l2, a, lam, s`` of shape ``(B,)`` — so that one vectorised simulation
+scores a whole population of designs (``pptnc tune``). The formulas are the
+same; the folded factors of :class:`_LawCoefficients` and the backward-Euler
+constants broadcast over the rows. Without ``members`` every number is
+computed as before (bitwise).
 """
 
 from dataclasses import dataclass
@@ -52,11 +60,14 @@ from pptnc_proof.dynamics.solvers import (eta_constants, sigma_hat_constants, so
                                           solve_sigma_hat)
 from pptnc_proof.input.params import UPDATE_SCHEMES, per_joint
 
-__all__ = ["PPTNCController", "DIAGNOSTICS"]
+__all__ = ["PPTNCController", "DIAGNOSTICS", "MEMBER_PARAMETERS"]
 
 #: Names of the ``(B, n)`` diagnostics every PPTNC output carries.
 DIAGNOSTICS = ("e1", "xi1_bar", "xi1", "xi1_dot", "s2", "xi2_bar", "psi_norm2", "g_tau",
                "kappa_eta", "eta", "sigma_hat", "network_term")
+#: Parameters a controller may take per batch member (``members=``): ``(B, n)`` gains, ``(B,)`` scalars.
+MEMBER_PARAMETERS = ("k1", "k2", "c1", "c2", "l1", "l2", "a", "lam", "s")
+_MEMBER_GAINS = ("k1", "k2", "c1", "c2")
 
 
 @dataclass(frozen=True)
@@ -83,25 +94,30 @@ class _LawCoefficients:
     ones: np.ndarray
 
     @classmethod
-    def build(cls, p, s, k1, k2, c1, c2, tau_max, n):
+    def build(cls, p, s, k1, k2, c1, c2, tau_max, n, l1=None, l2=None, a=None, lam=None):
         """The coefficients of controller parameters ``p`` with loop gain ``s`` and per-joint gains.
 
         Parameters
         ----------
         p : pptnc_proof.input.params.ControllerParams
-        s : float
+        s : float or numpy.ndarray
+            ``(B, 1)`` with per-member parameters.
         k1, k2, c1, c2, tau_max : numpy.ndarray
-            ``(n,)``.
+            ``(n,)`` (gains ``(B, n)`` with per-member parameters).
         n : int
+        l1, l2, a, lam : float or numpy.ndarray, optional
+            ``(B, 1)`` per-member values; default those of ``p``.
 
         Returns
         -------
         _LawCoefficients
         """
+        l1, l2 = (p.l1 if l1 is None else l1), (p.l2 if l2 is None else l2)
+        a, lam = (p.a if a is None else a), (p.lam if lam is None else lam)
         return cls(s=s, s_k1=s * k1, s_c1_half=s * 0.5 * c1, s_k1_half=s * 0.5 * k1, s_c1_3half=s * 1.5 * c1,
-                   s_k2=s * k2, s_c2_half=s * 0.5 * c2, inv_l1=1.0 / p.l1, inv_l2=1.0 / p.l2,
-                   inv_2a2=1.0 / (2 * p.a * p.a), sigma_gain=p.lam / (2 * p.a * p.a), r1=p.r1,
-                   r2_lam=p.r2 / p.lam, s0=float(p.s0), tau_max=np.asarray(tau_max, dtype=float),
+                   s_k2=s * k2, s_c2_half=s * 0.5 * c2, inv_l1=1.0 / l1, inv_l2=1.0 / l2,
+                   inv_2a2=1.0 / (2 * a * a), sigma_gain=lam / (2 * a * a), r1=p.r1,
+                   r2_lam=p.r2 / lam, s0=float(p.s0), tau_max=np.asarray(tau_max, dtype=float),
                    inv_tau_max=1.0 / np.asarray(tau_max, dtype=float), drive_g=p.eta_drive == "g",
                    ones=np.ones(n))
 
@@ -146,11 +162,20 @@ class PPTNCController:
         The digital scheme of η (34) (module docstring); default ``"held"``.
     sigma_update : {"held", "implicit", "explicit"}, optional
         The digital scheme of σ̂ (30); default ``eta_update``.
+    members : dict, optional
+        Per-batch-member parameters (module docstring): any of
+        :data:`MEMBER_PARAMETERS`, gains ``(B, n)`` (or ``(B,)``, one value
+        for every joint), ``l1, l2, a, lam, s`` ``(B,)``; the others come from
+        ``controller_params`` and ``s``. The controller then runs batches of
+        exactly B rows, row b with the parameters of row b; its
+        :meth:`diagnostics` rebuild only ``e1``, ``sigma_hat`` and ``eta``
+        for other row counts.
     """
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s, eta_update="held", sigma_update=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s, eta_update="held", sigma_update=None,
+                 members=None):
         sigma_update = eta_update if sigma_update is None else sigma_update
         for key, value in (("eta_update", eta_update), ("sigma_update", sigma_update)):
             if value not in UPDATE_SCHEMES:
@@ -167,11 +192,79 @@ class PPTNCController:
         self.k1, self.k2, self.c1, self.c2 = (np.asarray(per_joint(getattr(controller_params, key), self.n))
                                               for key in ("k1", "k2", "c1", "c2"))
         self.s = float(s)
+        self.l1, self.l2, self.a, self.lam = (controller_params.l1, controller_params.l2, controller_params.a,
+                                              controller_params.lam)
+        self.members = None
         self._rbf = diagonal_coefficients(5 * self.n, self.network.centers, self.network.width)
         self._tau_min = -self.tau_max
+        if members is not None:
+            self._set_members(members)
+        self._build_coefficients()
+
+    def _build_coefficients(self):
+        """Fold the constant factors (:class:`_LawCoefficients`) and forget the cached period constants."""
         self.eta_constants = self._sigma_constants = None  # per control period h, see digital_step
-        self._coefficients = _LawCoefficients.build(controller_params, self.s, self.k1, self.k2, self.c1,
-                                                    self.c2, self.tau_max, self.n)
+        scalars = {} if self.members is None else dict(l1=self.l1, l2=self.l2, a=self.a, lam=self.lam)
+        self._coefficients = _LawCoefficients.build(self.params, self.s, self.k1, self.k2, self.c1,
+                                                    self.c2, self.tau_max, self.n, **scalars)
+
+    def _set_members(self, members):
+        """Validate ``members`` and install them as ``(B, n)`` gains and ``(B, 1)`` scalars."""
+        from pptnc_proof.errors import InputError
+
+        unknown = sorted(set(members) - set(MEMBER_PARAMETERS))
+        if unknown:
+            raise InputError(f"members: unknown parameter(s) {unknown} (valid: {', '.join(MEMBER_PARAMETERS)})",
+                             code="unknown-key")
+        arrays = {key: np.asarray(value, dtype=float) for key, value in members.items()}
+        rows = {value.shape[0] for value in arrays.values() if value.ndim >= 1}
+        if len(rows) != 1 or any(value.ndim == 0 for value in arrays.values()):
+            raise InputError("members: every per-member parameter needs one row per batch member (same B)",
+                             code="length")
+        batch = rows.pop()
+        for key, value in arrays.items():
+            if key in _MEMBER_GAINS:
+                shaped = value.reshape(batch, -1)
+                if shaped.shape[1] not in (1, self.n):
+                    raise InputError(f"members: {key} must be (B, {self.n}) or (B,), got {value.shape}",
+                                     code="length")
+                setattr(self, key, np.ascontiguousarray(np.broadcast_to(shaped, (batch, self.n))))
+            else:
+                if value.size != batch:
+                    raise InputError(f"members: {key} must be (B,), got {value.shape}", code="length")
+                setattr(self, key, value.reshape(batch, 1).copy())
+        for key in _MEMBER_GAINS:
+            if getattr(self, key).ndim == 1:
+                setattr(self, key, np.ascontiguousarray(np.broadcast_to(getattr(self, key), (batch, self.n))))
+        for key in ("l1", "l2", "a", "lam", "s"):
+            if np.ndim(getattr(self, key)) == 0:
+                setattr(self, key, np.full((batch, 1), float(getattr(self, key))))
+        self.members = batch
+
+    def select_members(self, rows):
+        """Keep only the batch members ``rows`` (the simulator drops a diverged member this way).
+
+        A no-op for a controller without per-member parameters.
+
+        Parameters
+        ----------
+        rows : numpy.ndarray
+            Boolean mask or indices into the current members.
+        """
+        if self.members is None:
+            return
+        for key in MEMBER_PARAMETERS:
+            setattr(self, key, getattr(self, key)[rows])
+        self.members = int(self.k1.shape[0])
+        self._build_coefficients()
+
+    def _check_rows(self, rows):
+        """Raise unless ``rows`` states can be evaluated (any number without per-member parameters)."""
+        if self.members is not None and rows != self.members:
+            from pptnc_proof.errors import InputError
+
+            raise InputError(f"this controller has per-member parameters for {self.members} batch members, "
+                             f"not {rows} rows", code="length")
 
     def initial_state(self, batch):
         """``[σ̂(0), η(0)]`` for every joint and trajectory.
@@ -185,6 +278,7 @@ class PPTNCController:
         numpy.ndarray
             ``(batch, 2n)``.
         """
+        self._check_rows(int(batch))
         state = np.empty((int(batch), self.n_states))
         state[:, :self.n] = self.params.sigma_hat0
         state[:, self.n:] = self.params.eta0
@@ -319,6 +413,8 @@ class PPTNCController:
         ControlOutput
         """
         q, dq = np.atleast_2d(q), np.atleast_2d(dq)
+        if self.members is not None:
+            self._check_rows(q.shape[0])
         core = self._core(q, dq, ref, state)
         return ControlOutput(tau=core.tau, state_dot=self._state_dot(state, core),
                              diagnostics=self._diagnostics(q, dq, ref, state, core))
@@ -357,6 +453,8 @@ class PPTNCController:
         """
         if np.ndim(q) != 2 or np.ndim(dq) != 2:
             q, dq = np.atleast_2d(q), np.atleast_2d(dq)
+        if self.members is not None:
+            self._check_rows(q.shape[0])
         core, used, new_state = self._period(q, dq, ref, state, h)
         return (ControlOutput(tau=core.tau, state_dot=self._state_dot(used, core),
                               diagnostics=self._diagnostics(q, dq, ref, used, core)),
@@ -436,9 +534,17 @@ class PPTNCController:
         -------
         dict of str to numpy.ndarray
             ``(M, n)`` arrays (at least ``keys``).
+
+        Raises
+        ------
+        InputError
+            With per-member parameters, law diagnostics of ``M`` rows other
+            than the B members.
         """
         if keys is not None and set(keys) <= {"e1", "sigma_hat", "eta"}:
             return {"e1": q - ref.q_d, "sigma_hat": state[:, :self.n], "eta": state[:, self.n:]}  # (25)
+        if self.members is not None:
+            self._check_rows(np.shape(q)[0])
         return self._diagnostics(q, dq, ref, state, self._core(q, dq, ref, state))
 
     def _constants_for(self, h):
@@ -446,7 +552,7 @@ class PPTNCController:
         if self.eta_constants is None or self.eta_constants[0] != h:
             p = self.params
             self.eta_constants = (h,) + eta_constants(h, self.s, self.k2, self.c2)
-            self._sigma_constants = sigma_hat_constants(h, self.s, p.r1, p.r2, p.lam)
+            self._sigma_constants = sigma_hat_constants(h, self.s, p.r1, p.r2, self.lam)
         return self.eta_constants[1:], self._sigma_constants
 
     def _eta_rate(self, dq, ref, core, sigma_hat):
@@ -460,14 +566,14 @@ class PPTNCController:
         :func:`~pptnc_proof.dynamics.law.tau_law`, :func:`~pptnc_proof.dynamics.law.g_smooth`,
         :func:`~pptnc_proof.dynamics.law.eta_dot`), Sai, Xu & Zhang 2023, eqs. (34)–(37) [recon].
         """
-        p, k = self.params, self._coefficients
+        k = self._coefficients
 
         def rate(x):
             """η̇ of (34) at η = x."""
             s2 = law.s2_error(dq, ref.dq_d, core.virtual, x)  # (35)
             kappa = law.kappa_eta(x, self.s, self.k2, self.c2)  # (34)
-            bar2 = law.xi2_bar(s2, sigma_hat, core.psi2, kappa, self.s, self.k2, self.c2, p.a, k.s0)  # (37)
-            tau = law.tau_law(s2, bar2, p.l2)  # (36)
+            bar2 = law.xi2_bar(s2, sigma_hat, core.psi2, kappa, self.s, self.k2, self.c2, self.a, k.s0)  # (37)
+            tau = law.tau_law(s2, bar2, self.l2)  # (36)
             drive = law.g_smooth(tau, self.tau_max) if k.drive_g else saturate(tau, self.tau_max)  # (32)/(20)
             return law.eta_dot(kappa, tau, drive), np.abs(kappa) + np.abs(tau) + np.abs(drive)  # (34)
 

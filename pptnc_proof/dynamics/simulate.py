@@ -115,7 +115,8 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
         ``"raise"`` (default): the first diverging member stops the run.
         ``"drop"``: it is removed from the batch and the run goes on; the
         record's ``divergence_time`` says when (the run still raises when
-        every member has diverged).
+        every member has diverged). A controller offering
+        ``select_members(rows)`` (per-member parameters) is told which rows remain.
     record_every : int, optional
         Record every k-th step only (``N`` must be a multiple of it).
 
@@ -229,6 +230,9 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
                     dropped[members[blowup.member]] = when
                     keep_rows = np.arange(members.size) != blowup.member
                     members, q, dq, c = members[keep_rows], q[keep_rows], dq[keep_rows], c[keep_rows]
+                    select = getattr(controller, "select_members", None)
+                    if select is not None:  # a controller with per-member parameters follows the batch
+                        select(keep_rows)
             store_row(k, sample)
             if k == steps:
                 break

@@ -100,22 +100,38 @@ def sigma_hat_constants(h, s, r1, r2, lam):
     Sai, Xu & Zhang 2023, eq. (30) [recon], backward Euler: ``A = h s r2/λ``,
     ``B = 1 + h s r1``; computed once per control period and gains.
 
+    With per-member parameters (``s`` or ``lam`` an array, e.g. ``(B, 1)``)
+    the four constants are arrays of that shape (0 factors where ``A ≤ 0``).
+
     Parameters
     ----------
     h : float
         Control period.
-    s, r1, r2, lam : float
+    s, r1, r2, lam : float or numpy.ndarray
         ``γ/T_c`` and the leakage gains of (30).
 
     Returns
     -------
-    tuple of float
+    tuple of float (or of numpy.ndarray)
     """
+    if np.ndim(s) or np.ndim(r1) or np.ndim(r2) or np.ndim(lam):
+        return _sigma_hat_constants_array(h, s, r1, r2, lam)
     A = h * s * r2 / lam
     B = 1.0 + h * s * r1
     if A > 0 and B > 0:
         return A, B, 2.0 * math.sqrt(B / (3.0 * A)), 1.5 / B * math.sqrt(3.0 * A / B)
     return A, B, 0.0, 0.0
+
+
+def _sigma_hat_constants_array(h, s, r1, r2, lam):
+    """:func:`sigma_hat_constants` elementwise, for per-member parameters (eq. (30) [recon], backward Euler)."""
+    A, B = np.broadcast_arrays(h * np.asarray(s, dtype=float) * r2 / lam, 1.0 + h * np.asarray(s, dtype=float) * r1)
+    A, B = A.astype(float), B.astype(float)
+    ok = (A > 0) & (B > 0)
+    safe_A, safe_B = np.where(ok, A, 1.0), np.where(ok, B, 1.0)
+    scale = np.where(ok, 2.0 * np.sqrt(safe_B / (3.0 * safe_A)), 0.0)
+    inner = np.where(ok, 1.5 / safe_B * np.sqrt(3.0 * safe_A / safe_B), 0.0)
+    return A, B, scale, inner
 
 
 def solve_sigma_hat(C, A, B, scale, inner):
@@ -132,6 +148,8 @@ def solve_sigma_hat(C, A, B, scale, inner):
     -------
     numpy.ndarray
     """
+    if np.ndim(A) or np.ndim(B):
+        return _solve_sigma_hat_array(C, A, B, scale, inner)
     if not (A >= 0 and B > 0):  # gains outside the theorem: the cubic may not be monotone
         return _sigma_hat_monotone(C, A, B)
     if A == 0:
@@ -146,11 +164,35 @@ def solve_sigma_hat(C, A, B, scale, inner):
     return np.where(certified, x, _sigma_hat_monotone(C, A, B))
 
 
+def _solve_sigma_hat_array(C, A, B, scale, inner):
+    """:func:`solve_sigma_hat` with per-member constants (arrays broadcasting with ``C``; eq. (30) [recon]).
+
+    The same arithmetic entry by entry: Cardano and its certified polish where
+    ``A > 0``, ``C/B`` where ``A = 0``, monotone Newton elsewhere or where the
+    polish is not certified.
+    """
+    A, B, scale, inner = (np.broadcast_to(x, np.shape(C)) for x in (A, B, scale, inner))
+    cardano = (A > 0) & (B > 0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x = scale * np.sinh(np.arcsinh(C * inner) / 3.0)  # Cardano, hyperbolic form
+        x2 = x * x
+        step = ((A * x2 + B) * x - C) / (3.0 * A * x2 + B)  # Newton polish of A x³ + B x − C
+        x = x - step
+        certified = cardano & (np.abs(step) <= 1e-8 * np.abs(x))
+        x = np.where((A == 0) & (B > 0), C / np.where(B > 0, B, 1.0), x)
+    certified |= (A == 0) & (B > 0)
+    if certified.all():
+        return x
+    return np.where(certified, x, _sigma_hat_monotone(C, A, B))
+
+
 def _sigma_hat_monotone(C, A, B):
     """``A x³ + B x = C`` by monotone Newton on ``|x|`` from ``min(|C|/B, (|C|/A)^{1/3})`` (eq. (30) [recon])."""
     size = np.abs(C)
     start = size / B
-    if A > 0:
+    if np.ndim(A):
+        start = np.where(A > 0, np.minimum(start, np.cbrt(size / np.where(A > 0, A, 1.0))), start)
+    elif A > 0:
         start = np.minimum(start, np.cbrt(size / A))
     root = _monotone_newton(lambda x: A * x ** 3 + B * x - size, lambda x: 3 * A * x * x + B, start)
     return np.sign(C) * root
@@ -195,7 +237,7 @@ def solve_eta_backward_euler(eta, forcing, h, s, k2, c2, iterations=2):
         ``(B, n)``.
     h, s : float
     k2, c2 : numpy.ndarray
-        ``(n,)``.
+        ``(n,)`` (or ``(B, n)`` per batch member).
     iterations : int, optional
         Fixed Newton steps before the certificate.
 
@@ -216,10 +258,13 @@ def eta_constants(h, s, k2, c2):
 
     Parameters
     ----------
-    h, s : float
-        Control period and ``γ/T_c``.
+    h : float
+        Control period.
+    s : float or numpy.ndarray
+        ``γ/T_c`` (``(B, 1)`` with per-member parameters).
     k2, c2 : numpy.ndarray
-        ``(n,)`` gains.
+        ``(n,)`` gains, or ``(B, n)`` per batch member (the constants are
+        then ``(B, n)`` and broadcast over the rows).
 
     Returns
     -------

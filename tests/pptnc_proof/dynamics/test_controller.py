@@ -129,3 +129,89 @@ def test_backward_euler_fast_solves_equal_monotone_newton():
         for iterations in (0, 1, 2):  # 0: every entry goes through the certificate loop or the fallback
             y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2, iterations=iterations)
             np.testing.assert_allclose(y, want, rtol=4e-15, atol=0)
+
+
+# ---------------------------------------------------------------- per-member parameters
+
+
+_DESIGNS = [dict(k1=(0.3, 0.4), k2=(5.0, 4.0), c1=(0.2, 0.3), c2=(0.2, 0.25), l1=0.01, l2=0.02, a=2.0, lam=0.1),
+            dict(k1=(0.2, 0.2), k2=(3.0, 6.0), c1=(0.5, 0.3), c2=(0.1, 0.25), l1=0.05, l2=0.01, a=1.0, lam=0.5),
+            dict(k1=(0.5, 0.1), k2=(2.0, 2.0), c1=(0.2, 0.2), c2=(0.2, 0.2), l1=0.01, l2=0.01, a=3.0, lam=0.05)]
+
+
+@pytest.mark.parametrize("scheme", ["held", "implicit"])
+def test_per_member_parameters_equal_one_run_per_design_bitwise(scheme):
+    """A population run (members=) gives each row exactly the numbers of that design simulated alone."""
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
+
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.5, eta_update=scheme)
+    plant = resolve(scenario)
+    starts_q, starts_dq = np.array([[0.0, 0.4], [0.5, -0.3]]), np.array([[0.0, 0.0], [0.2, -0.1]])
+    P, S = len(_DESIGNS), len(starts_q)
+    members = {k: np.repeat(np.array([d[k] for d in _DESIGNS], dtype=float), S, axis=0) for k in _DESIGNS[0]}
+    ctrl = PPTNCController(scenario.controller, scenario.network, plant.arm.tau_max, 2, s=plant.s,
+                           eta_update=scheme, members=members)
+    rec = simulate(plant, controller=ctrl, batch_initial=(np.tile(starts_q, (P, 1)), np.tile(starts_dq, (P, 1))),
+                   keep=("e1", "tau", "eta", "sigma_hat"))
+    for p, design in enumerate(_DESIGNS):
+        alone = scenario.with_controller(**{k: list(v) if isinstance(v, tuple) else v for k, v in design.items()})
+        ref = simulate(alone, batch_initial=(starts_q, starts_dq), keep=("e1", "tau", "eta", "sigma_hat"))
+        for key in ("e1", "tau", "eta", "sigma_hat"):
+            np.testing.assert_array_equal(getattr(rec, key)[:, p * S:(p + 1) * S], getattr(ref, key))
+
+
+@pytest.mark.parametrize("key", ["k1", "k2", "c1", "c2", "l1", "l2", "a", "lam", "s"])
+def test_each_per_member_parameter_reaches_its_row(key):
+    """Varying one parameter over the rows gives, row by row, the law of that value (and not of another)."""
+    scenario = resolve_scenario("paper-2dof-tuned")
+    params = replace(scenario.controller, k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), c2=(0.3, 0.2), l1=0.5,
+                     l2=2.0)  # wide tanh: every parameter shows in tau or the new state
+    tau_max = np.array([300.0, 250.0])
+    base = {"s": S, "k1": 0.3, "k2": 5.0, "c1": 0.2, "c2": 0.3, "l1": params.l1, "l2": params.l2, "a": params.a,
+            "lam": params.lam}
+    values = np.array([0.5, 1.0, 2.0]) * base[key]
+    rng = np.random.default_rng(5)
+    q, dq = rng.normal(scale=1e-3, size=(3, 2)), rng.normal(scale=1e-3, size=(3, 2))  # tanh not saturated
+    state = np.column_stack([rng.uniform(0, 3, (3, 2)), rng.normal(scale=1e-4, size=(3, 2))])
+    ref = ReferenceSample(np.array([2e-4, -1e-4]), np.array([5e-4, 0.0]), np.array([-0.1, 0.3]))
+    ctrl = PPTNCController(params, scenario.network, tau_max, 2, s=S, members={key: values})
+    out, new = ctrl.digital_step(0.0, q, dq, ref, state, 0.005)
+    for row, value in enumerate(values):
+        if key == "s":
+            alone = PPTNCController(params, scenario.network, tau_max, 2, s=value)
+        else:
+            gain = (value, value) if key in ("k1", "k2", "c1", "c2") else value
+            alone = PPTNCController(replace(params, **{key: gain}), scenario.network, tau_max, 2, s=S)
+        one, one_new = alone.digital_step(0.0, q[row:row + 1], dq[row:row + 1], ref, state[row:row + 1], 0.005)
+        np.testing.assert_array_equal(out.tau[row:row + 1], one.tau)
+        np.testing.assert_array_equal(new[row:row + 1], one_new)
+        j = [(row + 1) % 3]
+        other, other_new = alone.digital_step(0.0, q[j], dq[j], ref, state[j], 0.005)
+        assert not (np.array_equal(out.tau[j], other.tau) and np.array_equal(new[j], other_new))  # teeth
+
+
+def test_per_member_rows_follow_dropped_members_and_shapes_are_checked():
+    """A diverging design is dropped and the others keep their own gains; wrong row counts are refused."""
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
+    from pptnc_proof.errors import InputError
+
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.3)
+    plant = resolve(scenario)
+    members = {"k1": np.array([0.25, 20.0, 0.2]), "k2": np.array([1.5, 15.0, 1.0])}
+    ctrl = PPTNCController(scenario.controller, scenario.network, plant.arm.tau_max, 2, s=plant.s,
+                           eta_update="explicit", members=members)
+    q0, dq0 = np.array([[0.0, 0.4]] * 3), np.zeros((3, 2))
+    rec = simulate(plant, controller=ctrl, batch_initial=(q0, dq0), keep=("e1", "tau"), on_divergence="drop")
+    assert np.isfinite(rec.divergence_time[1]) and np.isnan(rec.divergence_time[[0, 2]]).all()
+    for row, (k1, k2) in ((0, (0.25, 1.5)), (2, (0.2, 1.0))):
+        alone = simulate(scenario.with_simulation(eta_update="explicit").with_controller(k1=k1, k2=k2),
+                         keep=("e1",))
+        np.testing.assert_array_equal(rec.e1[:, row:row + 1], alone.e1)
+    with pytest.raises(InputError):
+        PPTNCController(scenario.controller, scenario.network, plant.arm.tau_max, 2, s=plant.s,
+                        members={"k1": np.ones(3), "l1": np.ones(2)})
+    with pytest.raises(InputError):
+        PPTNCController(scenario.controller, scenario.network, plant.arm.tau_max, 2, s=plant.s,
+                        members={"k1": np.ones(3)}).initial_state(4)
