@@ -16,6 +16,7 @@ def _run(args, capsys):
     return done.value.code, capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_json_contract_and_exit_code(capsys):
     """--json prints {"lemmas": [{"name", "obligations": [{id, method, ok, detail}]}]} and exits 0."""
     code, out = _run(["lemmas", "--json", "--samples", "30", "--seed", "1"], capsys)
@@ -32,6 +33,7 @@ def test_json_contract_and_exit_code(capsys):
             assert ob["ok"] is True and isinstance(ob["detail"], str) and isinstance(ob["id"], str)
 
 
+@pytest.mark.slow
 def test_table_output(capsys):
     """The default output is a table with ✓ marks and a summary line."""
     code, out = _run(["lemmas", "--samples", "20"], capsys)

@@ -183,6 +183,7 @@ def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+@pytest.mark.slow
 def test_scheme_named_in_the_output_and_overridable(tmp_path, capsys):
     """The JSON names the system (control period and scheme); --eta-update selects another scheme; the held
     scheme from the first start of the law-vs-implementation finding fails and says it is the implementation."""
