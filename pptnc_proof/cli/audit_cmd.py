@@ -143,7 +143,7 @@ def audit_command(
     out_dir = output_dir(out, "audit", stem)
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # solver accuracy is reported in the fit status
-        result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress)
+        result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress, proof=True)
         progress("writing tables and figures")
         with RunOutputs(out_dir, "audit", "audit") as run:
             write_tables(result, run)

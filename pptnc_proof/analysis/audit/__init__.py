@@ -276,7 +276,7 @@ def _with_proof(step_results, controller):
 
 
 def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAULT_FIT_SAMPLES,
-          sigma_grid=None, subset_sizes=(), progress=None, proof=True):
+          sigma_grid=None, subset_sizes=(), progress=None, proof=False):
     """Audit Theorem 1 for one scenario (see the module docstring).
 
     Parameters
@@ -300,7 +300,8 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         ``progress(stage_name)`` before each stage.
     proof : bool, optional
         Attach to each step the proof checker's verdict for all states
-        (``pptnc prove --general``, computed once per process).
+        (``pptnc prove --general``, computed once per process, some 15 s the
+        first time); ``pptnc audit`` and the report ask for it, sweeps do not.
 
     Returns
     -------

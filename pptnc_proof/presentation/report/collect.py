@@ -143,7 +143,7 @@ def run_audit(scenario, samples, seed):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # solver accuracy notes; the audit reports its own
-            result = audit(scenario, samples=samples, seed=seed)
+            result = audit(scenario, samples=samples, seed=seed, proof=True)
     except DivergenceError as error:
         return None, {}, "The audit's simulation diverged: " + _divergence_text(error)
     return result.to_json(), all_figures(result), None

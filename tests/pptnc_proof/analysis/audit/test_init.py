@@ -105,13 +105,17 @@ def test_constants_are_theorem_1s_with_the_fitted_bounds(short_audit):
 def test_each_step_shows_its_proof_verdict(short_audit):
     """Next to each sampled margin: the verdict for all states — the steps proved, (62) of the actual loop
     refuted although it holds on the samples; the secant and the settling claim have no proof counterpart."""
-    _, r = short_audit
-    proof = {(s.equation, s.description[:12]): s.proof for s in r.step_results}
-    by_eq = {s.equation: s for s in r.step_results}
+    from pptnc_proof.analysis.audit import _with_proof
+
+    scenario, r = short_audit
+    assert all(s.proof is None for s in r.step_results)  # the library default: no proof check
+    results = _with_proof(r.step_results, scenario.controller)
+    proof = {(s.equation, s.description): s.proof for s in results}
+    by_eq = {s.equation: s for s in results}
     for label in ("(43)", "(44)", "(45)", "(49)", "(58)", "(60)", "(61)", "(62) proof model"):
         assert by_eq[label].proof["verdict"] == "proved", label
     assert by_eq["(62)"].proof["verdict"] == "refuted"
     assert by_eq["(38)-(62) decomposition"].proof["method"] == "identity"
     assert by_eq["(62) secant"].proof is None and by_eq["Theorem 1 (settling)"].proof is None
     assert sum(1 for key, value in proof.items() if key[0] == "(52)-(57)" and value["verdict"] == "proved") == 3
-    assert all("proof" in step for step in r.to_json()["steps"])
+    assert all("proof" in step for step in replace(r, step_results=tuple(results)).to_json()["steps"])

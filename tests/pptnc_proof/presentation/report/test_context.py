@@ -4,7 +4,9 @@ from pptnc_proof.presentation.report import context
 from pptnc_proof.presentation.report.latex import format_number
 from pptnc_proof.input.scenarios import resolve_scenario
 
-from .conftest import AUDIT_FIXTURE
+import pytest
+
+from .conftest import AUDIT_FIXTURE, needs_tex, pdf_text
 
 
 def test_hypotheses_show_holds_and_violations(variant_factory):
@@ -102,3 +104,46 @@ def test_proof_block_rows_and_counterexamples(variant_factory):
     assert block["rows"][1]["counterexample"] == "e1 = 1, eta = 1" and block["rows"][0]["counterexample"] == ""
     assert block["counts"] == "1 proved, 1 refuted, 0 unknown, 0 assumed"
     assert block["gap_terms"] == [{"name": "e1*eta", "assumption": "eta = 0"}] and "η ≡ 0" in block["verdict"]
+
+
+def _small_proof():
+    return {"verdict": "Theorem 1 is proved for plants with unit input gain (b = 1) and η ≡ 0; b ∈ [0.0965, 0.18].",
+            "proved_means": "\"Proved\" means: for every state.", "seconds": 1.0,
+            "counts": {"proved": 1, "refuted": 1, "unknown": 0, "assumed": 0}, "groups": [{"joints": [1, 2]}],
+            "derivative": {"gap_terms": [{"name": "s2*(b-1)*g(tau)", "extra_assumption": "b = 1"}]},
+            "obligations": [
+                {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                 "joints": [1, 2], "seconds": 0.3, "counterexample": None},
+                {"id": "gap.s2*(b-1)*g(tau)", "equation": "(38)-(42)", "method": "smt", "verdict": "refuted",
+                 "kind": "gap", "joints": [1, 2], "seconds": 0.1,
+                 "counterexample": {"values": {"s2": "1", "b": "1/2"}}}]}
+
+
+def test_the_report_has_a_proof_check_section(variant_factory, obligations):
+    """The rendered .tex carries the section, the escaped obligation ids and the verdict."""
+    from dataclasses import replace
+
+    from pptnc_proof.presentation.report import render_report
+
+    tex = render_report([replace(variant_factory(resolve_scenario("paper-2dof")), proof=_small_proof())], obligations)
+    assert r"\section{Proof check: Theorem 1 step by step, for all states}" in tex
+    assert r"step.43" in tex and r"s2*(b-1)*g(tau)" not in tex  # the underscore-free id is escaped as code
+    assert r"\(\equiv\)" in tex and "all states" in tex
+
+
+@pytest.mark.slow
+@needs_tex
+def test_proof_check_section_compiles(tmp_path, variant_factory, obligations):
+    """The PDF builds and prints the proof verdict and the replayed counterexample."""
+    from dataclasses import replace
+
+    from pptnc_proof.presentation.report import render_report
+    from pptnc_proof.presentation.report.build import build_pdf
+
+    tex = tmp_path / "r.tex"
+    tex.write_text(render_report([replace(variant_factory(resolve_scenario("paper-2dof")), proof=_small_proof())],
+                                 obligations), encoding="utf-8")
+    result = build_pdf(tex, timeout=180)
+    assert result.ok, result.log_tail
+    text = pdf_text(result.pdf)
+    assert "Theorem1isprovedforplantswithunitinputgain" in text and "s2=1,b=1/2" in text
