@@ -20,6 +20,12 @@ problem (weights ``1/x0²``: relative changes) solved with cvxpy/CLARABEL:
    and with an arm ``h b̄_i (1.09 (s k2_i)^{4/3}/l2^{1/3} + 1.5) ≤ 1.5``.
    Without an arm the e1 bound is relaxed to the larger of the loop-gain
    bound and the floor bound ``s k1 h/2 ≤ sqrt(tol)``.
+
+Every suggestion is then run through the whole verdict ladder of
+:func:`pptnc_proof.analysis.checker.check` (hypotheses, coverage, practical,
+empirical) before it is returned: :attr:`Suggestion.ladder` holds the result,
+and a suggestion that fails any level is not offered as valid — its notes
+say which levels still fail and why.
 """
 
 import math
@@ -30,7 +36,7 @@ import numpy as np
 from pptnc_proof.errors import InputError
 
 __all__ = ["EPS", "Suggestion", "per_joint_gains", "project_hypotheses", "fix_settling_bound",
-           "gain_bounds", "suggest_parameters", "controller_toml"]
+           "gain_bounds", "suggest_parameters", "suggested_scenario", "ladder_of", "controller_toml"]
 
 #: Margin of the open hypothesis intervals.
 EPS = 1e-3
@@ -51,12 +57,21 @@ class Suggestion:
         The ``[controller]`` section as TOML.
     notes : tuple of str
         What each stage did, and what could not be fixed.
+    ladder : dict or None
+        The suggested file's verdict ladder (``CheckReport.as_dict()`` without
+        the findings), or None when it was not run.
     """
 
     controller: dict
     changes: dict
     toml: str
     notes: tuple
+    ladder: dict | None = None
+
+    @property
+    def passes(self):
+        """True when the ladder ran and every level that ran holds (None when not run)."""
+        return None if self.ladder is None else bool(self.ladder["passed"])
 
     def as_dict(self):
         """JSON-ready form.
@@ -66,7 +81,7 @@ class Suggestion:
         dict
         """
         return {"controller": self.controller, "changes": {k: list(v) for k, v in self.changes.items()},
-                "toml": self.toml, "notes": list(self.notes)}
+                "toml": self.toml, "notes": list(self.notes), "ladder": self.ladder, "passes": self.passes}
 
 
 def _solve_box_ls(x0, lower, upper):
@@ -98,7 +113,7 @@ def project_hypotheses(values):
     dict
         Projected values.
     """
-    from pptnc_proof.analysis.checker import RHO_MAX
+    from pptnc_proof.analysis.checker.hypotheses import RHO_MAX
 
     lo = {k: EPS for k in _SCALARS} | {"q": 1 + EPS}
     hi = {k: math.inf for k in _SCALARS} | {"p": 1 - EPS, "phi": 1 - EPS, "rho": RHO_MAX - EPS}
@@ -273,15 +288,67 @@ def controller_toml(values):
 
 
 def _scenario_arm(scenario):
-    """The scenario's arm, or None when it has none or it cannot be built."""
-    if scenario.arm is None:
-        return None
-    from pptnc_proof.analysis.checker import _build_arm
+    """The scenario's arm (None without ``[arm]``; an unusable arm is an input error)."""
+    from pptnc_proof.analysis.checker.practical import build_scenario_arm
 
-    return _build_arm(scenario)[0]
+    return build_scenario_arm(scenario)[0]
 
 
-def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):
+def suggested_scenario(scenario, suggestion):
+    """The scenario with a suggestion's ``[controller]`` values in place.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    suggestion : Suggestion
+
+    Returns
+    -------
+    pptnc_proof.input.params.Scenario
+    """
+    return scenario.with_controller(**dict(suggestion.controller))
+
+
+def ladder_of(scenario, suggestion, tol=0.01, samples=1000, seed=0, simulate=True, budget=None):
+    """Run the whole verdict ladder on a suggestion; return it with the ladder and notes on what still fails.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+        The original scenario (arm, reference, simulation kept).
+    suggestion : Suggestion
+    tol, samples, seed : optional
+        As :func:`pptnc_proof.analysis.checker.check`.
+    simulate : bool, optional
+        Run the empirical level on the suggestion.
+    budget : pptnc_proof.analysis.checker.Budget, optional
+
+    Returns
+    -------
+    Suggestion
+        With :attr:`Suggestion.ladder` set.
+    """
+    from dataclasses import replace
+
+    from pptnc_proof.analysis.checker import DEFAULT_BUDGET, check
+
+    report = check(suggested_scenario(scenario, suggestion), tol=tol, samples=samples, seed=seed,
+                   simulate=simulate, budget=budget or DEFAULT_BUDGET)
+    data = report.as_dict()
+    ladder = {key: data[key] for key in ("passed", "exit_code", "failing_levels", "levels_run", "summary")}
+    ladder["levels"] = {name: {k: level[k] for k in ("status", "ran", "fails", "words")}
+                        for name, level in data["ladder"].items()}
+    ladder["violations"] = [f["code"] for f in data["violations"]]
+    if report.passed:
+        note = f"the suggestion passes every level that ran: {report.summary}"
+    else:
+        still = "; ".join(f"{name}: {report.level(name).words}" for name in report.failing_levels)
+        note = f"NOT offered as valid: the suggested parameters still fail ({still})"
+    return replace(suggestion, ladder=ladder, notes=suggestion.notes + (note,))
+
+
+def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0, ladder=True, simulate=True,
+                       budget=None):
     """The nearest parameter set that satisfies the conditions of ``pptnc check``.
 
     Parameters
@@ -293,6 +360,12 @@ def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):
         Chattering-floor tolerance, rad.
     samples, seed : int, optional
         Poses sampled for b̄ = max (M⁻¹)_ii.
+    ladder : bool, optional
+        Run the suggestion through the whole verdict ladder (:func:`ladder_of`).
+    simulate : bool, optional
+        Include the empirical level in that run.
+    budget : pptnc_proof.analysis.checker.Budget, optional
+        Its falsification budget.
 
     Returns
     -------
@@ -309,7 +382,7 @@ def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):
     n = scenario.n_joints or max(len(c.k1), len(c.k2), len(c.c1), len(c.c2))
     if n is None:
         raise InputError("cannot suggest gains without a joint count", code="missing-key")
-    scenario = replace(scenario, n_joints=n)
+    scenario = original = replace(scenario, n_joints=n)
     notes = []
     scalars = project_hypotheses({k: getattr(c, k) for k in _SCALARS})
     scalars = {k: getattr(c, k) if math.isclose(v, getattr(c, k), rel_tol=1e-7) else v for k, v in scalars.items()}
@@ -331,7 +404,10 @@ def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):
         gains = {k: [float(v) for v in getattr(scenario.controller, k)] for k in ("k1", "k2", "c1", "c2")}
     notes.append("gains: nearest k1, k2, c1, c2 (relative least squares) with k >= r1/2^(3/4), c >= the beta "
                  "threshold, and the sampled-loop gain bounds" + (" with b_bar = max (M^-1)_ii" if arm else ""))
-    return _assemble(c, scenario.controller, gains, notes)
+    proposal = _assemble(c, scenario.controller, gains, notes)
+    if not ladder:
+        return proposal
+    return ladder_of(original, proposal, tol, samples, seed, simulate, budget)
 
 
 def _positive_gains(c):

@@ -1,41 +1,60 @@
-"""``pptnc check FILE|SCENARIO``: are the parameters legal, and what does Theorem 1 promise?
+"""``pptnc check FILE|SCENARIO``: the verdict ladder of a parameter file.
 
-Evaluates every condition of :mod:`pptnc_proof.analysis.checker` (Sai, Xu & Zhang
-2023, Theorem 1, Remark 4, the finding under (62)) and prints a table,
-or the JSON contract with ``--json``::
+Runs :func:`pptnc_proof.analysis.checker.check` (Sai, Xu & Zhang 2023,
+Theorem 1, Remark 4, the finding under (62)) and prints the ladder — the
+hypotheses, the proof's coverage of the plant, the practical checks, the
+empirical falsification — with the evidence behind each level, then every
+finding, or the JSON contract with ``--json``::
 
-    {"valid": bool, "constants": {"alpha", "beta", "gamma", "m_p", "m_q",
-     "gamma_required", "guaranteed_settling_time", ...},
-     "violations": [{"code", "parameter", "message", "suggestion", "severity"}],
-     "warnings": [...], "settings": {"tol", "samples", "seed", "dt"}}
+    {"passed": bool, "exit_code": 0|1, "failing_levels": [...], "levels_run": [...],
+     "summary": str,
+     "ladder": {"hypotheses"|"coverage"|"practical"|"empirical":
+                {"status", "ran", "fails", "words", "evidence", "reasons", "details"}},
+     "constants": {"alpha", "beta", "gamma", "m_p", "m_q", "gamma_required",
+                   "guaranteed_settling_time", ...},
+     "violations": [{"code", "parameter", "message", "suggestion", "severity", "level"}],
+     "warnings": [...], "settings": {"tol", "samples", "seed", "dt", ...},
+     "counterexample_files": [...]}
 
-``--suggest`` adds the nearest valid parameter set (:mod:`pptnc_proof.analysis.suggest`)
-as a TOML snippet (key ``"suggest"`` in JSON). Exit codes: 0 all hypotheses
-hold, 1 at least one violation, 2 the file could not be read or validated.
+The empirical level is on by default (about 2 s for a two-joint arm);
+``--no-simulate`` skips it and the verdict then says "not simulated". Its
+counterexamples are written as replayable TOML files into ``--out`` (default
+``pptnc-runs/check/<scenario>/``). ``--suggest`` adds the nearest parameter
+set (:mod:`pptnc_proof.analysis.suggest`), run through the whole ladder before
+it is printed (key ``"suggest"`` in JSON).
+
+Exit codes: 0 every level that ran holds; 1 a level fails (hypotheses,
+practical, empirical; coverage too with ``--strict``); 2 the file could not
+be read or validated, the arm cannot be built, or ``s = γ/T_c`` is out of range.
 """
 
 import json
+from pathlib import Path
 
 import typer
 
-__all__ = ["register", "check_command", "render_table"]
+__all__ = ["register", "check_command", "render_table", "write_counterexamples"]
 
-_STYLE = {"violation": "red", "warning": "yellow", "info": "cyan"}
+_STYLE = {"violation": "red", "gap": "magenta", "warning": "yellow", "info": "cyan"}
+_LEVEL_STYLE = {True: "red", False: "green"}
 _SHOWN = ("alpha", "beta", "gamma", "s", "m_p", "m_q", "gamma_required", "guaranteed_settling_time", "Tc",
           "Lambda1", "Lambda2", "residual_bound_e1")
+_LABELS = {"guaranteed_settling_time": "Theorem 1's settling bound (s)"}
 
 
 def _number(value):
-    """A constant for the table."""
+    """A constant for the table (never inf or nan)."""
+    from pptnc_proof.analysis.checker import number_text
+
     if value is None:
         return "—"
     if isinstance(value, float):
-        return f"{value:.6g}"
+        return number_text(value, ".6g")
     return str(value)
 
 
 def render_table(report, console):
-    """Print a :class:`~pptnc_proof.analysis.checker.CheckReport` with rich.
+    """Print a :class:`~pptnc_proof.analysis.checker.CheckReport` with rich: the ladder, constants, findings.
 
     Parameters
     ----------
@@ -45,68 +64,151 @@ def render_table(report, console):
     from rich.markup import escape
     from rich.table import Table
 
+    ladder = Table(title="Verdict ladder (each level with the evidence behind it)", show_lines=True, expand=True)
+    ladder.add_column("level", ratio=1)
+    ladder.add_column("status", ratio=1)
+    ladder.add_column("verdict and evidence", overflow="fold", ratio=5)
+    for level in report.levels:
+        style = "dim" if not level.ran else ("red" if level.fails else
+                                             ("magenta" if level.status == "not covered" else "green"))
+        text = escape(level.words) + (f"\n[dim]{escape(level.evidence)}[/dim]" if level.evidence else "")
+        ladder.add_row(level.name, f"[{style}]{escape(level.status)}[/{style}]", text)
+    console.print(ladder)
+    covered = report.level("coverage").status == "covered"
     consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62) and Δ̄ are reconstructions; "
-                               "see docs/reconstruction.md)"))
+                               "see docs/reconstruction.md)" + ("" if covered else
+                                                                "; bounds, not guarantees: the proof does not "
+                                                                "cover this plant")))
     consts.add_column("constant")
     consts.add_column("value", justify="right")
     for key in _SHOWN:
         if key in report.constants:
-            consts.add_row(key, _number(report.constants[key]))
+            consts.add_row(_LABELS.get(key, key), _number(report.constants[key]))
     console.print(consts)
-    table = Table(title="Conditions", show_lines=True, expand=True)
+    table = Table(title="Findings", show_lines=True, expand=True)
     table.add_column("condition", overflow="fold", ratio=1)
     table.add_column("finding and suggestion", overflow="fold", ratio=3)
     for f in report.violations + report.warnings:
         style = _STYLE.get(f.severity, "")
-        label = f"[{style}]{f.severity}[/{style}]\n[bold]{escape(f.code)}[/bold]\n{escape(f.parameter)}"
+        label = (f"[{style}]{f.severity}[/{style}] ({escape(f.level)})\n[bold]{escape(f.code)}[/bold]\n"
+                 f"{escape(f.parameter)}")
         finding = escape(f.message) + (f"\n[{style}]→[/{style}] {escape(f.suggestion)}" if f.suggestion else "")
         table.add_row(label, finding)
     console.print(table)
-    verdict = "[green]valid[/green]" if report.valid else f"[red]{len(report.violations)} violation(s)[/red]"
-    console.print(f"{verdict}  (tol {report.settings['tol']:g} rad, control period "
-                  f"{report.settings['dt']:g} s, {report.settings['samples']} sampled poses)")
+    verdict = ("[green]every level that ran holds[/green]" if report.passed else
+               f"[red]fails at: {', '.join(report.failing_levels)}[/red]")
+    console.print(f"{verdict} — {escape(report.summary)}")
+    console.print(f"(tol {report.settings['tol']:g} rad, control period {report.settings['dt']:g} s, "
+                  f"{report.settings['samples']} sampled poses)")
+
+
+def write_counterexamples(report, out_dir):
+    """Write the empirical level's counterexamples as replayable TOML files.
+
+    Parameters
+    ----------
+    report : pptnc_proof.analysis.checker.CheckReport
+    out_dir : pathlib.Path
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written (none without counterexamples).
+
+    Raises
+    ------
+    pptnc_proof.errors.InputError
+        The directory cannot be written.
+    """
+    from pptnc_proof.errors import InputError
+
+    found = report.level("empirical").details.get("counterexamples") or []
+    if not found:
+        return []
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        paths = []
+        for k, item in enumerate(found, start=1):
+            path = out_dir / f"counterexample-{k}.toml"
+            tmp = path.with_suffix(".toml.tmp")
+            tmp.write_text(item["toml"], encoding="utf-8")
+            tmp.replace(path)
+            paths.append(path)
+        return paths
+    except OSError as error:
+        raise InputError(f"{out_dir}: cannot write the counterexamples ({error.strerror or error})",
+                         code="output") from None
+
+
+def _stem(name):
+    """A safe directory name from a scenario name."""
+    import re
+
+    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name)).lstrip("._-")
+    return stem or "scenario"
 
 
 def check_command(
     scenario: str = typer.Argument(..., help="A TOML parameter file or a bundled scenario name (`pptnc scenarios`)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract instead of a table."),
-    suggest: bool = typer.Option(False, "--suggest", help="Also propose the nearest valid parameter set (TOML)."),
+    suggest: bool = typer.Option(False, "--suggest", help="Also propose the nearest parameter set (TOML), "
+                                 "run through the whole ladder."),
     tol: float = typer.Option(0.01, "--tol", help="Tolerance (rad) on the chattering floor and settling band."),
     samples: int = typer.Option(1000, "--samples", min=1, help="Sampled poses for the arm checks."),
+    no_simulate: bool = typer.Option(False, "--no-simulate", help="Skip the empirical level (falsification by "
+                                     "simulation); the verdict then says 'not simulated'."),
+    strict: bool = typer.Option(False, "--strict", help="Also fail (exit 1) when the proof does not cover the plant."),
+    falsify_samples: int = typer.Option(64, "--falsify-samples", min=0, help="Sobol points of the [initial] box "
+                                        "the empirical level simulates (rounded up to a power of 2)."),
+    falsify_generations: int = typer.Option(2, "--falsify-generations", min=0, help="Differential-evolution "
+                                            "generations refining the search (0: none)."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the sampled poses and of the falsification."),
+    out: Path = typer.Option(None, "--out", help="Directory for counterexample TOML files "
+                             "(default pptnc-runs/check/<scenario>)."),
 ):
-    """Check a parameter file against Theorem 1 and the practical conditions."""
-    from pptnc_proof.analysis.checker import check
+    """Check a parameter file: hypotheses, the proof's coverage, practical checks, empirical falsification."""
+    from dataclasses import replace
+
+    from pptnc_proof.analysis.checker import DEFAULT_BUDGET, check
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
-    report = check(loaded, tol=tol, samples=samples)
+    budget = replace(DEFAULT_BUDGET, samples=falsify_samples, generations=falsify_generations, seed=seed)
+    report = check(loaded, tol=tol, samples=samples, seed=seed, simulate=not no_simulate, budget=budget,
+                   strict=strict)
     proposal = None
     if suggest:
         from pptnc_proof.analysis.suggest import suggest_parameters
 
-        proposal = suggest_parameters(loaded, tol=tol, samples=samples)
+        proposal = suggest_parameters(loaded, tol=tol, samples=samples, ladder=True, simulate=not no_simulate,
+                                      budget=budget)
+    written = write_counterexamples(report, out if out is not None else Path("pptnc-runs") / "check" /
+                                    _stem(loaded.name))
     if as_json:
-        out = report.as_dict()
+        data = report.as_dict()
+        data["counterexample_files"] = [str(p) for p in written]
         if proposal is not None:
-            out["suggest"] = proposal.as_dict()
-        typer.echo(json.dumps(out, ensure_ascii=False))
+            data["suggest"] = proposal.as_dict()
+        typer.echo(json.dumps(data, ensure_ascii=False))
     else:
-        _print_human(report, proposal)
-    if not report.valid:
+        _print_human(report, proposal, written)
+    if not report.passed:
         raise typer.Exit(1)
 
 
-def _print_human(report, proposal):
-    """Table, then the suggestion as TOML."""
+def _print_human(report, proposal, written):
+    """Ladder and tables, then the counterexample files, then the suggestion as plain TOML."""
     from rich.console import Console
 
     console = Console()
     render_table(report, console)
+    for path in written:
+        console.print(f"wrote {path} (replay: pptnc simulate {path})", markup=False, highlight=False)
     if proposal is not None:
         console.print("\n# Suggested parameters (`pptnc check --suggest`):", markup=False)
-        console.print(proposal.toml, markup=False, highlight=False)
+        console.print(proposal.toml, markup=False, highlight=False, soft_wrap=True)
         for note in proposal.notes:
-            console.print(f"# {note}", markup=False, highlight=False)
+            console.print(f"# {note}", markup=False, highlight=False, soft_wrap=True)
 
 
 def register(app):

@@ -1,0 +1,270 @@
+"""Level 2 of the verdict ladder: does the proof's argument apply to this plant?
+
+Theorem 1's proof (Sai, Xu & Zhang 2023, (38)-(62) [recon]; the project's
+docs/reconstruction.md, "Theorem 1" and "Known gaps") bounds V̇ for a model
+of the closed loop that differs from the plant (20) in known places. Where
+such a difference is active, the hypotheses can hold and the theorem's bound
+still not apply: the proof does not *cover* the plant. Each item below is an
+``open`` gap (a witness is given: a pose, a time, a sample), ``closed`` (shown
+absent, with the kind of evidence) or ``unknown`` (it could not be excluded).
+The level is ``covered`` only when every item is closed; "guaranteed" is
+printed only then.
+
+====================  ===========================================================================
+code                  gap
+====================  ===========================================================================
+``input-gain``        the per-joint input gain ``b = M_ii⁻¹`` of (24) differs from 1 at some
+                      reachable pose (the terms ``s2(b−1)g(τ)`` and ``s2(b−1)ς`` are outside the
+                      proof); poses: the reference over the run ± the ``[initial]`` box
+``cross-term``        the term ``e1·η`` of ``V̇1`` is outside the proof; it vanishes only when
+                      η ≡ 0, i.e. η driven by ``sat(τ) − τ`` (not ``g(τ) − τ``, nonzero for every
+                      τ ≠ 0), η(0) = 0 and an actuator that never saturates
+``disturbance-bound`` ``|τ_d,i(t)| ≤ d̄_i`` of (20) fails for the file's own τ_d over the run
+``reference-limits``  following the reference needs more than τ_max somewhere in the run: the
+                      actuator must saturate there (η ≠ 0, ς ≠ 0)
+====================  ===========================================================================
+"""
+
+import numpy as np
+
+from pptnc_proof.analysis.checker.report import Finding, Level
+
+__all__ = [
+    "GAIN_TOLERANCE",
+    "coverage_findings",
+    "coverage_level",
+    "input_gain_range",
+    "initial_torque_ratio",
+]
+
+#: ``|b − 1|`` below this counts as unit input gain.
+GAIN_TOLERANCE = 1e-9
+
+
+def _gap(code, parameter, message, suggestion=""):
+    """An open or undecided gap (severity ``gap``)."""
+    return Finding(code, parameter, message, suggestion, "gap", "coverage")
+
+
+def _closed(code, parameter, message):
+    """A gap shown absent (severity ``info``)."""
+    return Finding(code, parameter, message, "", "info", "coverage")
+
+
+def _reachable_poses(scenario, arm, samples, seed, times):
+    """Poses along the reference over the run, and the reference ± the box at random times."""
+    from pptnc_proof.analysis.checker.practical import reference_samples
+
+    q_ref = reference_samples(scenario, times, arm.n)[0]
+    rng = np.random.default_rng(seed)
+    rows = rng.integers(0, len(times), int(samples))
+    box = scenario.initial.box_q
+    scattered = q_ref[rows] + rng.uniform(-box, box, (int(samples), arm.n))
+    poses = [q_ref, scattered]
+    if scenario.initial.q is not None:
+        poses.append(np.asarray(scenario.initial.q, dtype=float)[None, :])
+    return np.concatenate(poses)
+
+
+def input_gain_range(scenario, arm, events=(), samples=1000, seed=0):
+    """``b = 1/M_ii`` over the reachable poses, per joint (every arm of the run).
+
+    Sai, Xu & Zhang 2023, eq. (24) [text]: ``b = M_ii⁻¹``.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    arm : pptnc_proof.dynamics.arms.Arm
+    events : sequence of (float, Arm), optional
+    samples : int, optional
+        Poses scattered in the box around the reference (besides the reference grid).
+    seed : int, optional
+
+    Returns
+    -------
+    tuple
+        ``(b_min (n,), b_max (n,), number of poses)``.
+    """
+    times = np.linspace(0.0, scenario.simulation.duration, 201)
+    q = _reachable_poses(scenario, arm, samples, seed, times)
+    lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
+    for current in [arm] + [e[1] for e in events]:
+        b = 1.0 / np.diagonal(current.mass_matrix(q), axis1=1, axis2=2)  # (24): b = M_ii^-1
+        lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
+    return lo, hi, q.shape[0] * (1 + len(events))
+
+
+def initial_torque_ratio(scenario, controller, n, samples=256, seed=0):
+    """``max |τ(0)|/τ_max`` of the law over the nominal start and a sample of the ``[initial]`` box.
+
+    The law (25)-(37) [recon] evaluated at t = 0 with the controller's
+    initial state; the box is ``q_d(0) ± box_q``, ``q̇_d(0) ± box_dq``.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    controller : pptnc_proof.dynamics.controller.PPTNCController
+    n : int
+    samples : int, optional
+    seed : int, optional
+
+    Returns
+    -------
+    tuple
+        ``(ratio, q0 (n,), dq0 (n,))`` of the worst sampled start.
+    """
+    from pptnc_proof.analysis.checker.empirical import box_bounds
+    from pptnc_proof.input.reference import Reference, ReferenceSample
+
+    lo, hi = box_bounds(scenario, n)
+    rng = np.random.default_rng(seed)
+    x = lo + (hi - lo) * rng.random((int(samples), 2 * n))
+    if scenario.initial.q is not None:
+        nominal = np.concatenate([scenario.initial.q, scenario.initial.dq or np.zeros(n)])
+        x = np.vstack([nominal[None, :], x])
+    start = Reference.from_scenario(scenario, n).sample(np.zeros(1))
+    ref = ReferenceSample(*(np.broadcast_to(v, (x.shape[0], n)) for v in (start.q_d, start.dq_d, start.ddq_d)))
+    with np.errstate(over="ignore", invalid="ignore"):
+        tau, _ = controller.stage_derivative(0.0, x[:, :n], x[:, n:], ref, controller.initial_state(x.shape[0]))
+    ratio = np.abs(tau) / controller.tau_max
+    ratio = np.where(np.isfinite(ratio), ratio, np.inf)
+    k = int(np.argmax(np.max(ratio, axis=1)))
+    return float(np.max(ratio[k])), x[k, :n], x[k, n:]
+
+
+def _input_gain_finding(scenario, arm, events, samples, seed):
+    """``input-gain``: b = 1/M_ii against 1 over the reachable poses."""
+    lo, hi, count = input_gain_range(scenario, arm, events, samples, seed)
+    off = np.maximum(np.abs(lo - 1), np.abs(hi - 1))
+    ranges = ", ".join(f"joint {i + 1}: [{lo[i]:.3g}, {hi[i]:.3g}]" for i in range(arm.n))
+    where = f"{count} sampled poses (the reference over the run and +-{scenario.initial.box_q:g} rad around it)"
+    if np.all(off <= GAIN_TOLERANCE):
+        return _gap("input-gain", "[arm]", f"b = 1/M_ii = 1 within {GAIN_TOLERANCE:g} at {where}; sampled, not "
+                    "shown for every pose, so the gap s2(b-1)g(tau) is not excluded")
+    return _gap("input-gain", "[arm]", f"the input gain b = 1/M_ii of (24) is not 1 ({ranges}; {where}): the "
+                "terms s2(b-1)g(tau) and s2(b-1)varsigma of V-dot are outside the proof")
+
+
+def _cross_term_finding(scenario, controller, n, reference_over):
+    """``cross-term``: e1·η in V̇1 (η ≡ 0 needs the sat drive, η(0) = 0 and no saturation)."""
+    c = scenario.controller
+    if c.eta_drive == "g":
+        return _gap("cross-term", "[controller] eta_drive",
+                    "eta is driven by g(tau) - tau (34), which is nonzero for every tau != 0, so eta != 0 and the "
+                    "cross term e1*eta of V1-dot is outside the proof",
+                    "eta_drive = \"sat\" keeps eta = 0 while the actuator is not saturated")
+    if c.eta0 != 0:
+        return _gap("cross-term", "[controller] eta0", f"eta(0) = {c.eta0:g} != 0, so the cross term e1*eta of "
+                    "V1-dot is outside the proof from the start", "eta0 = 0")
+    ratio, q0, dq0 = initial_torque_ratio(scenario, controller, n)
+    if ratio > 1:
+        return _gap("cross-term", "[initial], tau_max",
+                    f"the law demands {ratio:.3g} x tau_max at t = 0 from q0 = {_vec(q0)}, dq0 = {_vec(dq0)} "
+                    "(sampled in the [initial] box): the actuator saturates, eta != 0, and the cross term e1*eta "
+                    "is outside the proof")
+    if reference_over is not None:
+        return _gap("cross-term", "tau_max, [reference]", "following the reference saturates the actuator "
+                    f"({reference_over}), so eta != 0 there and the cross term e1*eta is outside the proof")
+    return _gap("cross-term", "tau_max",
+                f"no sampled start saturates at t = 0 (largest |tau(0)| = {ratio:.3g} x tau_max), but nothing "
+                "bounds tau below tau_max along the run: saturation, hence e1*eta != 0, cannot be excluded")
+
+
+def _vec(values):
+    """A short vector as text."""
+    return "(" + ", ".join(f"{v:.3g}" for v in values) + ")"
+
+
+def _disturbance_finding(scenario, torque):
+    """``disturbance-bound``: the file's τ_d against its declared d̄ over the run."""
+    from pptnc_proof.analysis.checker.practical import _disturbance_vector
+
+    if not scenario.disturbance.tau_d:
+        return _closed("disturbance-bound", "[disturbance]", "no disturbance (tau_d = 0, d_bar = 0)")
+    d_bar = _disturbance_vector(scenario, torque.tau_d.shape[1])
+    peak = np.max(np.abs(torque.tau_d), axis=0)
+    over = peak > d_bar * (1 + 1e-12)
+    grid = f"on a grid of {torque.t.size} times at {torque.step:g} s"
+    if over.any():
+        i = int(np.argmax(peak - d_bar))
+        k = int(np.argmax(np.abs(torque.tau_d[:, i])))
+        return _gap("disturbance-bound", f"[disturbance] tau_d[{i}], d_bar",
+                    f"|tau_d,{i + 1}(t)| reaches {peak[i]:.4g} N m at t = {torque.t[k]:.4g} s > d_bar = "
+                    f"{d_bar[i]:g} N m declared by the file ({grid}): the hypothesis |tau_d| <= d_bar of (20) fails",
+                    f"declare d_bar >= {peak[i]:.4g} (it enters Lambda1) or reduce tau_d")
+    return _closed("disturbance-bound", "[disturbance]", f"|tau_d| <= d_bar = {_vec(d_bar)} N m holds {grid} "
+                   "(sampled in time)")
+
+
+def _reference_limits_finding(torque):
+    """``reference-limits``: the torque the reference takes against τ_max over the whole run."""
+    k, i = np.unravel_index(int(np.argmax(torque.ratio)), torque.ratio.shape)
+    worst = float(torque.ratio[k, i])
+    grid = f"on a grid of {torque.t.size} times at {torque.step:g} s"
+    if worst > 1:
+        return _gap("reference-limits", f"tau_max[{i}], [reference]",
+                    f"following the reference takes {worst:.3g} x tau_max on joint {i + 1} at t = "
+                    f"{torque.t[k]:.4g} s ({grid}): the actuator must saturate there, outside the proof",
+                    "raise tau_max or slow the reference down")
+    return _closed("reference-limits", "tau_max, [reference]",
+                   f"following the reference takes at most {worst:.3g} x tau_max ({grid}, load events included)")
+
+
+def coverage_findings(scenario, arm, events, controller, torque, samples=1000, seed=0):
+    """Every coverage item for a scenario with an arm (module docstring).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    arm : pptnc_proof.dynamics.arms.Arm
+    events : sequence of (float, Arm)
+    controller : pptnc_proof.dynamics.controller.PPTNCController
+    torque : pptnc_proof.analysis.checker.practical.ReferenceTorque
+    samples : int, optional
+        Poses sampled for b.
+    seed : int, optional
+
+    Returns
+    -------
+    list of Finding
+    """
+    limits = _reference_limits_finding(torque)
+    worst = float(np.max(torque.ratio))
+    over = f"up to {worst:.3g} x tau_max" if worst > 1 else None
+    return [_input_gain_finding(scenario, arm, events, samples, seed),
+            _cross_term_finding(scenario, controller, arm.n, over),
+            _disturbance_finding(scenario, torque), limits]
+
+
+def coverage_level(findings, ran=True, why_not=""):
+    """The coverage :class:`~pptnc_proof.analysis.checker.report.Level` from its findings.
+
+    Parameters
+    ----------
+    findings : sequence of Finding
+        Coverage findings (severity ``gap`` or ``info``).
+    ran : bool, optional
+        False when the level could not be evaluated (no arm, no constants).
+    why_not : str, optional
+        The reason it did not run.
+
+    Returns
+    -------
+    Level
+    """
+    if not ran:
+        return Level("coverage", "not covered", False, False,
+                     f"the proof's coverage of this plant was not assessed ({why_not})",
+                     "", (why_not,))
+    gaps = [f for f in findings if f.severity == "gap"]
+    evidence = ("input gain over sampled poses; the file's tau_d and the torque the reference takes on a time "
+                "grid of the run; the law's torque at t = 0 over a sample of the [initial] box; the eta drive "
+                "from the law's form")
+    if not gaps:
+        return Level("coverage", "covered", True, False, "proof covers this plant", evidence)
+    names = {"input-gain": "input gain b != 1", "cross-term": "e1*eta cross term",
+             "disturbance-bound": "|tau_d| > d_bar", "reference-limits": "reference needs more than tau_max"}
+    listed = ", ".join(names.get(f.code, f.code) for f in gaps)
+    return Level("coverage", "not covered", True, False,
+                 f"the proof does not cover this plant ({listed}): Theorem 1's bounds are not guarantees here",
+                 evidence, tuple(f.message for f in gaps))

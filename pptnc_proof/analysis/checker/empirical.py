@@ -1,0 +1,693 @@
+"""Level 4 of the verdict ladder: falsification by simulation — evidence, never a proof.
+
+The level runs the file's own implementation (``[simulation]`` mode, control
+period or step, scheme) with its events and disturbance over the file's
+duration, from
+
+1. the nominal start (``[initial] q, dq``),
+2. a space-filling sample of the ``[initial]`` box — ``q_d(0) ± box_q``,
+   ``q̇_d(0) ± box_dq`` per joint, the box of ``pptnc audit``'s Monte Carlo —
+   drawn as a scrambled Sobol sequence (``scipy.stats.qmc.Sobol``), all in one
+   batch,
+3. when none of those fails, an adversarial refinement: scipy's
+   ``differential_evolution(vectorized=True, updating="deferred")`` over the
+   box, started from the worst sampled points, each generation one batch of
+   the simulator, maximising ``max_{t ≥ T_c, i} |e1_i(t)|``.
+
+A start whose run does not stay within ``tol`` from ``T_c`` to the end of the
+run, or diverges (NaN/inf, ``|q̇| > dq_max``), is a **counterexample**. It is
+reported with its initial state and a replayable TOML (the scenario with that
+start as ``[initial]``). Counterexamples are about the *named discretization*
+that was simulated; each is to be replayed against a converged continuous
+reference of the law to tell a discretization failure from a failure of the
+law (:func:`replay_status`).
+
+The budget is a number of trajectories (deterministic for a seed), chosen so
+that the two-joint arm takes about 2 s: :data:`DEFAULT_BUDGET`.
+"""
+
+import math
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from pptnc_proof.analysis.checker.report import Level, number_text
+from pptnc_proof.errors import DivergenceError, InputError
+
+__all__ = [
+    "Budget",
+    "DEFAULT_BUDGET",
+    "Trial",
+    "Falsification",
+    "box_bounds",
+    "system_description",
+    "simulate_starts",
+    "falsify",
+    "replay_status",
+    "empirical_level",
+    "scenario_document",
+    "to_toml",
+    "counterexample_toml",
+]
+
+#: Signals the falsification runs keep.
+_KEEP = ("e1", "tau")
+#: Objective value standing for a diverged run (DE maximises the error after T_c).
+_DIVERGED = 1.0e6
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How many trajectories the falsification may simulate.
+
+    Parameters
+    ----------
+    samples : int
+        Sobol points of the box (rounded up to a power of 2).
+    population : int
+        Differential-evolution members per generation (≥ 5).
+    generations : int
+        Differential-evolution generations (0: no refinement).
+    max_restarts : int
+        Diverging members dropped (and the batch rerun) per batch before the
+        rest of that batch is left unevaluated.
+    seed : int
+        Seed of the Sobol scrambling and of the evolution.
+    """
+
+    samples: int = 64
+    population: int = 16
+    generations: int = 2
+    max_restarts: int = 8
+    seed: int = 0
+
+    def for_joints(self, n):
+        """The budget scaled to an ``n``-joint arm (fewer samples above three joints).
+
+        Parameters
+        ----------
+        n : int
+
+        Returns
+        -------
+        Budget
+        """
+        if n <= 3:
+            return self
+        from dataclasses import replace
+
+        return replace(self, samples=max(8, self.samples // 2), population=max(8, (3 * self.population) // 4))
+
+    def as_dict(self):
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict
+        """
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+#: The default budget: ~2 s wall for the two-joint arm on a 2-core machine.
+DEFAULT_BUDGET = Budget()
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One simulated start.
+
+    Parameters
+    ----------
+    q0, dq0 : numpy.ndarray
+        ``(n,)`` initial state.
+    stage : str
+        ``"nominal"``, ``"sobol"`` or ``"evolution"``.
+    error_after_Tc : float
+        ``max_{t ≥ T_c, i} |e1_i|`` (inf when diverged, NaN when not evaluated).
+    settling_time : float
+        First recorded time after which every ``|e1_i| ≤ tol`` to the end (inf: never).
+    saturated_fraction : float
+        Fraction of control steps with some joint at its torque limit.
+    diverged : bool
+    divergence_time : float
+        NaN unless diverged.
+    evaluated : bool
+        False when the batch was cut after too many divergences.
+    """
+
+    q0: np.ndarray
+    dq0: np.ndarray
+    stage: str
+    error_after_Tc: float
+    settling_time: float
+    saturated_fraction: float
+    diverged: bool = False
+    divergence_time: float = math.nan
+    evaluated: bool = True
+
+    def fails(self, tol):
+        """True when this start is a counterexample at ``tol``.
+
+        Parameters
+        ----------
+        tol : float
+
+        Returns
+        -------
+        bool
+        """
+        return self.evaluated and (self.diverged or not self.error_after_Tc <= tol)
+
+    def as_dict(self):
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict
+        """
+        return {"q0": self.q0.tolist(), "dq0": self.dq0.tolist(), "stage": self.stage,
+                "error_after_Tc": self.error_after_Tc, "settling_time": self.settling_time,
+                "saturated_fraction": self.saturated_fraction, "diverged": self.diverged,
+                "divergence_time": self.divergence_time}
+
+
+@dataclass(frozen=True)
+class Falsification:
+    """Result of :func:`falsify`.
+
+    Parameters
+    ----------
+    trials : tuple of Trial
+        Every evaluated start, in the order simulated.
+    tol, Tc, duration : float
+    system : str
+        The implementation simulated, in words (:func:`system_description`).
+    budget : Budget
+    refined : bool
+        The evolution stage ran.
+    unevaluated : int
+        Starts left out after too many divergences in one batch.
+    replay : dict
+        :func:`replay_status` of the counterexamples.
+    counterexample_tomls : tuple of str
+        Replayable TOML of the worst counterexamples (at most 5).
+    seconds : float
+        Wall time of the level.
+    """
+
+    trials: tuple
+    tol: float
+    Tc: float
+    duration: float
+    system: str
+    budget: Budget
+    refined: bool
+    unevaluated: int = 0
+    replay: dict = field(default_factory=dict)
+    counterexample_tomls: tuple = ()
+    seconds: float = 0.0
+
+    @property
+    def count(self):
+        """Number of evaluated trajectories."""
+        return sum(1 for t in self.trials if t.evaluated)
+
+    def counterexamples(self, limit=None):
+        """Failing trials, worst first (diverged, then by error after T_c).
+
+        Parameters
+        ----------
+        limit : int, optional
+
+        Returns
+        -------
+        list of Trial
+        """
+        bad = [t for t in self.trials if t.fails(self.tol)]
+        bad.sort(key=lambda t: (not t.diverged, -np.nan_to_num(t.error_after_Tc, posinf=np.finfo(float).max)))
+        return bad if limit is None else bad[:limit]
+
+    @property
+    def worst(self):
+        """The evaluated trial with the largest error after T_c (None when nothing ran)."""
+        pool = [t for t in self.trials if t.evaluated]
+        if not pool:
+            return None
+        return max(pool, key=lambda t: (t.diverged, np.nan_to_num(t.error_after_Tc, posinf=np.finfo(float).max)))
+
+
+def box_bounds(scenario, n):
+    """Lower and upper corners of the ``[initial]`` box, ``(q, q̇)`` stacked.
+
+    ``q_d(0) ± box_q``, ``q̇_d(0) ± box_dq`` (the box of ``pptnc audit``).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    n : int
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(lo, hi)``, each ``(2n,)``.
+    """
+    from pptnc_proof.input.reference import Reference
+
+    start = Reference.from_scenario(scenario, n).sample(np.zeros(1))
+    centre = np.concatenate([np.asarray(start.q_d)[0], np.asarray(start.dq_d)[0]])
+    half = np.concatenate([np.full(n, scenario.initial.box_q), np.full(n, scenario.initial.box_dq)])
+    return centre - half, centre + half
+
+
+def system_description(scenario):
+    """The implementation a simulation runs, in words.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    str
+        E.g. ``"the 5 ms digital implementation (zero-order hold, backward-Euler
+        controller states, eta update held)"``.
+    """
+    sim = scenario.simulation
+    if sim.mode == "digital":
+        scheme = getattr(sim, "eta_update", None)
+        extra = f", eta update {scheme}" if scheme else ""
+        return (f"the {sim.dt * 1000:g} ms digital implementation (zero-order hold, backward-Euler controller "
+                f"states{extra}, {sim.substeps} RK4 sub-step(s))")
+    return f"the continuous form integrated by RK4 at dt = {sim.dt:g} s (a discretization, not a converged reference)"
+
+
+def _run(scenario, q0, dq0, max_restarts):
+    """Simulate a batch, dropping diverging members (at most ``max_restarts`` reruns)."""
+    from pptnc_proof.dynamics.simulate import simulate
+
+    B = q0.shape[0]
+    alive = np.ones(B, dtype=bool)
+    when = np.full(B, np.nan)
+    cut = np.zeros(B, dtype=bool)
+    restarts = 0
+    while alive.any():
+        members = np.flatnonzero(alive)
+        try:
+            record = simulate(scenario, batch_initial=(q0[members], dq0[members]), keep=_KEEP)
+            return record, members, when, cut
+        except DivergenceError as error:
+            culprit = members[getattr(error, "member", 0)]
+            alive[culprit] = False
+            when[culprit] = error.time
+            restarts += 1
+            if restarts > max_restarts:
+                cut[alive] = True
+                return None, np.zeros(0, dtype=int), when, cut
+    return None, np.zeros(0, dtype=int), when, cut
+
+
+def simulate_starts(scenario, q0, dq0, tol, stage, max_restarts=8):
+    """Simulate starts as one batch and score each (see :class:`Trial`).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    q0, dq0 : numpy.ndarray
+        ``(B, n)``.
+    tol : float
+        Settling band on ``|e1|`` (rad).
+    stage : str
+        Label stored in each trial.
+    max_restarts : int, optional
+
+    Returns
+    -------
+    list of Trial
+    """
+    B = q0.shape[0]
+    record, members, when, cut = _run(scenario, q0, dq0, max_restarts)
+    after = np.full(B, np.inf)
+    settle = np.full(B, np.inf)
+    saturated = np.full(B, np.nan)
+    if record is not None:
+        abs_e1 = np.abs(record.e1)
+        late = record.t >= scenario.controller.Tc - 1e-12
+        after[members] = np.max(abs_e1[late], axis=(0, 2))
+        outside = np.any(abs_e1 > tol, axis=2)  # (T, members)
+        T = outside.shape[0]
+        last = T - 1 - np.argmax(outside[::-1], axis=0)
+        index = np.where(outside.any(axis=0), last + 1, 0)
+        settle[members] = np.where(index < T, record.t[np.minimum(index, T - 1)], np.inf)
+        saturated[members] = np.mean(np.any(np.abs(record.tau) >= np.asarray(record.tau_max), axis=2), axis=0)
+    trials = []
+    for b in range(B):
+        diverged = not math.isnan(when[b])
+        trials.append(Trial(q0=q0[b].copy(), dq0=dq0[b].copy(), stage=stage,
+                            error_after_Tc=math.inf if diverged else (math.nan if cut[b] else float(after[b])),
+                            settling_time=math.inf if diverged or cut[b] else float(settle[b]),
+                            saturated_fraction=float(saturated[b]), diverged=diverged,
+                            divergence_time=float(when[b]), evaluated=not cut[b]))
+    return trials
+
+
+def _sobol(lo, hi, samples, seed):
+    """``samples`` scrambled Sobol points of the box (a power of 2)."""
+    from scipy.stats import qmc
+
+    m = max(0, int(math.ceil(math.log2(max(1, samples)))))
+    unit = qmc.Sobol(d=lo.size, scramble=True, rng=np.random.default_rng(seed)).random_base2(m)
+    return lo + (hi - lo) * unit
+
+
+def _objective(trial):
+    """The value DE maximises: the error after T_c (a large constant for a diverged run)."""
+    if trial.diverged:
+        return _DIVERGED
+    return trial.error_after_Tc if math.isfinite(trial.error_after_Tc) else _DIVERGED
+
+
+def _evolve(scenario, lo, hi, seeds, tol, budget, n):
+    """Differential evolution over the box, one simulator batch per generation (module docstring)."""
+    from scipy.optimize import differential_evolution
+
+    known = {tuple(np.round(np.concatenate([t.q0, t.dq0]), 15)): t for t in seeds}
+    trials = []
+
+    def negative_error(x):
+        """``−error after T_c`` of each column of ``x`` (D, S), simulating only new points."""
+        points = np.atleast_2d(x.T)
+        values = np.empty(points.shape[0])
+        new = [k for k in range(points.shape[0]) if tuple(np.round(points[k], 15)) not in known]
+        if new:
+            batch = simulate_starts(scenario, points[new, :n], points[new, n:], tol, "evolution", budget.max_restarts)
+            for k, trial in zip(new, batch):
+                known[tuple(np.round(points[k], 15))] = trial
+                trials.append(trial)
+        for k in range(points.shape[0]):
+            values[k] = -_objective(known[tuple(np.round(points[k], 15))])
+        return values
+
+    def stop(intermediate_result=None):
+        """Stop as soon as a counterexample is found."""
+        return any(t.fails(tol) for t in trials)
+
+    init = np.array([np.concatenate([t.q0, t.dq0]) for t in seeds])
+    differential_evolution(negative_error, list(zip(lo, hi)), maxiter=budget.generations, init=init,
+                           vectorized=True, updating="deferred", polish=False, tol=0.0, atol=0.0,
+                           rng=np.random.default_rng(budget.seed + 1), callback=stop)
+    return trials
+
+
+def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
+    """Search the ``[initial]`` box for counterexamples of the file's implementation (module docstring).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    tol : float
+        Settling band on ``|e1|`` after T_c (rad).
+    budget : Budget, optional
+    n : int, optional
+        Joints (default ``scenario.n_joints``).
+
+    Returns
+    -------
+    Falsification
+
+    Raises
+    ------
+    InputError
+        The run is not longer than T_c (settling by T_c cannot be tested).
+    """
+    import time
+
+    start = time.perf_counter()
+    c, sim = scenario.controller, scenario.simulation
+    if not sim.duration > c.Tc:
+        raise InputError(f"[simulation] duration = {sim.duration:g} s does not exceed Tc = {c.Tc:g} s: the empirical "
+                         "level cannot test settling by Tc (lengthen the run, or use --no-simulate)",
+                         code="out-of-range")
+    n = n or scenario.n_joints
+    budget = budget.for_joints(n)
+    lo, hi = box_bounds(scenario, n)
+    q_nom = np.zeros(n) if scenario.initial.q is None else np.asarray(scenario.initial.q, dtype=float)
+    dq_nom = np.zeros(n) if scenario.initial.dq is None else np.asarray(scenario.initial.dq, dtype=float)
+    points = _sobol(lo, hi, budget.samples, budget.seed) if budget.samples > 0 else np.zeros((0, 2 * n))
+    starts = np.vstack([np.concatenate([q_nom, dq_nom])[None, :], points])
+    trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol", budget.max_restarts)
+    trials[0] = Trial(**{**trials[0].__dict__, "stage": "nominal"})
+    refined = False
+    found = any(t.fails(tol) for t in trials)
+    if not found and budget.generations > 0 and np.all(hi > lo):
+        pool = sorted((t for t in trials[1:] if t.evaluated), key=_objective, reverse=True)
+        seeds = pool[:max(5, budget.population)]
+        if len(seeds) >= 5:
+            trials += _evolve(scenario, lo, hi, seeds, tol, budget, n)
+            refined = True
+    result = Falsification(trials=tuple(trials), tol=float(tol), Tc=float(c.Tc), duration=float(sim.duration),
+                           system=system_description(scenario), budget=budget, refined=refined,
+                           unevaluated=sum(1 for t in trials if not t.evaluated))
+    bad = result.counterexamples(5)
+    tomls = tuple(counterexample_toml(scenario, t, k + 1, result.system, tol) for k, t in enumerate(bad))
+    from dataclasses import replace
+
+    return replace(result, replay=replay_status(scenario, bad), counterexample_tomls=tomls,
+                   seconds=time.perf_counter() - start)
+
+
+def replay_status(scenario, counterexamples):
+    """Which system a counterexample belongs to: replay against a converged continuous reference.
+
+    The converged reference of the law is built by the fidelity study
+    (``pptnc_proof.analysis.fidelity``); until it exists in this installation
+    the answer is ``"not available"``, and a counterexample is a
+    counterexample of the simulated discretization only, not of Theorem 1.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    counterexamples : sequence of Trial
+
+    Returns
+    -------
+    dict
+        ``{"status": "not available" | "not needed", "message"}``.
+    """
+    if not counterexamples:
+        return {"status": "not needed", "message": "no counterexample to replay"}
+    import importlib.util
+
+    if importlib.util.find_spec("pptnc_proof.analysis.fidelity") is None:
+        return {"status": "not available",
+                "message": "replay against the converged reference: not available in this version, so whether "
+                           "the law itself fails from these starts is not established"}
+    return {"status": "not available",
+            "message": "replay against the converged reference: not wired into the checker yet, so whether the "
+                       "law itself fails from these starts is not established"}
+
+
+def _trial_words(trial, tol):
+    """One start's failure in words (never ``inf``)."""
+    state = f"q0 = {_vec(trial.q0)}, dq0 = {_vec(trial.dq0)}"
+    if trial.diverged:
+        return f"{state}: diverges at t = {trial.divergence_time:.4g} s"
+    return (f"{state}: max |e1| after Tc = {number_text(trial.error_after_Tc, '.3g')} rad > tol = {tol:g} rad "
+            f"(saturated {trial.saturated_fraction:.0%} of the run)")
+
+
+def _vec(values):
+    """A short vector as text."""
+    return "(" + ", ".join(f"{v:.4g}" for v in values) + ")"
+
+
+def empirical_level(result=None, ran=True, why_not=""):
+    """The empirical :class:`~pptnc_proof.analysis.checker.report.Level` of a falsification.
+
+    Parameters
+    ----------
+    result : Falsification, optional
+    ran : bool, optional
+        False for ``--no-simulate`` or when the level cannot run.
+    why_not : str, optional
+        ``"--no-simulate"`` gives the status ``not simulated``; any other
+        reason ``not run``.
+
+    Returns
+    -------
+    Level
+    """
+    if not ran:
+        if why_not == "--no-simulate":
+            return Level("empirical", "not simulated", False, False, "not simulated (--no-simulate)", "",
+                         ("--no-simulate",))
+        return Level("empirical", "not run", False, False, f"empirical level not run ({why_not})", "", (why_not,))
+    r = result
+    b = r.budget
+    sobol = sum(1 for t in r.trials if t.stage == "sobol")
+    evo = sum(1 for t in r.trials if t.stage == "evolution")
+    evidence = (f"simulated, not proved: {r.system}, {r.duration:g} s per run with the file's events and "
+                f"disturbance; a start fails when it diverges or leaves |e1| <= {r.tol:g} rad after Tc = "
+                f"{r.Tc:g} s; the nominal start, {sobol} scrambled Sobol points of the [initial] box (seed {b.seed})"
+                + (f" and {evo} differential-evolution trials maximising the error after Tc "
+                   f"({b.generations} generation(s) of {b.population})" if r.refined else
+                   (" (no refinement: the sample already fails)" if r.counterexamples() else ""))
+                + (f"; {r.unevaluated} start(s) left unevaluated after {b.max_restarts} divergences in one batch"
+                   if r.unevaluated else "") + f"; {r.seconds:.2g} s wall")
+    worst = r.worst
+    details = {"trajectories": r.count, "system": r.system, "budget": b.as_dict(), "refined": r.refined,
+               "tol": r.tol, "Tc": r.Tc, "duration": r.duration, "seconds": r.seconds,
+               "unevaluated": r.unevaluated, "replay": r.replay,
+               "worst": None if worst is None else worst.as_dict(),
+               "counterexamples": [dict(t.as_dict(), toml=toml)
+                                   for t, toml in zip(r.counterexamples(5), r.counterexample_tomls)],
+               "counterexample_count": len(r.counterexamples())}
+    bad = r.counterexamples()
+    if not bad:
+        worst_text = "" if worst is None else f"; worst max |e1| after Tc {number_text(worst.error_after_Tc, '.3g')} rad"
+        return Level("empirical", "no counterexample", True, False,
+                     f"no counterexample in {r.count} trajectories (not a proof){worst_text}", evidence, (), details)
+    words = (f"{len(bad)} counterexample(s) in {r.count} trajectories: {r.system} does not settle within "
+             f"{r.tol:g} rad by Tc from {_trial_words(bad[0], r.tol)}; {r.replay.get('message', '')}")
+    return Level("empirical", "counterexample", True, True, words, evidence,
+                 tuple(_trial_words(t, r.tol) for t in bad[:5]), details)
+
+
+# ---------------------------------------------------------------- replayable TOML
+
+
+def scenario_document(scenario):
+    """A scenario as a TOML-ready dict, in the parameter-file layout (``load_scenario`` reads it back).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    dict
+    """
+    def value(v):
+        """Tuples of one gain become a number, tuples lists."""
+        if isinstance(v, tuple):
+            return [value(x) for x in v]
+        return v
+
+    def section(obj, skip=()):
+        """A dataclass as a table, None values left out."""
+        return {f.name: value(getattr(obj, f.name)) for f in fields(obj)
+                if f.name not in skip and getattr(obj, f.name) is not None}
+
+    doc = {"name": scenario.name, "description": scenario.description}
+    controller = section(scenario.controller)
+    for key in ("k1", "k2", "c1", "c2"):
+        if len(controller[key]) == 1:
+            controller[key] = controller[key][0]
+    doc["controller"] = controller
+    doc["network"] = section(scenario.network)
+    if scenario.arm is not None:
+        arm = scenario.arm
+        table = {k: v for k, v in (("model", arm.model), ("urdf", arm.urdf)) if v is not None}
+        if arm.tau_max is not None:
+            table["tau_max"] = list(arm.tau_max)
+        table.update({k: value(v) for k, v in arm.parameters.items()})
+        if arm.events:
+            table["events"] = [{"time": e.time, **{k: value(v) for k, v in e.parameters.items()}}
+                               for e in arm.events]
+        doc["arm"] = table
+    doc["initial"] = section(scenario.initial)
+    def one_or_list(values):
+        """A single value stands for every joint; several are a list."""
+        return values[0] if len(values) == 1 else list(values)
+
+    if scenario.reference.q_d:
+        doc["reference"] = {"q_d": one_or_list(scenario.reference.q_d)}
+    if scenario.disturbance.tau_d:
+        doc["disturbance"] = {"tau_d": one_or_list(scenario.disturbance.tau_d),
+                              "d_bar": one_or_list(scenario.disturbance.d_bar)}
+    doc["simulation"] = section(scenario.simulation)
+    bounds = section(scenario.bounds)
+    if bounds:
+        doc["bounds"] = bounds
+    return doc
+
+
+def _toml_value(v):
+    """One TOML value (strings, booleans, numbers, lists)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        escaped = v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
+        return '"' + "".join(ch if ch.isprintable() or ch in "\\" else f"\\u{ord(ch):04x}" for ch in escaped) + '"'
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ValueError(f"TOML cannot hold {v!r}")
+        return repr(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} as TOML")
+
+
+def to_toml(document, comments=()):
+    """A dict of scalars, lists, tables and lists of tables as TOML text.
+
+    Parameters
+    ----------
+    document : dict
+        As :func:`scenario_document` returns.
+    comments : sequence of str, optional
+        ``#`` lines at the top.
+
+    Returns
+    -------
+    str
+    """
+    lines = [f"# {c}" for c in comments]
+    scalars = {k: v for k, v in document.items() if not isinstance(v, dict)}
+    lines += [f"{k} = {_toml_value(v)}" for k, v in scalars.items()]
+    for name, table in document.items():
+        if not isinstance(table, dict):
+            continue
+        lines += ["", f"[{name}]"]
+        nested = {}
+        for key, v in table.items():
+            if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+                nested[key] = v
+            else:
+                lines.append(f"{key} = {_toml_value(v)}")
+        for key, rows in nested.items():
+            for row in rows:
+                lines += ["", f"[[{name}.{key}]]"] + [f"{k} = {_toml_value(x)}" for k, x in row.items()]
+    return "\n".join(lines) + "\n"
+
+
+def counterexample_toml(scenario, trial, index, system, tol):
+    """The scenario with a counterexample's start as ``[initial]``, as replayable TOML.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    trial : Trial
+    index : int
+        1-based number of the counterexample.
+    system : str
+        The implementation it was found in.
+    tol : float
+
+    Returns
+    -------
+    str
+        ``pptnc simulate`` on it reproduces the failure.
+    """
+    doc = scenario_document(scenario)
+    doc["name"] = f"{scenario.name}-counterexample-{index}"
+    doc["initial"] = {**doc["initial"], "q": [float(v) for v in trial.q0], "dq": [float(v) for v in trial.dq0]}
+    note = ("diverges at t = " + f"{trial.divergence_time:.6g} s" if trial.diverged else
+            f"max |e1| after Tc = {number_text(trial.error_after_Tc, '.6g')} rad > tol = {tol:g} rad")
+    comments = (f"Counterexample {index} of `pptnc check` (empirical level, simulated, not proved) for "
+                f"{scenario.name}:",
+                f"{system}: {note}.",
+                "Replay: pptnc simulate THIS_FILE")
+    doc["description"] = f"counterexample {index} of {scenario.name}: {note}"
+    return to_toml(doc, comments)
