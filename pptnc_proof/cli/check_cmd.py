@@ -40,6 +40,7 @@ _LEVEL_STYLE = {True: "red", False: "green"}
 _SHOWN = ("alpha", "beta", "gamma", "s", "m_p", "m_q", "gamma_required", "guaranteed_settling_time", "Tc",
           "Lambda1", "Lambda2", "residual_bound_e1")
 _LABELS = {"guaranteed_settling_time": "Theorem 1's settling bound (s)"}
+_COVERED_LABELS = {"guaranteed_settling_time": "guaranteed settling time (s)"}
 
 
 def _number(value):
@@ -77,13 +78,14 @@ def render_table(report, console):
     covered = report.level("coverage").status == "covered"
     consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62) and Δ̄ are reconstructions; "
                                "see docs/reconstruction.md)" + ("" if covered else
-                                                                "; bounds, not guarantees: the proof does not "
+                                                                "; bounds unproved for this plant: the proof does not "
                                                                 "cover this plant")))
     consts.add_column("constant")
     consts.add_column("value", justify="right")
     for key in _SHOWN:
         if key in report.constants:
-            consts.add_row(_LABELS.get(key, key), _number(report.constants[key]))
+            label = (_COVERED_LABELS if covered else _LABELS).get(key, key)
+            consts.add_row(label, _number(report.constants[key]))
     console.print(consts)
     table = Table(title="Findings", show_lines=True, expand=True)
     table.add_column("condition", overflow="fold", ratio=1)

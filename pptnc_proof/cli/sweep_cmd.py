@@ -20,10 +20,10 @@ tables of what finished and exits 130.
 ``--json`` prints::
 
     {"scenario", "out", "grid": [specs], "samples", "seed", "tol", "dt", "mode", "duration",
-     "points": {"total", "simulated", "invalid", "incomplete"},
+     "points": {"total", "simulated", "hypotheses_violated", "incomplete"},
      "tasks": {"total", "computed", "reused"}, "interrupted": bool,
      "files": [...], "plots_skipped": [...],
-     "table": [{"point_id", "grid": {name: value}, "status", "valid", "hypotheses_hold", "codes",
+     "table": [{"point_id", "grid": {name: value}, "status", "hypotheses", "coverage", "practical", "hypotheses_hold", "codes",
                 "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
                 "diverged", "never_settled", "observed_max_settling_time",
                 "fraction_meeting_Tc", "observed_max_abs_error_after_Tc", "settling_over_Tc",
@@ -47,7 +47,8 @@ _HELP = ("Sweep a parameter grid × initial states on Dask (LocalCluster or --sc
          "tables (Parquet + CSV, provenance in the metadata) and heatmaps. Re-running with the same --out resumes.")
 
 #: Columns of the human table: points-table key -> header.
-_SHOWN = {"status": "status", "guaranteed_over_Tc": "guar./Tc", "settling_over_Tc": "settle/Tc",
+_SHOWN = {"status": "status", "hypotheses": "hyp.", "coverage": "proof covers", "practical": "pract.",
+          "guaranteed_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
           "fraction_meeting_Tc": "meet", "observed_max_abs_error_after_Tc": "max|e1| t≥Tc"}
 
 
@@ -232,7 +233,7 @@ def _summary(plan, store, outcome, files, skipped, points):
         "grid": [axis.spec for axis in plan.spec.axes], "samples": plan.spec.samples, "seed": plan.spec.seed,
         "tol": plan.spec.tol, "dt": simulation.dt, "mode": simulation.mode, "duration": simulation.duration,
         "points": {"total": len(status), "simulated": status.count("simulated"),
-                   "invalid": status.count("invalid"), "incomplete": status.count("incomplete")},
+                   "hypotheses_violated": status.count("not simulated (hypotheses violated)"), "incomplete": status.count("incomplete")},
         "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused},
         "interrupted": outcome.interrupted, "files": files, "plots_skipped": skipped,
         "table": _rows(plan, points),
@@ -256,7 +257,9 @@ def _print_human(plan, outcome, files, points):
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
                       *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
     console.print(table)
-    console.print(escape("guar. = T_c·γ_required/γ (28), (62) [recon]; settle = max settling time over the "
+    console.print(escape("hyp., proof covers, pract. = the check's verdict ladder (without its empirical level: the "
+                         "sweep's simulations are the evidence); bound = Theorem 1's settling bound "
+                         "T_c·γ_required/γ (28), (62) [recon], a guarantee only where the proof covers the plant; settle = max settling time over the "
                          "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
     for row in rows:
         if row["codes"]:

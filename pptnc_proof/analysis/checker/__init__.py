@@ -44,7 +44,8 @@ from pptnc_proof.analysis.checker.practical import (ARMATURE_COND_LIMIT, DEFAULT
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_samples, reference_torque, sampling_findings,
                                                     settling_lower_bound)
-from pptnc_proof.analysis.checker.report import LEVELS, CheckReport, Finding, Level, json_safe, number_text
+from pptnc_proof.analysis.checker import empirical
+from pptnc_proof.analysis.checker.report import LEVELS, CheckReport, Finding, Level, clean_text, json_safe, number_text
 
 __all__ = [
     "LEVELS",
@@ -88,4 +89,6 @@ __all__ = [
     "counterexample_toml",
     "json_safe",
     "number_text",
+    "clean_text",
+    "empirical",
 ]

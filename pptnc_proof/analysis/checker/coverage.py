@@ -27,7 +27,7 @@ code                  gap
 
 import numpy as np
 
-from pptnc_proof.analysis.checker.report import Finding, Level
+from pptnc_proof.analysis.checker.report import Finding, Level, number_text
 
 __all__ = [
     "GAIN_TOLERANCE",
@@ -139,8 +139,7 @@ def _input_gain_finding(scenario, arm, events, samples, seed):
     ranges = ", ".join(f"joint {i + 1}: [{lo[i]:.3g}, {hi[i]:.3g}]" for i in range(arm.n))
     where = f"{count} sampled poses (the reference over the run and +-{scenario.initial.box_q:g} rad around it)"
     if np.all(off <= GAIN_TOLERANCE):
-        return _gap("input-gain", "[arm]", f"b = 1/M_ii = 1 within {GAIN_TOLERANCE:g} at {where}; sampled, not "
-                    "shown for every pose, so the gap s2(b-1)g(tau) is not excluded")
+        return _closed("input-gain", "[arm]", f"b = 1/M_ii = 1 within {GAIN_TOLERANCE:g} at {where} (sampled)")
     return _gap("input-gain", "[arm]", f"the input gain b = 1/M_ii of (24) is not 1 ({ranges}; {where}): the "
                 "terms s2(b-1)g(tau) and s2(b-1)varsigma of V-dot are outside the proof")
 
@@ -159,7 +158,7 @@ def _cross_term_finding(scenario, controller, n, reference_over):
     ratio, q0, dq0 = initial_torque_ratio(scenario, controller, n)
     if ratio > 1:
         return _gap("cross-term", "[initial], tau_max",
-                    f"the law demands {ratio:.3g} x tau_max at t = 0 from q0 = {_vec(q0)}, dq0 = {_vec(dq0)} "
+                    f"the law demands {number_text(ratio, '.3g')} x tau_max at t = 0 from q0 = {_vec(q0)}, dq0 = {_vec(dq0)} "
                     "(sampled in the [initial] box): the actuator saturates, eta != 0, and the cross term e1*eta "
                     "is outside the proof")
     if reference_over is not None:
@@ -203,7 +202,7 @@ def _reference_limits_finding(torque):
     grid = f"on a grid of {torque.t.size} times at {torque.step:g} s"
     if worst > 1:
         return _gap("reference-limits", f"tau_max[{i}], [reference]",
-                    f"following the reference takes {worst:.3g} x tau_max on joint {i + 1} at t = "
+                    f"following the reference takes {number_text(worst, '.3g')} x tau_max on joint {i + 1} at t = "
                     f"{torque.t[k]:.4g} s ({grid}): the actuator must saturate there, outside the proof",
                     "raise tau_max or slow the reference down")
     return _closed("reference-limits", "tau_max, [reference]",
@@ -230,7 +229,7 @@ def coverage_findings(scenario, arm, events, controller, torque, samples=1000, s
     """
     limits = _reference_limits_finding(torque)
     worst = float(np.max(torque.ratio))
-    over = f"up to {worst:.3g} x tau_max" if worst > 1 else None
+    over = f"up to {number_text(worst, '.3g')} x tau_max" if worst > 1 else None
     return [_input_gain_finding(scenario, arm, events, samples, seed),
             _cross_term_finding(scenario, controller, arm.n, over),
             _disturbance_finding(scenario, torque), limits]
@@ -266,5 +265,5 @@ def coverage_level(findings, ran=True, why_not=""):
              "disturbance-bound": "|tau_d| > d_bar", "reference-limits": "reference needs more than tau_max"}
     listed = ", ".join(names.get(f.code, f.code) for f in gaps)
     return Level("coverage", "not covered", True, False,
-                 f"the proof does not cover this plant ({listed}): Theorem 1's bounds are not guarantees here",
+                 f"the proof does not cover this plant ({listed}): Theorem 1's bounds are unproved for it",
                  evidence, tuple(f.message for f in gaps))

@@ -65,7 +65,8 @@ class Budget:
     samples : int
         Sobol points of the box (rounded up to a power of 2).
     population : int
-        Differential-evolution members per generation (≥ 5).
+        Differential-evolution members per generation (≥ 5): the worst sampled starts, padded with a
+        Latin hypercube of the box when the sample is smaller.
     generations : int
         Differential-evolution generations (0: no refinement).
     max_restarts : int
@@ -391,7 +392,14 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n):
         """Stop as soon as a counterexample is found."""
         return any(t.fails(tol) for t in trials)
 
-    init = np.array([np.concatenate([t.q0, t.dq0]) for t in seeds])
+    init = np.array([np.concatenate([t.q0, t.dq0]) for t in seeds]).reshape(-1, lo.size)
+    init = init[np.all((init >= lo) & (init <= hi), axis=1)][:budget.population]
+    missing = max(5, budget.population) - init.shape[0]
+    if missing > 0:  # pad with a Latin hypercube of the box (simulated in DE's first call, one batch)
+        from scipy.stats import qmc
+
+        unit = qmc.LatinHypercube(d=lo.size, rng=np.random.default_rng(budget.seed + 2)).random(missing)
+        init = np.vstack([init, lo + (hi - lo) * unit])
     differential_evolution(negative_error, list(zip(lo, hi)), maxiter=budget.generations, init=init,
                            vectorized=True, updating="deferred", polish=False, tol=0.0, atol=0.0,
                            rng=np.random.default_rng(budget.seed + 1), callback=stop)
@@ -439,11 +447,9 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
     refined = False
     found = any(t.fails(tol) for t in trials)
     if not found and budget.generations > 0 and np.all(hi > lo):
-        pool = sorted((t for t in trials[1:] if t.evaluated), key=_objective, reverse=True)
-        seeds = pool[:max(5, budget.population)]
-        if len(seeds) >= 5:
-            trials += _evolve(scenario, lo, hi, seeds, tol, budget, n)
-            refined = True
+        pool = sorted((t for t in trials if t.evaluated), key=_objective, reverse=True)
+        trials += _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n)
+        refined = True
     result = Falsification(trials=tuple(trials), tol=float(tol), Tc=float(c.Tc), duration=float(sim.duration),
                            system=system_description(scenario), budget=budget, refined=refined,
                            unevaluated=sum(1 for t in trials if not t.evaluated))

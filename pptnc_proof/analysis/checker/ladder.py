@@ -9,6 +9,7 @@ the empirical level needs the same and an arm, and is skipped by
 """
 
 import math
+from dataclasses import replace
 
 from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level
 from pptnc_proof.analysis.checker.empirical import DEFAULT_BUDGET, empirical_level, falsify
@@ -16,7 +17,7 @@ from pptnc_proof.analysis.checker.hypotheses import HYPOTHESIS_CODES, constants_
 from pptnc_proof.analysis.checker.practical import (DEFAULT_SAMPLES, arm_findings, armature_findings,
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_torque, reference_torque_findings, sampling_findings)
-from pptnc_proof.analysis.checker.report import CheckReport, Level
+from pptnc_proof.analysis.checker.report import CheckReport, Level, clean_text
 from pptnc_proof.errors import InputError
 
 __all__ = ["DEFAULT_TOL", "check", "hypotheses_level", "practical_level"]
@@ -191,6 +192,9 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     constants = consts.as_dict() if consts is not None else _partial_constants(c)
     constants.update(extra)
     ladder = tuple(levels[name] for name in ("hypotheses", "coverage", "practical", "empirical"))
+    findings = [f.cleaned() for f in findings]
+    ladder = tuple(replace(level, words=clean_text(level.words), reasons=tuple(clean_text(r) for r in level.reasons))
+                   for level in ladder)
     violations = tuple(f for f in findings if f.severity == "violation")
     others = tuple(f for f in findings if f.severity != "violation")
     settings = {"tol": tol, "samples": samples, "seed": seed, "dt": scenario.simulation.dt,

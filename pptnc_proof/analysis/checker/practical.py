@@ -161,19 +161,22 @@ def check_numerical_range(scenario, consts):
     from pptnc_proof.input.params import per_joint
 
     c, s = scenario.controller, consts.s
-    where = f"[controller] Tc = {c.Tc:g}"
     if not (math.isfinite(s) and s >= 2.2250738585072014e-308):
-        raise InputError(f"{where}: s = gamma/Tc = {number_text(s, '.3g')} is outside the float64 range the law "
-                         "needs; choose Tc between about 1e-3 and 1e6 s", code="out-of-range")
+        raise InputError(f"[controller] Tc = {c.Tc:g}: s = gamma/Tc = {number_text(s, '.3g')} is outside the float64 "
+                         "range the law needs; choose Tc between about 1e-3 and 1e6 s", code="out-of-range")
     n = scenario.n_joints or max(len(c.k1), len(c.k2), len(c.c1), len(c.c2))
     x = 10.0 * (1.0 + scenario.initial.box_q + scenario.initial.box_dq)
-    with np.errstate(over="ignore", invalid="ignore"):
-        for k, cc in zip(per_joint(c.k1, n) + per_joint(c.k2, n), per_joint(c.c1, n) + per_joint(c.c2, n)):
-            xi_bar = s * (k * math.sqrt(x) + 0.5 * cc * x ** 3)  # (27) / (37) at the state scale
-            if not (math.isfinite(xi_bar) and xi_bar * xi_bar < LAW_RANGE * LAW_RANGE and xi_bar < LAW_RANGE):
-                raise InputError(f"{where}: s = gamma/Tc = {s:.3g} makes the law's xi_bar reach "
-                                 f"{number_text(xi_bar, '.3g')} at |e| = {x:g}: beyond the float64 range the "
-                                 "simulation and the adaptive law need; lengthen Tc", code="out-of-range")
+    for loop, k_name, c_name in ((1, "k1", "c1"), (2, "k2", "c2")):
+        ks, cs = per_joint(getattr(c, k_name), n), per_joint(getattr(c, c_name), n)
+        for i, (k, cc) in enumerate(zip(ks, cs)):
+            with np.errstate(over="ignore", invalid="ignore"):
+                xi_bar = s * (k * math.sqrt(x) + 0.5 * cc * x ** 3)  # (27) / (37) at the state scale
+            if not (math.isfinite(xi_bar) and xi_bar < LAW_RANGE):
+                culprit = max((("Tc", 1.0 / c.Tc), (f"{k_name}[{i}]", k), (f"{c_name}[{i}]", cc)),
+                              key=lambda item: abs(item[1]))[0]
+                raise InputError(f"[controller] {culprit}: with s = gamma/Tc = {s:.3g} the law's xi_bar{loop} reaches "
+                                 f"{number_text(xi_bar, '.3g')} at |e| = {x:g} (k = {k:g}, c = {cc:g}): beyond the "
+                                 "float64 range the simulation and the adaptive law need", code="out-of-range")
 
 
 # ---------------------------------------------------------------- sampled loops
@@ -428,7 +431,8 @@ def reference_samples(scenario, times, n=None):
         The reference is not finite at some time of the grid (a pole),
         naming ``[reference] q_d``, the joint and the first such time.
     """
-    sample = _reference(scenario, n or scenario.n_joints).sample(np.asarray(times, dtype=float))
+    with np.errstate(all="ignore"):  # a pole is reported below, by name
+        sample = _reference(scenario, n or scenario.n_joints).sample(np.asarray(times, dtype=float))
     out = (sample.q_d, sample.dq_d, sample.ddq_d)
     for order, values in enumerate(out):
         bad = ~np.isfinite(values)
@@ -601,7 +605,8 @@ def reference_torque(scenario, arm, events=()):
     step = sim.dt / 2
     t = np.arange(int(math.floor(sim.duration / step + 1e-9)) + 1) * step
     q_d, dq_d, ddq_d = reference_samples(scenario, t, arm.n)
-    tau_d = _reference(scenario, arm.n).disturbance(t)
+    with np.errstate(all="ignore"):
+        tau_d = _reference(scenario, arm.n).disturbance(t)
     bad = ~np.isfinite(tau_d)
     if bad.any():
         k, i = np.argwhere(bad)[0]
@@ -615,8 +620,9 @@ def reference_torque(scenario, arm, events=()):
         if not rows.any():
             continue
         M = current.mass_matrix(q_d[rows])
-        tau[rows] = (np.einsum("bij,bj->bi", M, ddq_d[rows]) + current.coriolis_times_dq(q_d[rows], dq_d[rows])
-                     + current.gravity(q_d[rows]) + tau_d[rows])  # (20) with q = q_d
+        with np.errstate(over="ignore", invalid="ignore"):
+            tau[rows] = (np.einsum("bij,bj->bi", M, ddq_d[rows]) + current.coriolis_times_dq(q_d[rows], dq_d[rows])
+                         + current.gravity(q_d[rows]) + tau_d[rows])  # (20) with q = q_d
         limits[rows] = np.asarray(current.tau_max, dtype=float)
     return ReferenceTorque(t=t, tau=tau, tau_d=tau_d, ratio=np.abs(tau) / limits, tau_max=limits, step=step)
 
@@ -647,7 +653,7 @@ def reference_torque_findings(scenario, torque):
         d_part = float(torque.tau_d[k, i])
         return [_finding("reference-torque-infeasible", f"tau_max[{i}], [reference], [disturbance]",
                          f"following the reference exactly after Tc = {tc:g} s needs |tau_{i + 1}| = "
-                         f"{abs(torque.tau[k, i]):.4g} N m at t = {torque.t[k]:.4g} s (tau_d = {d_part:.3g} N m "
+                         f"{number_text(abs(torque.tau[k, i]))} N m at t = {torque.t[k]:.4g} s (tau_d = {number_text(d_part, '.3g')} N m "
                          f"included) > tau_max = {torque.tau_max[k, i]:g} N m, for about {span:.3g} s after Tc "
                          f"({grid}): the arm cannot stay on the reference there",
                          "raise tau_max, slow the reference down, or lower the disturbance")]

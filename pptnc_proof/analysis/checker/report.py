@@ -36,6 +36,7 @@ __all__ = [
     "CheckReport",
     "json_safe",
     "number_text",
+    "clean_text",
     "ladder_summary",
 ]
 
@@ -66,6 +67,31 @@ def number_text(value, spec=".4g"):
     return format(value, spec)
 
 
+_NON_FINITE = None
+
+
+def clean_text(text):
+    """A message with any stray ``inf``/``nan`` token replaced by words (a safety net behind :func:`number_text`).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+        ``inf`` → ``unbounded``, ``-inf`` → ``-unbounded``, ``nan`` → ``undefined``
+        (whole tokens only: "info", "infeasible" are untouched).
+    """
+    import re
+
+    global _NON_FINITE
+    if _NON_FINITE is None:
+        _NON_FINITE = re.compile(r"(?<![A-Za-z_])([-+]?)(inf|nan)(?![A-Za-z_])", re.IGNORECASE)
+    return _NON_FINITE.sub(lambda m: m.group(1) + ("unbounded" if m.group(2).lower() == "inf" else "undefined"),
+                           str(text))
+
+
 @dataclass(frozen=True)
 class Finding:
     """One evaluated condition.
@@ -93,6 +119,17 @@ class Finding:
     suggestion: str = ""
     severity: str = "violation"
     level: str = "hypotheses"
+
+    def cleaned(self):
+        """This finding with :func:`clean_text` applied to its message and suggestion.
+
+        Returns
+        -------
+        Finding
+        """
+        from dataclasses import replace
+
+        return replace(self, message=clean_text(self.message), suggestion=clean_text(self.suggestion))
 
     def as_dict(self):
         """The finding as a JSON-ready dict.

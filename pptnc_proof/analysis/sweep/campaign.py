@@ -330,7 +330,7 @@ def gather_tables(plan, store):
         ``(points, samples)``: column name to numpy array. ``points`` has one
         row per grid point: the grid values, the checker's verdict
         (:func:`pptnc_proof.analysis.sweep.verdict.checker_verdict`), ``status``
-        (``"simulated"``, ``"invalid"`` — not simulated —, or ``"incomplete"``),
+        (``"simulated"``, ``"not simulated (hypotheses violated)"`` or ``"incomplete"``),
         ``tasks_done``/``tasks_total`` and the summary of
         :func:`pptnc_proof.analysis.sweep.summary.point_summary`. ``samples`` has one
         row per simulated initial state, with the grid values.
@@ -431,7 +431,7 @@ def _point_row(plan, point_id, fragments, planned, audit=None):
         residual, source = audit_row["audit_residual_bound_e1"], "audit"
     summary = point_summary(samples, verdict["Tc"], _finite_or_none(verdict["guaranteed_settling_time"]), residual)
     if planned == 0:
-        status = "invalid"
+        status = "not simulated (hypotheses violated)"
     else:
         status = "simulated" if len(fragments) == planned else "incomplete"
     row = {"point_id": point_id}

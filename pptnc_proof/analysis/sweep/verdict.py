@@ -1,27 +1,29 @@
-"""The checker's verdict on one grid point, flattened into one table row.
+"""The checker's verdict ladder on one grid point, flattened into one table row.
 
-:func:`pptnc_proof.analysis.checker.check` evaluates every condition; a sweep needs
-two distinctions from it:
+:func:`pptnc_proof.analysis.checker.check` runs the ladder (without its
+empirical level: the sweep's own simulations of each point are the empirical
+evidence, reported beside it as the fraction of states settling by T_c). The
+row carries each level's status:
 
-- ``hypotheses_hold``: no violation of Theorem 1's *hypotheses*
-  (:data:`HYPOTHESIS_CODES`: the ranges of p, q, φ, ρ, positive gains, β > 0,
-  finite γ (28)). A point breaking them has no theorem to test: it is recorded
-  with the checker's codes and messages and not simulated (unless
-  ``--include-invalid``).
-- ``valid``: no violation at all. The remaining violations are the claims
-  and practical limits a sweep is there to measure (guaranteed bound
-  ``T_c·γ_required/γ`` above T_c — the finding under (62) [recon] —, the
-  sampling floor above the tolerance, the torque limits forbidding T_c);
-  such points are simulated and keep their codes.
+- ``hypotheses`` (``hold`` | ``violated``) and ``hypotheses_hold``: no
+  violation of Theorem 1's *hypotheses proper* (:data:`HYPOTHESIS_CODES`: the
+  ranges of p, q, φ, ρ, positive gains, β > 0, finite γ (28)). A point breaking
+  them has no theorem to test: it is recorded with the checker's codes and
+  messages and not simulated (unless ``--include-invalid``). The theorem's own
+  bound ``T_c·γ_required/γ`` above T_c (the finding under (62) [recon]) makes
+  ``hypotheses`` ``violated`` but leaves ``hypotheses_hold`` true: such points
+  are simulated.
+- ``coverage`` (``covered`` | ``not covered``): whether the proof applies to
+  the plant at all (``not covered`` for every arm with ``b = M_ii⁻¹ ≠ 1``).
+- ``practical`` (``hold`` | ``violated`` | ``not run``): the sampled loops at
+  the control period and the torque limits.
 """
 
 import math
 
 __all__ = ["HYPOTHESIS_CODES", "checker_verdict", "scenario_tau_max"]
 
-#: Checker codes that mean a hypothesis of Theorem 1 fails (no theorem to test).
-HYPOTHESIS_CODES = ("p-range", "q-range", "phi-range", "rho-range", "gain-nonpositive",
-                    "beta-nonpositive", "gamma-not-finite")
+from pptnc_proof.analysis.checker.hypotheses import HYPOTHESIS_CODES
 
 
 def checker_verdict(scenario, tol):
@@ -37,7 +39,8 @@ def checker_verdict(scenario, tol):
     Returns
     -------
     dict
-        ``valid``, ``hypotheses_hold``, ``codes`` and ``messages`` of the
+        ``hypotheses``, ``coverage``, ``practical`` (level statuses),
+        ``hypotheses_hold``, ``codes`` and ``messages`` of the
         violations (``"; "``-joined, empty when none), ``Tc``, ``alpha``,
         ``beta``, ``gamma`` (28), ``s = γ/T_c``, ``gamma_required``,
         ``guaranteed_settling_time`` (``T_c·γ_required/γ``, (62) [recon]),
@@ -48,11 +51,13 @@ def checker_verdict(scenario, tol):
     """
     from pptnc_proof.analysis.checker import check
 
-    report = check(scenario, tol=tol)
+    report = check(scenario, tol=tol, simulate=False)
     codes = [finding.code for finding in report.violations]
     constants = report.constants
     row = {
-        "valid": bool(report.valid),
+        "hypotheses": report.level("hypotheses").status,
+        "coverage": report.level("coverage").status,
+        "practical": report.level("practical").status,
         "hypotheses_hold": not any(code in HYPOTHESIS_CODES for code in codes),
         "codes": "; ".join(codes),
         "messages": "; ".join(f"[{f.code}] {f.message}" for f in report.violations),

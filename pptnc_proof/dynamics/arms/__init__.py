@@ -18,7 +18,8 @@ from pptnc_proof.dynamics.arms.analysis import (
 )
 from pptnc_proof.dynamics.arms.base import Arm, check_tau_max
 from pptnc_proof.dynamics.arms.nine_link import NINE_LINK_GRAVITY, NINE_LINK_TAU_MAX, nine_link_arm
-from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm, TwoLinkPinocchioArm, from_urdf, two_link_pinocchio
+from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm, TwoLinkPinocchioArm, two_link_pinocchio
+from pptnc_proof.dynamics.arms.urdf import from_urdf
 from pptnc_proof.dynamics.arms.two_link import (
     LOAD_CHANGE,
     NOMINAL_PARAMETERS,

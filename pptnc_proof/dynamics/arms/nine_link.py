@@ -34,7 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm, from_urdf
+from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm
+from pptnc_proof.dynamics.arms.urdf import from_urdf
 from pptnc_proof.paths import DATA_DIR
 
 __all__ = [

@@ -1,4 +1,4 @@
-"""Arms backed by Pinocchio rigid-body algorithms (URDF or built in code).
+"""Arms backed by Pinocchio rigid-body algorithms (built in code, or from a URDF by :mod:`.urdf`).
 
 :class:`PinocchioArm` wraps a ``pin.Model`` and evaluates the paper's plant
 (eq. (20): ``M q̈ + C q̇ + G + τ_d = sat(τ)``) over a batch by looping over the
@@ -8,30 +8,15 @@ for ``G``, ``pin.aba`` for the forward dynamics, ``pin.forwardKinematics`` +
 ``pin.updateFramePlacement`` for the tool pose. Shapes follow
 :mod:`pptnc_proof.dynamics.arms.base` (``(n,)`` in → unbatched out).
 
-Joint armature (URDF extension)
--------------------------------
-The spec ('Nine-joint findings') shows that joint armature (rotor inertia ×
-gear ratio²) decides the outcome, but standard URDF has no armature field and
-Pinocchio's parser leaves ``model.armature`` at zero. :func:`from_urdf`
-therefore reads a **non-standard attribute** on the joint's dynamics tag::
-
-    <joint name="j1" type="revolute"> ... <dynamics damping="0" friction="0" armature="0.5"/> </joint>
-
-(urdfdom and Pinocchio ignore unknown attributes, so such a file still loads
-in other tools). An explicit ``armature=`` argument overrides the file. When a
-moving joint has no (or zero) armature the loaded arm carries a message in
-its ``warnings`` attribute; the toolkit reports it.
-
-Other URDF rules: fixed joints are merged (Pinocchio's usual behaviour),
-``continuous`` joints are loaded as unbounded revolute joints (so ``q`` has
-one angle per joint), every other moving joint type is an :class:`InputError`.
+The URDF loader (:func:`pptnc_proof.dynamics.arms.urdf.from_urdf`) validates
+the file and builds a :class:`PinocchioArm`; the helpers it shares with
+:meth:`PinocchioArm.with_parameters` (:func:`nonneg_vector`,
+:func:`set_gravity`, :func:`refresh_warnings`) live here.
 """
 
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -44,10 +29,11 @@ from pptnc_proof.errors import InputError
 __all__ = [
     "PinocchioArm",
     "TwoLinkPinocchioArm",
-    "from_urdf",
     "two_link_pinocchio",
-    "read_urdf_armature",
     "NO_ARMATURE_WARNING",
+    "nonneg_vector",
+    "set_gravity",
+    "refresh_warnings",
 ]
 
 #: Message attached to an arm loaded without joint armature.
@@ -310,14 +296,14 @@ class PinocchioArm:
                              code="unknown-key")
         model = pin.Model(self.model)
         if "masses" in changes:
-            _set_masses(model, _nonneg_vector(changes["masses"], self.n, "masses", strict=True))
+            _set_masses(model, nonneg_vector(changes["masses"], self.n, "masses", strict=True))
         if "armature" in changes:
-            model.armature = _nonneg_vector(changes["armature"], self.n, "armature")
+            model.armature = nonneg_vector(changes["armature"], self.n, "armature")
         if "gravity" in changes:
-            _set_gravity(model, changes["gravity"])
+            set_gravity(model, changes["gravity"])
         tau_max = changes.get("tau_max", self.tau_max)
         return PinocchioArm(model, tau_max, self.end_effector_frame, self.name,
-                            _refresh_warnings(self.warnings, model))
+                            refresh_warnings(self.warnings, model))
 
 
 class TwoLinkPinocchioArm(PinocchioArm):
@@ -414,174 +400,8 @@ def two_link_pinocchio(params: TwoLinkParameters = PAPER_PARAMETERS,
     return TwoLinkPinocchioArm(params, tau_max)
 
 
-# -- URDF ----------------------------------------------------------------
-_MOVING = {"revolute", "continuous"}
-
-
-def _parse_urdf(path: Path) -> ET.Element:
-    """Read and XML-parse a URDF file.
-
-    Parameters
-    ----------
-    path : pathlib.Path
-
-    Returns
-    -------
-    xml.etree.ElementTree.Element
-        The ``<robot>`` element.
-
-    Raises
-    ------
-    InputError
-        Missing/unreadable file, malformed XML, root not ``<robot>``.
-    """
-    if not path.is_file():
-        raise InputError(f"URDF file not found: {path}", code="missing-file")
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        raise InputError(f"malformed URDF {path}: {exc}", code="bad-urdf") from None
-    except OSError as exc:
-        raise InputError(f"cannot read URDF {path}: {exc}", code="missing-file") from None
-    if root.tag != "robot":
-        raise InputError(f"{path} is not a URDF: root element is <{root.tag}>, expected <robot>",
-                         code="bad-urdf")
-    return root
-
-
-def read_urdf_armature(root: ET.Element) -> dict[str, float | None]:
-    """Armature per moving joint from the non-standard ``<dynamics armature=".."/>``.
-
-    Parameters
-    ----------
-    root : xml.etree.ElementTree.Element
-        The ``<robot>`` element.
-
-    Returns
-    -------
-    dict
-        Joint name → armature in kg·m², ``None`` where absent.
-
-    Raises
-    ------
-    InputError
-        An armature value that is not a finite number ``≥ 0``.
-    """
-    out: dict[str, float | None] = {}
-    for joint in root.iter("joint"):
-        if joint.get("type") not in _MOVING:
-            continue
-        dyn = joint.find("dynamics")
-        raw = None if dyn is None else dyn.get("armature")
-        if raw is None:
-            out[joint.get("name")] = None
-            continue
-        try:
-            value = float(raw)
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value) or value < 0:
-            raise InputError(f"joint {joint.get('name')!r}: armature must be a finite number >= 0, "
-                             f"got {raw!r}", code="bad-urdf")
-        out[joint.get("name")] = value
-    return out
-
-
-def _normalise_joints(root: ET.Element, path: Path) -> None:
-    """Reject unsupported joint types; turn continuous joints into unbounded revolute ones.
-
-    Parameters
-    ----------
-    root : xml.etree.ElementTree.Element
-        Modified in place.
-    path : pathlib.Path
-        For messages.
-
-    Raises
-    ------
-    InputError
-        A moving joint that is neither revolute nor continuous.
-    """
-    for joint in root.iter("joint"):
-        kind = joint.get("type")
-        if kind == "fixed":
-            continue
-        if kind not in _MOVING:
-            raise InputError(f"{path}: joint {joint.get('name')!r} has type {kind!r}; only revolute "
-                             "and continuous joints are supported", code="joint-type")
-        if kind == "continuous":
-            joint.set("type", "revolute")
-            limit = joint.find("limit")
-            if limit is None:
-                limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
-            limit.set("lower", "-1e10")
-            limit.set("upper", "1e10")
-
-
-def from_urdf(path, tau_max=None, end_effector_frame: str | None = None,
-              armature=None, gravity: float | None = None) -> PinocchioArm:
-    """Load a fixed-base arm from a URDF file.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The URDF file.
-    tau_max : array_like, optional
-        ``(n,)`` torque limits in N·m; default: the URDF ``<limit effort>`` values
-        (all must be positive).
-    end_effector_frame : str, optional
-        Tool frame; default: the model's last frame.
-    armature : array_like, optional
-        ``(n,)`` kg·m² in Pinocchio joint order; overrides the URDF's
-        ``<dynamics armature>`` extension (see module docstring).
-    gravity : float, optional
-        Magnitude along −z; default: Pinocchio's 9.81.
-
-    Returns
-    -------
-    PinocchioArm
-        With ``warnings`` naming joints without armature.
-
-    Raises
-    ------
-    InputError
-        Missing file, malformed XML or URDF, an unsupported joint type,
-        ``tau_max``/``armature`` length ≠ number of joints, bad values.
-    """
-    path = Path(path)
-    root = _parse_urdf(path)
-    urdf_armature = read_urdf_armature(root)
-    _normalise_joints(root, path)
-    try:
-        model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
-    except (ValueError, RuntimeError) as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise InputError(f"invalid URDF {path}: {first}", code="bad-urdf") from None
-    n = model.nv
-    if n == 0:
-        raise InputError(f"{path}: the URDF has no moving joints", code="joint-count")
-    names = [model.names[j] for j in range(1, model.njoints)]
-    if tau_max is None:
-        tau_max = np.array(model.effortLimit, dtype=float)
-        if not (tau_max > 0).all():
-            raise InputError(f"{path}: give tau_max (the URDF effort limits are {tau_max.tolist()})",
-                             code="bad-tau-max")
-    if np.ndim(tau_max) == 1 and len(tau_max) != n:
-        raise InputError(f"{path}: tau_max has {len(tau_max)} entries but the URDF has {n} moving "
-                         f"joints {names}", code="joint-count")
-    if armature is not None:
-        model.armature = _nonneg_vector(armature, n, "armature")
-    else:
-        model.armature = np.array([urdf_armature.get(nm) or 0.0 for nm in names])
-    if gravity is not None:
-        _set_gravity(model, gravity, direction=np.array([0.0, 0.0, -1.0]))
-    model.name = root.get("name") or path.stem
-    return PinocchioArm(model, tau_max, end_effector_frame, model.name,
-                        _refresh_warnings((), model))
-
-
 # -- helpers ------------------------------------------------------------
-def _nonneg_vector(values, n: int, field: str, strict: bool = False) -> np.ndarray:
+def nonneg_vector(values, n: int, field: str, strict: bool = False) -> np.ndarray:
     """Validate an ``(n,)`` vector of finite numbers ``≥ 0`` (``> 0`` if strict).
 
     Parameters
@@ -624,7 +444,7 @@ def _set_masses(model: "pin.Model", masses: np.ndarray) -> None:
         model.inertias[j] = pin.Inertia(float(m_new), old.lever.copy(), old.inertia * scale)
 
 
-def _set_gravity(model: "pin.Model", g, direction: np.ndarray | None = None) -> None:
+def set_gravity(model: "pin.Model", g, direction: np.ndarray | None = None) -> None:
     """Set gravity magnitude ``g ≥ 0`` along ``direction`` (default: the current one, else −z).
 
     Parameters
@@ -647,7 +467,7 @@ def _set_gravity(model: "pin.Model", g, direction: np.ndarray | None = None) -> 
     model.gravity.linear = g * direction
 
 
-def _refresh_warnings(old: tuple[str, ...], model: "pin.Model") -> tuple[str, ...]:
+def refresh_warnings(old: tuple[str, ...], model: "pin.Model") -> tuple[str, ...]:
     """Warnings of a model: keep non-armature ones, recompute the armature one.
 
     Parameters

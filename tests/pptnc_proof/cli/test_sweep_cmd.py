@@ -49,7 +49,7 @@ def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
     for key in ("scenario", "out", "grid", "samples", "seed", "tol", "dt", "mode", "duration", "points",
                 "tasks", "interrupted", "files", "plots_skipped", "table"):
         assert key in data, key
-    assert data["points"] == {"total": 4, "simulated": 2, "invalid": 2, "incomplete": 0}
+    assert data["points"] == {"total": 4, "simulated": 2, "hypotheses_violated": 2, "incomplete": 0}
     assert data["tasks"] == {"total": 4, "computed": 4, "reused": 0} and data["interrupted"] is False
     rows = {(row["grid"]["Tc"], row["grid"]["rho"]): row for row in data["table"]}
     assert "rho-range" in rows[(4.0, 0.7)]["codes"] and rows[(4.0, 0.7)]["samples"] == 0

@@ -53,7 +53,7 @@ def test_sweep_on_cluster_equals_direct_runs_and_resumes(plan, client, tmp_path)
                (samples["sample"] < task.start + task.count)
         for key in ("q0_0", "dq0_1", "settling_time", "max_abs_error_after_Tc", "saturated_fraction"):
             assert np.array_equal(samples[key][rows], direct[key], equal_nan=True), key
-    assert list(points["status"]) == ["simulated", "invalid", "simulated", "invalid"]
+    assert list(points["status"]) == ["simulated", "not simulated (hypotheses violated)", "simulated", "not simulated (hypotheses violated)"]
     assert list(points["samples"]) == [3, 0, 3, 0]
     assert list(points["residual_bound_source"]) == ["audit", "", "audit", ""]
     assert np.isfinite(points["audit_residual_bound_e1"][[0, 2]]).all()

@@ -1,0 +1,114 @@
+"""Level 2 (coverage): each gap opens where the plant leaves the proof's model, and closes where it does not."""
+
+import pytest
+
+from pptnc_proof.analysis.checker import Finding, check, coverage_level, input_gain_range, scenario_document
+from pptnc_proof.input.params import parse_scenario
+from pptnc_proof.input.scenarios import resolve_scenario
+
+
+@pytest.fixture(scope="module")
+def tuned():
+    return resolve_scenario("paper-2dof-tuned")
+
+
+def quick(scenario, **options):
+    """The ladder without its empirical level (fast)."""
+    return check(scenario, simulate=False, **options)
+
+
+def items(report):
+    """Coverage code -> severity."""
+    return {f.code: f.severity for f in report.findings("coverage")}
+
+
+def with_section(scenario, **sections):
+    """The scenario with whole sections replaced (through the validator)."""
+    doc = scenario_document(scenario)
+    doc.update(sections)
+    return parse_scenario(doc, name=scenario.name)
+
+
+def test_two_link_is_not_covered(tuned):
+    """The two-link arm: b = 1/M_ii ∈ [0.097, 0.17] and η driven by g(τ) − τ — two gaps, not covered."""
+    report = quick(tuned)
+    assert items(report) == {"input-gain": "gap", "cross-term": "gap", "disturbance-bound": "info",
+                             "reference-limits": "info"}
+    level = report.level("coverage")
+    assert level.status == "not covered" and not level.fails and "does not cover" in level.words
+    assert report.exit_code == 0  # coverage does not fail the exit code ...
+    assert check(tuned, simulate=False, strict=True).exit_code == 1  # ... except with --strict
+
+
+def test_input_gain_range_matches_the_closed_form(tuned):
+    """b = 1/M_ii of the two-link arm: joint 2 constant 1/(m2 l2² + I2) = 1/5.96; joint 1 reaches its minimum
+    (q2 = 0 is reachable) but not its maximum (q2 = π is outside the reference ± 1 rad: reachable poses only)."""
+    from pptnc_proof.dynamics.arms import build_arm
+
+    lo, hi, _ = input_gain_range(tuned, build_arm(model="two_link"), samples=500)
+    assert lo[1] == pytest.approx(1 / 5.96, rel=1e-12) and hi[1] == pytest.approx(1 / 5.96, rel=1e-12)
+    m11_max, m11_min = 2.0 + 0.96 + 2.4 + 5.0, 2.0 + 0.96 - 2.4 + 5.0  # (m1+m2)l1² + m2 l2² ± 2 m2 l1 l2 + I1
+    assert 1 / m11_max <= lo[0] < 1 / m11_max * 1.01 and hi[0] < 0.9 / m11_min
+    import math
+
+    assert hi[0] == pytest.approx(1 / (7.96 + 2.4 * math.cos(2.25)), rel=2e-2)  # q2 up to q_d(∞) + 1 = 2.25
+
+
+def _unit_arm_urdf(path):
+    """One joint about y, the link's mass on the axis, iyy + armature = 1: M ≡ 1, so b ≡ 1."""
+    path.write_text('<robot name="unit"><link name="base"/><link name="l1"><inertial><origin xyz="0 0 0"/>'
+                    '<mass value="1"/><inertia ixx="0.6" iyy="0.6" izz="0.6" ixy="0" ixz="0" iyz="0"/>'
+                    '</inertial></link><joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>'
+                    '<axis xyz="0 1 0"/><limit lower="-6" upper="6" effort="1000" velocity="5"/>'
+                    '<dynamics damping="0" armature="0.4"/></joint></robot>')
+    return path
+
+
+def test_input_gain_closes_for_a_unit_inertia_arm(tuned, tmp_path):
+    """A one-joint arm with M ≡ 1 closes the input-gain gap (the other side of the rule)."""
+    unit = with_section(tuned, arm={"urdf": str(_unit_arm_urdf(tmp_path / "u.urdf")), "tau_max": [1000.0]},
+                        initial={"q": [0.0], "dq": [0.0], "box_q": 0.2, "box_dq": 0.2},
+                        reference={"q_d": "0.2*sin(0.5*t)"}, disturbance={})
+    assert items(quick(unit))["input-gain"] == "info"
+
+
+def test_cross_term_reasons(tuned):
+    """e1·η: g drive — always a gap; sat drive with η(0) ≠ 0 — a gap; sat drive, η(0) = 0 — saturation at t = 0
+    in the box, or (small box, huge τ_max) "cannot be excluded"."""
+    def message(scenario):
+        return next(f.message for f in quick(scenario).findings("coverage") if f.code == "cross-term")
+
+    assert "g(tau) - tau" in message(tuned)
+    assert "eta(0) = 0.5" in message(tuned.with_controller(eta_drive="sat", eta0=0.5))
+    assert "saturates" in message(tuned.with_controller(eta_drive="sat"))
+    calm = with_section(tuned.with_controller(eta_drive="sat"),
+                        initial={"q": [0.2, 0.2], "dq": [0.0, 0.0], "box_q": 0.01, "box_dq": 0.01},
+                        arm={**scenario_document(tuned)["arm"], "tau_max": [1e6, 1e6]})
+    assert "cannot be excluded" in message(calm)
+
+
+def test_disturbance_bound_both_sides(tuned):
+    """τ_d = (2 sin t, 2 cos t) within d̄ = 2: closed; the same τ_d with a declared d̄ = 1: a gap naming d_bar."""
+    assert items(quick(tuned))["disturbance-bound"] == "info"
+    low = with_section(tuned, disturbance={"tau_d": ["2*sin(t)", "2*cos(t)"], "d_bar": [1.0, 1.0]})
+    finding = next(f for f in quick(low).findings("coverage") if f.code == "disturbance-bound")
+    assert finding.severity == "gap" and "d_bar = 1" in finding.message and "2" in finding.message
+
+
+def test_reference_limits_both_sides(tuned):
+    """The paper's reference takes 0.275 τ_max (closed); sin(10 t) needs far more (a gap)."""
+    assert items(quick(tuned))["reference-limits"] == "info"
+    fast = with_section(tuned, reference={"q_d": "sin(10*t)"})
+    assert items(quick(fast))["reference-limits"] == "gap"
+
+
+def test_coverage_level_from_findings():
+    """Only closed items give "covered" and the words "proof covers this plant"; one gap gives "not covered"."""
+    closed = [Finding("input-gain", "", "b = 1", "", "info", "coverage")]
+    gap = [Finding("cross-term", "", "eta != 0", "", "gap", "coverage")]
+    covered = coverage_level(closed)
+    assert covered.status == "covered" and covered.words == "proof covers this plant"
+    not_covered = coverage_level(closed + gap)
+    assert not_covered.status == "not covered" and "e1*eta cross term" in not_covered.words
+    assert not_covered.reasons == ("eta != 0",)
+    assert coverage_level([], ran=False, why_not="no arm").ran is False

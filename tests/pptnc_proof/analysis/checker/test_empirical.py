@@ -1,0 +1,144 @@
+"""Level 4 (empirical): falsification finds what fails, says what it simulated, and never calls itself a proof."""
+
+import math
+import tomllib
+from dataclasses import fields, replace
+
+import numpy as np
+import pytest
+
+from pptnc_proof.analysis.checker import (Budget, check, empirical, falsify, scenario_document, system_description,
+                                          to_toml)
+from pptnc_proof.dynamics.simulate import simulate
+from pptnc_proof.errors import InputError
+from pptnc_proof.input.params import parse_scenario
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+
+SMALL = Budget(samples=4, population=5, generations=1)
+
+
+@pytest.fixture(scope="module")
+def tuned():
+    return resolve_scenario("paper-2dof-tuned")
+
+
+def small_box(scenario, half=0.01):
+    """The scenario with a tiny [initial] box around the reference start, run for 6 s (T_c = 4 s)."""
+    return replace(scenario, initial=replace(scenario.initial, box_q=half, box_dq=half)).with_simulation(duration=6.0)
+
+
+def published():
+    """paper-2dof (published gains), run for 5 s."""
+    return resolve_scenario("paper-2dof").with_simulation(duration=5.0)
+
+
+def test_published_gains_fail_at_the_nominal_start():
+    """paper-2dof (k1 = 20 at 5 ms): the nominal start is a counterexample; no refinement is needed."""
+    result = falsify(published(), 0.01, SMALL)
+    bad = result.counterexamples()
+    assert result.trials[0].stage == "nominal" and result.trials[0].fails(0.01)
+    assert len(bad) == result.count == 5 and not result.refined
+    level = empirical.empirical_level(result)
+    assert level.status == "counterexample" and level.fails
+    assert "proof" not in level.words.replace("not a proof", "")
+    assert "5 ms digital implementation" in level.words
+
+
+def test_counterexample_toml_replays():
+    """The written TOML parses, starts at the counterexample's state, and its own simulation fails again."""
+    result = falsify(published(), 0.01, SMALL)
+    text = result.counterexample_tomls[0]
+    replayed = parse_scenario(tomllib.loads(text), name="replay")
+    worst = result.counterexamples()[0]
+    assert np.allclose(replayed.initial.q, worst.q0) and np.allclose(replayed.initial.dq, worst.dq0)
+    record = simulate(replayed, keep=("e1",))
+    late = record.t >= replayed.controller.Tc
+    assert np.max(np.abs(record.e1[late])) == pytest.approx(worst.error_after_Tc, rel=1e-9)
+
+
+def test_a_settling_design_has_no_counterexample_and_is_not_called_a_proof(tuned):
+    """The tuned gains from a tiny box: no counterexample in N trajectories (not a proof), refinement ran."""
+    result = falsify(small_box(tuned), 0.01, Budget(samples=8, population=5, generations=1))
+    assert result.counterexamples() == [] and result.refined
+    assert result.count == 1 + 8 + 1 + 5  # nominal (outside the tiny box), Sobol, one Latin-hypercube pad, 1 generation
+    level = empirical.empirical_level(result)
+    assert level.status == "no counterexample" and not level.fails
+    assert level.words.startswith(f"no counterexample in {result.count} trajectories (not a proof)")
+    assert "simulated, not proved" in level.evidence and "differential-evolution" in level.evidence
+
+
+def test_the_tolerance_decides(tuned):
+    """The same runs fail tol = 1e-4 (errors ~6e-4 rad after T_c) and pass tol = 0.01: both sides of tol."""
+    loose = falsify(small_box(tuned), 0.01, replace(SMALL, generations=0))
+    tight = falsify(small_box(tuned), 1e-4, replace(SMALL, generations=0))
+    assert not loose.counterexamples() and len(tight.counterexamples()) == tight.count
+
+
+def test_divergence_is_a_counterexample():
+    """The continuous form of the published gains diverges at once: each start is a diverged counterexample."""
+    scenario = resolve_scenario("paper-2dof").with_simulation(mode="continuous", dt=0.001)
+    result = falsify(scenario, 0.01, replace(SMALL, samples=2))
+    assert all(t.diverged and t.fails(0.01) for t in result.trials)
+    assert "diverges at t =" in empirical.empirical_level(result).words
+    assert "continuous form integrated by RK4 at dt = 0.001 s" in result.system
+
+
+def test_duration_not_beyond_tc_is_input_error(tuned):
+    """A run no longer than T_c cannot test settling by T_c: an input error naming [simulation] duration."""
+    with pytest.raises(InputError, match=r"\[simulation\] duration = 4 s does not exceed Tc = 4 s"):
+        falsify(tuned.with_simulation(duration=4.0), 0.01, SMALL)
+
+
+def test_refinement_finds_what_the_sample_misses(tuned, monkeypatch):
+    """Teeth of the search: with a synthetic simulator failing only near one corner of the box, the Sobol
+    sample (4 points) misses it and differential evolution finds it."""
+    corner = None
+
+    def fake(scenario, q0, dq0, tol, stage, max_restarts=8):
+        x = np.hstack([q0, dq0])
+        error = 0.02 * np.exp(-np.sum(((x - corner) / 0.5) ** 2, axis=1))  # > tol only near the corner
+        return [empirical.Trial(q0=q0[b], dq0=dq0[b], stage=stage, error_after_Tc=float(error[b]),
+                                settling_time=0.0, saturated_fraction=0.0) for b in range(x.shape[0])]
+
+    lo, hi = empirical.box_bounds(tuned, 2)
+    corner = hi.copy()
+    monkeypatch.setattr(empirical, "simulate_starts", fake)
+    result = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=30))
+    sampled = [t for t in result.trials if t.stage in ("nominal", "sobol")]
+    assert not any(t.fails(0.01) for t in sampled)
+    found = result.counterexamples()
+    assert found and found[0].stage == "evolution"
+    none = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=0))
+    assert not none.counterexamples()  # without refinement the miss stands
+
+
+def test_system_description_names_the_scheme(tuned):
+    """The simulated system is named: control period, hold, update, sub-steps (and a scheme when the file has one)."""
+    text = system_description(tuned)
+    assert text.startswith("the 5 ms digital implementation (zero-order hold, backward-Euler")
+
+
+@pytest.mark.parametrize("name", [n for n, _ in list_scenarios()])
+def test_scenario_document_round_trips(name):
+    """Every bundled scenario written as TOML reads back to the same validated scenario."""
+    scenario = resolve_scenario(name)
+    back = parse_scenario(tomllib.loads(to_toml(scenario_document(scenario))), name=scenario.name)
+    for f in fields(scenario):
+        if f.name not in ("source", "sha256"):
+            assert getattr(back, f.name) == getattr(scenario, f.name), f.name
+
+
+def test_to_toml_escapes_and_rejects_non_finite():
+    """Strings with quotes, backslashes and newlines survive; inf cannot be written."""
+    doc = {"name": 'a "b" \\ c\nd', "t": {"x": [1.5, 2], "y": True}}
+    assert tomllib.loads(to_toml(doc)) == doc
+    with pytest.raises(ValueError):
+        to_toml({"x": math.inf})
+
+
+def test_check_runs_the_empirical_level_by_default(tuned):
+    """check() simulates unless told not to; --no-simulate says "not simulated"."""
+    off = check(tuned, simulate=False).level("empirical")
+    assert off.status == "not simulated" and not off.ran and off.words.startswith("not simulated")
+    on = check(small_box(tuned), budget=replace(SMALL, generations=0)).level("empirical")
+    assert on.ran and on.status == "no counterexample"
