@@ -1,8 +1,14 @@
 """``pptnc audit``: check every step of Theorem 1's proof on simulated trajectories.
 
-Exit codes: 0 every claim holds and the residual bound is not vacuous
+Everything the audit says is sampled or simulated evidence about the file's
+implementation (named in the output), never a proof: each step says at how
+many sampled (time, joint) pairs it held, each settling claim over how many
+runs (the nominal one and the Monte Carlo starts) it was met.
+
+Exit codes: 0 every claim tested holds and the residual bound is not vacuous
 (finite and < π rad on |e1|); 1 a claim fails or the bound is vacuous (the
-message names the first failing step); 2 bad input; 3 the nominal run diverges.
+message names the first failing step); 2 bad input (also a run no longer than
+T_c); 3 the nominal run diverges.
 """
 
 import csv
@@ -84,24 +90,48 @@ def write_figures(result, out):
     return paths
 
 
+def _step_line(step):
+    """One proof step or claim: what was tested, over how many samples or runs, and the proof's verdict."""
+    from pptnc_proof.analysis.checker.report import number_text
+
+    if step.equation in ("settling within tol by Tc", "residual bound by Tc"):
+        runs = step.samples // max(1, step.margins.shape[-1]) if step.margins.ndim > 1 else step.samples
+        count = step.margins.shape[0] if step.margins.ndim > 1 else runs
+        return (f"  {step.equation:<26} {step.verdict:<12} met by {step.holds_fraction:.1%} of {count} run(s) "
+                f"(simulated): {step.description}")
+    return (f"  {step.equation:<26} {step.verdict:<12} at {step.holds_fraction:7.2%} of {step.samples} sampled "
+            f"(t, joint) pairs, worst margin {number_text(step.worst_margin, '.3g')} at t={step.worst_time:g}s "
+            f"joint {step.worst_joint + 1}" + (f", tightness {step.tightness:.3g}" if step.tightness else "")
+            + f"; proof: {step.proof}")
+
+
 def _summary(result):
-    """A few human-readable lines."""
+    """A few human-readable lines: what was tested, on which system, with which evidence."""
+    from pptnc_proof.analysis.checker.report import clean_text, number_text
+
     c, s = result.constants, result.settling
-    lines = [f"audit of {result.scenario}: {'HOLDS' if result.holds and not result.vacuous else 'FAILS'}"]
-    for step in result.step_results:
-        lines.append(f"  {step.equation:<26} {step.verdict:<12} holds {step.holds_fraction:7.2%}  "
-                     f"worst margin {step.worst_margin:.3g} at t={step.worst_time:g}s joint {step.worst_joint + 1}"
-                     + (f"  tightness {step.tightness:.3g}" if step.tightness else ""))
+    ok = result.holds and not result.vacuous
+    head = ("every claim tested holds on these runs (sampled and simulated evidence, not a proof)" if ok else
+            "a claim fails on these runs")
+    lines = [f"audit of {result.scenario}: {head}", f"  system simulated: {s.get('system', 'n/a')}"]
+    lines += [_step_line(step) for step in result.step_results]
     lines.append(f"  sigma={c['sigma']:.4g} delta={c['delta']:.4g} cond(Psi)={c['basis_condition_number']:.3g} "
                  f"Lambda1={c['Lambda1']:.4g} Lambda2={c['Lambda2']:.4g}")
-    lines.append(f"  residual bound |e1| <= {c['residual_bound_e1']:.4g} rad (empirical Lambda: "
-                 f"{c['empirical_residual_bound_e1']:.4g}); observed after Tc {result.observed_max_abs_error_after_Tc:.4g}")
+    lines.append(f"  residual bound |e1| <= {number_text(c['residual_bound_e1'])} rad (empirical Lambda: "
+                 f"{number_text(c['empirical_residual_bound_e1'])}); observed after Tc "
+                 f"{number_text(result.observed_max_abs_error_after_Tc)}")
     lines.append("  gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items()))
-    lines.append(f"  settling: Tc={s['Tc']:g} guaranteed={s['guaranteed']:.4g} physical>={s['physical_lower_bound']} "
-                 f"fraction meeting Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} samples)")
+    physical = s["physical_lower_bound"]
+    lines.append(f"  settling: Tc={s['Tc']:g}, Theorem 1's bound={s['guaranteed']:.4g} s, physical lower bound="
+                 f"{'n/a' if physical is None else format(physical, '.3g')} s, fraction of runs settling within "
+                 f"tol by Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} Monte Carlo samples"
+                 + (f", {s['never_settled']} never settled, {s['diverged']} diverged" if "never_settled" in s else "")
+                 + ")")
+    for warning in result.arm_warnings:
+        lines.append(f"  arm: {warning}")
     if result.first_failure:
         lines.append(f"  first failing claim: {result.first_failure}")
-    return "\n".join(lines)
+    return clean_text("\n".join(lines))
 
 
 def audit_command(

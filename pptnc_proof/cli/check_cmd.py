@@ -99,7 +99,7 @@ def render_table(report, console):
     console.print(table)
     verdict = ("[green]every level that ran holds[/green]" if report.passed else
                f"[red]fails at: {', '.join(report.failing_levels)}[/red]")
-    console.print(f"{verdict} — {escape(report.summary)}")
+    console.print(f"{verdict} — {escape(report.summary)}", soft_wrap=True)
     console.print(f"(tol {report.settings['tol']:g} rad, control period {report.settings['dt']:g} s, "
                   f"{report.settings['samples']} sampled poses)")
 

@@ -14,7 +14,7 @@ best trade-off point is finite and below π rad (:data:`VACUOUS_E1`).
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -62,6 +62,8 @@ class AuditResult:
         How numbers were obtained (step sizes, tolerances, subsets, choices).
     timing : dict
         Wall seconds per stage.
+    arm_warnings : tuple of str
+        The arm's own findings (e.g. joints without armature).
     """
 
     scenario: str
@@ -78,6 +80,7 @@ class AuditResult:
     series: dict = field(repr=False, default_factory=dict)
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
+    arm_warnings: tuple = ()
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -93,7 +96,7 @@ class AuditResult:
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
             "settling": self.settling,
             "observed_max_abs_error_after_Tc": self.observed_max_abs_error_after_Tc,
-            "notes": list(self.notes), "timing_s": self.timing,
+            "notes": list(self.notes), "timing_s": self.timing, "arm_warnings": list(self.arm_warnings),
         })
 
 
@@ -212,18 +215,34 @@ def _step_stage(scenario, consts, loop, sigma, delta, d_bar, Delta_bar, Lambda2)
     return results, gaps, series, (slope, decay)
 
 
-def _settling_claim(t_settle, Tc, t_worst_label):
-    """Theorem 1's settling claim as a :class:`steps.StepResult` (margin in seconds: T_c − settling)."""
+def _settling_claim(t_settle, Tc, equation, description):
+    """A settling claim as a :class:`steps.StepResult` over runs (margin in seconds: T_c − settling time).
+
+    ``t_settle`` is ``(runs, n)``; NaN (diverged) and inf (never settled) fail. A run meets the claim
+    when every joint settles by T_c; ``holds_fraction`` is the fraction of runs that do.
+    """
     margin = Tc - np.where(np.isnan(t_settle), np.inf, t_settle)
     flat = np.atleast_2d(margin)
     worst = np.unravel_index(int(np.argmin(flat)), flat.shape)
-    ok = flat >= 0
+    ok = np.all(flat >= 0, axis=1)
     return steps.StepResult(
-        equation="Theorem 1 (settling)", description=f"|e1| enters the residual bound by T_c ({t_worst_label})",
+        equation=equation, description=description,
         method="sampled", holds_fraction=float(np.mean(ok)), worst_margin=float(flat[worst]),
         worst_relative_margin=float(flat[worst] / Tc), worst_time=float(Tc), worst_joint=int(worst[-1]),
         constant=None, needed_constant=None, tightness=None,
         verdict="holds" if bool(np.all(ok)) else "fails", margins=flat)
+
+
+def _member_text(q0, dq0, settle, after, saturated):
+    """One Monte Carlo member in words (never inf or nan)."""
+    from pptnc_proof.analysis.checker.report import number_text
+
+    state = "q0 = (" + ", ".join(f"{v:.3g}" for v in q0) + "), dq0 = (" + ", ".join(f"{v:.3g}" for v in dq0) + ")"
+    if np.isnan(after):
+        return f"{state}: diverged"
+    when = "never settles" if not np.isfinite(settle) else f"settles at {settle:.3g} s"
+    return (f"{state}: {when}, max |e1| after Tc {number_text(after, '.3g')} rad"
+            + ("" if np.isnan(saturated) else f", saturated {saturated:.0%} of the run"))
 
 
 def _simulate_nominal(scenario):
@@ -249,7 +268,7 @@ def _subset_sensitivity(Psi, F, sizes):
 
 
 def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAULT_FIT_SAMPLES,
-          sigma_grid=None, subset_sizes=(), progress=None):
+          sigma_grid=None, subset_sizes=(), progress=None, settling_claims=True):
     """Audit Theorem 1 for one scenario (see the module docstring).
 
     Parameters
@@ -271,6 +290,10 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         Extra minimax fits at these subset sizes, to show how δ depends on thinning.
     progress : callable, optional
         ``progress(stage_name)`` before each stage.
+    settling_claims : bool, optional
+        Judge the settling claims (needs a run longer than T_c). False leaves
+        them out (the sweep, whose own simulations measure settling, audits
+        short runs for the proof steps and the residual bound only).
 
     Returns
     -------
@@ -279,7 +302,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     Raises
     ------
     InputError
-        Bad options or scenario.
+        Bad options or scenario; a run not longer than T_c when ``settling_claims``.
     DivergenceError
         The nominal run diverges.
     pptnc_proof.errors.ConditionViolation
@@ -290,6 +313,10 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
 
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
+    if settling_claims and not scenario.simulation.duration > scenario.controller.Tc:
+        raise InputError(f"[simulation] duration = {scenario.simulation.duration:g} s does not exceed Tc = "
+                         f"{scenario.controller.Tc:g} s: settling by Tc cannot be audited; lengthen the run",
+                         code="out-of-range")
     if isinstance(samples, bool) or int(samples) < 0:
         raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")
     say = progress or (lambda stage: None)
@@ -325,10 +352,10 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     observed = np.max(np.abs(loop.e1[late]), axis=0) if late.any() else np.full(n, np.nan)
     say("settling")
     mark = time.perf_counter()
-    nominal_res, nominal_tol, physical, mc, claim = _settling_stage(scenario, loop, arm, bound_e1, tol,
-                                                                   samples, seed, notes)
+    nominal_res, nominal_tol, physical, mc, claims, system = _settling_stage(scenario, loop, arm, bound_e1, tol,
+                                                                            samples, seed, notes)
     clock["monte_carlo"] = time.perf_counter() - mark
-    step_results = tuple(step_results) + (claim,)
+    step_results = tuple(step_results) + (claims if settling_claims else ())
     holds = all(step.holds for step in step_results)
     vacuous = not (np.all(np.isfinite(bound_e1)) and float(np.max(bound_e1)) < VACUOUS_E1)
     first = next((f"{s.equation}: {s.description}" for s in step_results if not s.holds), None)
@@ -353,6 +380,8 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     }
     constants = _constants_json(consts, per_joint, approximation.basis_condition_number(Psi), sensitivity)
     settle = _settling_json(scenario, consts, physical, nominal_tol, nominal_res, mc, samples, seed, tol)
+    settle["system"] = system
+    settle["claim_tol"] = claims[1].as_dict()
     notes += _audit_notes(record, loop, max_fit_samples, grid)
     clock["total"] = time.perf_counter() - start
     series.update({"t": loop.t, "abs_e1": np.abs(loop.e1), "bound_e1": bound_e1,
@@ -361,7 +390,8 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         scenario=scenario.name, holds=holds, vacuous=vacuous, first_failure=first, constants=constants,
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
-        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock)
+        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock,
+        arm_warnings=tuple(getattr(arm, "warnings", ())))
 
 
 def _empirical_stage(series, consts, slope, decay):
@@ -379,22 +409,53 @@ def _empirical_stage(series, consts, slope, decay):
 
 
 def _settling_stage(scenario, loop, arm, bound_e1, tol, samples, seed, notes):
-    """Settling on the nominal run (to the residual bound and to ``tol``), the
-    physical lower bound, the Monte Carlo batch and the settling claim (appends a note)."""
+    """Settling on the nominal run (to the residual bound and to ``tol``), the physical lower bound, the
+    Monte Carlo batch and the two settling claims (appends a note).
+
+    The claims are judged on the runs themselves, nominal and Monte Carlo members alike: *settling within
+    tol by T_c* (the fraction of runs meeting it must be 1; the worst run is named) and *|e1| within the
+    residual bound by T_c*. Both are about the simulated implementation (:func:`system_description`).
+    """
+    from pptnc_proof.analysis.checker.empirical import system_description
+
     nominal_res = settling.settling_times(loop.t, np.abs(loop.e1), bound_e1)
     nominal_tol = settling.settling_times(loop.t, np.abs(loop.e1), tol)
     physical, physical_note = settling.physical_lower_bound(scenario, arm, tol)
     notes.append(f"physical lower bound: {physical_note}")
+    system = system_description(scenario)
+    notes.append(f"settling claims judged on {system}, over the nominal run and the Monte Carlo members")
     mc = None
     if int(samples) > 0:
         q0, dq0 = settling.box_initial_states(scenario, loop.e1.shape[1], int(samples), seed)
         mc = settling.monte_carlo(scenario, q0, dq0, tol, float(np.max(bound_e1)))
-    settle_claim_times = nominal_res[None, :]
+    Tc = scenario.controller.Tc
+    res_times, tol_times = nominal_res[None, :], nominal_tol[None, :]
+    late = loop.t >= Tc
+    runs = [(np.asarray(scenario.initial.q if scenario.initial.q is not None else np.zeros(loop.e1.shape[1])),
+             np.asarray(scenario.initial.dq if scenario.initial.dq is not None else np.zeros(loop.e1.shape[1])),
+             float(np.max(nominal_tol)), float(np.max(np.abs(loop.e1[late]))) if late.any() else np.nan, np.nan)]
     if mc is not None:
-        settle_claim_times = np.vstack([settle_claim_times, np.where(mc.diverged[:, None], np.nan,
-                                                                     mc.settling_residual)])
-    claim = _settling_claim(settle_claim_times, scenario.controller.Tc, "nominal run and Monte Carlo members")
-    return nominal_res, nominal_tol, physical, mc, claim
+        res_times = np.vstack([res_times, np.where(mc.diverged[:, None], np.nan, mc.settling_residual)])
+        tol_times = np.vstack([tol_times, np.where(mc.diverged[:, None], np.nan, mc.settling_tol)])
+        settle = mc.member_settling()
+        runs += [(mc.q0[m], mc.dq0[m], settle[m], mc.max_abs_error_after_Tc[m], mc.saturated_fraction[m])
+                 for m in range(mc.samples)]
+    count = tol_times.shape[0]
+    what = f"the nominal run and {count - 1} Monte Carlo starts" if count > 1 else "the nominal run"
+    tol_claim = _settling_claim(
+        tol_times, Tc, f"settling within tol by Tc",
+        f"every run settles within tol = {tol:g} rad by Tc = {Tc:g} s ({what}; {system})")
+    if not tol_claim.holds:
+        member_settle = np.where(np.isnan(tol_times).any(axis=1), np.inf, np.max(tol_times, axis=1))
+        worst = int(np.argmax(np.nan_to_num(member_settle, posinf=np.finfo(float).max)))
+        label = "nominal run" if worst == 0 else f"Monte Carlo member {worst - 1}"
+        failing = int(np.sum(~(member_settle <= Tc)))
+        tol_claim = replace(tol_claim, description=tol_claim.description
+                            + f"; {failing} of {count} runs do not; worst: {label}, {_member_text(*runs[worst])}")
+    res_claim = _settling_claim(
+        res_times, Tc, "residual bound by Tc",
+        f"|e1| enters Theorem 1's residual bound ({float(np.max(bound_e1)):.3g} rad) by Tc ({what})")
+    return nominal_res, nominal_tol, physical, mc, (res_claim, tol_claim), system
 
 
 _WORST_JOINT_KEYS = ("sigma", "delta", "Lambda1", "Lambda2", "residual_bound_V", "residual_bound_e1")

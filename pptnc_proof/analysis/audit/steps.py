@@ -84,6 +84,9 @@ class StepResult:
         ``"holds"``, ``"holds-loose"`` or ``"fails"``.
     margins : numpy.ndarray
         ``(T, n)`` margins, for the figures (not serialised).
+    proof : str
+        The step's verdict for *all* states from the proof checker (``pptnc prove``), shown beside the
+        sampled margin; ``"not checked"`` until that verdict is supplied.
     """
 
     equation: str
@@ -99,6 +102,12 @@ class StepResult:
     tightness: float | None
     verdict: str
     margins: np.ndarray = field(repr=False, compare=False)
+    proof: str = "not checked"
+
+    @property
+    def samples(self):
+        """Number of (sample, joint) pairs the verdict rests on."""
+        return int(np.size(self.margins))
 
     @property
     def holds(self):
@@ -115,7 +124,7 @@ class StepResult:
         return {key: getattr(self, key) for key in (
             "equation", "description", "method", "holds_fraction", "worst_margin",
             "worst_relative_margin", "worst_time", "worst_joint", "constant",
-            "needed_constant", "tightness", "verdict")}
+            "needed_constant", "tightness", "verdict", "proof")} | {"samples": self.samples}
 
 
 def _as2d(x, shape):

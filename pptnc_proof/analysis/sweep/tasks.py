@@ -281,7 +281,8 @@ def make_audit_tasks(scenario, points, tol):
 
 
 def audit_task(scenario, task):
-    """The audit's summary numbers at one grid point (:func:`pptnc_proof.analysis.audit.audit`, ``samples=0``).
+    """The audit's summary numbers at one grid point (:func:`pptnc_proof.analysis.audit.audit`, ``samples=0``,
+    no settling claims: the sweep's own simulations of the point measure settling).
 
     The audit fits the network on the point's nominal run (the ``[initial]``
     state), estimates σ, δ (Chebyshev LP and σ–δ SOCP, CLARABEL), checks the
@@ -309,7 +310,7 @@ def audit_task(scenario, task):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            result = audit(apply_point(scenario, dict(task.point)), samples=0, tol=task.tol)
+            result = audit(apply_point(scenario, dict(task.point)), samples=0, tol=task.tol, settling_claims=False)
         except PPTNCError as error:
             result = error
     notes = "; ".join(sorted({str(w.message) for w in caught}))

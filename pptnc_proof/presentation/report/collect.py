@@ -153,13 +153,13 @@ def run_suggest(scenario, check_json):
     ----------
     scenario : pptnc_proof.input.params.Scenario
     check_json : dict
-        The checker's report (nothing is suggested for a valid file).
+        The checker's report (nothing is suggested when every level that ran holds).
 
     Returns
     -------
     str or None
     """
-    if check_json["valid"]:
+    if check_json["passed"]:
         return None
     from pptnc_proof.analysis.suggest import suggest_parameters
 

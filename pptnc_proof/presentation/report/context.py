@@ -341,8 +341,30 @@ def _row(label, cells):
     return {"label": LatexSafe(label), "cells": cells}
 
 
+def _ladder_cell(check, name):
+    """One level of a variant's verdict ladder as a table cell: mark and status (and counts for empirical)."""
+    level = (check.get("ladder") or {}).get(name)
+    if level is None:
+        return LatexSafe("--")
+    status = level["status"]
+    if not level["ran"]:
+        return escape_latex(status)
+    head = mark(False) if level["fails"] else (mark("warning") if status == "not covered" else mark(True))
+    text = status
+    if name == "empirical":
+        details = level.get("details") or {}
+        text = (f"{details.get('counterexample_count', 0)} counterexample(s) in {details.get('trajectories')} "
+                "trajectories (simulated, not a proof)")
+    return LatexSafe(head + " " + escape_latex(text))
+
+
+def _covered(variant):
+    """True when the proof covers the variant's plant (the word "guaranteed" is allowed then)."""
+    return ((variant.check.get("ladder") or {}).get("coverage") or {}).get("status") == "covered"
+
+
 def summary_rows(variants):
-    """The side-by-side summary table.
+    """The side-by-side summary table: the verdict ladder of every variant, then the numbers.
 
     Parameters
     ----------
@@ -358,13 +380,20 @@ def summary_rows(variants):
         row("scenario", [LatexSafe(r"\texttt{" + escape_latex(v.scenario.name) + "}") for v in variants]),
         row("mode, step", [escape_latex(f"{v.scenario.simulation.mode}, ") + format_number(v.scenario.simulation.dt)
                            + LatexSafe(" s") for v in variants]),
-        row("hypotheses (pptnc check)", [_yes_no(v.check["valid"]) for v in variants]),
+        row("hypotheses (Theorem 1 as stated; exact)", [_ladder_cell(v.check, "hypotheses") for v in variants]),
+        row("proof covers this plant", [_ladder_cell(v.check, "coverage") for v in variants]),
+        row("practical checks (sampled loops at the control period, torque; sampled)",
+            [_ladder_cell(v.check, "practical") for v in variants]),
+        row("empirical falsification of the file's implementation", [_ladder_cell(v.check, "empirical")
+                                                                     for v in variants]),
         _loop_gain_row(variants),
         row(r"crude chattering floor $(s k_1 h/2)^2$ [rad]",
             [format_number(_first(v.check["constants"].get("chattering_floor_e1_crude"))) for v in variants]),
-        row("guaranteed settling time [s]",
+        row("guaranteed settling time [s]" if all(_covered(v) for v in variants) else
+            "Theorem 1's settling bound [s] (unproved where the proof does not cover the plant)",
             [format_number(v.check["constants"].get("guaranteed_settling_time")) for v in variants]),
-        row("audit: every proof step and settling claim holds", [_yes_no(_audit_get(v, "holds")) for v in variants]),
+        row("audit: every claim tested holds on the simulated runs (sampled)",
+            [_yes_no(_audit_get(v, "holds")) for v in variants]),
         row(r"audit: residual bound not vacuous ($< \pi$ rad)",
             [_yes_no(None if v.audit is None else not v.audit.get("vacuous")) for v in variants]),
         row(r"observed $\max|e_1|$ after $T_c$ [rad]",
@@ -397,12 +426,13 @@ def findings(variants):
     out = []
     for v in variants:
         head = LatexSafe(r"\textbf{" + escape_latex(v.label) + ".} ")
+        ladder = escape_latex("Verdict ladder: " + v.check.get("summary", "") + ".")
         if v.check["violations"]:
             listed = "; ".join(f"{f['code']}: {f['message']}" for f in v.check["violations"])
-            out.append(LatexSafe(head + "The checker finds " + format_number(len(v.check["violations"]))
+            out.append(LatexSafe(head + ladder + " The checker finds " + format_number(len(v.check["violations"]))
                                  + " violation(s): " + escape_latex(listed) + "."))
         else:
-            out.append(LatexSafe(head + "Every hypothesis of Theorem 1 and every practical condition holds."))
+            out.append(LatexSafe(head + ladder))
         if v.failure:
             out.append(LatexSafe(escape_latex(v.failure)))
         elif v.audit is not None:
@@ -588,12 +618,31 @@ def settling_rows(variants):
     list of dict
         ``{"label", "cells"}``.
     """
-    rows = (("Tc", r"$T_c$ [s]"), ("guaranteed", "guaranteed bound [s]"),
+    rows = (("Tc", r"$T_c$ [s]"), ("guaranteed", "Theorem 1's settling bound [s]"),
             ("physical_lower_bound", "physical lower bound from the torque limits [s]"),
-            ("observed_max", "longest observed settling time [s]"),
-            ("fraction_meeting_Tc", r"fraction settling by $T_c$"), ("samples", "initial states"))
-    return [_row(label, [format_number(_first(_audit_get(v, "settling", key))) for v in variants])
-            for key, label in rows]
+            ("observed_max", "longest observed settling time [s] (finite ones)"),
+            ("fraction_meeting_Tc", r"fraction settling within the tolerance by $T_c$"),
+            ("never_settled", "starts that never settled (by the end of the run)"),
+            ("diverged", "starts that diverged"), ("samples", "initial states"))
+    out = [_row(label, [format_number(_first(_audit_get(v, "settling", key))) for v in variants])
+           for key, label in rows]
+    out.append(_row("worst start (diverged or never settled first, else the slowest)",
+                    [_worst_start(v) for v in variants]))
+    out.append(_row("system simulated", [escape_latex(_audit_get(v, "settling", "system") or "--")
+                                         for v in variants]))
+    return out
+
+
+def _worst_start(variant):
+    """The worst Monte Carlo start (diverged or never settled first, else the slowest): state and error, or "--"."""
+    members = _audit_get(variant, "settling", "worst_members") or []
+    if not members:
+        return LatexSafe("--")
+    m = members[0]
+    what = ("diverged" if m.get("diverged") else
+            "max |e1| after Tc " + format_plain(m.get("max_abs_error_after_Tc")) + " rad")
+    return LatexSafe(r"$q(0)$ = " + _vector_text(m.get("q0")) + r", $\dot q(0)$ = " + _vector_text(m.get("dq0"))
+                     + ": " + escape_latex(what))
 
 
 def _figure_file(name):

@@ -4,7 +4,7 @@ import tomllib
 
 import pytest
 
-from pptnc_proof.analysis.checker import _build_arm, check
+from pptnc_proof.analysis.checker import build_scenario_arm, check
 from pptnc_proof.input.scenarios import EXAMPLES_DIR, resolve_scenario
 from pptnc_proof.analysis.suggest import per_joint_gains, project_hypotheses, suggest_parameters
 from pptnc_proof.theory.theorem import constants_for_scenario
@@ -16,11 +16,13 @@ def applied(scenario, suggestion):
 
 
 def test_paper_2dof_suggestion_valid_and_keeps_constants():
-    """For paper-2dof --suggest lowers k1, k2 only: the result is valid and α, β, γ are unchanged."""
+    """For paper-2dof --suggest lowers k1, k2 only: hypotheses and practical checks hold, α, β, γ are unchanged,
+    and the ladder it carries is the checker's own verdict on it."""
     scenario = resolve_scenario("paper-2dof")
-    s = suggest_parameters(scenario)
+    s = suggest_parameters(scenario, simulate=False)
     fixed = applied(scenario, s)
-    assert check(fixed).valid
+    report = check(fixed, simulate=False)
+    assert report.passed and s.passes is True and s.ladder["summary"] == report.summary
     before, after = constants_for_scenario(scenario), constants_for_scenario(fixed)
     assert (after.alpha, after.beta, after.gamma) == pytest.approx((before.alpha, before.beta, before.gamma))
     assert set(s.changes) == {"k1", "k2"}
@@ -31,17 +33,19 @@ def test_paper_2dof_suggestion_valid_and_keeps_constants():
 
 def test_suggestion_is_valid_toml():
     """The TOML snippet parses and equals the suggested values."""
-    s = suggest_parameters(resolve_scenario("paper-2dof"))
-    assert tomllib.loads(s.toml)["controller"] == s.controller
+    s = suggest_parameters(resolve_scenario("paper-2dof"), ladder=False)
+    assert tomllib.loads(s.toml)["controller"] == s.controller and s.ladder is None
 
 
 def test_nine_joint_suggestion_fixes_gamma_finding():
-    """For paper-9dof the suggestion lowers r2 so the guaranteed time is ≤ T_c, and the checker accepts it."""
+    """For paper-9dof the suggestion lowers r2 so the theorem's bound is ≤ T_c, and the checker's hypotheses and
+    practical levels accept it."""
     scenario = resolve_scenario("paper-9dof")
-    s = suggest_parameters(scenario)
+    s = suggest_parameters(scenario, simulate=False)
     fixed = applied(scenario, s)
-    report = check(fixed)
-    assert report.valid, [f.code for f in report.violations]
+    report = check(fixed, simulate=False)
+    assert report.passed, [f.code for f in report.violations]
+    assert s.passes
     assert report.constants["guaranteed_settling_time"] <= fixed.controller.Tc
     assert s.controller["r2"] < 2.0
 
@@ -58,7 +62,7 @@ def test_hypotheses_projection():
 def test_per_joint_gains_nine_link():
     """The spec's per-joint formula on our nine-joint model: k1 = 9.94 as in the spec, k2 within 3 % of its values."""
     scenario = resolve_scenario("paper-9dof")
-    g = per_joint_gains(scenario, _build_arm(scenario)[0])
+    g = per_joint_gains(scenario, build_scenario_arm(scenario)[0])
     assert g["k1"][0] == pytest.approx(9.94, abs=0.01)
     spec = (6.42, 15.31, 4.33, 6.13, 2.54, 3.66, 1.22, 1.31, 1.19)
     assert g["k2"] == pytest.approx(spec, rel=0.03)
@@ -68,7 +72,7 @@ def test_tuned_examples_match_per_joint_gains():
     """The bundled *-tuned nine-joint files carry per_joint_gains' values (4 significant digits)."""
     for name in ("paper_9dof", "paper_experiment"):
         scenario = resolve_scenario(name.replace("_", "-"))
-        g = per_joint_gains(scenario, _build_arm(scenario)[0])
+        g = per_joint_gains(scenario, build_scenario_arm(scenario)[0])
         with (EXAMPLES_DIR / f"{name}_tuned.toml").open("rb") as handle:
             ctrl = tomllib.load(handle)["controller"]
         assert ctrl["k1"] == pytest.approx(g["k1"][0], rel=1e-3)
@@ -98,3 +102,23 @@ def test_c2_cap_bounds_the_cubic_loop_gain_up_to_the_torque_limit():
     assert free.any() and (~free).any()
     np.testing.assert_allclose(loop_gain[free], 1.5, rtol=1e-12)
     assert np.all(loop_gain[~free] > 1.5)  # clipped joints keep beta at the cost of a larger gain
+
+
+def test_a_failing_suggestion_is_not_offered_as_valid(monkeypatch):
+    """When the ladder fails on the suggestion (here: a fake checker whose practical level fails), the
+    suggestion says it still fails and names the level, instead of presenting itself as valid."""
+    import pptnc_proof.analysis.checker as checker
+    from pptnc_proof.analysis.checker import CheckReport, Level
+
+    def failing(scenario, **options):
+        levels = (Level("hypotheses", "hold", True, False, "hypotheses hold"),
+                  Level("coverage", "not covered", True, False, "the proof does not cover this plant"),
+                  Level("practical", "violated", True, True, "practical checks fail (sampling-floor)"),
+                  Level("empirical", "not simulated", False, False, "not simulated"))
+        return CheckReport(levels=levels, constants={}, violations=(), warnings=())
+
+    monkeypatch.setattr(checker, "check", failing)
+    s = suggest_parameters(resolve_scenario("paper-2dof"), simulate=False)
+    assert s.passes is False and s.notes[-1].startswith("NOT offered as valid")
+    assert "practical: practical checks fail (sampling-floor)" in s.notes[-1]
+    assert s.as_dict()["passes"] is False

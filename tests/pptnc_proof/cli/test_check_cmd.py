@@ -18,25 +18,54 @@ def run(args, capsys):
     return done.value.code, out.out, out.err
 
 
-def test_valid_file_exit_0_json_contract(capsys):
-    """A valid file exits 0 and --json prints the contract's keys and types."""
-    code, out, _ = run(["check", "paper-2dof-tuned", "--json"], capsys)
+def test_no_simulate_exit_0_json_contract(capsys):
+    """Without the empirical level paper-2dof-tuned exits 0; --json prints the ladder and the constants."""
+    code, out, _ = run(["check", "paper-2dof-tuned", "--json", "--no-simulate"], capsys)
     data = json.loads(out)
-    assert code == 0 and data["valid"] is True
+    assert code == 0 and data["passed"] is True and "valid" not in data
+    assert data["levels_run"] == ["hypotheses", "coverage", "practical"]
+    assert {k: v["status"] for k, v in data["ladder"].items()} == {
+        "hypotheses": "hold", "coverage": "not covered", "practical": "hold", "empirical": "not simulated"}
     for key in ("alpha", "beta", "gamma", "m_p", "m_q", "gamma_required", "guaranteed_settling_time"):
         assert isinstance(data["constants"][key], float)
     assert data["violations"] == []
     for finding in data["warnings"]:
-        assert set(finding) >= {"code", "parameter", "message", "suggestion"}
+        assert set(finding) >= {"code", "parameter", "message", "suggestion", "level"}
 
 
 def test_violation_exit_1(capsys):
     """paper-9dof exits 1 with settling-bound-exceeds-Tc among its violations (the γ finding)."""
-    code, out, _ = run(["check", "paper-9dof", "--json"], capsys)
+    code, out, _ = run(["check", "paper-9dof", "--json", "--no-simulate"], capsys)
     data = json.loads(out)
-    assert code == 1 and data["valid"] is False
+    assert code == 1 and data["passed"] is False and data["failing_levels"] == ["hypotheses", "practical"]
     assert "settling-bound-exceeds-Tc" in {v["code"] for v in data["violations"]}
     assert data["constants"]["guaranteed_settling_time"] == pytest.approx(11.54, abs=0.01)
+
+
+def test_empirical_counterexamples_written_and_exit_1(tmp_path, capsys):
+    """paper-2dof (published gains, 5 ms): the empirical level fails, its counterexamples are written as TOML
+    files that load, and the text names the failing levels and the simulated system."""
+    args = ["check", "paper-2dof", "--falsify-samples", "2", "--out", str(tmp_path)]
+    code, out, _ = run(args, capsys)
+    assert code == 1 and "fails at: practical, empirical" in out and "5 ms digital implementation" in out
+    files = sorted(tmp_path.glob("counterexample-*.toml"))
+    assert files and f"wrote {files[0]}" in out.replace("\n", "")
+    from pptnc_proof.input.params import load_scenario
+
+    assert load_scenario(files[0]).initial.q is not None
+
+
+def test_text_never_says_guaranteed_when_not_covered(capsys):
+    """The proof does not cover the two-link arm: the text output does not contain "guarantee"."""
+    code, out, _ = run(["check", "paper-2dof-tuned", "--no-simulate"], capsys)
+    assert code == 0 and "guarantee" not in out.lower() and "proof does not cover this plant" in out
+    assert "levels run: hypotheses, coverage, practical" in out
+
+
+def test_strict_fails_on_coverage(capsys):
+    """--strict: the proof's coverage counts; the two-link arm is not covered, so exit 1."""
+    code, out, _ = run(["check", "paper-2dof-tuned", "--no-simulate", "--strict", "--json"], capsys)
+    assert code == 1 and json.loads(out)["failing_levels"] == ["coverage"]
 
 
 def test_broken_rho_file_exit_1(capsys):
@@ -49,13 +78,13 @@ def test_broken_rho_file_exit_1(capsys):
 
 def test_table_output(capsys):
     """Without --json a table names the codes and the verdict."""
-    code, out, _ = run(["check", "paper-2dof"], capsys)
-    assert code == 1 and "sampling-floor" in out and "violation" in out
+    code, out, _ = run(["check", "paper-2dof", "--no-simulate"], capsys)
+    assert code == 1 and "sampling-floor" in out and "violation" in out and "Verdict ladder" in out
 
 
 def test_tol_option(capsys):
     """--tol 0.05 lets the 9-joint chattering floor (0.033 rad) pass; the γ finding remains."""
-    code, out, _ = run(["check", "paper-9dof", "--json", "--tol", "0.05"], capsys)
+    code, out, _ = run(["check", "paper-9dof", "--json", "--tol", "0.05", "--no-simulate"], capsys)
     codes = {v["code"] for v in json.loads(out)["violations"]}
     assert code == 1 and codes == {"settling-bound-exceeds-Tc"}
 
@@ -116,8 +145,25 @@ def test_scenarios_lists_bundled(capsys):
 
 
 def test_suggest_option(capsys):
-    """--suggest adds a TOML [controller] snippet (JSON key "suggest"); the exit code still reflects the file."""
-    code, out, _ = run(["check", "paper-2dof", "--json", "--suggest"], capsys)
+    """--suggest adds a TOML [controller] snippet (JSON key "suggest") run through the ladder; the exit code
+    still reflects the file."""
+    import tomllib
+
+    code, out, _ = run(["check", "paper-2dof", "--json", "--suggest", "--no-simulate"], capsys)
     data = json.loads(out)
     assert code == 1 and data["suggest"]["toml"].startswith("[controller]")
     assert set(data["suggest"]["changes"]) == {"k1", "k2"}
+    assert tomllib.loads(data["suggest"]["toml"])["controller"]["k1"] == data["suggest"]["controller"]["k1"]
+    assert data["suggest"]["passes"] is True and data["suggest"]["ladder"]["levels"]["practical"]["status"] == "hold"
+
+
+def test_suggest_that_still_fails_is_not_offered_as_valid(tmp_path, capsys):
+    """With the empirical level on, the paper-2dof suggestion still fails in simulation (5 ms, held η update):
+    the output says so instead of offering it as valid."""
+    code, out, _ = run(["check", "paper-2dof", "--json", "--suggest", "--falsify-samples", "8",
+                        "--falsify-generations", "0", "--out", str(tmp_path)], capsys)
+    suggestion = json.loads(out)["suggest"]
+    if suggestion["passes"]:
+        assert "passes every level that ran" in suggestion["notes"][-1]
+    else:
+        assert suggestion["notes"][-1].startswith("NOT offered as valid") and "empirical" in suggestion["notes"][-1]

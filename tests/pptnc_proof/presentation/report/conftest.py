@@ -53,7 +53,7 @@ def make_variant(scenario, label="published gains", audit=AUDIT_FIXTURE, figures
     from pptnc_proof.theory.theorem import certified_constants
 
     return VariantResult(label=label, scenario=scenario, provenance=collect_provenance(scenario, 0, 8),
-                         check=check(scenario).as_dict(), certified=certified_constants(scenario.controller),
+                         check=check(scenario, simulate=False).as_dict(), certified=certified_constants(scenario.controller),
                          audit=audit, metrics=METRICS_FIXTURE, figures=figures or {},
                          suggestion="[controller]\nk1 = 0.463  # from --suggest\n", failure=failure)
 
