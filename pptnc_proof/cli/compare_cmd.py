@@ -116,6 +116,8 @@ def _print_table(comparison, document):
             cells[7:7] = [_fmt(row["peak_error_after_event"]), _fmt(row["recovery_time"], ".3f")]
         table.add_row(*cells)
     console.print(table)
+    for message in document.get("arm_warnings", ()):
+        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for entry in document["controllers"]:
         if entry["diverged"] is not None:
             console.print(f"[bold red]{entry['name']} diverged:[/bold red] {escape(entry['diverged']['message'])}")
@@ -169,7 +171,9 @@ def compare_command(
     comparison = run_comparison(scenario, names, tol=tol)
     document = comparison_json(comparison)
     out_dir = Path(out) if out is not None else DEFAULT_OUT / f"{_stem(scenario.name)}-compare"
-    document["files"] = write_outputs(comparison, document, build_plant(scenario)[0], out_dir, figures)
+    arm = build_plant(scenario)[0]
+    document["arm_warnings"] = list(getattr(arm, "warnings", ()))
+    document["files"] = write_outputs(comparison, document, arm, out_dir, figures)
     if as_json:
         typer.echo(json.dumps(document))
     else:

@@ -23,8 +23,8 @@ DEFAULT_OUT = Path("pptnc-runs")
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
-def summary(scenario, record, joint_metrics, ee_errors, files, tol):
-    """The ``--json`` document of a run.
+def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm_warnings=()):
+    """The ``--json`` document of a run (``arm_warnings``: the arm's own findings, e.g. missing armature).
 
     Parameters
     ----------
@@ -36,6 +36,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
     files : list of str
     tol : float
+    arm_warnings : sequence of str, optional
 
     Returns
     -------
@@ -46,6 +47,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
         "joints": joint_metrics,
         "warnings": warnings_for(scenario, record, joint_metrics, tol),
+        "arm_warnings": list(arm_warnings),
         "files": files,
     }
     if ee_errors is not None:
@@ -207,6 +209,8 @@ def _print_table(result):
                       + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
                       "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
                       + " deg")
+    for message in result.get("arm_warnings", ()):
+        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
     console.print(f"wrote {len(result['files'])} files to {Path(result['files'][0]).parent}")
@@ -254,7 +258,7 @@ def simulate_command(
     ee_errors = end_effector_errors(record, arm) if arm.n > 2 else None
     files = _write_record(record, out_dir, stem)
     files += _write_figures(simulation_figures(record, arm, events, ee_errors), out_dir, stem)
-    result = summary(scenario, record, joint_metrics, ee_errors, files, tol)
+    result = summary(scenario, record, joint_metrics, ee_errors, files, tol, getattr(arm, "warnings", ()))
     if as_json:
         typer.echo(json.dumps(result))
     else:

@@ -261,6 +261,8 @@ def _print_human(plan, outcome, files, points):
                          "sweep's simulations are the evidence); bound = Theorem 1's settling bound "
                          "T_c·γ_required/γ (28), (62) [recon], a guarantee only where the proof covers the plant; settle = max settling time over the "
                          "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
+    for message in dict.fromkeys(row.get("arm_warnings") for row in rows if row.get("arm_warnings")):
+        console.print(f"arm: {escape(message)}", highlight=False)
     for row in rows:
         if row["codes"]:
             console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)

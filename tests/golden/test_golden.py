@@ -28,8 +28,29 @@ RTOL = 1e-12
 TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note", "files", "title",
              "seconds", "elapsed", "wall", "timing_s", "date", "revision", "source", "hint", "detail", "statement"}
 
+_LADDER = ("the check's verdict is a ladder of levels (hypotheses, coverage, practical, empirical): "
+           "'valid' is replaced by 'passed', 'failing_levels' and 'ladder'")
+_HELD = ("the empirical level (on by default) finds starts in the file's own [initial] box that do not settle "
+         "under the 5 ms digital implementation with the held-tau eta update: exit 1")
+_TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
+              "so the audit's first failing claim and 'holds' change where members never settle")
+
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
-DELIBERATE = {}
+DELIBERATE = {
+    ("check", "*", ".valid"): _LADDER,
+    ("check", "paper-2dof-tuned", ".exit_code"): _HELD,
+    ("check", "paper-2dof-load", ".exit_code"): _HELD,
+    ("audit", "*", ".first_failure"): _TOL_CLAIM,
+    ("audit", "*", ".holds"): _TOL_CLAIM,
+}
+
+#: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden
+#: entries must still equal the first entries of the fresh list.
+APPENDED = {
+    ("check", "*", ".warnings"): "coverage findings (input gain, e1*eta, |tau_d| <= d_bar, reference torque) and "
+                                 "the reference-torque information follow the earlier findings",
+    ("audit", "*", ".steps"): "the settling-within-tol claim over the runs follows the residual-bound claim",
+}
 
 
 def _deliberate(command, scenario, path):
@@ -40,7 +61,12 @@ def _deliberate(command, scenario, path):
     return None
 
 
-def compare(golden, fresh, path=""):
+def _appended(command, scenario, path):
+    """True when the list at ``path`` may have grown at its end (:data:`APPENDED`)."""
+    return any(cmd == command and scen in ("*", scenario) and key == path for (cmd, scen, key) in APPENDED)
+
+
+def compare(golden, fresh, path="", grown=lambda path: False):
     """Differences between a golden JSON value and a fresh one, as ``[(path, golden, fresh)]``.
 
     Parameters
@@ -49,6 +75,9 @@ def compare(golden, fresh, path=""):
         Parsed JSON values.
     path : str
         Key path of these values (for the report).
+    grown : callable, optional
+        ``grown(path)`` is True where a fresh list may be longer than the golden one (its first entries
+        are compared).
 
     Returns
     -------
@@ -64,13 +93,15 @@ def compare(golden, fresh, path=""):
             if key not in fresh:
                 diffs.append((f"{path}.{key}", value, "<missing>"))
                 continue
-            diffs += compare(value, fresh[key], f"{path}.{key}")
+            diffs += compare(value, fresh[key], f"{path}.{key}", grown)
         return diffs
     if isinstance(golden, list):
-        if not isinstance(fresh, list) or len(golden) != len(fresh):
+        if not isinstance(fresh, list):
+            return [(path, golden, fresh)]
+        if len(golden) != len(fresh) and not (grown(path) and len(fresh) > len(golden)):
             return [(path, golden, fresh)]
         for i, (g, f) in enumerate(zip(golden, fresh)):
-            diffs += compare(g, f, f"{path}[{i}]")
+            diffs += compare(g, f, f"{path}[{i}]", grown)
         return diffs
     if isinstance(golden, bool) or golden is None or isinstance(golden, str):
         return [] if golden == fresh else [(path, golden, fresh)]
@@ -92,6 +123,9 @@ def test_compare_sees_a_change_in_the_last_digits():
     assert compare(golden, {"a": [1.0, {"b": 2.0 * (1 + 1e-10)}], "verdict": "holds"}) != []
     assert compare(golden, {"a": [1.0, {"b": 2.0}], "verdict": "fails"}) != []
     assert compare(golden, {"a": [1.0], "verdict": "holds"}) != []
+    grown = {"a": [1.0, {"b": 2.0}, 3.0], "verdict": "holds"}
+    assert compare(golden, grown) != [] and compare(golden, grown, grown=lambda p: p == ".a") == []
+    assert compare(golden, {"a": [1.5, {"b": 2.0}, 3.0], "verdict": "holds"}, grown=lambda p: p == ".a") != []
 
 
 @pytest.mark.slow
@@ -102,7 +136,7 @@ def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
     code, data, err = run_command(command, scenario)
     assert data is not None, err[-2000:]
-    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data)
+    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=lambda p: _appended(command, scenario, p))
              if _deliberate(command, scenario, p) is None]
     if _deliberate(command, scenario, ".exit_code") is None:
         assert code == golden["exit_code"], err[-2000:]

@@ -99,8 +99,12 @@ def _controller(scenario, consts, arm):
 
 
 def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
-    """Sampling, torque and arm findings; fills ``extra`` with their numbers; returns (findings, torque)."""
-    out, b_bar, torque = [], None, None
+    """Sampling, torque and arm findings; fills ``extra`` with their numbers; returns (findings, torque).
+
+    Order: the arm findings and the sampled loops first (the codes of earlier versions, in their order),
+    then the reference torque and the armature.
+    """
+    out, later, b_bar, torque = [], [], None, None
     if arm is not None:
         from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
 
@@ -109,15 +113,15 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
         out += arm_out
         extra["physical_settling_lower_bound"] = None if bound is None else [float(v) for v in bound]
         torque = reference_torque(scenario, arm, events)
-        out += reference_torque_findings(scenario, torque)
+        later += reference_torque_findings(scenario, torque)
         extra["reference_torque_ratio"] = [float(v) for v in torque.ratio.max(axis=0)]
-        out += armature_findings(arm, samples, seed)
+        later += armature_findings(arm, samples, seed)
         extra["arm_warnings"] = list(getattr(arm, "warnings", ()))
     loops = loop_analysis(scenario, consts.s, b_bar)
     extra.update({"control_period": loops.h, "loop_gain_e1": list(loops.gain_e1), "loop_gain_s2": list(loops.gain_s2),
                   "chattering_floor_e1": list(loops.floor_e1), "chattering_floor_s2": list(loops.floor_s2),
                   "chattering_floor_e1_crude": list(loops.crude_e1), "b_bar": list(loops.b_bar)})
-    return sampling_findings(scenario, loops, consts.s, tol) + out, torque
+    return out + sampling_findings(scenario, loops, consts.s, tol) + later, torque
 
 
 def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, simulate=True,

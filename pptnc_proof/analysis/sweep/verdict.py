@@ -41,7 +41,8 @@ def checker_verdict(scenario, tol):
     dict
         ``hypotheses``, ``coverage``, ``practical`` (level statuses),
         ``hypotheses_hold``, ``codes`` and ``messages`` of the
-        violations (``"; "``-joined, empty when none), ``Tc``, ``alpha``,
+        violations (``"; "``-joined, empty when none), ``arm_warnings`` (the arm's own
+        findings, e.g. missing armature), ``Tc``, ``alpha``,
         ``beta``, ``gamma`` (28), ``s = γ/T_c``, ``gamma_required``,
         ``guaranteed_settling_time`` (``T_c·γ_required/γ``, (62) [recon]),
         ``sampling_floor_e1``, ``sampling_floor_s2`` (largest over joints, rad,
@@ -61,6 +62,7 @@ def checker_verdict(scenario, tol):
         "hypotheses_hold": not any(code in HYPOTHESIS_CODES for code in codes),
         "codes": "; ".join(codes),
         "messages": "; ".join(f"[{f.code}] {f.message}" for f in report.violations),
+        "arm_warnings": "; ".join(report.constants.get("arm_warnings") or []),
     }
     for key in ("Tc", "alpha", "beta", "gamma", "s", "gamma_required", "guaranteed_settling_time",
                 "residual_bound_e1"):
