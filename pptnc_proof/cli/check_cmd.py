@@ -65,6 +65,8 @@ def render_table(report, console):
     from rich.markup import escape
     from rich.table import Table
 
+    from pptnc_proof.cli.common import print_table
+
     ladder = Table(title="Verdict ladder (each level with the evidence behind it)", show_lines=True, expand=True)
     ladder.add_column("level", ratio=1)
     ladder.add_column("status", ratio=1)
@@ -74,7 +76,7 @@ def render_table(report, console):
                                              ("magenta" if level.status == "not covered" else "green"))
         text = escape(level.words) + (f"\n[dim]{escape(level.evidence)}[/dim]" if level.evidence else "")
         ladder.add_row(level.name, f"[{style}]{escape(level.status)}[/{style}]", text)
-    console.print(ladder)
+    print_table(console, ladder)
     covered = report.level("coverage").status == "covered"
     consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62) and Δ̄ are reconstructions; "
                                "see docs/reconstruction.md)" + ("" if covered else
@@ -86,7 +88,7 @@ def render_table(report, console):
         if key in report.constants:
             label = (_COVERED_LABELS if covered else _LABELS).get(key, key)
             consts.add_row(label, _number(report.constants[key]))
-    console.print(consts)
+    print_table(console, consts)
     table = Table(title="Findings", show_lines=True, expand=True)
     table.add_column("condition", overflow="fold", ratio=1)
     table.add_column("finding and suggestion", overflow="fold", ratio=3)
@@ -96,7 +98,7 @@ def render_table(report, console):
                  f"{escape(f.parameter)}")
         finding = escape(f.message) + (f"\n[{style}]→[/{style}] {escape(f.suggestion)}" if f.suggestion else "")
         table.add_row(label, finding)
-    console.print(table)
+    print_table(console, table)
     verdict = ("[green]every level that ran holds[/green]" if report.passed else
                f"[red]fails at: {', '.join(report.failing_levels)}[/red]")
     console.print(f"{verdict} — {escape(report.summary)}", soft_wrap=True)
@@ -104,13 +106,16 @@ def render_table(report, console):
                   f"{report.settings['samples']} sampled poses)")
 
 
-def write_counterexamples(report, out_dir):
-    """Write the empirical level's counterexamples as replayable TOML files.
+def write_counterexamples(report, out, stem):
+    """Write the empirical level's counterexamples as replayable TOML files (only when there are some).
 
     Parameters
     ----------
     report : pptnc_proof.analysis.checker.CheckReport
-    out_dir : pathlib.Path
+    out : pathlib.Path or None
+        ``--out``; default ``pptnc-runs/check/<stem>/``.
+    stem : str
+        The scenario's safe file stem.
 
     Returns
     -------
@@ -119,35 +124,21 @@ def write_counterexamples(report, out_dir):
 
     Raises
     ------
-    pptnc_proof.errors.InputError
-        The directory cannot be written.
+    pptnc_proof.output.OutputError
+        The directory cannot be written (exit 2).
     """
-    from pptnc_proof.errors import InputError
+    from pptnc_proof.output import atomic_write_text, output_dir
 
     found = report.level("empirical").details.get("counterexamples") or []
     if not found:
         return []
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        paths = []
-        for k, item in enumerate(found, start=1):
-            path = out_dir / f"counterexample-{k}.toml"
-            tmp = path.with_suffix(".toml.tmp")
-            tmp.write_text(item["toml"], encoding="utf-8")
-            tmp.replace(path)
-            paths.append(path)
-        return paths
-    except OSError as error:
-        raise InputError(f"{out_dir}: cannot write the counterexamples ({error.strerror or error})",
-                         code="output") from None
-
-
-def _stem(name):
-    """A safe directory name from a scenario name."""
-    import re
-
-    stem = re.sub(r"[^A-Za-z0-9._-]+", "_", str(name)).lstrip("._-")
-    return stem or "scenario"
+    directory = output_dir(out, "check", stem)
+    paths = []
+    for k, item in enumerate(found, start=1):
+        path = directory / f"counterexample-{k}.toml"
+        atomic_write_text(path, item["toml"])
+        paths.append(path)
+    return paths
 
 
 def check_command(
@@ -184,8 +175,9 @@ def check_command(
 
         proposal = suggest_parameters(loaded, tol=tol, samples=samples, ladder=True, simulate=not no_simulate,
                                       budget=budget)
-    written = write_counterexamples(report, out if out is not None else Path("pptnc-runs") / "check" /
-                                    _stem(loaded.name))
+    from pptnc_proof.output import safe_stem
+
+    written = write_counterexamples(report, out, safe_stem(loaded.name))
     if as_json:
         data = report.as_dict()
         data["counterexample_files"] = [str(p) for p in written]
@@ -199,18 +191,18 @@ def check_command(
 
 
 def _print_human(report, proposal, written):
-    """Ladder and tables, then the counterexample files, then the suggestion as plain TOML."""
-    from rich.console import Console
+    """Ladder and tables, the counterexample files, then the suggestion as TOML printed plain (never wrapped)."""
+    from pptnc_proof.cli.common import make_console, print_written
 
-    console = Console()
+    console = make_console()
     render_table(report, console)
-    for path in written:
-        console.print(f"wrote {path} (replay: pptnc simulate {path})", markup=False, highlight=False)
+    if written:
+        print_written(written, console)
+        console.print(f"replay a counterexample: pptnc simulate {written[0]}", markup=False, soft_wrap=True)
     if proposal is not None:
-        console.print("\n# Suggested parameters (`pptnc check --suggest`):", markup=False)
-        console.print(proposal.toml, markup=False, highlight=False, soft_wrap=True)
-        for note in proposal.notes:
-            console.print(f"# {note}", markup=False, highlight=False, soft_wrap=True)
+        lines = ["", "# Suggested parameters (`pptnc check --suggest`):", proposal.toml.rstrip("\n")]
+        lines += [f"# {line}" for note in proposal.notes for line in str(note).splitlines()]
+        typer.echo("\n".join(lines))
 
 
 def register(app):
@@ -220,4 +212,10 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("check")(check_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "check", check_command,
+                     {0: "every level of the verdict ladder that ran holds",
+                      1: "a level fails (hypotheses, practical, empirical; coverage with --strict)",
+                      2: "the file could not be read or validated, the arm cannot be built, or s = gamma/Tc "
+                         "is out of range"})

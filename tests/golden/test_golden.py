@@ -35,6 +35,8 @@ _HELD = ("the empirical level (on by default) finds starts in the file's own [in
 _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
               "so the audit's first failing claim and 'holds' change where members never settle")
 
+_HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
+         "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
@@ -42,6 +44,9 @@ DELIBERATE = {
     ("check", "paper-2dof-load", ".exit_code"): _HELD,
     ("audit", "*", ".first_failure"): _TOL_CLAIM,
     ("audit", "*", ".holds"): _TOL_CLAIM,
+    ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
+    ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
+    ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
 }
 
 #: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden

@@ -113,7 +113,7 @@ def safe_constants(scenario):
     tuple
         ``(TheoremConstants or None, exception or None)``.
     """
-    from pptnc_proof.theory.theorem import constants_for_scenario
+    from pptnc_proof.dynamics.plant import constants_for_scenario
 
     try:
         return constants_for_scenario(scenario), None
