@@ -155,6 +155,9 @@ def check_command(
                                         "the empirical level simulates (rounded up to a power of 2)."),
     falsify_generations: int = typer.Option(2, "--falsify-generations", min=0, help="Differential-evolution "
                                             "generations refining the search (0: none)."),
+    replay: bool = typer.Option(False, "--replay", help="Replay the worst counterexamples on the law's converged "
+                                "continuous reference (about a minute): a discretization counterexample or one of "
+                                "the law."),
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the sampled poses and of the falsification."),
     out: Path = typer.Option(None, "--out", help="Directory for counterexample TOML files "
                              "(default pptnc-runs/check/<scenario>)."),
@@ -168,7 +171,7 @@ def check_command(
     loaded = resolve_scenario(scenario)
     budget = replace(DEFAULT_BUDGET, samples=falsify_samples, generations=falsify_generations, seed=seed)
     report = check(loaded, tol=tol, samples=samples, seed=seed, simulate=not no_simulate, budget=budget,
-                   strict=strict)
+                   strict=strict, replay=replay)
     proposal = None
     if suggest:
         from pptnc_proof.analysis.suggest import suggest_parameters

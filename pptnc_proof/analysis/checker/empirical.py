@@ -44,6 +44,7 @@ __all__ = [
     "simulate_starts",
     "falsify",
     "replay_status",
+    "REPLAY_SECONDS",
     "empirical_level",
     "scenario_document",
     "to_toml",
@@ -69,9 +70,6 @@ class Budget:
         Latin hypercube of the box when the sample is smaller.
     generations : int
         Differential-evolution generations (0: no refinement).
-    max_restarts : int
-        Diverging members dropped (and the batch rerun) per batch before the
-        rest of that batch is left unevaluated.
     seed : int
         Seed of the Sobol scrambling and of the evolution.
     """
@@ -79,7 +77,6 @@ class Budget:
     samples: int = 64
     population: int = 16
     generations: int = 2
-    max_restarts: int = 8
     seed: int = 0
 
     def for_joints(self, n):
@@ -130,10 +127,11 @@ class Trial:
     saturated_fraction : float
         Fraction of control steps with some joint at its torque limit.
     diverged : bool
+        The run diverged (NaN/inf or ``|q̇| > dq_max``) and left its batch.
     divergence_time : float
         NaN unless diverged.
     evaluated : bool
-        False when the batch was cut after too many divergences.
+        The start was simulated (False only for a synthetic placeholder).
     """
 
     q0: np.ndarray
@@ -186,8 +184,6 @@ class Falsification:
     budget : Budget
     refined : bool
         The evolution stage ran.
-    unevaluated : int
-        Starts left out after too many divergences in one batch.
     replay : dict
         :func:`replay_status` of the counterexamples.
     counterexample_tomls : tuple of str
@@ -203,7 +199,6 @@ class Falsification:
     system: str
     budget: Budget
     refined: bool
-    unevaluated: int = 0
     replay: dict = field(default_factory=dict)
     counterexample_tomls: tuple = ()
     seconds: float = 0.0
@@ -261,7 +256,7 @@ def box_bounds(scenario, n):
 
 
 def system_description(scenario):
-    """The implementation a simulation runs, in words.
+    """The implementation a simulation runs, in words (the vocabulary of the simulation records).
 
     Parameters
     ----------
@@ -270,44 +265,34 @@ def system_description(scenario):
     Returns
     -------
     str
-        E.g. ``"the 5 ms digital implementation (zero-order hold, backward-Euler
-        controller states, eta update held)"``.
+        ``"the 5 ms implementation, scheme held"`` in digital mode (zero-order
+        hold, the named update scheme of η and σ̂); in continuous mode ``"the
+        law integrated by RK4 at h = 0.0002 s (step not checked for
+        convergence)"``.
     """
     sim = scenario.simulation
     if sim.mode == "digital":
-        scheme = getattr(sim, "eta_update", None)
-        extra = f", eta update {scheme}" if scheme else ""
-        return (f"the {sim.dt * 1000:g} ms digital implementation (zero-order hold, backward-Euler controller "
-                f"states{extra}, {sim.substeps} RK4 sub-step(s))")
-    return f"the continuous form integrated by RK4 at dt = {sim.dt:g} s (a discretization, not a converged reference)"
+        return f"the {sim.dt * 1000:g} ms implementation, scheme {sim.scheme}"
+    return f"the law integrated by RK4 at h = {sim.dt:g} s (step not checked for convergence)"
 
 
-def _run(scenario, q0, dq0, max_restarts):
-    """Simulate a batch, dropping diverging members (at most ``max_restarts`` reruns)."""
+def _run(scenario, q0, dq0):
+    """Simulate a batch; a diverging member leaves the batch (its divergence time kept) and the others go on."""
     from pptnc_proof.dynamics.simulate import simulate
 
     B = q0.shape[0]
-    alive = np.ones(B, dtype=bool)
-    when = np.full(B, np.nan)
-    cut = np.zeros(B, dtype=bool)
-    restarts = 0
-    while alive.any():
-        members = np.flatnonzero(alive)
-        try:
-            record = simulate(scenario, batch_initial=(q0[members], dq0[members]), keep=_KEEP)
-            return record, members, when, cut
-        except DivergenceError as error:
-            culprit = members[getattr(error, "member", 0)]
-            alive[culprit] = False
-            when[culprit] = error.time
-            restarts += 1
-            if restarts > max_restarts:
-                cut[alive] = True
-                return None, np.zeros(0, dtype=int), when, cut
-    return None, np.zeros(0, dtype=int), when, cut
+    try:
+        record = simulate(scenario, batch_initial=(q0, dq0), keep=_KEEP, on_divergence="drop")
+    except DivergenceError as error:  # every member diverged
+        partial = error.partial
+        when = getattr(partial, "divergence_time", None)
+        when = np.full(B, error.time) if when is None else np.where(np.isnan(when), error.time, when)
+        return None, np.zeros(0, dtype=int), when
+    when = record.divergence_time if record.divergence_time is not None else np.full(B, np.nan)
+    return record, np.arange(B), np.asarray(when, dtype=float)
 
 
-def simulate_starts(scenario, q0, dq0, tol, stage, max_restarts=8):
+def simulate_starts(scenario, q0, dq0, tol, stage):
     """Simulate starts as one batch and score each (see :class:`Trial`).
 
     Parameters
@@ -319,19 +304,20 @@ def simulate_starts(scenario, q0, dq0, tol, stage, max_restarts=8):
         Settling band on ``|e1|`` (rad).
     stage : str
         Label stored in each trial.
-    max_restarts : int, optional
 
     Returns
     -------
     list of Trial
     """
     B = q0.shape[0]
-    record, members, when, cut = _run(scenario, q0, dq0, max_restarts)
+    record, members, when = _run(scenario, q0, dq0)
     after = np.full(B, np.inf)
     settle = np.full(B, np.inf)
     saturated = np.full(B, np.nan)
     if record is not None:
-        abs_e1 = np.abs(record.e1)
+        alive = np.isnan(when)
+        members = members[alive[members]]
+        abs_e1 = np.abs(record.e1[:, members])
         late = record.t >= scenario.controller.Tc - 1e-12
         after[members] = np.max(abs_e1[late], axis=(0, 2))
         outside = np.any(abs_e1 > tol, axis=2)  # (T, members)
@@ -339,15 +325,16 @@ def simulate_starts(scenario, q0, dq0, tol, stage, max_restarts=8):
         last = T - 1 - np.argmax(outside[::-1], axis=0)
         index = np.where(outside.any(axis=0), last + 1, 0)
         settle[members] = np.where(index < T, record.t[np.minimum(index, T - 1)], np.inf)
-        saturated[members] = np.mean(np.any(np.abs(record.tau) >= np.asarray(record.tau_max), axis=2), axis=0)
+        saturated[members] = np.mean(np.any(np.abs(record.tau[:, members]) >= np.asarray(record.tau_max), axis=2),
+                                     axis=0)
     trials = []
     for b in range(B):
         diverged = not math.isnan(when[b])
         trials.append(Trial(q0=q0[b].copy(), dq0=dq0[b].copy(), stage=stage,
-                            error_after_Tc=math.inf if diverged else (math.nan if cut[b] else float(after[b])),
-                            settling_time=math.inf if diverged or cut[b] else float(settle[b]),
+                            error_after_Tc=math.inf if diverged else float(after[b]),
+                            settling_time=math.inf if diverged else float(settle[b]),
                             saturated_fraction=float(saturated[b]), diverged=diverged,
-                            divergence_time=float(when[b]), evaluated=not cut[b]))
+                            divergence_time=float(when[b])))
     return trials
 
 
@@ -380,7 +367,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n):
         values = np.empty(points.shape[0])
         new = [k for k in range(points.shape[0]) if tuple(np.round(points[k], 15)) not in known]
         if new:
-            batch = simulate_starts(scenario, points[new, :n], points[new, n:], tol, "evolution", budget.max_restarts)
+            batch = simulate_starts(scenario, points[new, :n], points[new, n:], tol, "evolution")
             for k, trial in zip(new, batch):
                 known[tuple(np.round(points[k], 15))] = trial
                 trials.append(trial)
@@ -406,7 +393,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n):
     return trials
 
 
-def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
+def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_count=3):
     """Search the ``[initial]`` box for counterexamples of the file's implementation (module docstring).
 
     Parameters
@@ -417,6 +404,10 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
     budget : Budget, optional
     n : int, optional
         Joints (default ``scenario.n_joints``).
+    replay : bool, optional
+        Replay the worst counterexamples on the law's converged reference (:func:`replay_status`).
+    replay_count : int, optional
+        How many of them.
 
     Returns
     -------
@@ -442,7 +433,7 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
     dq_nom = np.zeros(n) if scenario.initial.dq is None else np.asarray(scenario.initial.dq, dtype=float)
     points = _sobol(lo, hi, budget.samples, budget.seed) if budget.samples > 0 else np.zeros((0, 2 * n))
     starts = np.vstack([np.concatenate([q_nom, dq_nom])[None, :], points])
-    trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol", budget.max_restarts)
+    trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol")
     trials[0] = Trial(**{**trials[0].__dict__, "stage": "nominal"})
     refined = False
     found = any(t.fails(tol) for t in trials)
@@ -451,45 +442,88 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None):
         trials += _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n)
         refined = True
     result = Falsification(trials=tuple(trials), tol=float(tol), Tc=float(c.Tc), duration=float(sim.duration),
-                           system=system_description(scenario), budget=budget, refined=refined,
-                           unevaluated=sum(1 for t in trials if not t.evaluated))
+                           system=system_description(scenario), budget=budget, refined=refined)
     bad = result.counterexamples(5)
     tomls = tuple(counterexample_toml(scenario, t, k + 1, result.system, tol) for k, t in enumerate(bad))
     from dataclasses import replace
 
-    return replace(result, replay=replay_status(scenario, bad), counterexample_tomls=tomls,
+    return replace(result, replay=replay_status(scenario, bad[:replay_count], tol, replay), counterexample_tomls=tomls,
                    seconds=time.perf_counter() - start)
 
 
-def replay_status(scenario, counterexamples):
-    """Which system a counterexample belongs to: replay against a converged continuous reference.
+#: Wall-time budget (s) of the replay against the converged reference.
+REPLAY_SECONDS = 240.0
 
-    The converged reference of the law is built by the fidelity study
-    (``pptnc_proof.analysis.fidelity``); until it exists in this installation
-    the answer is ``"not available"``, and a counterexample is a
-    counterexample of the simulated discretization only, not of Theorem 1.
+
+def replay_status(scenario, counterexamples, tol=0.01, run=False, max_seconds=REPLAY_SECONDS):
+    """Which system a counterexample belongs to: its replay on the law's converged continuous reference.
+
+    Theorem 1 is a statement about the continuous law; a counterexample of the
+    empirical level is one of the *simulated implementation*. Replayed on the
+    law's converged reference (:func:`pptnc_proof.analysis.fidelity.attribute`:
+    RK4 with its step halved until two resolutions agree), a counterexample is
+    a **discretization** counterexample when the reference settles from the
+    same start (with the control period at which the failure disappears), a
+    **law** counterexample when it does not, and "cannot tell" when the
+    reference did not converge. The replay costs about a minute per batch, so
+    it runs only on request (``run=True``, ``pptnc check --replay``).
 
     Parameters
     ----------
     scenario : pptnc_proof.input.params.Scenario
     counterexamples : sequence of Trial
+        The starts to replay (the worst few).
+    tol : float, optional
+    run : bool, optional
+        Run the replay (else report it as not run).
+    max_seconds : float, optional
+        Wall-time budget of the converged reference.
 
     Returns
     -------
     dict
-        ``{"status": "not available" | "not needed", "message"}``.
+        ``{"status": "not needed" | "not run" | "replayed", "message", "verdicts", "fixed_at",
+        "reference"}``.
     """
     if not counterexamples:
         return {"status": "not needed", "message": "no counterexample to replay"}
-    import importlib.util
+    if not run:
+        return {"status": "not run",
+                "message": "replay against the law's converged reference: not run (pptnc check --replay, about "
+                           "a minute), so whether the law itself fails from these starts is not established"}
+    q0 = np.array([t.q0 for t in counterexamples])
+    dq0 = np.array([t.dq0 for t in counterexamples])
+    if scenario.simulation.mode != "digital":
+        from pptnc_proof.analysis.fidelity import converged_reference
 
-    if importlib.util.find_spec("pptnc_proof.analysis.fidelity") is None:
-        return {"status": "not available",
-                "message": "replay against the converged reference: not available in this version, so whether "
-                           "the law itself fails from these starts is not established"}
-    return {"status": "not available",
-            "message": "replay against the converged reference: not wired into the checker yet, so whether the "
-                       "law itself fails from these starts is not established"}
+        reference = converged_reference(scenario, (q0, dq0), tol, max_seconds=max_seconds)
+        verdicts = [("cannot tell" if settles is None else ("discretization" if settles else "law"))
+                    for settles in reference.settles()]
+        fixed = {}
+    else:
+        from pptnc_proof.analysis.fidelity import attribute
+
+        result = attribute(scenario, (q0, dq0), tol=tol, max_seconds=max_seconds)
+        reference, verdicts, fixed = result.reference, list(result.verdicts), dict(result.fixed_at)
+    system = system_description(scenario)
+    counts = {v: verdicts.count(v) for v in ("discretization", "law", "cannot tell", "settles")}
+    parts = []
+    if counts["discretization"]:
+        periods = sorted({f"{1000 * T:g} ms" for T in fixed.values() if T is not None})
+        parts.append(f"{counts['discretization']} discretization counterexample(s): {system} fails where "
+                     f"{reference.system} settles" + (f" (the failure disappears at {', '.join(periods)})"
+                                                      if periods else "")
+                     + "; not counterexamples to Theorem 1")
+    if counts["law"]:
+        parts.append(f"{counts['law']} counterexample(s) of the law itself: {reference.system} does not settle "
+                     "either")
+    if counts["cannot tell"]:
+        parts.append(f"{counts['cannot tell']} cannot tell (the reference did not converge there)")
+    if counts["settles"]:
+        parts.append(f"{counts['settles']} settle(s) when rerun (not reproduced)")
+    return {"status": "replayed", "message": "replayed on the law's converged reference: " + "; ".join(parts),
+            "verdicts": verdicts, "fixed_at": {str(k): v for k, v in fixed.items()},
+            "reference": None if reference is None else reference.system}
 
 
 def _trial_words(trial, tol):
@@ -537,12 +571,10 @@ def empirical_level(result=None, ran=True, why_not=""):
                 + (f" and {evo} differential-evolution trials maximising the error after Tc "
                    f"({b.generations} generation(s) of {b.population})" if r.refined else
                    (" (no refinement: the sample already fails)" if r.counterexamples() else ""))
-                + (f"; {r.unevaluated} start(s) left unevaluated after {b.max_restarts} divergences in one batch"
-                   if r.unevaluated else "") + f"; {r.seconds:.2g} s wall")
+                + f"; {r.seconds:.2g} s wall")
     worst = r.worst
     details = {"trajectories": r.count, "system": r.system, "budget": b.as_dict(), "refined": r.refined,
-               "tol": r.tol, "Tc": r.Tc, "duration": r.duration, "seconds": r.seconds,
-               "unevaluated": r.unevaluated, "replay": r.replay,
+               "tol": r.tol, "Tc": r.Tc, "duration": r.duration, "seconds": r.seconds, "replay": r.replay,
                "worst": None if worst is None else worst.as_dict(),
                "counterexamples": [dict(t.as_dict(), toml=toml)
                                    for t, toml in zip(r.counterexamples(5), r.counterexample_tomls)],
@@ -554,6 +586,10 @@ def empirical_level(result=None, ran=True, why_not=""):
                      f"no counterexample in {r.count} trajectories (not a proof){worst_text}", evidence, (), details)
     words = (f"{len(bad)} counterexample(s) in {r.count} trajectories: {r.system} does not settle within "
              f"{r.tol:g} rad by Tc from {_trial_words(bad[0], r.tol)}; {r.replay.get('message', '')}")
+    verdicts = r.replay.get("verdicts") or []
+    if verdicts and all(v == "discretization" for v in verdicts):
+        words = (f"{len(bad)} counterexample(s) of {r.system} in {r.count} trajectories, not of the law: "
+                 f"{r.replay['message']}; worst start {_trial_words(bad[0], r.tol)}")
     return Level("empirical", "counterexample", True, True, words, evidence,
                  tuple(_trial_words(t, r.tol) for t in bad[:5]), details)
 

@@ -125,7 +125,7 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
 
 
 def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, simulate=True,
-          budget=DEFAULT_BUDGET, strict=False):
+          budget=DEFAULT_BUDGET, strict=False, replay=False):
     """Run the verdict ladder on a scenario (see :mod:`pptnc_proof.analysis.checker`).
 
     Parameters
@@ -145,6 +145,9 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
         Trajectories the empirical level may simulate.
     strict : bool, optional
         ``not covered`` fails the exit code too.
+    replay : bool, optional
+        Replay the empirical level's worst counterexamples on the law's converged continuous reference
+        (about a minute), to tell a discretization counterexample from one of the law.
 
     Returns
     -------
@@ -191,7 +194,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     elif not usable or arm is None:
         levels["empirical"] = empirical_level(ran=False, why_not=why or "no [arm] to simulate")
     else:
-        result = falsify(scenario, tol, budget, arm.n)
+        result = falsify(scenario, tol, budget, arm.n, replay=replay)
         levels["empirical"] = empirical_level(result)
     constants = consts.as_dict() if consts is not None else _partial_constants(c)
     constants.update(extra)
@@ -203,6 +206,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     others = tuple(f for f in findings if f.severity != "violation")
     settings = {"tol": tol, "samples": samples, "seed": seed, "dt": scenario.simulation.dt,
                 "mode": scenario.simulation.mode, "simulate": bool(simulate),
-                "budget": budget.as_dict() if simulate else None, "strict": bool(strict)}
+                "budget": budget.as_dict() if simulate else None, "strict": bool(strict),
+                "replay": bool(replay)}
     return CheckReport(levels=ladder, constants=constants, violations=violations, warnings=others,
                        settings=settings, strict=bool(strict))

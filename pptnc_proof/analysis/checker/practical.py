@@ -132,7 +132,7 @@ def build_scenario_arm(scenario):
     """
     if scenario.arm is None:
         return None, []
-    from pptnc_proof.dynamics.simulate import build_plant
+    from pptnc_proof.dynamics.plant import build_plant
 
     try:
         return build_plant(scenario)

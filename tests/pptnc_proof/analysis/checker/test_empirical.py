@@ -41,7 +41,7 @@ def test_published_gains_fail_at_the_nominal_start():
     level = empirical.empirical_level(result)
     assert level.status == "counterexample" and level.fails
     assert "proof" not in level.words.replace("not a proof", "")
-    assert "5 ms digital implementation" in level.words
+    assert "5 ms implementation, scheme held" in level.words and "replay" in level.words
 
 
 def test_counterexample_toml_replays():
@@ -80,7 +80,7 @@ def test_divergence_is_a_counterexample():
     result = falsify(scenario, 0.01, replace(SMALL, samples=2))
     assert all(t.diverged and t.fails(0.01) for t in result.trials)
     assert "diverges at t =" in empirical.empirical_level(result).words
-    assert "continuous form integrated by RK4 at dt = 0.001 s" in result.system
+    assert "the law integrated by RK4 at h = 0.001 s" in result.system
 
 
 def test_duration_not_beyond_tc_is_input_error(tuned):
@@ -94,7 +94,7 @@ def test_refinement_finds_what_the_sample_misses(tuned, monkeypatch):
     sample (4 points) misses it and differential evolution finds it."""
     corner = None
 
-    def fake(scenario, q0, dq0, tol, stage, max_restarts=8):
+    def fake(scenario, q0, dq0, tol, stage):
         x = np.hstack([q0, dq0])
         error = 0.02 * np.exp(-np.sum(((x - corner) / 0.5) ** 2, axis=1))  # > tol only near the corner
         return [empirical.Trial(q0=q0[b], dq0=dq0[b], stage=stage, error_after_Tc=float(error[b]),
@@ -115,7 +115,9 @@ def test_refinement_finds_what_the_sample_misses(tuned, monkeypatch):
 def test_system_description_names_the_scheme(tuned):
     """The simulated system is named: control period, hold, update, sub-steps (and a scheme when the file has one)."""
     text = system_description(tuned)
-    assert text.startswith("the 5 ms digital implementation (zero-order hold, backward-Euler")
+    assert text == "the 5 ms implementation, scheme held"
+    assert system_description(tuned.with_simulation(eta_update="implicit")) == "the 5 ms implementation, scheme implicit"
+    assert "not checked for convergence" in system_description(tuned.with_simulation(mode="continuous"))
 
 
 @pytest.mark.parametrize("name", [n for n, _ in list_scenarios()])

@@ -260,7 +260,7 @@ def test_huge_gain_is_input_error_naming_it(tuned):
 
 def test_moderate_tc_is_in_range(tuned):
     """T_c from 1e-3 to 1e6 s passes the range check (the other side of the threshold)."""
-    from pptnc_proof.theory.theorem import constants_for_scenario
+    from pptnc_proof.dynamics.plant import constants_for_scenario
 
     for Tc in (1e-3, 4.0, 1e6):
         scenario = tuned.with_controller(Tc=Tc)
