@@ -1,7 +1,7 @@
 """Level 2 of the verdict ladder: does the proof's argument apply to this plant?
 
-Theorem 1's proof (Sai, Xu & Zhang 2023, (38)-(62) [recon]; the project's
-docs/reconstruction.md, "Theorem 1" and "Known gaps") bounds V̇ for a model
+Theorem 1's proof (Sai, Xu & Zhang 2023, (38) to (62); the project's
+docs/reconstruction.md, "Theorem 1" and "Gaps and weaknesses") bounds V̇ for a model
 of the closed loop that differs from the plant (20) in known places. Where
 such a difference is active, the hypotheses can hold and the theorem's bound
 still not apply: the proof does not *cover* the plant. Each item below is an
