@@ -44,6 +44,8 @@ DELIBERATE = {
     ("check", "paper-2dof-load", ".exit_code"): _HELD,
     ("audit", "*", ".first_failure"): _TOL_CLAIM,
     ("audit", "*", ".holds"): _TOL_CLAIM,
+    ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
+                                            "'residual bound by Tc' (|e1| enters the residual bound by T_c)",
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
