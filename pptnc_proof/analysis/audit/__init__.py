@@ -64,6 +64,9 @@ class AuditResult:
         Wall seconds per stage.
     arm_warnings : tuple of str
         The arm's own findings (e.g. joints without armature).
+    system : str
+        Which system the nominal run and the Monte Carlo batch are (the law at
+        a fixed RK4 step, or an implementation: control period and scheme).
     """
 
     scenario: str
@@ -81,6 +84,7 @@ class AuditResult:
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
     arm_warnings: tuple = ()
+    system: str = ""
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -90,7 +94,7 @@ class AuditResult:
         dict
         """
         return _json_safe({
-            "scenario": self.scenario, "holds": self.holds, "vacuous": self.vacuous,
+            "scenario": self.scenario, "system": self.system, "holds": self.holds, "vacuous": self.vacuous,
             "first_failure": self.first_failure, "constants": self.constants,
             "steps": [step.as_dict() for step in self.step_results],
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
@@ -393,7 +397,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
         monte_carlo=mc, series=series, notes=tuple(notes), timing=clock,
-        arm_warnings=tuple(getattr(arm, "warnings", ())))
+        arm_warnings=tuple(getattr(arm, "warnings", ())), system=record.system)
 
 
 def _empirical_stage(series, consts, slope, decay):
@@ -500,7 +504,8 @@ def _settling_json(scenario, consts, physical, nominal_tol, nominal_res, mc, sam
 def _audit_notes(record, loop, max_fit_samples, grid):
     """How the numbers were obtained: step size, solver, thinning, tolerances, rules."""
     return [
-        f"simulation: {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, duration = {record.duration:g} s",
+        f"simulation: {record.system}; {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, "
+        f"duration = {record.duration:g} s (the Monte Carlo batch runs the same system)",
         f"fits: CLARABEL, evenly thinned subsets of <= {max_fit_samples} of {loop.t.size} samples; "
         "delta re-evaluated on every sample; sigma_max grid "
         f"{grid[0]:.3g}..{grid[-1]:.3g} ({grid.size} log-spaced points)",
