@@ -30,8 +30,6 @@ TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note"
 
 _LADDER = ("the check's verdict is a ladder of levels (hypotheses, coverage, practical, empirical): "
            "'valid' is replaced by 'passed', 'failing_levels' and 'ladder'")
-_HELD = ("the empirical level (on by default) finds starts in the file's own [initial] box that do not settle "
-         "under the 5 ms digital implementation with the held-tau eta update: exit 1")
 _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
               "so the audit's first failing claim and 'holds' change where members never settle")
 
@@ -43,8 +41,6 @@ _IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
-    ("check", "paper-2dof-tuned", ".exit_code"): _HELD,
-    ("check", "paper-2dof-load", ".exit_code"): _HELD,
     ("audit", "*", ".first_failure"): _TOL_CLAIM,
     ("audit", "*", ".holds"): _TOL_CLAIM,
     ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
