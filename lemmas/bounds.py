@@ -149,7 +149,8 @@ def rho_max():
 
 # -- B1 ------------------------------------------------------------------------------
 
-def _b1_symbolic_general():
+def _b1_symbolic_general(constant_of=None):
+    """B1 for general p: the stationary point, concavity and the value (``constant_of(p)``: the claimed max)."""
     import sympy as sp
 
     x, c = sp.symbols("x c", positive=True)
@@ -158,8 +159,8 @@ def _b1_symbolic_general():
     xs = p ** (1 / (1 - p))
     stationary = sp.simplify(sp.diff(g, x).subs(x, xs)) == 0
     concave = bool(sp.simplify(-sp.diff(g, x, 2)).is_positive)
-    value = sp.simplify(sp.powsimp(sp.expand_power_base(
-        g.subs(x, xs) - (1 - p) * p ** (p / (1 - p)), force=True), force=True)) == 0
+    claimed = (1 - p) * p ** (p / (1 - p)) if constant_of is None else constant_of(p)
+    value = sp.simplify(sp.powsimp(sp.expand_power_base(g.subs(x, xs) - claimed, force=True), force=True)) == 0
     ok = stationary and concave and value
     return ok, ("g(x) = x^p − x, 0<p<1: g'(p^{1/(1−p)}) = 0 [%s], g'' < 0 on x > 0 [%s] (concave, so "
                 "the stationary point is the global max on x ≥ 0), g(p^{1/(1−p)}) = (1−p)p^{p/(1−p)} "
@@ -167,11 +168,12 @@ def _b1_symbolic_general():
                     "ok" if v else "FAIL" for v in (stationary, concave, value)))
 
 
-def _b1_symbolic_instance():
+def _b1_symbolic_instance(const=None):
+    """B1 at p = 3/4 as a square times a polynomial with nonnegative coefficients (``const``: the claimed ¼(¾)³)."""
     import sympy as sp
 
     s = sp.Symbol("s", nonnegative=True)  # x = s⁴
-    const = sp.Rational(1, 4) * sp.Rational(3, 4) ** 3
+    const = sp.Rational(1, 4) * sp.Rational(3, 4) ** 3 if const is None else sp.nsimplify(const)
     slack = s ** 4 + const - s ** 3  # x + ¼(¾)³ − x^{3/4}
     fact = sp.factor(slack)
     quad, rem = sp.div(sp.Poly(slack, s), sp.Poly((s - sp.Rational(3, 4)) ** 2, s))
@@ -186,13 +188,14 @@ def _b1_symbolic_instance():
                 f"¼(¾)³ = (1−p)p^{{p/(1−p)}} at p = 3/4 [{'ok' if general else 'FAIL'}]; equality at x = (3/4)⁴")
 
 
-def _b1_sampled(samples, seed):
+def _b1_sampled(samples, seed, scale=1.0):
+    """B1 sampled (``scale`` multiplies the constant: < 1 in tests, where it must fail)."""
     rng = np.random.default_rng(seed + 60)
     p = rng.uniform(0.02, 0.98, samples)
     x = 10 ** rng.uniform(-6, 3, samples)
     half = samples // 2
     x[:half] = p[:half] ** (1 / (1 - p[:half])) * (1 + rng.uniform(-1e-2, 1e-2, half))
-    c = (1 - p) * p ** (p / (1 - p))
+    c = scale * (1 - p) * p ** (p / (1 - p))
     bad = x ** p > (x + c) * (1 + 1e-13)
     if bad.any():
         k = int(np.argmax(bad))
@@ -200,11 +203,12 @@ def _b1_sampled(samples, seed):
     return True, no_counterexample(samples, "x^p ≤ x + (1−p)p^{p/(1−p)} (half near the maximiser)")
 
 
-def _b1_teeth(seed):
+def _b1_teeth(seed, factor=0.9):
+    """Teeth of B1: with 0.9 times the constant the maximiser violates it (``factor`` ≥ 1: it must not)."""
     rng = np.random.default_rng(seed + 61)
     p = float(rng.uniform(0.1, 0.9))
     x = p ** (1 / (1 - p))
-    c = 0.9 * power_bound_constant(p)
+    c = factor * power_bound_constant(p)
     found = x ** p > x + c
     return found, teeth_detail(found, 1, "x^p ≤ x + 0.9·(1−p)p^{p/(1−p)}", f"p = {p:.3f}, x = {x:.4g}")
 
@@ -236,23 +240,25 @@ class PowerBound(Lemma):
 
 # -- B2 ------------------------------------------------------------------------------
 
-def _b2_symbolic():
+def _b2_symbolic(rhs_of=None):
+    """B2 as a square (``rhs_of(σ̃, σ)``: the claimed right side)."""
     import sympy as sp
 
     st, s = sp.symbols("sigma_tilde sigma", real=True)
     sh = s - st
-    slack = (-st ** 2 / 2 + s ** 2 / 2) - st * sh
+    slack = ((-st ** 2 / 2 + s ** 2 / 2) if rhs_of is None else rhs_of(st, s)) - st * sh
     ok = sp.expand(slack - (st - s) ** 2 / 2) == 0
     return ok, ("with σ̂ = σ − σ̃: (−σ̃²/2 + σ²/2) − σ̃σ̂ = (σ̃ − σ)²/2 = σ̂²/2 ≥ 0 [%s] (sympy expand; "
                 "note the slack is +(σ̃−σ)²/2)" % ("ok" if ok else "FAIL"))
 
 
-def _b2_sampled(samples, seed):
+def _b2_sampled(samples, seed, rhs_of=None):
+    """B2 sampled (``rhs_of`` replaces :func:`sigma_hat_bound_rhs` in tests)."""
     rng = np.random.default_rng(seed + 62)
     st = rng.normal(0, 1, samples) * 10 ** rng.uniform(-3, 3, samples)
     s = rng.normal(0, 1, samples) * 10 ** rng.uniform(-3, 3, samples)
     lhs = st * (s - st)
-    rhs = sigma_hat_bound_rhs(st, s)
+    rhs = (sigma_hat_bound_rhs if rhs_of is None else rhs_of)(st, s)
     bad = lhs > rhs + 1e-12 * (st ** 2 + s ** 2)
     if bad.any():
         k = int(np.argmax(bad))
@@ -260,11 +266,12 @@ def _b2_sampled(samples, seed):
     return True, no_counterexample(samples, "σ̃σ̂ ≤ −σ̃²/2 + σ²/2, σ̂ = σ − σ̃")
 
 
-def _b2_teeth(samples, seed):
+def _b2_teeth(samples, seed, drop=True):
+    """Teeth of B2: without the σ²/2 term it must fail (``drop=False``: the true bound, where it must not)."""
     rng = np.random.default_rng(seed + 63)
     st = rng.normal(0, 1, max(samples, 20))
     s = rng.normal(0, 1, max(samples, 20))
-    bad = st * (s - st) > -0.5 * st ** 2  # drop the σ²/2 term
+    bad = st * (s - st) > -0.5 * st ** 2 + (0.0 if drop else 0.5 * s ** 2) + (0.0 if drop else 1e-12)
     k = int(np.argmax(bad))
     found = bool(bad.any())
     return found, teeth_detail(found, len(st), "σ̃σ̂ ≤ −σ̃²/2 (σ²/2 dropped)",
@@ -297,25 +304,27 @@ class SigmaHatBound(Lemma):
 
 # -- B3 ------------------------------------------------------------------------------
 
-def _b3_symbolic():
+def _b3_symbolic(constant=None):
+    """B3 as a square, and its sharpness (``constant``: the claimed 1/12)."""
     import sympy as sp
 
     st, s = sp.symbols("sigma_tilde sigma", real=True)
+    twelfth = sp.Rational(1, 12) if constant is None else sp.nsimplify(constant)
     lhs = st * s ** 3 - 3 * st ** 2 * s ** 2
-    slack = s ** 4 / 12 - lhs
+    slack = twelfth * s ** 4 - lhs
     sq = 3 * s ** 2 * (st - s / 6) ** 2
     identity = sp.expand(slack - sq) == 0
     # the maximiser over σ̃ at fixed σ ≠ 0 and the sharp value
     crit = sp.solve(sp.diff(lhs, st), st)
-    sharp = crit == [s / 6] and sp.simplify(lhs.subs(st, s / 6) - s ** 4 / 12) == 0
+    sharp = crit == [s / 6] and sp.simplify(lhs.subs(st, s / 6) - twelfth * s ** 4) == 0
     ok = identity and sharp
     return ok, ("σ⁴/12 − (σ̃σ³ − 3σ̃²σ²) = 3σ²(σ̃ − σ/6)² ≥ 0 [%s]; max over σ̃ at σ̃ = σ/6 equals "
                 "σ⁴/12 exactly [%s]: the bound holds and 1/12 is sharp (sympy)" % (
                     "ok" if identity else "FAIL", "ok" if sharp else "FAIL"))
 
 
-def _b3_sampled(samples, seed):
-    """Brute-force maximisation over σ̃ at random σ: the max ratio to σ⁴ is 1/12."""
+def _b3_sampled(samples, seed, constant=1 / 12):
+    """Brute-force maximisation over σ̃ at random σ: the max ratio to σ⁴ is ``constant`` (1/12)."""
     from scipy.optimize import minimize_scalar
 
     rng = np.random.default_rng(seed + 64)
@@ -330,17 +339,18 @@ def _b3_sampled(samples, seed):
                               bracket=(grid[max(k - 1, 0)], grid[k], grid[min(k + 1, 400)]))
         ratio = -res.fun / s ** 4
         worst = max(worst, ratio)
-        if ratio > 1 / 12 * (1 + 1e-9):
+        if ratio > constant * (1 + 1e-9):
             return False, (f"σ̃σ³ − 3σ̃²σ² reaches {ratio:.6g}·σ⁴ > σ⁴/12 at σ = {s!r}, σ̃ = {res.x!r}")
     return True, no_counterexample(n, f"max over σ̃ of (σ̃σ³ − 3σ̃²σ²)/σ⁴ = {worst:.9f} ≤ 1/12 = "
                                       f"{1 / 12:.9f} (numerical maximisation; the bound is tight)")
 
 
-def _b3_teeth(seed):
+def _b3_teeth(seed, constant=1 / 13):
+    """Teeth of B3: with 1/13 the maximiser violates it (``constant`` > 1/12: it must not)."""
     rng = np.random.default_rng(seed + 65)
     s = float(rng.normal(0, 1) * 10 ** rng.uniform(-1, 1))
     st = s / 6
-    found = st * s ** 3 - 3 * st ** 2 * s ** 2 > s ** 4 / 13
+    found = st * s ** 3 - 3 * st ** 2 * s ** 2 > s ** 4 * constant
     return found, teeth_detail(found, 1, "σ̃σ³ − 3σ̃²σ² ≤ σ⁴/13", f"σ = {s:.3g}, σ̃ = σ/6")
 
 
@@ -371,7 +381,8 @@ class CubicSplitBound(Lemma):
 
 # -- B4 ------------------------------------------------------------------------------
 
-def _b4_symbolic():
+def _b4_symbolic(coefficient=None):
+    """B4 by B3 and Lemma 5 (``coefficient``: the claimed 9/4 of the σ̃⁴ term)."""
     import sympy as sp
 
     from lemmas.lemma5 import _symbolic_instance
@@ -379,8 +390,9 @@ def _b4_symbolic():
     st, s = sp.symbols("sigma_tilde sigma", real=True)
     rho = sp.Symbol("rho", positive=True)
     lhs = st * (s - st) ** 3
+    nine_quarters = sp.Rational(9, 4) if coefficient is None else sp.nsimplify(coefficient)
     rhs = s ** 4 / 12 + sp.Rational(3, 4) * rho ** -4 * s ** 4 \
-        - (1 - sp.Rational(9, 4) * rho ** sp.Rational(4, 3)) * st ** 4
+        - (1 - nine_quarters * rho ** sp.Rational(4, 3)) * st ** 4
     expansion = sp.expand(lhs - (st * s ** 3 - 3 * st ** 2 * s ** 2 + 3 * st ** 3 * s - st ** 4)) == 0
     b3 = s ** 4 / 12 - (st * s ** 3 - 3 * st ** 2 * s ** 2)
     young = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * st ** 4 \
@@ -399,13 +411,14 @@ def _b4_symbolic():
                     "ok" if v else "FAIL" for v in (expansion, split, b3_ok, l5_ok, rho_ok)))
 
 
-def _b4_sampled(samples, seed):
+def _b4_sampled(samples, seed, rhs_of=None):
+    """B4 sampled (``rhs_of`` replaces :func:`sigma_hat_cubed_bound_rhs` in tests)."""
     rng = np.random.default_rng(seed + 66)
     st = rng.normal(0, 1, samples) * 10 ** rng.uniform(-2, 2, samples)
     s = rng.normal(0, 1, samples) * 10 ** rng.uniform(-2, 2, samples)
     rho = rng.uniform(0.01, 1.5, samples)  # the inequality itself holds for every ρ > 0
     lhs = st * (s - st) ** 3
-    rhs = sigma_hat_cubed_bound_rhs(st, s, rho)
+    rhs = (sigma_hat_cubed_bound_rhs if rhs_of is None else rhs_of)(st, s, rho)
     scale = st ** 4 + s ** 4 * (1 + rho ** -4)
     bad = lhs > rhs + 1e-12 * scale
     if bad.any():
@@ -414,14 +427,15 @@ def _b4_sampled(samples, seed):
     return True, no_counterexample(samples, "σ̃σ̂³ ≤ σ⁴/12 + (3/4)ρ^{−4}σ⁴ − (1 − (9/4)ρ^{4/3})σ̃⁴")
 
 
-def _b4_teeth(samples, seed):
+def _b4_teeth(samples, seed, drop=True):
+    """Teeth of B4: without the Young term it must fail (``drop=False``: the true bound, where it must not)."""
     rng = np.random.default_rng(seed + 67)
     n = max(samples, 50)
     st = rng.normal(0, 1, n)
     s = rng.normal(0, 1, n)
     rho = rng.uniform(0.05, 0.54, n)
     lhs = st * (s - st) ** 3
-    wrong = sigma_hat_cubed_bound_rhs(st, s, rho) - 0.75 * rho ** -4 * s ** 4  # drop the Young term
+    wrong = sigma_hat_cubed_bound_rhs(st, s, rho) - (0.75 * rho ** -4 * s ** 4 if drop else 0.0)  # the Young term
     bad = lhs > wrong + 1e-12
     found = bool(bad.any())
     k = int(np.argmax(bad))

@@ -396,8 +396,9 @@ class Lemma1(Lemma):
                              lambda: _teeth_divergence(seed))
 
 
-def _symbolic_derivation():
-    """Closed form of the settling integral by three substitutions (general k)."""
+def _symbolic_derivation(closed_form=None):
+    """Closed form of the settling integral by three substitutions (general k; ``closed_form``: the claimed
+    γ(ρ), default :func:`gamma_lemma1_expr`)."""
     import sympy as sp
 
     alpha, beta, p, k, d, V, u, w, s = sp.symbols("alpha beta p k d V u w s", positive=True)
@@ -437,7 +438,7 @@ def _symbolic_derivation():
                              - sp.gamma(a) * sp.gamma(b) / sp.gamma(a + b)) == 0
     # step 5: c^{1−kp}/α^k · B(m_p, m_q)/(q−p) equals the stated closed form
     assembled = c ** (1 - k * p) / alpha ** k * sp.gamma(mp) * sp.gamma(mq) / (sp.gamma(k) * (q - p))
-    step5 = same(assembled, gamma_lemma1_expr(alpha, beta, p, q, k))
+    step5 = same(assembled, (gamma_lemma1_expr if closed_form is None else closed_form)(alpha, beta, p, q, k))
     ok = all((step1, step2, sum_ok, step3, beta_gamma, step5))
     detail = ("∫_0^∞ dV/(αV^p+βV^q)^k: V=(α/β)^{1/(q−p)}u [%s], w=u^{q−p} [%s] give "
               "(α/β)^{m_p}/α^k·∫_0^∞ w^{m_p−1}(1+w)^{−k}dw/(q−p) with m_p+m_q=k [%s]; "
@@ -448,8 +449,9 @@ def _symbolic_derivation():
     return ok, detail
 
 
-def _symbolic_necessity(end):
-    """Limit comparison: divergence at 0 iff kp ≥ 1, at ∞ iff kq ≤ 1."""
+def _symbolic_necessity(end, limit_scale=1):
+    """Limit comparison: divergence at 0 iff kp ≥ 1, at ∞ iff kq ≤ 1 (``limit_scale`` multiplies the claimed
+    limit α^{−k} or β^{−k}: ≠ 1 in tests, where it must fail)."""
     import sympy as sp
 
     V, alpha, beta, p, k, d, e, eps = sp.symbols("V alpha beta p k d e epsilon", positive=True)
@@ -462,7 +464,7 @@ def _symbolic_necessity(end):
         power_ok = sp.simplify(sp.expand_power_base((V ** p * (alpha + beta * V ** d)) ** (-k))
                                - V ** (-k * p) * rest) == 0
         lim = sp.limit(rest, V, 0, "+")
-        lim_ok = sp.simplify(lim - alpha ** (-k)) == 0
+        lim_ok = sp.simplify(lim - limit_scale * alpha ** (-k)) == 0
         # comparison integrals ∫_ε^1 V^{−s}: s = 1 (log) and s = 1 + e
         log_div = sp.integrate(1 / V, (V, 0, 1)) == sp.oo
         i_pow = sp.integrate(V ** (-1 - e), (V, eps, 1))
@@ -481,7 +483,7 @@ def _symbolic_necessity(end):
     factor_ok = sp.expand(V ** q * (alpha * V ** (-d) + beta) - (alpha * V ** p + beta * V ** q)) == 0
     power_ok = sp.simplify(sp.expand_power_base((V ** q * (alpha * V ** (-d) + beta)) ** (-k))
                            - V ** (-k * q) * rest) == 0
-    lim_ok = sp.simplify(sp.limit(rest, V, sp.oo) - beta ** (-k)) == 0
+    lim_ok = sp.simplify(sp.limit(rest, V, sp.oo) - limit_scale * beta ** (-k)) == 0
     log_div = sp.integrate(1 / V, (V, 1, sp.oo)) == sp.oo
     i_pow = sp.integrate(V ** (-1 + e), (V, 1, eps))
     pow_div = sp.limit(i_pow, eps, sp.oo) == sp.oo
@@ -496,14 +498,15 @@ def _symbolic_necessity(end):
     return ok, detail
 
 
-def _certified_closed_form(seed, n):
-    """arb closed form ⊂ rigorous arb quadrature enclosure, for n seeded ρ (k = 1 and k ≠ 1)."""
+def _certified_closed_form(seed, n, closed_of=None):
+    """arb closed form ⊂ rigorous arb quadrature enclosure, for n seeded ρ (k = 1 and k ≠ 1; ``closed_of``
+    replaces :func:`gamma_lemma1_arb` in tests)."""
     rng = np.random.default_rng(seed)
     rhos = _sample_rho(rng, n, k_values=(1.0, 0.5, 2.0))
     rhos[0] = (0.1, 0.021417, 0.75, 2.0, 1.0)  # Lemma 2 form in Sect. 4.1 of the paper
     worst = 0.0
     for rho in rhos:
-        closed = gamma_lemma1_arb(*rho)
+        closed = (gamma_lemma1_arb if closed_of is None else closed_of)(*rho)
         integral = settling_integral_arb(*rho)
         if not integral.overlaps(closed):
             return False, (f"closed form {closed} and arb quadrature {integral} are "
@@ -515,13 +518,13 @@ def _certified_closed_form(seed, n):
                   f"explicitly) of relative radius ≤ {worst:.1e}")
 
 
-def _sampled_closed_form(samples, seed):
-    """Closed form vs scipy quad for seeded random ρ."""
+def _sampled_closed_form(samples, seed, closed_of=None):
+    """Closed form vs scipy quad for seeded random ρ (``closed_of`` replaces :func:`gamma_lemma1` in tests)."""
     rng = np.random.default_rng(seed + 1)
     n = max(1, min(samples, 200))
     worst = 0.0
     for rho in _sample_rho(rng, n, k_values=(1.0, 0.5, 0.8, 1.5, 2.0)):
-        closed = gamma_lemma1(*rho)
+        closed = (gamma_lemma1 if closed_of is None else closed_of)(*rho)
         numeric = settling_integral(*rho)
         err = abs(closed - numeric) / closed
         worst = max(worst, err)
@@ -531,16 +534,17 @@ def _sampled_closed_form(samples, seed):
                                       "random ρ with kp<1<kq")
 
 
-def _teeth_divergence(seed):
-    """Dropping kp < 1: the closed form stays finite but the partial integrals blow up."""
+def _teeth_divergence(seed, p=1.3):
+    """Dropping kp < 1: the closed form stays finite but the partial integrals blow up (``p`` < 1 in tests:
+    the integrals then converge and the teeth must report that they found nothing)."""
     rng = np.random.default_rng(seed + 2)
     alpha, beta = float(10 ** rng.uniform(-1, 1)), float(10 ** rng.uniform(-1, 1))
-    p, q, k = 1.3, 2.0, 1.0  # kp = 1.3 ≥ 1: m_p < 0
+    q, k = 2.0, 1.0  # kp = 1.3 ≥ 1 by default: m_p < 0
     formula = gamma_lemma1_unchecked(alpha, beta, p, q, k)
     parts = [partial_settling_integral(alpha, beta, p, q, k, eps, 1.0) for eps in (1e-2, 1e-4, 1e-6)]
     grows = parts[0] < parts[1] < parts[2] and parts[2] > 10 * abs(formula)
     return grows, teeth_detail(
-        grows, 3, "Lemma 1's γ with kp = 1.3 ≥ 1",
+        grows, 3, f"Lemma 1's γ with kp = {p:g}",
         f"α={alpha:.3g}, β={beta:.3g}: the formula gives a finite {formula:.4g} while "
         f"∫_ε^1 = {parts[0]:.3g}, {parts[1]:.3g}, {parts[2]:.3g} for ε = 1e-2, 1e-4, 1e-6")
 

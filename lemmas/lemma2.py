@@ -331,8 +331,9 @@ def time_to_residual_set(alpha_bar, beta_bar, p, q, phi, eta, Tc, V0):
     return value
 
 
-def _case_reduction(case):
-    """Symbolic: the case-k inequality is the threshold condition plus a nonnegative rest."""
+def _case_reduction(case, threshold_scale=1):
+    """Symbolic: the case-k inequality is the threshold condition plus a nonnegative rest
+    (``threshold_scale`` multiplies the claimed threshold: ≠ 1 in tests, where it must fail)."""
     import sympy as sp
 
     ab, bb, p, q, g, Tc, V, omega, eta = sp.symbols(
@@ -344,6 +345,7 @@ def _case_reduction(case):
         main, rest, coef, power, thr = ab * V ** p, bb * V ** q, ab, V ** p, eta * Tc / (ab * g * omega)
     else:
         main, rest, coef, power, thr = bb * V ** q, ab * V ** p, bb, V ** q, eta * Tc / (bb * g * omega)
+    thr = threshold_scale * thr
     # rhs − lhs = [ω(γ̄/T_c)·main − η] + ω(γ̄/T_c)·rest
     split = sp.expand((rhs - lhs) - ((omega * g / Tc * main - eta) + omega * g / Tc * rest)) == 0
     # ω(γ̄/T_c)·main − η = (ωγ̄·coef/T_c)·(power − threshold), with a positive factor
@@ -359,13 +361,14 @@ def _case_reduction(case):
                 "⇔ η − (1−φ)(γ̄/T_c)·(its term) ≤ 0, which implies the inequality (sympy, ω = 1 − φ > 0)")
 
 
-def _symbolic_phi_share():
-    """Symbolic: γ̄(ᾱ, β̄, φ) = γ_Lemma1(φᾱ, φβ̄, p, q, k=1)."""
+def _symbolic_phi_share(gamma_of=None):
+    """Symbolic: γ̄(ᾱ, β̄, φ) = γ_Lemma1(φᾱ, φβ̄, p, q, k=1) (``gamma_of`` replaces :func:`gamma_bar_expr`)."""
     import sympy as sp
 
     ab, bb, p, d, phi = sp.symbols("alpha_bar beta_bar p d phi", positive=True)
     q = 1 + d  # q > 1
-    diff = gamma_bar_expr(ab, bb, p, q, phi) - gamma_lemma1_expr(phi * ab, phi * bb, p, q, 1)
+    diff = (gamma_bar_expr if gamma_of is None else gamma_of)(ab, bb, p, q, phi) \
+        - gamma_lemma1_expr(phi * ab, phi * bb, p, q, 1)
     ok = sp.simplify(sp.powsimp(sp.expand_power_base(diff, force=True), force=True)) == 0
     mp_ok = sp.simplify((1 - 1 * p) / (q - p) - (1 - p) / (q - p)) == 0 and sp.gamma(1) == 1
     return ok and mp_ok, ("γ̄ = Γ(m_p)Γ(m_q)/(φᾱ(q−p))(ᾱ/β̄)^{m_p} equals Lemma 1's γ with "
@@ -373,8 +376,9 @@ def _symbolic_phi_share():
                           f"simplify(difference) == 0 [{'ok' if ok else 'FAIL'}]")
 
 
-def _certified_phi_share(seed, n=3):
-    """Certified: arb γ̄ overlaps a rigorous arb quadrature of ∫ dV/(φᾱV^p+φβ̄V^q)."""
+def _certified_phi_share(seed, n=3, gamma_of=None):
+    """Certified: arb γ̄ overlaps a rigorous arb quadrature of ∫ dV/(φᾱV^p+φβ̄V^q) (``gamma_of`` replaces
+    :func:`gamma_bar_arb` in tests)."""
     rng = np.random.default_rng(seed + 10)
     cases = [("0.1", str(0.021417 / 3), "0.75", "2", "0.95")]  # Sect. 4.1 of the paper, eq. (62)
     for _ in range(n - 1):
@@ -384,7 +388,7 @@ def _certified_phi_share(seed, n=3):
     from flint import arb
 
     for ab, bb, p, q, phi in cases:
-        g = gamma_bar_arb(ab, bb, p, q, phi)
+        g = (gamma_bar_arb if gamma_of is None else gamma_of)(ab, bb, p, q, phi)
         integral = settling_integral_arb(arb(phi) * arb(ab), arb(phi) * arb(bb), p, q, 1)
         lemma1 = gamma_lemma1_arb(arb(phi) * arb(ab), arb(phi) * arb(bb), p, q, 1)
         if not (g.overlaps(integral) and g.overlaps(lemma1)):
@@ -411,12 +415,13 @@ def _case_gap(consts, V):
     return rhs - lhs, max(abs(lhs), abs(rhs), eta)
 
 
-def _sampled_cases(samples, seed):
-    """Sampled: above the smaller threshold the case inequality holds."""
+def _sampled_cases(samples, seed, bound_of=None):
+    """Sampled: above the smaller threshold the case inequality holds (``bound_of`` replaces
+    :func:`residual_bound_V` in tests)."""
     rng = np.random.default_rng(seed + 11)
     for _ in range(samples):
         consts = _sample_constants(rng)
-        vr = residual_bound_V(*consts)
+        vr = (residual_bound_V if bound_of is None else bound_of)(*consts)
         V = vr * float(1 + 10 ** rng.uniform(-6, 3))
         gap, scale = _case_gap(consts, V)
         if gap < -1e-12 * scale:
@@ -425,15 +430,16 @@ def _sampled_cases(samples, seed):
                                             "−(γ̄/T_c)φ(ᾱV^p+β̄V^q)")
 
 
-def _sampled_settling(samples, seed):
-    """Sampled: the worst-case ODE reaches the residual set within T_c."""
+def _sampled_settling(samples, seed, reach_of=None):
+    """Sampled: the worst-case ODE reaches the residual set within T_c (``reach_of`` replaces
+    :func:`time_to_residual_set` in tests)."""
     rng = np.random.default_rng(seed + 12)
     n = max(1, min(samples, 100))
     worst = 0.0
     for _ in range(n):
         consts = _sample_constants(rng)
         V0 = float(10 ** rng.uniform(-2, 12))
-        t = time_to_residual_set(*consts, V0)
+        t = (time_to_residual_set if reach_of is None else reach_of)(*consts, V0)
         worst = max(worst, t / consts[-1])
         if t > consts[-1] * (1 + 1e-9):
             return False, f"reaching time {t!r} > T_c at constants {consts}, V0 = {V0!r}"
@@ -441,8 +447,9 @@ def _sampled_settling(samples, seed):
                                       f"residual set (7) ≤ T_c (worst ratio {worst:.3f})")
 
 
-def _teeth_below_threshold(samples, seed):
-    """Teeth: without its threshold the case inequality fails (η > 0, V small).
+def _teeth_below_threshold(samples, seed, below=True):
+    """Teeth: without its threshold the case inequality fails (η > 0, V small; ``below=False`` searches above
+    the residual bound instead, where nothing may be found).
 
     V is drawn below both thresholds scaled by 2^{−1/p}, 2^{−1/q}, where the (1−φ) share
     ``(1−φ)(γ̄/T_c)(ᾱV^p + β̄V^q)`` is below η. (Just below the bound of (7) the inequality
@@ -454,7 +461,10 @@ def _teeth_below_threshold(samples, seed):
         th = thresholds(*consts)
         p, q = consts[2], consts[3]
         vr = min(th.case1 * 2 ** (-1 / p), th.case2 * 2 ** (-1 / q))
-        V = vr * float(rng.uniform(0.01, 0.99))
+        if below:
+            V = vr * float(rng.uniform(0.01, 0.99))
+        else:  # the true statement: above the residual bound the inequality holds, so nothing may be found
+            V = residual_bound_V(*consts) * float(1 + 10 ** rng.uniform(-6, 3))
         gap, scale = _case_gap(consts, V)
         if gap < -1e-9 * scale:
             return True, teeth_detail(True, i + 1, "the case inequality without its threshold",

@@ -139,8 +139,11 @@ def x_star_arb(prec=ARB_PREC, width=1e-30):
         return lo, hi
 
 
-def _symbolic_lower_bound():
-    """Symbolic: scaling, evenness, and h(x) = 2x/(e^{2x}+1) > 0 for x > 0."""
+def _symbolic_lower_bound(closed=None):
+    """Symbolic: scaling, evenness, and h(x) = 2x/(e^{2x}+1) > 0 for x > 0.
+
+    ``closed(x)`` is the claimed closed form of h (default ``2x/(e^{2x}+1)``; tests pass a wrong one).
+    """
     import sympy as sp
 
     x_real = sp.Symbol("x", real=True)
@@ -150,8 +153,9 @@ def _symbolic_lower_bound():
     scaling = sp.simplify(sp.Abs(vs * x_real) - vs * x_real * sp.tanh(vs * x_real / vs)
                           - vs * h(x_real)) == 0
     even = sp.simplify(h(-x_real) - h(x_real)) == 0
-    closed = sp.simplify((h(x) - 2 * x / (sp.exp(2 * x) + 1)).rewrite(sp.exp)) == 0
-    positive = bool((2 * x / (sp.exp(2 * x) + 1)).is_positive)
+    form = 2 * x / (sp.exp(2 * x) + 1) if closed is None else closed(x)
+    closed = sp.simplify((h(x) - form).rewrite(sp.exp)) == 0
+    positive = bool(form.is_positive)
     at_zero = h(sp.Integer(0)) == 0
     ok = all((scaling, even, closed, positive, at_zero))
     return ok, ("|ϑ| − ϑtanh(ϑ/ς) = ς·h(ϑ/ς) [%s], h even [%s], h(x) = 2x/(e^{2x}+1) for x>0 [%s] "
@@ -160,8 +164,11 @@ def _symbolic_lower_bound():
                     "ok" if v else "FAIL" for v in (scaling, even, closed, positive, at_zero)))
 
 
-def _symbolic_stationary_point():
-    """Symbolic: h' sign, unique maximiser with t = 2x*−1, h(x*) = 2x*−1 = W(1/e)."""
+def _symbolic_stationary_point(derivative=None):
+    """Symbolic: h' sign, unique maximiser with t = 2x*−1, h(x*) = 2x*−1 = W(1/e).
+
+    ``derivative(x)`` is the claimed form of h' (default ``2t(1+t−2x)/(1+t)²``, t = e^{−2x}).
+    """
     import sympy as sp
 
     x, t, kappa = sp.symbols("x t kappa", positive=True)
@@ -169,7 +176,8 @@ def _symbolic_stationary_point():
     hp = sp.diff(h, x)
     # h'(x) with t = e^{−2x}: 2t(1 + t − 2x)/(1 + t)^2
     hp_t = hp.rewrite(sp.exp)
-    form = 2 * sp.exp(-2 * x) * (1 + sp.exp(-2 * x) - 2 * x) / (1 + sp.exp(-2 * x)) ** 2
+    form = (2 * sp.exp(-2 * x) * (1 + sp.exp(-2 * x) - 2 * x) / (1 + sp.exp(-2 * x)) ** 2
+            if derivative is None else derivative(x))
     derivative_ok = sp.simplify(hp_t - form) == 0
     # the sign factor g(x) = e^{−2x} + 1 − 2x is strictly decreasing, g(0) = 2 > 0, g → −∞
     g = sp.exp(-2 * x) + 1 - 2 * x
@@ -197,8 +205,8 @@ def _symbolic_stationary_point():
                                                     value_ok, fixed, lambert, check_w)))
 
 
-def _certified_kappa():
-    """Certified: x* bracket by sign change, h(x*) ∈ ball overlapping W(1/e) ≤ 0.2785."""
+def _certified_kappa(bound="0.2785"):
+    """Certified: x* bracket by sign change, h(x*) ∈ ball overlapping W(1/e) ≤ ``bound`` (the paper's κ)."""
     from flint import arb
 
     with arb_precision(ARB_PREC):
@@ -207,21 +215,21 @@ def _certified_kappa():
         h_star = ball * (1 - ball.tanh())  # contains h(x*) since x* ∈ [lo, hi]
         w = kappa_exact_arb()
         fixed = (w - (-(w + 1)).exp()).contains(0)
-        ok = bool(h_star.overlaps(w)) and bool(h_star < arb("0.2785")) and bool(w < arb("0.2785")) \
+        ok = bool(h_star.overlaps(w)) and bool(h_star < arb(bound)) and bool(w < arb(bound)) \
             and bool(w > arb("0.27846")) and fixed
         return ok, (f"128-bit arb: h' > 0 at lo and h' < 0 at hi = lo + {float((hi - lo).mid()):.1e}, "
                     f"lo = {lo.str(25, radius=False)} (certified sign change) so x* ∈ [lo, hi]; "
                     f"h(x*) ∈ {h_star.str(25)}, W(1/e) ∈ {w.str(25)} (overlap "
-                    f"{bool(h_star.overlaps(w))}); both < 0.2785 by {float((arb('0.2785') - w).mid()):.2e}; "
+                    f"{bool(h_star.overlaps(w))}); both < {bound} by {float((arb(bound) - w).mid()):.2e}; "
                     f"κ = e^{{−(κ+1)}} holds on the W ball [{fixed}]")
 
 
-def _certified_global_sup(limit=20.0):
-    """Certified: sup_{x≥0} 2x/(e^{2x}+1) < 0.2785 by interval branch and bound."""
+def _certified_global_sup(limit=20.0, bound="0.2785"):
+    """Certified: sup_{x≥0} 2x/(e^{2x}+1) < ``bound`` (the paper's κ) by interval branch and bound."""
     from flint import arb
 
     with arb_precision(64):
-        bound = arb("0.2785")
+        bound = arb(bound)
         stack = [(arb(0), arb(limit))]
         boxes = 0
         while stack:
@@ -243,13 +251,13 @@ def _certified_global_sup(limit=20.0):
                     f"{float(tail.mid()):.1e} beyond: sup h < 0.2785 = κ")
 
 
-def _sampled_bounds(samples, seed):
-    """Sampled: 0 ≤ |ϑ| − ϑtanh(ϑ/ς) ≤ κς for random ϑ, ς."""
+def _sampled_bounds(samples, seed, kappa=KAPPA, gap_of=None):
+    """Sampled: 0 ≤ |ϑ| − ϑtanh(ϑ/ς) ≤ κς for random ϑ, ς (``gap_of`` replaces :func:`tanh_gap` in tests)."""
     rng = np.random.default_rng(seed + 30)
     vs = 10 ** rng.uniform(-3, 3, samples)
     theta = vs * rng.normal(0, 2, samples) * np.where(rng.random(samples) < 0.5, 1, 0.3)
-    gap = tanh_gap(theta, vs)
-    bad = (gap < 0) | (gap > KAPPA * vs)
+    gap = (tanh_gap if gap_of is None else gap_of)(theta, vs)
+    bad = (gap < 0) | (gap > kappa * vs)
     if bad.any():
         i = int(np.argmax(bad))
         return False, f"violation at ϑ = {theta[i]!r}, ς = {vs[i]!r}: gap {gap[i]!r}"

@@ -80,15 +80,16 @@ def zuo_lower_bound(xi, p):
     return total if p <= 1 else n ** (1.0 - p) * total
 
 
-def _symbolic_p2():
-    """Symbolic: n Σξ² − (Σξ)² = Σ_{i<j}(ξ_i − ξ_j)² for n = 2, 3."""
+def _symbolic_p2(sos_of=None):
+    """Symbolic: n Σξ² − (Σξ)² = Σ_{i<j}(ξ_i − ξ_j)² for n = 2, 3 (``sos_of(xi)``: the claimed sum of squares)."""
     import sympy as sp
 
     results = []
     for n in (2, 3):
         xi = sp.symbols(f"xi1:{n + 1}", nonnegative=True)
         lhs = n * sum(x ** 2 for x in xi) - sum(xi) ** 2
-        sos = sum((a - b) ** 2 for a, b in itertools.combinations(xi, 2))
+        sos = (sum((a - b) ** 2 for a, b in itertools.combinations(xi, 2)) if sos_of is None
+               else sos_of(xi))
         results.append(sp.expand(lhs - sos) == 0)
     ok = all(results)
     return ok, ("p = 2: Σξ_i² − n^{−1}(Σξ_i)² = n^{−1}Σ_{i<j}(ξ_i−ξ_j)² ≥ 0, identity checked by "
@@ -96,11 +97,11 @@ def _symbolic_p2():
                     "ok" if r else "FAIL" for r in results))
 
 
-def _symbolic_p34():
-    """Symbolic: p = 3/4 by homogeneity and t^{3/4} ≥ t on [0, 1], n = 2, 3."""
+def _symbolic_p34(p=None):
+    """Symbolic: p = 3/4 by homogeneity and t^{3/4} ≥ t on [0, 1], n = 2, 3 (``p``: the exponent claimed)."""
     import sympy as sp
 
-    p = sp.Rational(3, 4)
+    p = sp.Rational(3, 4) if p is None else sp.nsimplify(p)
     steps = []
     for n in (2, 3):
         xi = sp.symbols(f"xi1:{n + 1}", positive=True)
@@ -130,26 +131,28 @@ def _draw(rng):
     return xi, p
 
 
-def _sampled_general(samples, seed):
-    """Sampled: Lemma 4 for random n, p, ξ."""
+def _sampled_general(samples, seed, bound=None):
+    """Sampled: Lemma 4 for random n, p, ξ (``bound`` replaces :func:`zuo_lower_bound` in tests)."""
     rng = np.random.default_rng(seed + 40)
     for _ in range(samples):
         xi, p = _draw(rng)
-        lhs, rhs = power_sum(xi, p), zuo_lower_bound(xi, p)
+        lhs, rhs = power_sum(xi, p), (zuo_lower_bound if bound is None else bound)(xi, p)
         if lhs < rhs * (1 - 1e-12) - 1e-300:
             return False, f"violation at ξ = {xi.tolist()}, p = {p!r}: {lhs!r} < {rhs!r}"
     return True, no_counterexample(samples, "Σξ_i^p ≥ (Σξ_i)^p (p ≤ 1), ≥ n^{1−p}(Σξ_i)^p (p > 1), "
                                             "n ≤ 11, ξ_i ≥ 0")
 
 
-def _teeth_drop_factor(samples, seed):
-    """Teeth: for p > 1 without the n^{1−p} factor the search must find a violation."""
+def _teeth_drop_factor(samples, seed, keep_factor=False):
+    """Teeth: for p > 1 without the n^{1−p} factor the search must find a violation (``keep_factor``:
+    search the true statement instead, where it must not)."""
     rng = np.random.default_rng(seed + 41)
     for i in range(max(samples, 1)):
         n = int(rng.integers(2, 12))
         xi = 10 ** rng.uniform(-1, 1, n)
         p = float(rng.uniform(1.05, 4.0))
-        if power_sum(xi, p) < np.sum(xi) ** p * (1 - 1e-9):
+        factor = n ** (1.0 - p) if keep_factor else 1.0
+        if power_sum(xi, p) < factor * np.sum(xi) ** p * (1 - 1e-9):
             return True, teeth_detail(True, i + 1, "Σξ_i^p ≥ (Σξ_i)^p for p > 1",
                                       f"n = {n}, p = {p:.3f}")
     return False, teeth_detail(False, samples, "Σξ_i^p ≥ (Σξ_i)^p for p > 1", "")

@@ -51,13 +51,13 @@ def young_qian_lin_rhs(x, y, iota1, iota2, iota3):
             + iota2 / s * iota3 ** (-iota1 / iota2) * np.abs(y) ** s)
 
 
-def _symbolic_general():
-    """Symbolic: weighted AM–GM and the product identity, general ι."""
+def _symbolic_general(weight=None):
+    """Symbolic: weighted AM–GM and the product identity, general ι (``weight(ι1, ι2)``: the claimed w)."""
     import sympy as sp
 
     i1, i2, i3, a, b, t, c = sp.symbols("iota1 iota2 iota3 a b t c", positive=True)  # a=|x|, b=|y|
     s = i1 + i2
-    w = i1 / s
+    w = i1 / s if weight is None else weight(i1, i2)
     A = i3 * a ** s
     B = i3 ** (-i1 / i2) * b ** s
     prod = sp.simplify(sp.powsimp(sp.expand_power_base(A ** w * B ** (1 - w), force=True), force=True)
@@ -85,15 +85,17 @@ def _symbolic_general():
                     "ok" if v else "FAIL" for v in (prod, rhs_ok, hom, f1, d1, convex)))
 
 
-def _symbolic_instance():
-    """Symbolic: ι1=3, ι2=1, ι3=ρ^{4/3}: 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴ by SOS."""
+def _symbolic_instance(coefficient=None):
+    """Symbolic: ι1=3, ι2=1, ι3=ρ^{4/3}: 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴ by SOS
+    (``coefficient``: the claimed 9/4)."""
     import sympy as sp
 
     rho, a, b, u, v = sp.symbols("rho a b u v", positive=True)  # a = |σ̃|, b = |σ|
     iota3 = rho ** sp.Rational(4, 3)
     # Lemma 5 at (3, 1, ρ^{4/3}) times 3 equals the proof's form
     lemma = 3 * (sp.Rational(3, 4) * iota3 * a ** 4 + sp.Rational(1, 4) * iota3 ** (-3) * b ** 4)
-    proof_form = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
+    nine_quarters = sp.Rational(9, 4) if coefficient is None else sp.nsimplify(coefficient)
+    proof_form = nine_quarters * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
     const_ok = sp.simplify(lemma - proof_form) == 0
     # difference with a = r^{−1/4}u, b = r^{3/4}v (r = ρ^{4/3}): (3/4)(u−v)²(2u² + (u+v)²)
     r = iota3
@@ -120,8 +122,9 @@ def _draw(rng, n):
     return x, y, i1, i2, i3
 
 
-def _sampled_general(samples, seed):
-    """Sampled: Lemma 5 for random x, y, ι (ratios near equality included)."""
+def _sampled_general(samples, seed, rhs_of=None):
+    """Sampled: Lemma 5 for random x, y, ι (ratios near equality included; ``rhs_of`` replaces
+    :func:`young_qian_lin_rhs` in tests)."""
     rng = np.random.default_rng(seed + 50)
     x, y, i1, i2, i3 = _draw(rng, samples)
     # half of the samples on the equality curve |y|^s = ι3^{1+ι1/ι2}|x|^s (scaled slightly)
@@ -130,7 +133,7 @@ def _sampled_general(samples, seed):
     y[:half] = np.abs(x[:half]) * i3[:half] ** ((1 + i1[:half] / i2[:half]) / s[:half]) \
         * (1 + rng.uniform(-1e-3, 1e-3, half))
     lhs = np.abs(x) ** i1 * np.abs(y) ** i2
-    rhs = young_qian_lin_rhs(x, y, i1, i2, i3)
+    rhs = (young_qian_lin_rhs if rhs_of is None else rhs_of)(x, y, i1, i2, i3)
     bad = lhs > rhs * (1 + 1e-12)
     if bad.any():
         k = int(np.argmax(bad))
@@ -139,8 +142,9 @@ def _sampled_general(samples, seed):
                                             "samples within 1e-3 of the equality curve)")
 
 
-def _teeth_swapped_weights(samples, seed):
-    """Teeth: with the weights ι1/s and ι2/s swapped the search must find a violation."""
+def _teeth_swapped_weights(samples, seed, swapped=True):
+    """Teeth: with the weights ι1/s and ι2/s swapped the search must find a violation (``swapped=False``:
+    the true statement, where it must not)."""
     rng = np.random.default_rng(seed + 51)
     x, y, i1, i2, i3 = _draw(rng, max(samples, 50))
     s = i1 + i2
@@ -148,7 +152,8 @@ def _teeth_swapped_weights(samples, seed):
     half = len(x) // 2
     y[:half] = np.abs(x[:half]) * i3[:half] ** ((1 + i1[:half] / i2[:half]) / s[:half]) \
         * np.exp(rng.uniform(-0.5, 0.5, half))
-    wrong = i2 / s * i3 * np.abs(x) ** s + i1 / s * i3 ** (-i1 / i2) * np.abs(y) ** s
+    w1, w2 = (i2 / s, i1 / s) if swapped else (i1 / s, i2 / s)
+    wrong = w1 * i3 * np.abs(x) ** s + w2 * i3 ** (-i1 / i2) * np.abs(y) ** s
     lhs = np.abs(x) ** i1 * np.abs(y) ** i2
     bad = lhs > wrong * (1 + 1e-9)
     if bad.any():
