@@ -21,7 +21,7 @@ import numpy as np
 from pptnc_proof.analysis.audit import approximation, features, residual, settling, steps
 from pptnc_proof.analysis.audit.features import closed_loop
 
-__all__ = ["VACUOUS_E1", "DEFAULT_TOL", "DEFAULT_FIT_SAMPLES", "AuditResult", "audit",
+__all__ = ["VACUOUS_E1", "DEFAULT_TOL", "DEFAULT_FIT_SAMPLES", "AuditResult", "audit", "is_vacuous", "first_failure",
            "approximation", "residual", "settling", "steps", "features"]
 
 #: A residual bound on |e1| at or above this (rad) says nothing about tracking.
@@ -220,6 +220,41 @@ def _step_stage(scenario, consts, loop, sigma, delta, d_bar, Delta_bar, Lambda2)
     return results, gaps, series, (slope, decay)
 
 
+def is_vacuous(bound_e1):
+    """The vacuity rule: a residual bound on ``|e1|`` that is not finite, or not below :data:`VACUOUS_E1` (π) rad.
+
+    Parameters
+    ----------
+    bound_e1 : array_like
+        Per-joint residual bounds on ``|e1|`` (rad).
+
+    Returns
+    -------
+    bool
+    """
+    bound = np.asarray(bound_e1, dtype=float)
+    return not (np.all(np.isfinite(bound)) and float(np.max(bound)) < VACUOUS_E1)
+
+
+def first_failure(step_results, bound_e1):
+    """The audit's first failing claim: the first step or claim that fails, else the vacuity note, else None.
+
+    Parameters
+    ----------
+    step_results : sequence of steps.StepResult
+    bound_e1 : array_like
+        Per-joint residual bounds on ``|e1|`` (rad).
+
+    Returns
+    -------
+    str or None
+    """
+    first = next((f"{s.equation}: {s.description}" for s in step_results if not s.holds), None)
+    if first is None and is_vacuous(bound_e1):
+        first = f"residual bound vacuous: |e1| <= {float(np.max(bound_e1)):.3g} rad is not < pi"
+    return first
+
+
 def _settling_claim(t_settle, Tc, equation, description):
     """A settling claim as a :class:`steps.StepResult` over runs (margin in seconds: T_c − settling time).
 
@@ -363,10 +398,8 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     clock["monte_carlo"] = time.perf_counter() - mark
     step_results = tuple(step_results) + (claims if settling_claims else ())
     holds = all(step.holds for step in step_results)
-    vacuous = not (np.all(np.isfinite(bound_e1)) and float(np.max(bound_e1)) < VACUOUS_E1)
-    first = next((f"{s.equation}: {s.description}" for s in step_results if not s.holds), None)
-    if first is None and vacuous:
-        first = f"residual bound vacuous: |e1| <= {float(np.max(bound_e1)):.3g} rad is not < pi"
+    vacuous = is_vacuous(bound_e1)
+    first = first_failure(step_results, bound_e1)
     joint_best = [{"sigma_max": j["curve"].sigma_max, "sigma": j["curve"].sigma, "delta": j["curve"].delta,
                    "residual_bound_e1": j["e1_curve"], "best": j["best"]} for j in joints]
     per_joint = {

@@ -64,7 +64,7 @@ def test_verdict_combines_every_claim(short_audit):
     """holds = every step (the settling claim last) holds; the first failure is the first failing step, else the
     vacuity note when the bound is ≥ π; vacuous = a bound on |e1| that is infinite or ≥ π."""
     _, r = short_audit
-    assert r.step_results[-1].equation == "Theorem 1 (settling)"
+    assert [s.equation for s in r.step_results[-2:]] == ["residual bound by Tc", "settling within tol by Tc"]
     assert r.holds == all(s.holds for s in r.step_results)
     bound = np.asarray(r.constants["per_joint"]["residual_bound_e1"], dtype=float)
     assert r.vacuous == (not (np.all(np.isfinite(bound)) and bound.max() < math.pi))

@@ -1,0 +1,176 @@
+"""The audit's verdict rules, both ways, and its formulas against independent transcriptions.
+
+Every proof step's margin equals a hand-written transcription of its
+inequality on random asymmetric data; the pointwise tolerance, the identity
+tolerance and the "loose" factor decide on both sides of their thresholds;
+the decay term of (62), V (38) and the secant are pinned to numbers worked
+by hand; each claim (settling within tol, residual bound, vacuity) comes out
+negative on data that fails it; and the "actual closed loop" step of (62)
+is fed the actual V̇, not the proof model's.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from pptnc_proof.analysis import audit as audit_pkg
+from pptnc_proof.analysis.audit import first_failure, is_vacuous, residual, steps
+
+RNG = np.random.default_rng(7)
+T, N = 60, 2
+t = np.linspace(0.0, 1.0, T)
+
+
+def rand(scale=1.0):
+    """A random (T, N) array."""
+    return scale * RNG.normal(size=(T, N))
+
+
+# ---------------------------------------------------------------- the steps, transcribed independently
+
+
+def test_each_step_margin_equals_its_transcription():
+    """margin = rhs − lhs of each step, written out again by hand (asymmetric per-joint σ, δ, d̄, Δ̄; l1 ≠ l2)."""
+    e1, xi1, xi1b, s2, tau, xi2b, F, d, vs = (rand() for _ in range(9))
+    psi = np.abs(rand()) + 0.1
+    st, sh = rand(2.0), rand(2.0)
+    sigma, delta, dbar, Dbar = np.array([0.7, 1.9]), np.array([0.3, 2.2]), np.array([0.5, 1.5]), np.array([3.0, 8.0])
+    a, rho, kappa, l1, l2 = 2.3, 0.45, 0.2785, 0.013, 0.021
+    V1, V2, V3 = np.abs(rand()), np.abs(rand()), np.abs(rand())
+    cases = [
+        (steps.step_43(t, e1, xi1, xi1b, kappa, l1), -e1 * xi1b + kappa * l1 - e1 * xi1),
+        (steps.step_44(t, s2, tau, xi2b, kappa, l2), -s2 * xi2b + kappa * l2 - s2 * tau),
+        (steps.step_45(t, s2, F, psi, sigma, delta, a),
+         s2 ** 2 * sigma * psi / (2 * a * a) + a * a / 2 + s2 ** 2 / 2 + delta ** 2 / 2 - s2 * F),
+        (steps.step_47_disturbance(t, s2, d, dbar), s2 ** 2 / 2 + dbar ** 2 / 2 - s2 * d),
+        (steps.step_47_saturation_gap(t, s2, vs, Dbar), s2 ** 2 / 2 + Dbar ** 2 / 2 - s2 * vs),
+        (steps.step_49(t, st, sh, sigma), -st ** 2 / 2 + sigma ** 2 / 2 - st * sh),
+        (steps.step_am_gm(t, st, sigma), sigma ** 4 / 12 - (st * sigma ** 3 - 3 * st ** 2 * sigma ** 2)),
+        (steps.step_lemma5(t, st, sigma, rho),
+         9 / 4 * rho ** (4 / 3) * st ** 4 + 3 / 4 * rho ** -4 * sigma ** 4 - 3 * st ** 3 * sigma),
+        (steps.step_sigma_cubic(t, st, sh, sigma, rho),
+         sigma ** 4 / 12 + 0.75 * rho ** -4 * sigma ** 4 - (1 - 2.25 * rho ** (4 / 3)) * st ** 4 - st * sh ** 3),
+        (steps.step_power_bound(t, V3), V3 + 27 / 256 - V3 ** 0.75),
+        (steps.step_60(t, V1, V2, V3), V1 ** 0.75 + V2 ** 0.75 + V3 ** 0.75 - (V1 + V2 + V3) ** 0.75),
+        (steps.step_61(t, V1, V2, V3), V1 ** 2 + V2 ** 2 + V3 ** 2 - (V1 + V2 + V3) ** 2 / 3),
+    ]
+    for result, margin in cases:
+        np.testing.assert_allclose(result.margins, margin, rtol=1e-12, atol=1e-12, err_msg=result.equation)
+
+
+def test_step_62_and_its_decay_term_transcribed():
+    """(62): margin = −s(αV^{3/4} + (β/3)V²) + Λ2 − V̇ with per-joint Λ2; the decay term at worked numbers."""
+    V, Vdot = np.abs(rand(3.0)), rand(5.0)
+    s, alpha, beta, lam2 = 43.8, 0.1, 0.0214, np.array([5.0, 9.0])
+    result = steps.step_62(t, Vdot, V, s, alpha, beta, lam2)
+    np.testing.assert_allclose(result.margins, -s * (alpha * V ** 0.75 + beta / 3 * V ** 2) + lam2 - Vdot,
+                               rtol=1e-12, atol=1e-12)
+    # V = 16: V^{3/4} = 8, V² = 256; s = 2, α = 0.1, β = 0.3: 2(0.8 + 25.6) = 52.8
+    assert residual.decay_62(np.array([16.0]), 2.0, 0.1, 0.3)[0] == pytest.approx(52.8, rel=1e-15)
+    assert residual.rhs_62(np.array([16.0]), 2.0, 0.1, 0.3, 60.0)[0] == pytest.approx(7.2, rel=1e-13)
+
+
+def test_lyapunov_terms_and_secant_pinned():
+    """V (38) = e1²/2 + s2²/2 + σ̃²/(2λ) at worked numbers; the secant slope and trapezoidal decay by hand."""
+    V1, V2, V3 = residual.lyapunov_terms(np.array([2.0]), np.array([3.0]), np.array([4.0]), 0.5)
+    assert (V1[0], V2[0], V3[0]) == (2.0, 4.5, 16.0)
+    tt = np.array([0.0, 0.5, 1.5])
+    V = np.array([[16.0], [1.0], [81.0]])
+    mid, slope, decay = residual.secant_vdot(tt, V, 2.0, 0.1, 0.3)
+    np.testing.assert_allclose(mid, [0.25, 1.0])
+    np.testing.assert_allclose(slope[:, 0], [-30.0, 80.0])
+    d = lambda v: 2.0 * (0.1 * v ** 0.75 + 0.1 * v ** 2)  # noqa: E731 - (62) at s = 2, α = 0.1, β = 0.3
+    np.testing.assert_allclose(decay[:, 0], [(d(16) + d(1)) / 2, (d(1) + d(81)) / 2], rtol=1e-14)
+
+
+# ---------------------------------------------------------------- tolerances and verdicts, both sides
+
+
+def test_pointwise_tolerance_both_sides():
+    """A violation of 1e-7 relative fails; one of 1e-11 relative is round-off and holds (RTOL = 1e-9)."""
+    lhs = np.full((T, N), 100.0)
+    assert steps.check_inequality("x", "", "lemma", t, lhs * (1 + 1e-7), lhs).verdict == "fails"
+    assert steps.check_inequality("x", "", "lemma", t, lhs * (1 + 1e-11), lhs).verdict == "holds"
+    assert steps.RTOL == 1e-9 and steps.ATOL == 1e-12
+
+
+def test_identity_tolerance_both_sides():
+    """An identity off by 2e-7 of its scale fails; by 5e-8 it holds (1e-7 of the largest summed term)."""
+    scale = np.full((T, N), 1e3)
+    lhs = np.ones((T, N))
+    assert steps.check_identity("i", "", t, lhs + 2e-7 * 1e3, lhs, scale).verdict == "fails"
+    assert steps.check_identity("i", "", t, lhs + 5e-8 * 1e3, lhs, scale).verdict == "holds"
+
+
+def test_loose_factor_both_sides():
+    """A constant more than 1000× what the data needs is 'holds-loose'; below that 'holds'; a failure stays 'fails'."""
+    lhs, var = np.full((T, N), 1.0), np.zeros((T, N))
+    assert steps.check_inequality("x", "", "sampled", t, lhs, var, 1001.0).verdict == "holds-loose"
+    assert steps.check_inequality("x", "", "sampled", t, lhs, var, 999.0).verdict == "holds"
+    assert steps.check_inequality("x", "", "sampled", t, lhs, var, 0.5).verdict == "fails"
+
+
+# ---------------------------------------------------------------- claims
+
+
+def test_settling_claim_both_sides():
+    """Every run settled by T_c: holds (fraction 1); one run never settled (inf) or diverged (NaN): fails."""
+    claim = audit_pkg._settling_claim
+    ok = claim(np.array([[1.0, 2.0], [3.9, 0.5]]), 4.0, "settling within tol by Tc", "")
+    assert ok.holds and ok.holds_fraction == 1.0
+    late = claim(np.array([[1.0, 2.0], [4.1, 0.5]]), 4.0, "settling within tol by Tc", "")
+    assert not late.holds and late.holds_fraction == 0.5 and late.worst_margin == pytest.approx(-0.1)
+    never = claim(np.array([[1.0, np.inf]]), 4.0, "settling within tol by Tc", "")
+    diverged = claim(np.array([[np.nan, 1.0]]), 4.0, "settling within tol by Tc", "")
+    assert not never.holds and not diverged.holds
+
+
+def test_vacuity_rule_both_sides():
+    """A bound below π is not vacuous; π, above, infinite or NaN is."""
+    assert not is_vacuous([0.5, 3.14])
+    assert is_vacuous([0.5, math.pi]) and is_vacuous([4.0]) and is_vacuous([math.inf]) and is_vacuous([math.nan])
+
+
+def _result(verdict):
+    return steps.StepResult(equation="(43)", description="d", method="lemma", holds_fraction=1.0, worst_margin=0.0,
+                            worst_relative_margin=0.0, worst_time=0.0, worst_joint=0, constant=None,
+                            needed_constant=None, tightness=None, verdict=verdict, margins=np.zeros(1))
+
+
+def test_first_failure_rule():
+    """The first failing step wins; with none failing a vacuous bound is named; else no failure."""
+    assert first_failure([_result("holds"), _result("fails")], [0.1]).startswith("(43)")
+    assert first_failure([_result("holds")], [5.0]).startswith("residual bound vacuous")
+    assert first_failure([_result("holds-loose")], [0.1]) is None
+
+
+# ---------------------------------------------------------------- the actual closed loop's (62)
+
+
+def test_actual_62_is_fed_the_actual_vdot():
+    """With Λ2 the model's own empirical Λ, (62) for the proof model holds exactly while (62) for the actual
+    closed loop fails wherever the gap terms are positive: the two steps see different V̇."""
+    from pptnc_proof.analysis.audit.features import ClosedLoop
+    from pptnc_proof.dynamics.plant import constants_for_scenario
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    scenario = resolve_scenario("paper-2dof-tuned")
+    consts = constants_for_scenario(scenario)
+    names = [f for f in ClosedLoop.__dataclass_fields__ if f != "t"]
+    values = {name: rand() for name in names}
+    values["b"] = np.full((T, N), 0.15)
+    values["eta"] = np.abs(rand()) * np.sign(values["e1"])  # e1*eta > 0: the gap adds to V-dot
+    values["tau_sat"] = values["g_tau"] + values["varsigma"]
+    values["ds2"] = (values["F"] - values["e1"] + values["b"] * values["tau_sat"] + values["d"]
+                     + values["kappa_eta"] - values["g_tau"] + values["tau"])
+    values["de1"] = values["s2"] + values["xi1"] + values["eta"]
+    loop = ClosedLoop(t=t, **values)
+    sigma = np.array([0.4, 0.9])
+    V = sum(residual.lyapunov_terms(loop.e1, loop.s2, sigma - loop.sigma_hat, scenario.controller.lam))
+    model = residual.vdot_assumed(loop, sigma, scenario.controller.lam)
+    lam2 = residual.empirical_Lambda(model, V, consts.s, consts.alpha, consts.beta)
+    results, *_ = audit_pkg._step_stage(scenario, consts, loop, sigma, np.ones(N), np.ones(N), np.ones(N), lam2)
+    by_name = {r.equation: r for r in results}
+    assert by_name["(62) proof model"].holds
+    assert not by_name["(62)"].holds
