@@ -155,6 +155,8 @@ def check_command(
                                         "the empirical level simulates (rounded up to a power of 2)."),
     falsify_generations: int = typer.Option(2, "--falsify-generations", min=0, help="Differential-evolution "
                                             "generations refining the search (0: none)."),
+    falsify_seconds: float = typer.Option(2.0, "--falsify-seconds", min=0.0, help="Wall-time budget of the "
+                                          "refinement (0: no limit; the counts alone decide, reproducibly)."),
     replay: bool = typer.Option(False, "--replay", help="Replay the worst counterexamples on the law's converged "
                                 "continuous reference (about a minute): a discretization counterexample or one of "
                                 "the law."),
@@ -169,7 +171,8 @@ def check_command(
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
-    budget = replace(DEFAULT_BUDGET, samples=falsify_samples, generations=falsify_generations, seed=seed)
+    budget = replace(DEFAULT_BUDGET, samples=falsify_samples, generations=falsify_generations, seed=seed,
+                     seconds=falsify_seconds or None)
     report = check(loaded, tol=tol, samples=samples, seed=seed, simulate=not no_simulate, budget=budget,
                    strict=strict, replay=replay)
     proposal = None

@@ -6,7 +6,7 @@ For every ``tests/corpus/c*.toml`` (written by ``make_corpus.py``):
   T_c = 4 s, in the file's ``[simulation]`` implementation); it *fails* when it
   diverges or leaves ``|e1| ≤ 0.01 rad`` after T_c;
 - ``pptnc check FILE --json`` runs (falsification budget reduced to 8 Sobol
-  points and one generation of 8, to keep the corpus within its time budget:
+  points and one generation of 8 with no time limit (reproducible), to keep the corpus within its time budget:
   the nominal start, which the simulation judges, is always among them);
 - they must agree: **no exit 0 for a file whose simulation fails**, and then
   the empirical level is among the failing ones; the levels that fail are
@@ -66,7 +66,7 @@ def run_check(path, out):
     buffer = io.StringIO()
     with redirect_stdout(buffer), pytest.raises(SystemExit) as done:
         main(["check", str(path), "--json", "--tol", str(TOL), "--falsify-samples", "8",
-              "--falsify-generations", "1", "--out", str(out)])
+              "--falsify-generations", "1", "--falsify-seconds", "0", "--out", str(out)])
     return done.value.code, json.loads(buffer.getvalue())
 
 

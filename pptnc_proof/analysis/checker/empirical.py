@@ -70,6 +70,11 @@ class Budget:
         Latin hypercube of the box when the sample is smaller.
     generations : int
         Differential-evolution generations (0: no refinement).
+    seconds : float or None
+        Wall-time budget of the level: the refinement starts only when the
+        sample took less, and stops after the first generation that ends
+        beyond it (None: no time limit, the counts alone decide — what the
+        tests use, for reproducibility). The evidence says where it stopped.
     seed : int
         Seed of the Sobol scrambling and of the evolution.
     """
@@ -77,6 +82,7 @@ class Budget:
     samples: int = 64
     population: int = 16
     generations: int = 2
+    seconds: float | None = 2.0
     seed: int = 0
 
     def for_joints(self, n):
@@ -184,6 +190,10 @@ class Falsification:
     budget : Budget
     refined : bool
         The evolution stage ran.
+    refinement : str
+        Why it did not run, when it did not.
+    generations : int
+        Differential-evolution generations that ran.
     replay : dict
         :func:`replay_status` of the counterexamples.
     counterexample_tomls : tuple of str
@@ -199,6 +209,8 @@ class Falsification:
     system: str
     budget: Budget
     refined: bool
+    refinement: str = ""
+    generations: int = 0
     replay: dict = field(default_factory=dict)
     counterexample_tomls: tuple = ()
     seconds: float = 0.0
@@ -354,12 +366,12 @@ def _objective(trial):
     return trial.error_after_Tc if math.isfinite(trial.error_after_Tc) else _DIVERGED
 
 
-def _evolve(scenario, lo, hi, seeds, tol, budget, n):
+def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None):
     """Differential evolution over the box, one simulator batch per generation (module docstring)."""
     from scipy.optimize import differential_evolution
 
     known = {tuple(np.round(np.concatenate([t.q0, t.dq0]), 15)): t for t in seeds}
-    trials = []
+    trials, generations = [], [0]
 
     def negative_error(x):
         """``−error after T_c`` of each column of ``x`` (D, S), simulating only new points."""
@@ -376,8 +388,11 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n):
         return values
 
     def stop(intermediate_result=None):
-        """Stop as soon as a counterexample is found."""
-        return any(t.fails(tol) for t in trials)
+        """Stop as soon as a counterexample is found, or when the time budget is spent."""
+        import time
+
+        generations[0] += 1
+        return any(t.fails(tol) for t in trials) or (deadline is not None and time.perf_counter() > deadline)
 
     init = np.array([np.concatenate([t.q0, t.dq0]) for t in seeds]).reshape(-1, lo.size)
     init = init[np.all((init >= lo) & (init <= hi), axis=1)][:budget.population]
@@ -390,7 +405,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n):
     differential_evolution(negative_error, list(zip(lo, hi)), maxiter=budget.generations, init=init,
                            vectorized=True, updating="deferred", polish=False, tol=0.0, atol=0.0,
                            rng=np.random.default_rng(budget.seed + 1), callback=stop)
-    return trials
+    return trials, generations[0]
 
 
 def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_count=3):
@@ -435,14 +450,25 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
     starts = np.vstack([np.concatenate([q_nom, dq_nom])[None, :], points])
     trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol")
     trials[0] = Trial(**{**trials[0].__dict__, "stage": "nominal"})
-    refined = False
+    refined, why, generations = False, "", 0
     found = any(t.fails(tol) for t in trials)
-    if not found and budget.generations > 0 and np.all(hi > lo):
+    deadline = None if budget.seconds is None else start + budget.seconds
+    if found:
+        why = "no refinement: the sample already fails"
+    elif budget.generations == 0:
+        why = "no refinement (0 generations)"
+    elif not np.all(hi > lo):
+        why = "no refinement: the [initial] box has no width"
+    elif deadline is not None and time.perf_counter() > deadline:
+        why = f"no refinement: the sample alone took more than the {budget.seconds:g} s budget"
+    else:
         pool = sorted((t for t in trials if t.evaluated), key=_objective, reverse=True)
-        trials += _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n)
+        evolved, generations = _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n, deadline)
+        trials += evolved
         refined = True
     result = Falsification(trials=tuple(trials), tol=float(tol), Tc=float(c.Tc), duration=float(sim.duration),
-                           system=system_description(scenario), budget=budget, refined=refined)
+                           system=system_description(scenario), budget=budget, refined=refined,
+                           refinement=why, generations=generations)
     bad = result.counterexamples(5)
     tomls = tuple(counterexample_toml(scenario, t, k + 1, result.system, tol) for k, t in enumerate(bad))
     from dataclasses import replace
@@ -565,15 +591,19 @@ def empirical_level(result=None, ran=True, why_not=""):
     b = r.budget
     sobol = sum(1 for t in r.trials if t.stage == "sobol")
     evo = sum(1 for t in r.trials if t.stage == "evolution")
+    if r.refined:
+        refine = (f" and {evo} differential-evolution trials maximising the error after Tc ({r.generations} of "
+                  f"up to {b.generations} generation(s) of {b.population}"
+                  + (f", within a {b.seconds:g} s budget" if b.seconds is not None else "") + ")")
+    else:
+        refine = f" ({r.refinement})" if r.refinement else ""
     evidence = (f"simulated, not proved: {r.system}, {r.duration:g} s per run with the file's events and "
                 f"disturbance; a start fails when it diverges or leaves |e1| <= {r.tol:g} rad after Tc = "
                 f"{r.Tc:g} s; the nominal start, {sobol} scrambled Sobol points of the [initial] box (seed {b.seed})"
-                + (f" and {evo} differential-evolution trials maximising the error after Tc "
-                   f"({b.generations} generation(s) of {b.population})" if r.refined else
-                   (" (no refinement: the sample already fails)" if r.counterexamples() else ""))
-                + f"; {r.seconds:.2g} s wall")
+                + refine + f"; {r.seconds:.2g} s wall")
     worst = r.worst
     details = {"trajectories": r.count, "system": r.system, "budget": b.as_dict(), "refined": r.refined,
+               "refinement": r.refinement, "generations": r.generations,
                "tol": r.tol, "Tc": r.Tc, "duration": r.duration, "seconds": r.seconds, "replay": r.replay,
                "worst": None if worst is None else worst.as_dict(),
                "counterexamples": [dict(t.as_dict(), toml=toml)

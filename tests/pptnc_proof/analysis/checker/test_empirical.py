@@ -14,7 +14,7 @@ from pptnc_proof.errors import InputError
 from pptnc_proof.input.params import parse_scenario
 from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
 
-SMALL = Budget(samples=4, population=5, generations=1)
+SMALL = Budget(samples=4, population=5, generations=1, seconds=None)
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +58,7 @@ def test_counterexample_toml_replays():
 
 def test_a_settling_design_has_no_counterexample_and_is_not_called_a_proof(tuned):
     """The tuned gains from a tiny box: no counterexample in N trajectories (not a proof), refinement ran."""
-    result = falsify(small_box(tuned), 0.01, Budget(samples=8, population=5, generations=1))
+    result = falsify(small_box(tuned), 0.01, Budget(samples=8, population=5, generations=1, seconds=None))
     assert result.counterexamples() == [] and result.refined
     assert result.count == 1 + 8 + 1 + 5  # nominal (outside the tiny box), Sobol, one Latin-hypercube pad, 1 generation
     level = empirical.empirical_level(result)
@@ -103,18 +103,18 @@ def test_refinement_finds_what_the_sample_misses(tuned, monkeypatch):
     lo, hi = empirical.box_bounds(tuned, 2)
     corner = hi.copy()
     monkeypatch.setattr(empirical, "simulate_starts", fake)
-    result = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=30))
+    result = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=30, seconds=None))
     sampled = [t for t in result.trials if t.stage in ("nominal", "sobol")]
     assert not any(t.fails(0.01) for t in sampled)
     found = result.counterexamples()
     assert found and found[0].stage == "evolution"
-    none = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=0))
+    none = falsify(tuned, 0.01, Budget(samples=4, population=8, generations=0, seconds=None))
     assert not none.counterexamples()  # without refinement the miss stands
 
 
 def test_system_description_names_the_scheme(tuned):
     """The simulated system is named: control period, hold, update, sub-steps (and a scheme when the file has one)."""
-    text = system_description(tuned)
+    text = system_description(tuned.with_simulation(eta_update="held"))
     assert text == "the 5 ms implementation, scheme held"
     assert system_description(tuned.with_simulation(eta_update="implicit")) == "the 5 ms implementation, scheme implicit"
     assert "not checked for convergence" in system_description(tuned.with_simulation(mode="continuous"))
@@ -144,3 +144,10 @@ def test_check_runs_the_empirical_level_by_default(tuned):
     assert off.status == "not simulated" and not off.ran and off.words.startswith("not simulated")
     on = check(small_box(tuned), budget=replace(SMALL, generations=0)).level("empirical")
     assert on.ran and on.status == "no counterexample"
+
+
+def test_time_budget_stops_the_refinement(tuned):
+    """With a time budget already spent by the sample, the refinement does not run, and the evidence says why."""
+    result = falsify(small_box(tuned), 0.01, Budget(samples=4, population=5, generations=3, seconds=1e-9))
+    assert not result.refined and "budget" in result.refinement
+    assert "took more than" in empirical.empirical_level(result).evidence

@@ -1,0 +1,99 @@
+"""Wall time of ``pptnc check`` with its empirical level on a two-joint file (prints measurements; not a test).
+
+Run: ``python benchmarks/bench_check.py [--repeat 3] [--scenario paper-2dof-tuned]``
+
+Measured in one run, each as a fresh ``python -m pptnc_proof`` process (what
+a user waits for, imports included), median of ``--repeat`` runs after one
+warm-up:
+
+1. ``pptnc --help`` (the interpreter and CLI start-up floor);
+2. ``pptnc check SCENARIO --no-simulate --json`` (hypotheses, coverage,
+   practical);
+3. ``pptnc check SCENARIO --json`` — the whole ladder with the default
+   falsification budget (the nominal start, 64 scrambled Sobol points of the
+   ``[initial]`` box, then 2 generations of 16 differential-evolution trials
+   when the sample has no counterexample: about 97 trajectories of the
+   file's 10 s, in the file's own digital scheme);
+
+and the empirical level's own seconds and trajectory count from the JSON.
+The machine's 1-minute load average is printed beside the numbers (the
+machine is shared; a loaded one is slower).
+
+Target: item 3 under 3 s wall on this machine (2 cores) for the two-joint arm.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+__all__ = ["timed", "main"]
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def timed(args):
+    """Wall seconds and stdout of ``python -m pptnc_proof ARGS`` in a scratch directory.
+
+    Parameters
+    ----------
+    args : list of str
+
+    Returns
+    -------
+    tuple
+        ``(seconds, stdout)``.
+    """
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], cwd=tmp, env=env,
+                              capture_output=True, text=True)
+        return time.perf_counter() - start, done.stdout
+
+
+def _median(args, repeat):
+    """Median wall time of ``repeat`` runs (after one warm-up) and the last stdout."""
+    timed(args)
+    runs = [timed(args) for _ in range(repeat)]
+    return statistics.median(r[0] for r in runs), runs[-1][1]
+
+
+def main(argv=None):
+    """Print the measurements (see the module docstring).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+
+    Returns
+    -------
+    int
+    """
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=3, help="Timed runs per command (median).")
+    parser.add_argument("--scenario", default="paper-2dof-tuned", help="A two-joint scenario or file.")
+    args = parser.parse_args(argv)
+    print(f"load average (1 min) at start: {os.getloadavg()[0]:.2f}")
+    help_s, _ = _median(["--help"], args.repeat)
+    quick_s, _ = _median(["check", args.scenario, "--no-simulate", "--json"], args.repeat)
+    full_s, out = _median(["check", args.scenario, "--json"], args.repeat)
+    data = json.loads(out)
+    empirical = data["ladder"]["empirical"]
+    details = empirical["details"]
+    print(f"pptnc --help                          {help_s:6.2f} s wall")
+    print(f"pptnc check {args.scenario} --no-simulate   {quick_s:6.2f} s wall")
+    print(f"pptnc check {args.scenario} (full ladder)   {full_s:6.2f} s wall (target < 3 s)")
+    print(f"  empirical level: {empirical['status']}, {details.get('trajectories')} trajectories of "
+          f"{details.get('duration')} s in {details.get('seconds', float('nan')):.2f} s ({details.get('system')})")
+    print(f"load average (1 min) at end: {os.getloadavg()[0]:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
