@@ -30,10 +30,11 @@ def test_a_divergence_becomes_one_sentence_with_time_and_joint():
 
 
 def test_suggestion_only_for_a_failing_file():
-    """A valid check gives no suggestion (None); an invalid one gives TOML with the changed [controller] keys."""
+    """A check whose every level holds gives no suggestion (None); a failing one gives TOML with the changed
+    [controller] keys."""
     scenario = resolve_scenario("paper-2dof")
-    assert run_suggest(scenario, {"valid": True}) is None
-    text = run_suggest(scenario, {"valid": False})
+    assert run_suggest(scenario, {"passed": True}) is None
+    text = run_suggest(scenario, {"passed": False})
     assert "[controller]  # only the changed keys" in text and "# was " in text
     import tomllib
 
