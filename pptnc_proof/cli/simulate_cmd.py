@@ -26,8 +26,8 @@ __all__ = ["register", "simulate_command", "summary", "warnings_for", "attributi
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
-def summary(scenario, record, joint_metrics, ee_errors, files, tol):
-    """The ``--json`` document of a run.
+def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm_warnings=()):
+    """The ``--json`` document of a run (``arm_warnings``: the arm's own findings, e.g. missing armature).
 
     Parameters
     ----------
@@ -39,6 +39,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
     files : list of str
     tol : float
+    arm_warnings : sequence of str, optional
 
     Returns
     -------
@@ -51,6 +52,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         "system": record.system, "eta_update": record.eta_update, "sigma_update": record.sigma_update,
         "joints": joint_metrics,
         "warnings": warnings,
+        "arm_warnings": list(arm_warnings),
         "attribution": attribution(record, joint_metrics, tol),
         "files": files,
     }
@@ -378,6 +380,8 @@ def _print_table(result):
                       + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
                       "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
                       + " deg", markup=False)
+    for message in result.get("arm_warnings", ()):
+        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
     console.print(result["attribution"], markup=False)
@@ -450,7 +454,7 @@ def simulate_command(
         _stage_record(run, record, name)
         _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
-    result = summary(scenario, record, joint_metrics, ee_errors, files, tol)
+    result = summary(scenario, record, joint_metrics, ee_errors, files, tol, getattr(arm, "warnings", ()))
     if reference:
         result["reference"] = reference_verdict(plant, record, joint_metrics, tol, reference_budget,
                                                 progress=None if (quiet or as_json) else _say)

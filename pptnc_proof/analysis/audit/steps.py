@@ -84,11 +84,11 @@ class StepResult:
         ``"holds"``, ``"holds-loose"`` or ``"fails"``.
     margins : numpy.ndarray
         ``(T, n)`` margins, for the figures (not serialised).
-    proof : dict or None
-        The proof checker's verdict on the same inequality for all states
-        (``{"verdict", "method", "mode", "obligations"}``, from
-        :func:`pptnc_proof.analysis.proof_check.proof_verdicts`), next to this
-        sampled one; None when not checked.
+    proof : str
+        The step's verdict for *all* states from the proof checker (``pptnc prove``), e.g.
+        ``"proved (lemma)"``, shown beside the sampled margin (from
+        :func:`pptnc_proof.analysis.proof_check.proof_verdicts`); ``"not checked"`` until that verdict is
+        supplied, ``"no step of the proof"`` for a check with no counterpart in the proof.
     """
 
     equation: str
@@ -104,7 +104,12 @@ class StepResult:
     tightness: float | None
     verdict: str
     margins: np.ndarray = field(repr=False, compare=False)
-    proof: dict | None = field(default=None, compare=False)
+    proof: str = "not checked"
+
+    @property
+    def samples(self):
+        """Number of (sample, joint) pairs the verdict rests on."""
+        return int(np.size(self.margins))
 
     @property
     def holds(self):
@@ -121,7 +126,7 @@ class StepResult:
         return {key: getattr(self, key) for key in (
             "equation", "description", "method", "holds_fraction", "worst_margin",
             "worst_relative_margin", "worst_time", "worst_joint", "constant",
-            "needed_constant", "tightness", "verdict", "proof")}
+            "needed_constant", "tightness", "verdict", "proof")} | {"samples": self.samples}
 
 
 def _as2d(x, shape):

@@ -64,7 +64,7 @@ def test_verdict_combines_every_claim(short_audit):
     """holds = every step (the settling claim last) holds; the first failure is the first failing step, else the
     vacuity note when the bound is ≥ π; vacuous = a bound on |e1| that is infinite or ≥ π."""
     _, r = short_audit
-    assert r.step_results[-1].equation == "Theorem 1 (settling)"
+    assert [s.equation for s in r.step_results[-2:]] == ["residual bound by Tc", "settling within tol by Tc"]
     assert r.holds == all(s.holds for s in r.step_results)
     bound = np.asarray(r.constants["per_joint"]["residual_bound_e1"], dtype=float)
     assert r.vacuous == (not (np.all(np.isfinite(bound)) and bound.max() < math.pi))
@@ -104,18 +104,19 @@ def test_constants_are_theorem_1s_with_the_fitted_bounds(short_audit):
 @pytest.mark.slow
 def test_each_step_shows_its_proof_verdict(short_audit):
     """Next to each sampled margin: the verdict for all states — the steps proved, (62) of the actual loop
-    refuted although it holds on the samples; the secant and the settling claim have no proof counterpart."""
+    refuted although it holds on the samples; the secant and the settling claims have no proof counterpart."""
     from pptnc_proof.analysis.audit import _with_proof
+    from pptnc_proof.analysis.proof_check import AUDIT_KEYS
 
     scenario, r = short_audit
-    assert all(s.proof is None for s in r.step_results)  # the library default: no proof check
+    assert all(s.proof == "not checked" for s in r.step_results)  # the library default: no proof check
     results = _with_proof(r.step_results, scenario.controller)
-    proof = {(s.equation, s.description): s.proof for s in results}
     by_eq = {s.equation: s for s in results}
     for label in ("(43)", "(44)", "(45)", "(49)", "(58)", "(60)", "(61)", "(62) proof model"):
-        assert by_eq[label].proof["verdict"] == "proved", label
-    assert by_eq["(62)"].proof["verdict"] == "refuted"
-    assert by_eq["(38)-(62) decomposition"].proof["method"] == "identity"
-    assert by_eq["(62) secant"].proof is None and by_eq["Theorem 1 (settling)"].proof is None
-    assert sum(1 for key, value in proof.items() if key[0] == "(52)-(57)" and value["verdict"] == "proved") == 3
+        assert by_eq[label].proof.startswith("proved ("), label
+    assert by_eq["(62)"].proof.startswith("refuted")
+    assert by_eq["(38)-(62) decomposition"].proof == "proved (identity, for all states)"
+    assert by_eq["(62) secant"].proof == "no step of the proof"
+    assert all(s.proof == "no step of the proof" for s in results if s.equation not in AUDIT_KEYS)
+    assert sum(1 for s in results if s.equation == "(52)-(57)" and s.proof.startswith("proved")) == 3
     assert all("proof" in step for step in replace(r, step_results=tuple(results)).to_json()["steps"])
