@@ -19,7 +19,7 @@ from fractions import Fraction
 
 from lemmas.base import run_obligation
 
-__all__ = ["TIMEOUT", "z3_proves", "smt_obligations"]
+__all__ = ["TIMEOUT", "z3_proves", "smt_check", "smt_obligations"]
 
 #: Seconds allowed to each check.
 TIMEOUT = 10.0
@@ -184,6 +184,27 @@ _CHECKS = {
 }
 
 
+def smt_check(ob_id, claim=None):
+    """Run one z3 obligation by id; ``claim`` (a function of the lemma's relation) substitutes a claimed statement.
+
+    Parameters
+    ----------
+    ob_id : str
+        One of the ids in :data:`_CHECKS` (e.g. ``"bounds.B3.smt"``).
+    claim : callable, optional
+        Maps the lemma's own sympy relation to the statement to check instead
+        (a test feeds a wrong claim this way and expects a failure).
+
+    Returns
+    -------
+    tuple
+        ``(ok, detail)`` of :func:`z3_proves`.
+    """
+    build = dict(check for checks in _CHECKS.values() for check in checks)[ob_id]
+    conclusion, hyps = build()
+    return z3_proves(claim(conclusion) if claim else conclusion, hyps)
+
+
 def smt_obligations(lemma):
     """The z3 obligations of a lemma object (empty for the lemmas without a polynomial statement).
 
@@ -195,11 +216,5 @@ def smt_obligations(lemma):
     -------
     list of lemmas.base.Obligation
     """
-    out = []
-    for ob_id, build in _CHECKS.get(type(lemma).__name__, []):
-        def check(build=build):
-            conclusion, hyps = build()
-            return z3_proves(conclusion, hyps)
-
-        out.append(run_obligation(ob_id, "smt", check))
-    return out
+    return [run_obligation(ob_id, "smt", lambda ob_id=ob_id: smt_check(ob_id))
+            for ob_id, _ in _CHECKS.get(type(lemma).__name__, [])]

@@ -3,10 +3,11 @@
 The proof checker (:mod:`pptnc_proof.theory.proof`) knows no arms. This
 module, one stage above the dynamics, supplies what a scenario adds:
 
-* the controller's numbers per joint — the gains (grouped: joints with the
-  same gains share one proof), ``s = γ/T_c`` from
+* the controller's numbers per joint — the gains and ``τ_max`` (grouped:
+  joints with the same ones share one proof), ``s = γ/T_c`` from
   :func:`pptnc_proof.theory.theorem.theorem_constants`, ``k_min``,
-  ``c_min`` over every joint, ``τ_max`` and ``d̄`` per joint;
+  ``c_min``, and the largest ``d̄_i`` and ``Δ̄_i`` over every joint (as Λ1
+  takes them);
 * the range of the input gain ``b = M_ii(q)⁻¹`` of (24) over sampled poses
   (zero pose included, every arm after a load event included) — *sampled*
   evidence: the arm attains these values, and by continuity every value
@@ -182,19 +183,23 @@ def scenario_settings(scenario, samples=1000, seed=0):
         notes.append(f"input gain range not computed ({type(error).__name__}: {error})")
     groups = {}
     for i in range(n):
-        key = tuple(float(gains[g][i]) for g in ("k1", "k2", "c1", "c2")) + (tau_max[i], float(d_bar[i]))
+        key = tuple(float(gains[g][i]) for g in ("k1", "k2", "c1", "c2")) + (tau_max[i],)
         groups.setdefault(key, []).append(i)
+    # Λ1 takes the largest Δ̄_i and d̄_i over the joints (Theorem 1's multi-joint convention): so do the steps
+    d_max = float(max(d_bar)) if len(d_bar) else 0.0
+    tau_all = [t for t in tau_max if t is not None]
     sym = ProofSymbols.make()
     settings = []
     for key, joints in groups.items():
-        k1, k2, c1, c2, tmax, dbar = key
+        k1, k2, c1, c2, tmax = key
         numbers = {"s": consts.s, "k1": k1, "k2": k2, "c1": c1, "c2": c2, "l1": c.l1, "l2": c.l2, "a": c.a,
                    "lam": c.lam, "r1": c.r1, "r2": c.r2, "rho": c.rho, "k_min": consts.k_min, "c_min": consts.c_min,
-                   "nodes": scenario.network.nodes, "s0": c.s0, "d_bar": dbar,
+                   "nodes": scenario.network.nodes, "s0": c.s0, "d_bar": d_max,
                    "Tc": c.Tc, "gamma": consts.gamma, "gamma_required": consts.gamma_required,
                    "guaranteed_settling_time": consts.guaranteed_settling_time}
         if tmax is not None:
             numbers["tau_max"] = float(tmax)
+            numbers["Delta_bar_tau_max"] = float(max(tau_all))
         rng = None
         if b_range is not None:
             rng = (float(b_range[joints, 0].min()), float(b_range[joints, 1].max()))

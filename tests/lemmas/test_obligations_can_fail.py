@@ -14,8 +14,15 @@ must report that it found nothing.
 
 import pytest
 
-from lemmas import bounds, lemma1, lemma2, lemma3, lemma4, lemma5
+from lemmas import bounds, lemma1, lemma2, lemma3, lemma4, lemma5, smt
 from lemmas.base import run_obligation
+
+
+def smt_rational(p, q):
+    """The exact rational p/q as sympy makes it (for the claimed statements of the z3 checks)."""
+    import sympy as sp
+
+    return sp.Rational(p, q)
 
 SAMPLES, SEED = 60, 0
 
@@ -141,6 +148,25 @@ CASES = {
             st, s, rho) - 0.01 * st ** 4)),
     "bounds.B4.sampled.teeth_drop_young_term": (
         lambda: bounds._b4_teeth(SAMPLES, SEED), lambda: bounds._b4_teeth(SAMPLES, SEED, drop=False)),
+    # z3 checks of the polynomial statements (lemmas.smt): the lemma's relation, and a claimed one that is false
+    "lemma4.smt.p2_n2": (lambda: smt.smt_check("lemma4.smt.p2_n2"),
+                         lambda: smt.smt_check("lemma4.smt.p2_n2", claim=lambda c: c.func(c.lhs, 2 * c.rhs))),
+    "lemma4.smt.p2_n3": (lambda: smt.smt_check("lemma4.smt.p2_n3"),
+                         lambda: smt.smt_check("lemma4.smt.p2_n3", claim=lambda c: c.func(c.lhs, 2 * c.rhs))),
+    "lemma5.smt.instance_3_1_rho43": (
+        lambda: smt.smt_check("lemma5.smt.instance_3_1_rho43"),
+        lambda: smt.smt_check("lemma5.smt.instance_3_1_rho43", claim=lambda c: c.func(c.lhs, c.rhs / 2))),
+    "bounds.B1.smt.instance_p3/4": (
+        lambda: smt.smt_check("bounds.B1.smt.instance_p3/4"),
+        lambda: smt.smt_check("bounds.B1.smt.instance_p3/4",
+                              claim=lambda c: c.func(c.lhs, c.rhs - smt_rational(1, 1000)))),
+    "bounds.B2.smt": (lambda: smt.smt_check("bounds.B2.smt"),
+                      lambda: smt.smt_check("bounds.B2.smt", claim=lambda c: c.func(c.lhs, smt_rational(9, 10) * c.rhs))),
+    "bounds.B3.smt": (lambda: smt.smt_check("bounds.B3.smt"),
+                      lambda: smt.smt_check("bounds.B3.smt", claim=lambda c: c.func(c.lhs, smt_rational(9, 10) * c.rhs))),
+    "bounds.B4.smt": (lambda: smt.smt_check("bounds.B4.smt"),
+                      lambda: smt.smt_check("bounds.B4.smt", claim=lambda c: c.func(
+                          c.lhs, c.rhs - sorted(c.free_symbols, key=str)[1] ** 4 / 100))),
 }
 
 

@@ -271,7 +271,8 @@ class ProofSetting:
         label : str
         numbers : dict of str to float
             Keys of :attr:`ProofSymbols.parameters` (``s0 > 0`` selects (64));
-            Δ̄ follows from ``tau_max`` for the paper's drive.
+            Δ̄ follows from ``tau_max`` for the paper's drive — from
+            ``Delta_bar_tau_max`` (the largest limit over the joints) when given.
         eta_drive : {"g", "sat"}, optional
         b_range : tuple of float, optional
         joints : tuple of int, optional
@@ -283,7 +284,8 @@ class ProofSetting:
         names = sym.by_name()
         values = {names[key]: _exact(value) for key, value in numbers.items() if key in sym.parameters}
         if sym.tau_max in values and eta_drive == "g":
-            values[sym.Delta_bar] = values[sym.tau_max] * (1 - sp.tanh(1))  # (33) [recon]
+            largest = _exact(numbers.get("Delta_bar_tau_max", numbers["tau_max"]))  # Λ1 takes the largest Δ̄_i
+            values[sym.Delta_bar] = largest * (1 - sp.tanh(1))  # (33) [recon]
         nonsingular = float(numbers.get("s0", 0.0)) > 0
         hyps = (sp.Le(sym.psi2, values[sym.nodes]),) if sym.nodes in values else ()
         return cls(mode="scenario", label=label, values=values, hypotheses=hyps, eta_drive=eta_drive,

@@ -259,6 +259,17 @@ def _verdict_text(setting, obligations, gap_terms, eta_drive):
     return text
 
 
+_MODELS = {}
+
+
+def _default_model(eta_drive, nonsingular):
+    """The paper's law's closed-loop model, built once per variant (its derivation is symbolic)."""
+    key = (eta_drive, bool(nonsingular))
+    if key not in _MODELS:
+        _MODELS[key] = ClosedLoopModel(eta_drive=eta_drive, nonsingular=nonsingular)
+    return _MODELS[key]
+
+
 def verify_lemmas():
     """Run the verification of every lemma the steps cite (once per process) and time it.
 
@@ -304,9 +315,12 @@ def prove(setting, law=None, constants=None, options=None, progress=None, gaps=T
     lemma_check = verify_lemmas()  # first, so that no step's time includes it
     options = options or Options()
     say = progress or (lambda ob: None)
-    symbols = ProofSymbols.make(law.symbols if law is not None else None)
-    model = ClosedLoopModel(law=law, constants=constants, symbols=symbols, eta_drive=setting.eta_drive,
-                            nonsingular=setting.nonsingular)
+    if law is None and constants is None:
+        model = _default_model(setting.eta_drive, setting.nonsingular)
+    else:
+        symbols = ProofSymbols.make(law.symbols if law is not None else None)
+        model = ClosedLoopModel(law=law, constants=constants, symbols=symbols, eta_drive=setting.eta_drive,
+                                nonsingular=setting.nonsingular)
     obligations = []
 
     def add(ob):
