@@ -568,19 +568,15 @@ def reference_samples(scenario, times):
         Three ``(T, n)`` arrays (zeros when the scenario has no reference).
     """
     import numpy as np
-    import sympy as sp
 
-    from pptnc_proof.input.expressions import parse_time_expression, time_symbol
+    from pptnc_proof.input.reference import reference_expressions
 
-    n, t = scenario.n_joints, time_symbol()
-    texts = scenario.reference.q_d or ("0",)
-    texts = texts * n if len(texts) == 1 else texts
+    n = scenario.n_joints
     out = np.zeros((3, len(times), n))
-    for i, text in enumerate(texts):
-        expr = parse_time_expression(text, f"[reference] q_d[{i}]")
+    for i, expr in enumerate(reference_expressions(scenario.reference.q_d or ("0",), n, "[reference] q_d")):
         for order in range(3):
-            f = sp.lambdify(t, sp.diff(expr, t, order), "numpy")
-            out[order, :, i] = np.broadcast_to(f(times), times.shape)
+            out[order, :, i] = expr(times)
+            expr = expr.derivative() if order < 2 else expr
     return out[0], out[1], out[2]
 
 

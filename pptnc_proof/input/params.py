@@ -218,7 +218,10 @@ class Scenario:
         merged = {k: v for k, v in changes.items() if v is not None}
         simulation = replace(self.simulation, **merged)
         _check_simulation(simulation)
-        return replace(self, simulation=simulation)
+        changed = replace(self, simulation=simulation)
+        if (simulation.duration, simulation.dt) != (self.simulation.duration, self.simulation.dt):
+            _check_expressions_over_run(changed)
+        return changed
 
     def with_controller(self, **changes):
         """Return a copy with ``[controller]`` fields replaced.
@@ -344,7 +347,20 @@ def parse_scenario(data, name="scenario", base_dir=None):
         bounds=_parse_bounds(_section(data, "bounds")),
         n_joints=n_joints,
     )
+    _check_expressions_over_run(scenario)
     return scenario
+
+
+def _check_expressions_over_run(scenario):
+    """Every ``[reference]`` and ``[disturbance]`` expression (and the reference's two derivatives)
+    evaluated over the run: no domain error, overflow or pole (one line naming key, expression, time)."""
+    from pptnc_proof.input.expressions import check_over_run, parse_expression
+
+    sim = scenario.simulation
+    for key, texts, order in (("[reference] q_d", scenario.reference.q_d, 2),
+                              ("[disturbance] tau_d", scenario.disturbance.tau_d, 0)):
+        for i, text in enumerate(texts):
+            check_over_run(parse_expression(text, f"{key}[{i}]"), sim.duration, sim.dt, derivatives=order)
 
 
 # ---------------------------------------------------------------- sections
@@ -480,7 +496,7 @@ def _parse_initial(table, n_joints):
 
 def _parse_reference(table, n_joints):
     """Validate ``[reference]``: expressions are parsed now (safely) to fail early."""
-    from pptnc_proof.input.expressions import parse_time_expression
+    from pptnc_proof.input.expressions import parse_expression
 
     where = "[reference]"
     _reject_unknown(table, ("q_d",), where)
@@ -488,13 +504,13 @@ def _parse_reference(table, n_joints):
         return ReferenceSpec()
     texts = _expressions(table["q_d"], f"{where} q_d", n_joints)
     for i, text in enumerate(texts):
-        parse_time_expression(text, f"{where} q_d[{i}]")
+        parse_expression(text, f"{where} q_d[{i}]")
     return ReferenceSpec(q_d=texts)
 
 
 def _parse_disturbance(table, n_joints):
     """Validate ``[disturbance]``: tau_d expressions and their bound d_bar."""
-    from pptnc_proof.input.expressions import parse_time_expression
+    from pptnc_proof.input.expressions import parse_expression
 
     where = "[disturbance]"
     _reject_unknown(table, ("tau_d", "d_bar"), where)
@@ -504,7 +520,7 @@ def _parse_disturbance(table, n_joints):
         raise InputError(f"{where}: needs both tau_d and its bound d_bar", code="missing-key")
     texts = _expressions(table["tau_d"], f"{where} tau_d", n_joints)
     for i, text in enumerate(texts):
-        parse_time_expression(text, f"{where} tau_d[{i}]")
+        parse_expression(text, f"{where} tau_d[{i}]")
     d_bar = table["d_bar"]
     d_bar = (_number(d_bar, f"{where} d_bar"),) if not isinstance(d_bar, list) else \
         _numbers(d_bar, f"{where} d_bar", length=len(texts) if len(texts) > 1 else None)

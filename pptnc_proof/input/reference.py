@@ -1,9 +1,12 @@
 """Desired trajectories ``y_d = q_d(t)`` and the external disturbance ``τ_d(t)``.
 
 Expressions come from the parameter file (``[reference] q_d``,
-``[disturbance] tau_d``), are parsed safely by
-:func:`pptnc_proof.input.expressions.parse_time_expression`, differentiated twice by
-sympy and lambdified with numpy. When ``[reference]`` is absent the paper's
+``[disturbance] tau_d``), are parsed safely and bounded by
+:func:`pptnc_proof.input.expressions.parse_expression`, differentiated twice by
+sympy (exactly; Dirac impulses of sign/Heaviside set to 0, and said) and
+lambdified with numpy. (The parameter checker evaluates the same expressions
+and derivatives on the parsed tree, without sympy, for speed; a test holds
+the two to 1e-12.) When ``[reference]`` is absent the paper's
 references are used:
 
 - two-joint arm, Sect. 4.1 [text]: ``q_d = 1.25 − (7/5) e^{−t} + (7/20) e^{−4t}``;
@@ -17,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pptnc_proof.errors import InputError
-from pptnc_proof.input.expressions import parse_time_expression, time_symbol
+from pptnc_proof.input.expressions import parse_expression
 
 __all__ = [
     "PAPER_REFERENCES",
@@ -50,7 +53,7 @@ class ReferenceSample:
 
 
 def reference_expressions(texts, n, where):
-    """Parse one expression for every joint, or one per joint, into n sympy expressions.
+    """Parse one expression for every joint, or one per joint, into n expressions.
 
     Parameters
     ----------
@@ -63,7 +66,7 @@ def reference_expressions(texts, n, where):
 
     Returns
     -------
-    list of sympy.Expr
+    list of pptnc_proof.input.expressions.TimeExpression
 
     Raises
     ------
@@ -75,15 +78,16 @@ def reference_expressions(texts, n, where):
         raise InputError(f"{where}: expected 1 or {n} expressions, got {len(texts)}", code="length")
     if len(texts) == 1:
         texts = texts * n
-    return [parse_time_expression(text, f"{where}[{i}]") for i, text in enumerate(texts)]
+    return [parse_expression(text, f"{where}[{i}]") for i, text in enumerate(texts)]
 
 
 def _lambdify_rows(expressions):
     """A numpy function of t returning an array ``(len(expressions),) + shape(t)``."""
     import sympy
 
-    t = time_symbol()
-    function = sympy.lambdify(t, list(expressions), modules="numpy")
+    from pptnc_proof.input.expressions import time_symbol
+
+    function = sympy.lambdify(time_symbol(), list(expressions), modules="numpy")
 
     def evaluate(times):
         """Evaluate every expression, broadcasting constants to the shape of ``times``."""
@@ -94,26 +98,64 @@ def _lambdify_rows(expressions):
     return evaluate
 
 
+def _derivative(expression):
+    """sympy's ``d/dt`` with Dirac impulses (from sign, Heaviside, the kink of abs) set to 0.
+
+    Returns the derivative and whether an impulse was dropped.
+    """
+    import sympy
+
+    from pptnc_proof.input.expressions import time_symbol
+
+    derivative = sympy.diff(expression, time_symbol())
+    if derivative.has(sympy.DiracDelta):
+        return derivative.replace(sympy.DiracDelta, lambda *args: sympy.Integer(0)), True
+    return derivative, False
+
+
 class Reference:
     """Lambdified ``q_d(t)``, ``q̇_d(t)``, ``q̈_d(t)`` and ``τ_d(t)`` of one scenario.
 
+    The expressions (parsed and bounded by
+    :func:`pptnc_proof.input.expressions.parse_expression`) are
+    differentiated by sympy, exactly, and lambdified with numpy. A
+    derivative through ``abs``, ``sign`` or ``Heaviside`` is taken away from
+    their kinks and jumps: sympy's Dirac impulses are set to 0, and
+    :attr:`notes` says so.
+
     Parameters
     ----------
-    q_d : list of sympy.Expr
+    q_d : list of pptnc_proof.input.expressions.TimeExpression
         One expression in ``t`` per joint.
-    tau_d : list of sympy.Expr or None
+    tau_d : list of pptnc_proof.input.expressions.TimeExpression or None
         One expression per joint, or None for no disturbance.
+
+    Attributes
+    ----------
+    q_d_expressions, dq_d_expressions, ddq_d_expressions : tuple of sympy.Expr
+        The reference and its derivatives.
+    tau_d_expressions : tuple of sympy.Expr or None
+    notes : tuple of str
+        The keys whose derivatives dropped an impulse, with :data:`~pptnc_proof.input.expressions.PIECEWISE_NOTE`.
     """
 
     def __init__(self, q_d, tau_d=None):
-        import sympy
+        from pptnc_proof.input.expressions import PIECEWISE_NOTE
 
-        t = time_symbol()
         self.n = len(q_d)
-        self.q_d_expressions = tuple(q_d)
-        self.dq_d_expressions = tuple(sympy.diff(e, t) for e in q_d)
-        self.ddq_d_expressions = tuple(sympy.diff(e, t, 2) for e in q_d)
-        self.tau_d_expressions = None if tau_d is None else tuple(tau_d)
+        self.q_d_expressions = tuple(e.to_sympy() for e in q_d)
+        notes = set()
+        first, second = [], []
+        for parsed, expression in zip(q_d, self.q_d_expressions):
+            d1, dropped1 = _derivative(expression)
+            d2, dropped2 = _derivative(d1)
+            first.append(d1)
+            second.append(d2)
+            if dropped1 or dropped2 or parsed.derivative().notes:
+                notes.add(f"{parsed.where} = {parsed.text!r}: {PIECEWISE_NOTE}")
+        self.dq_d_expressions, self.ddq_d_expressions = tuple(first), tuple(second)
+        self.tau_d_expressions = None if tau_d is None else tuple(e.to_sympy() for e in tau_d)
+        self.notes = tuple(sorted(notes))
         self._all = _lambdify_rows(self.q_d_expressions + self.dq_d_expressions + self.ddq_d_expressions)
         self._tau_d = None if tau_d is None else _lambdify_rows(self.tau_d_expressions)
 

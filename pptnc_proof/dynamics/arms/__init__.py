@@ -17,8 +17,6 @@ from pptnc_proof.dynamics.arms.analysis import (
     static_gravity_ratio,
 )
 from pptnc_proof.dynamics.arms.base import Arm, check_tau_max
-from pptnc_proof.dynamics.arms.nine_link import NINE_LINK_GRAVITY, NINE_LINK_TAU_MAX, nine_link_arm
-from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm, TwoLinkPinocchioArm, from_urdf, two_link_pinocchio
 from pptnc_proof.dynamics.arms.two_link import (
     LOAD_CHANGE,
     NOMINAL_PARAMETERS,
@@ -50,6 +48,23 @@ __all__ = [
     "inverse_inertia_diagonal_bounds",
     "mass_matrix_condition",
 ]
+
+#: Names served lazily by :func:`__getattr__`: Pinocchio (~0.2 s to import) loads only when an arm needs it.
+_LAZY = {
+    "NINE_LINK_GRAVITY": "nine_link", "NINE_LINK_TAU_MAX": "nine_link", "nine_link_arm": "nine_link",
+    "PinocchioArm": "pinocchio_arm", "TwoLinkPinocchioArm": "pinocchio_arm", "from_urdf": "pinocchio_arm",
+    "two_link_pinocchio": "pinocchio_arm",
+}
+
+
+def __getattr__(name):
+    """The Pinocchio-based names, imported on first use (so a two-link check never loads Pinocchio)."""
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Built-in model names accepted by :func:`build_arm`.
 MODELS = ("two_link", "two_link_pinocchio", "nine_link")
@@ -132,12 +147,20 @@ def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
         _check_keys(parameters, _TWO_LINK_KEYS, model)
         params = TwoLinkParameters(**{**PAPER_PARAMETERS.__dict__, **parameters})
         limits = check_tau_max(PAPER_TAU_MAX if tau_max is None else tau_max, 2)
-        return TwoLinkArm(params, limits) if model == "two_link" else two_link_pinocchio(params, limits)
+        if model == "two_link":
+            return TwoLinkArm(params, limits)
+        from pptnc_proof.dynamics.arms.pinocchio_arm import two_link_pinocchio
+
+        return two_link_pinocchio(params, limits)
     if model == "nine_link":
+        from pptnc_proof.dynamics.arms.nine_link import NINE_LINK_GRAVITY, NINE_LINK_TAU_MAX, nine_link_arm
+
         _check_keys(parameters, _PINOCCHIO_KEYS, model)
         limits = check_tau_max(NINE_LINK_TAU_MAX if tau_max is None else tau_max, 9)
         arm = nine_link_arm(limits, parameters.pop("gravity", NINE_LINK_GRAVITY))
         return arm.with_parameters(**parameters) if parameters else arm
+    from pptnc_proof.dynamics.arms.pinocchio_arm import from_urdf
+
     _check_keys(parameters, _URDF_KEYS, f"URDF {urdf}")
     arm = from_urdf(urdf, tau_max, parameters.pop("end_effector_frame", None),
                     parameters.pop("armature", None), parameters.pop("gravity", None))
