@@ -123,6 +123,7 @@ def audit_command(
     from pptnc_proof.analysis.audit import audit
     from pptnc_proof.cli.common import StageProgress, check_seed, print_written
     from pptnc_proof.errors import InputError
+    from pptnc_proof.input.params import check_resources
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
@@ -132,6 +133,7 @@ def audit_command(
     if not (math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     resolved = resolve_scenario(scenario)
+    check_resources(resolved, batch=max(samples, 1), what=f"the audit's Monte Carlo batch of {samples} states")
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():

@@ -136,6 +136,7 @@ def sweep_command(
     from pptnc_proof.cli.common import check_seed
     from pptnc_proof.analysis.sweep.grid import parse_grid
     from pptnc_proof.analysis.sweep.store import FragmentStore
+    from pptnc_proof.input.params import check_resources
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import output_dir, safe_stem
 
@@ -145,6 +146,8 @@ def sweep_command(
     loaded = resolve_scenario(scenario)
     if duration is not None:
         loaded = loaded.with_simulation(duration=duration)
+    if isinstance(batch_size, int) and batch_size >= 1:
+        check_resources(loaded, batch=batch_size, what=f"a sweep task of {batch_size} states")
     spec = CampaignSpec(scenario=loaded, axes=parse_grid(grid), samples=samples, seed=seed,
                         batch_size=batch_size, tol=tol, include_invalid=include_invalid, audit=audit)
     plan = plan_campaign(spec)  # every input validated before anything is written

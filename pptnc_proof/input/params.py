@@ -54,6 +54,13 @@ __all__ = [
     "Scenario",
     "CONTROLLER_KEYS",
     "MODEL_JOINTS",
+    "MAX_FILE_BYTES",
+    "NUMERIC_RANGE",
+    "TC_RANGE",
+    "TAU_MAX_LIMIT",
+    "ResourceEstimate",
+    "estimate_resources",
+    "check_resources",
     "load_scenario",
     "parse_scenario",
     "per_joint",
@@ -220,6 +227,7 @@ class Scenario:
         _check_simulation(simulation)
         changed = replace(self, simulation=simulation)
         if (simulation.duration, simulation.dt) != (self.simulation.duration, self.simulation.dt):
+            check_resources(changed)
             _check_expressions_over_run(changed)
         return changed
 
@@ -288,17 +296,33 @@ def load_scenario(path, name=None):
     InputError
         If the file is missing, unreadable, not TOML, or fails validation.
     """
+    import errno
+    import os
+    import stat
+
     path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: no such file", code="missing-file")
-    if not path.is_file():
+    try:
+        info = os.stat(path)
+    except OSError as error:
+        if error.errno == errno.ELOOP:
+            raise InputError(f"{path}: a symlink loop (too many levels of symbolic links)",
+                             code="unreadable-file") from None
+        if error.errno in (errno.ENOENT, errno.ENOTDIR):
+            dangling = os.path.islink(path)
+            raise InputError(f"{path}: {'a dangling symlink' if dangling else 'no such file'}",
+                             code="missing-file") from None
+        raise InputError(f"{path}: cannot read ({error.strerror})", code="unreadable-file") from None
+    if not stat.S_ISREG(info.st_mode):
         raise InputError(f"{path}: not a regular file", code="unreadable-file")
+    if info.st_size > MAX_FILE_BYTES:
+        raise InputError(f"{path}: {info.st_size} bytes is too large for a parameter file (limit "
+                         f"{MAX_FILE_BYTES} bytes)", code="unreadable-file")
     try:
         raw = path.read_bytes()
     except OSError as error:
         raise InputError(f"{path}: cannot read ({error.strerror})", code="unreadable-file") from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a UTF-8 byte-order mark is accepted
     except UnicodeDecodeError:
         raise InputError(f"{path}: not a text file (invalid UTF-8)", code="not-toml") from None
     if not text.strip():
@@ -347,6 +371,7 @@ def parse_scenario(data, name="scenario", base_dir=None):
         bounds=_parse_bounds(_section(data, "bounds")),
         n_joints=n_joints,
     )
+    check_resources(scenario)
     _check_expressions_over_run(scenario)
     return scenario
 
@@ -395,7 +420,7 @@ def _parse_controller(table, n_joints):
         if key in _PER_JOINT_GAINS:
             values[key] = _as_gain(table[key], f"{where} {key}", n_joints)
         else:
-            values[key] = _number(table[key], f"{where} {key}")
+            values[key] = _number(table[key], f"{where} {key}", TC_RANGE if key == "Tc" else NUMERIC_RANGE)
     values["s0"] = _number(table.get("s0", 0.0), f"{where} s0")
     if values["s0"] < 0:
         raise InputError(f"{where} s0: must be >= 0 (0 = singular form (37)), got {values['s0']}",
@@ -411,6 +436,8 @@ def _parse_network(table):
     nodes = table.get("nodes", 11)
     if isinstance(nodes, bool) or not isinstance(nodes, int) or nodes < 2:
         raise InputError(f"{where} nodes: expected an integer >= 2, got {nodes!r}", code="wrong-type")
+    if nodes > 100_000:
+        raise InputError(f"{where} nodes: at most 100000 Gaussians, got {nodes}", code="out-of-range")
     centre = _numbers(table.get("center_range", [-4.0, 4.0]), f"{where} center_range", length=2)
     if not centre[0] < centre[1]:
         raise InputError(f"{where} center_range: need lo < hi, got {list(centre)}", code="out-of-range")
@@ -440,6 +467,9 @@ def _parse_arm(table, base_dir):
         if any(v <= 0 for v in tau_max):
             raise InputError(f"{where} tau_max: torque limits must be > 0, got {list(tau_max)}",
                              code="out-of-range")
+        if any(v > TAU_MAX_LIMIT for v in tau_max):
+            raise InputError(f"{where} tau_max: limits above {TAU_MAX_LIMIT:g} N m are not physical, got "
+                             f"{max(tau_max):g}", code="out-of-range")
     elif urdf is not None:
         raise InputError(f"{where}: a urdf arm needs tau_max (one limit per joint)", code="missing-key")
     parameters = _arm_parameters(table, where)
@@ -536,6 +566,9 @@ def _parse_simulation(table):
     substeps = table.get("substeps", 1)
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise InputError(f"{where} substeps: expected an integer >= 1, got {substeps!r}", code="wrong-type")
+    if substeps > 10_000:
+        raise InputError(f"{where} substeps: at most 10000 RK4 sub-steps per step, got {substeps}",
+                         code="out-of-range")
     simulation = SimulationSpec(
         mode=_choice(table.get("mode", "continuous"), _MODES, f"{where} mode"),
         dt=_number(table.get("dt", 0.005), f"{where} dt"),
@@ -560,16 +593,123 @@ def _check_simulation(simulation):
     if simulation.dt > simulation.duration:
         raise InputError(f"{where}: dt = {simulation.dt} exceeds duration = {simulation.duration}",
                          code="out-of-range")
+    for key in ("dt", "duration", "dq_max"):
+        _number(getattr(simulation, key), f"{where} {key}")
     if simulation.duration / simulation.dt > 5.0e7:
         raise InputError(f"{where}: duration/dt = {simulation.duration / simulation.dt:.3g} steps is too many "
                          "(limit 5e7)", code="out-of-range")
+    if isinstance(simulation.substeps, bool) or not isinstance(simulation.substeps, int) or \
+            not 1 <= simulation.substeps <= 10_000:
+        raise InputError(f"{where} substeps: expected an integer from 1 to 10000, got {simulation.substeps!r}",
+                         code="out-of-range")
+
+
+#: Most memory a run may need (bytes): half the machine's memory, at most 16 GB.
+def _memory_limit():
+    """Half the physical memory (16 GB when it cannot be read), at most 16 GB."""
+    import os
+
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        total = 32e9
+    return min(16e9, 0.5 * total)
+
+
+#: Longest run (s of wall time) a command starts without being asked to do less.
+TIME_LIMIT = 12 * 3600.0
+
+
+@dataclass(frozen=True)
+class ResourceEstimate:
+    """What a simulation of a scenario will need, estimated before anything is allocated.
+
+    Attributes
+    ----------
+    rows : int
+        Recorded instants ``duration/dt + 1``.
+    memory_bytes : float
+        Record, reference grid, network temporaries and the audit's basis matrix.
+    seconds : float
+        Wall time on one core (about 0.2 ms per control step plus the network's
+        work per step; measured on the bundled scenarios).
+    """
+
+    rows: int
+    memory_bytes: float
+    seconds: float
+
+    def describe(self):
+        """``"about 3.2 GB of memory and 2.5 h"``.
+
+        Returns
+        -------
+        str
+        """
+        hours = self.seconds / 3600.0
+        when = f"{hours:.3g} h" if hours >= 1 else f"{self.seconds:.3g} s"
+        return f"about {self.memory_bytes / 1e9:.3g} GB of memory and {when}"
+
+
+def estimate_resources(scenario, batch=1):
+    """Memory and time a simulation of ``scenario`` needs, from its sizes alone.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    batch : int, optional
+        Trajectories simulated together (Monte Carlo members).
+
+    Returns
+    -------
+    ResourceEstimate
+    """
+    sim = scenario.simulation
+    n = float(scenario.n_joints or 2)
+    rows = math.floor(sim.duration / sim.dt) + 1
+    nodes, members = float(scenario.network.nodes), float(max(int(batch), 1))
+    memory = 8.0 * (rows * members * n * 27 + 2 * rows * n * 3 + members * n * nodes * 4 + rows * n * nodes)
+    seconds = rows * float(sim.substeps) * (2e-4 + 7e-8 * members * n * nodes)
+    return ResourceEstimate(rows=int(rows), memory_bytes=memory, seconds=seconds)
+
+
+def check_resources(scenario, batch=1, what="this run"):
+    """Refuse (InputError, exit 2) a run whose estimate exceeds the memory or time limit, with the estimate.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    batch : int, optional
+        Trajectories simulated together.
+    what : str, optional
+        How the message names the run.
+
+    Returns
+    -------
+    ResourceEstimate
+
+    Raises
+    ------
+    InputError
+        Memory above half the machine's (at most 16 GB) or more than :data:`TIME_LIMIT`.
+    """
+    estimate = estimate_resources(scenario, batch)
+    memory_limit = _memory_limit()
+    if estimate.memory_bytes > memory_limit or estimate.seconds > TIME_LIMIT:
+        sim = scenario.simulation
+        raise InputError(
+            f"{what} would need {estimate.describe()} (limits {memory_limit / 1e9:.3g} GB, "
+            f"{TIME_LIMIT / 3600:g} h): {estimate.rows} steps x {sim.substeps} substeps, "
+            f"{scenario.n_joints or 2} joints, {scenario.network.nodes} nodes, {max(int(batch), 1)} trajectories; "
+            "shorten [simulation] duration, raise dt, or lower substeps or [network] nodes", code="too-large")
+    return estimate
 
 
 def _parse_bounds(table):
     """Validate ``[bounds]``: optional known sigma, delta, d_bar (all >= 0)."""
     where = "[bounds]"
     _reject_unknown(table, ("sigma", "delta", "d_bar"), where)
-    values = {key: _non_negative(table[key], f"{where} {key}") for key in table}
+    values = {key: _non_negative(table[key], f"{where} {key}", magnitude=(1e-300, 1e300)) for key in table}
     return BoundsSpec(**values)
 
 
@@ -590,13 +730,35 @@ def _joint_count(data, arm):
 # ---------------------------------------------------------------- scalars
 
 
-def _number(value, where):
-    """A finite float (ints accepted; booleans and strings are not)."""
+#: Largest parameter file read (bytes).
+MAX_FILE_BYTES = 10_000_000
+
+#: Magnitudes a number of a parameter file may have (0 aside): beyond them the floating-point
+#: computations of the theorem, the simulator and the figures overflow or lose every digit.
+NUMERIC_RANGE = (1e-12, 1e12)
+#: The range of T_c (s): γ/T_c must stay a representable loop gain.
+TC_RANGE = (1e-6, 1e9)
+#: Largest torque limit (N·m).
+TAU_MAX_LIMIT = 1e9
+
+
+def _number(value, where, magnitude=NUMERIC_RANGE):
+    """A finite float (ints accepted; booleans and strings are not) of a meaningful magnitude.
+
+    ``magnitude = (low, high)``: a nonzero value must have ``low <= |value| <= high``
+    (None: no bound).
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"{where}: expected a number, got {type(value).__name__} {value!r}", code="wrong-type")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise InputError(f"{where}: the integer is too large for a number", code="out-of-range") from None
     if not math.isfinite(value):
         raise InputError(f"{where}: must be finite, got {value}", code="not-finite")
+    if magnitude is not None and value != 0 and not (magnitude[0] <= abs(value) <= magnitude[1]):
+        raise InputError(f"{where}: {value:g} is outside the numerically meaningful range "
+                         f"{magnitude[0]:g} <= |x| <= {magnitude[1]:g} (0 allowed)", code="out-of-range")
     return value
 
 
@@ -608,9 +770,9 @@ def _positive(value, where):
     return value
 
 
-def _non_negative(value, where):
+def _non_negative(value, where, magnitude=NUMERIC_RANGE):
     """A finite float >= 0."""
-    value = _number(value, where)
+    value = _number(value, where, magnitude)
     if value < 0:
         raise InputError(f"{where}: must be >= 0, got {value}", code="out-of-range")
     return value

@@ -4,6 +4,7 @@ Wherever a scenario name is accepted, a path to any TOML file works too.
 """
 
 import difflib
+import os
 import tomllib
 from pathlib import Path
 
@@ -55,7 +56,7 @@ def scenario_path(name_or_path):
     """
     text = str(name_or_path)
     path = Path(text)
-    if path.suffix == ".toml" or path.exists() or "/" in text:
+    if path.suffix == ".toml" or os.path.lexists(path) or "/" in text:  # lexists: a symlink loop is a file
         return path
     bundled = EXAMPLES_DIR / (text.replace("-", "_") + ".toml")
     if bundled.exists():

@@ -136,3 +136,89 @@ def test_per_joint_broadcast():
     assert per_joint((2.0,), 3) == [2.0, 2.0, 2.0]
     with pytest.raises(InputError):
         per_joint((1.0, 2.0), 3)
+
+
+# ------------------------------------------------------------ numeric ranges, resources, file oddities
+
+import os
+
+from pptnc_proof.input.params import TIME_LIMIT, check_resources, estimate_resources
+
+
+def _with(old_prefix, new_line):
+    """The tuned file with the line starting ``old_prefix`` replaced."""
+    lines = [new_line if line.startswith(old_prefix) else line for line in TUNED.splitlines()]
+    assert lines != TUNED.splitlines(), old_prefix
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("old, new, words", [
+    ("Tc =", "Tc = 1e-306", "Tc: 1e-306 is outside"),
+    ("Tc =", "Tc = 1e-100", "Tc: 1e-100 is outside"),
+    ("Tc =", "Tc = 1e308", "Tc: 1e+308 is outside"),
+    ("tau_max =", "tau_max = [1e308, 1e308]", "tau_max[0]: 1e+308 is outside"),
+    ("tau_max =", "tau_max = [2e9, 300.0]", "above 1e+09 N m"),
+    ("k1 =", "k1 = 1e300", "k1: 1e+300 is outside"),
+    ("a =", "a = 1e-300", "a: 1e-300 is outside"),
+    ("nodes =", "nodes = 10000000000", "at most 100000"),
+    ("substeps =", "substeps = 1000000000", "at most 10000"),
+    ("duration =", "duration = 1e7", "too many"),
+    ("duration =", "duration = 200000.0", "would need about"),
+    ("k1 =", "k1 = " + "9" * 400, "too large for a number"),
+])
+def test_extreme_numbers_are_input_errors(tmp_path, old, new, words):
+    """Numbers that overflow the theorem, the simulator or the figures, and runs too large to allocate,
+    are refused at load with one line naming the key (and the estimate)."""
+    err = error_of(write(tmp_path, _with(old, new)))
+    assert words in err.message, err.message
+
+
+@pytest.mark.parametrize("old, new", [("Tc =", "Tc = 1e-6"), ("Tc =", "Tc = 1e9"), ("tau_max =", "tau_max = [1e9, 1e9]"),
+                                      ("a =", "a = 0.0"), ("nodes =", "nodes = 2000")])
+def test_numbers_at_the_edges_of_the_ranges_load(tmp_path, old, new):
+    """Teeth: the limits themselves (and 0) are accepted; the checker judges them."""
+    load_scenario(write(tmp_path, _with(old, new)))
+
+
+def test_resource_estimate_scales_and_refuses_with_the_estimate():
+    """The estimate grows with duration, batch and nodes; a huge Monte Carlo batch is refused naming it."""
+    scenario = resolve_scenario("paper-2dof-tuned")
+    base = estimate_resources(scenario)
+    assert base.rows == 2001 and base.memory_bytes < 1e7 and base.seconds < 5
+    assert estimate_resources(scenario, batch=1000).memory_bytes > 500 * base.memory_bytes
+    assert estimate_resources(scenario.with_simulation(duration=100.0)).seconds > 9 * base.seconds
+    assert check_resources(scenario, batch=200).rows == 2001
+    with pytest.raises(InputError, match=r"would need about .* GB of memory .* 100000000 trajectories"):
+        check_resources(scenario, batch=100_000_000)
+    assert TIME_LIMIT == 12 * 3600.0
+
+
+def test_utf8_byte_order_mark_is_accepted(tmp_path):
+    """A file saved with a UTF-8 BOM loads like the same file without it."""
+    path = write(tmp_path, b"\xef\xbb\xbf" + TUNED.encode(), binary=True)
+    assert load_scenario(path).controller == load_scenario(write(tmp_path, TUNED, "plain.toml")).controller
+
+
+def test_symlink_loop_and_dangling_link_are_named(tmp_path, monkeypatch):
+    """A symlink loop is reported as a loop, a dangling link as dangling (not 'no such file')."""
+    loop = tmp_path / "loop.toml"
+    loop.symlink_to(loop)
+    assert "symlink loop" in error_of(loop).message
+    dangling = tmp_path / "dangling.toml"
+    dangling.symlink_to(tmp_path / "gone.toml")
+    assert "dangling symlink" in error_of(dangling).message
+    from pptnc_proof.input.scenarios import resolve_scenario as resolve
+
+    bare = tmp_path / "loopy"
+    bare.symlink_to(bare)
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InputError, match="symlink loop"):
+        resolve("loopy")  # a bare name that is a (looping) file, not a bundled scenario
+
+
+def test_huge_file_is_refused_without_reading_it(tmp_path):
+    """A parameter file beyond the size limit is refused from its size."""
+    path = tmp_path / "big.toml"
+    with open(path, "wb") as handle:
+        handle.truncate(20_000_000)
+    assert "too large for a parameter file" in error_of(path).message
