@@ -59,7 +59,9 @@ def _root(
 
 
 def _register_all():
-    """Import every command module and let it add its commands to ``app``."""
+    """Import every command module and let it add its commands to ``app`` (once per process)."""
+    if app.registered_commands:
+        return
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(app)
 
