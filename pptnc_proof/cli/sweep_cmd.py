@@ -23,7 +23,8 @@ tables of what finished and exits 130.
 
     {"scenario", "out", "grid": [specs], "samples", "seed", "tol", "dt", "mode", "duration",
      "points": {"total", "simulated", "invalid", "incomplete"},
-     "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason"}]}, "interrupted": bool,
+     "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason", "recomputed"}]},
+     "interrupted": bool,
      "files": [...], "plots_skipped": [...],
      "table": [{"point_id", "grid": {name: value}, "status", "valid", "hypotheses_hold", "codes",
                 "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
@@ -250,7 +251,8 @@ def _summary(plan, store, outcome, files, skipped, points):
         "points": {"total": len(status), "simulated": status.count("simulated"),
                    "invalid": status.count("invalid"), "incomplete": status.count("incomplete")},
         "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused,
-                  "rejected": [{"fragment": name, "reason": reason} for name, reason in sorted(store.rejected.items())]},
+                  "rejected": [{"fragment": name, "reason": reason, "recomputed": name in store.recomputed}
+                               for name, reason in sorted(store.rejected.items())]},
         "interrupted": outcome.interrupted, "files": files, "plots_skipped": skipped,
         "table": _rows(plan, points),
     }
@@ -280,7 +282,8 @@ def _print_human(plan, store, outcome, files, points):
         if row["codes"]:
             console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
     for name, reason in sorted(store.rejected.items()):
-        console.print(f"fragment {name} not reused: {reason}; its task was computed again", markup=False)
+        again = "its task was computed again" if name in store.recomputed else "its task is still to be computed"
+        console.print(f"fragment {name} not reused: {reason}; {again}", markup=False)
     state = "[red]interrupted[/red]" if outcome.interrupted else "done"
     console.print(f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of {outcome.total}")
     print_written(files, console)

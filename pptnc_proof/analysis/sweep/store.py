@@ -184,7 +184,10 @@ class FragmentStore:
     Attributes
     ----------
     rejected : dict of str to str
-        File name -> why the fragment was not reused.
+        File name -> why the fragment found there was not reused (in this
+        run; the entry stays after the task is computed again and saved).
+    recomputed : set of str
+        The rejected fragments whose task was computed again and saved.
 
     Raises
     ------
@@ -197,6 +200,7 @@ class FragmentStore:
         self.fragments = check_writable(self.out_dir / "fragments")
         self.fingerprint = fingerprint or source_fingerprint()
         self.rejected = {}
+        self.recomputed = set()
         self._verified = {}
 
     def path(self, kind, key):
@@ -280,7 +284,8 @@ class FragmentStore:
                 "version": __version__, "content_sha256": content_digest(table)}
         table = table.replace_schema_metadata({FRAGMENT_KEY: json.dumps(meta, default=str)})
         atomic_write(self.path(kind, key), parquet_writer(table))
-        self.rejected.pop(self.path(kind, key).name, None)
+        if self.path(kind, key).name in self.rejected:
+            self.recomputed.add(self.path(kind, key).name)
         self._verified[(kind, key)] = table_to_columns(table.replace_schema_metadata(None))
 
     def load(self, kind, key):

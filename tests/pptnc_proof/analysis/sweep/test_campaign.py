@@ -73,6 +73,32 @@ def test_partial_store_resumes_only_missing_tasks(plan, client, tmp_path):
     assert (outcome.computed, outcome.reused) == (len(plan.tasks) + len(plan.audits) - 1, 1)
 
 
+def test_damaged_and_foreign_fragments_are_recomputed_and_named(plan, client, tmp_path):
+    """Resume after one fragment was truncated and another replaced by a copy of a third task's: both are
+    recomputed (and named), and the gathered table equals the undamaged one."""
+    import shutil
+
+    store = FragmentStore(tmp_path)
+    run_campaign(plan, client, store)
+    clean, _ = gather_tables(plan, store)
+    a, b, c = plan.tasks[0], plan.tasks[1], plan.tasks[2]
+    path_a = store.path("simulate", a.key)
+    path_a.write_bytes(path_a.read_bytes()[:40])
+    shutil.copy(store.path("simulate", c.key), store.path("simulate", b.key))
+    resumed = FragmentStore(tmp_path)
+    outcome = run_campaign(plan, client, resumed)
+    assert outcome.computed == 2 and outcome.reused == len(plan.tasks) + len(plan.audits) - 2
+    assert "unreadable" in resumed.rejected[path_a.name]
+    assert "another task" in resumed.rejected[store.path("simulate", b.key).name]
+    assert resumed.recomputed == {path_a.name, store.path("simulate", b.key).name}
+    again, _ = gather_tables(plan, resumed)
+    for key in ("settling_over_Tc", "fraction_meeting_Tc", "observed_max_abs_error_after_Tc"):
+        assert np.array_equal(again[key], clean[key], equal_nan=True), key
+    checker = FragmentStore(tmp_path)
+    path_a.write_bytes(b"")
+    assert not checker.has("simulate", a.key) and "unreadable" in checker.rejected[path_a.name]
+
+
 def test_tables_carry_provenance(plan, tmp_path):
     """The Parquet metadata holds version, file hash, seed and grid; CSV is written alongside."""
     from pptnc_proof.analysis.sweep.campaign import provenance
