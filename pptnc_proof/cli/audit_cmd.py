@@ -96,6 +96,13 @@ def _summary(result):
     lines.append(f"  residual bound |e1| <= {c['residual_bound_e1']:.4g} rad (empirical Lambda: "
                  f"{c['empirical_residual_bound_e1']:.4g}); observed after Tc {result.observed_max_abs_error_after_Tc:.4g}")
     lines.append("  gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items()))
+    status = result.fit_status
+    if status:
+        lines.append("  fits (CLARABEL): " + ("every fit optimal" if status["all_optimal"] else
+                     "; ".join(f"joint {i + 1}: minimax {m}, chosen point {b}, {bad}/{n} trade-off fits inaccurate"
+                               for i, (m, b, bad, n) in enumerate(zip(status["minimax"], status["best"],
+                                                                      status["tradeoff_inaccurate"],
+                                                                      status["tradeoff_fits"])))))
     lines.append(f"  settling: Tc={s['Tc']:g} guaranteed={s['guaranteed']:.4g} physical>={_number(s['physical_lower_bound'])} "
                  f"fraction meeting Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} samples)")
     if result.first_failure:

@@ -21,7 +21,7 @@ import numpy as np
 from pptnc_proof.analysis.audit import approximation, features, residual, settling, steps
 from pptnc_proof.analysis.audit.features import closed_loop
 
-__all__ = ["VACUOUS_E1", "DEFAULT_TOL", "DEFAULT_FIT_SAMPLES", "AuditResult", "audit",
+__all__ = ["VACUOUS_E1", "DEFAULT_TOL", "DEFAULT_FIT_SAMPLES", "AuditResult", "audit", "fit_status",
            "approximation", "residual", "settling", "steps", "features"]
 
 #: A residual bound on |e1| at or above this (rad) says nothing about tracking.
@@ -62,6 +62,9 @@ class AuditResult:
         How numbers were obtained (step sizes, tolerances, subsets, choices).
     timing : dict
         Wall seconds per stage.
+    fit_status : dict
+        The solver status of every fit (:func:`fit_status`): CVXPY's
+        "solution may be inaccurate" warnings are reported here.
     """
 
     scenario: str
@@ -78,6 +81,7 @@ class AuditResult:
     series: dict = field(repr=False, default_factory=dict)
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
+    fit_status: dict = field(default_factory=dict)
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -93,8 +97,38 @@ class AuditResult:
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
             "settling": self.settling,
             "observed_max_abs_error_after_Tc": self.observed_max_abs_error_after_Tc,
-            "notes": list(self.notes), "timing_s": self.timing,
+            "notes": list(self.notes), "timing_s": self.timing, "fit_status": self.fit_status,
         })
+
+
+def fit_status(joints):
+    """The solver status of the audit's fits, per joint, for the JSON and the sweep.
+
+    Parameters
+    ----------
+    joints : list of dict
+        The approximation stage's per-joint results (``fit``: the minimax fit,
+        ``curve``: the σ–δ trade-off, ``best``: its chosen point).
+
+    Returns
+    -------
+    dict
+        ``solver``, ``minimax`` and ``best`` (the status of the minimax fit
+        and of the chosen trade-off point, per joint), ``tradeoff_inaccurate``
+        (per joint, how many of the trade-off's fits are
+        ``optimal_inaccurate``), ``all_optimal`` and ``note``.
+    """
+    minimax = [j["fit"].status for j in joints]
+    best = [j["curve"].fits[j["best"]].status for j in joints]
+    inaccurate = [sum(f.status == "optimal_inaccurate" for f in j["curve"].fits) for j in joints]
+    return {
+        "solver": "CLARABEL", "minimax": minimax, "best": best, "tradeoff_inaccurate": inaccurate,
+        "tradeoff_fits": [len(j["curve"].fits) for j in joints],
+        "all_optimal": all(x == "optimal" for x in minimax + best) and not any(inaccurate),
+        "note": ("optimal_inaccurate: CLARABEL stopped at reduced accuracy, so a fit may not be the optimum; "
+                 "its (sigma, delta) is still a true pair for the weights found (sigma = |W|^2, delta "
+                 "re-evaluated on every sample), so the bounds computed from it stay valid"),
+    }
 
 
 def _json_safe(value):
@@ -363,7 +397,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         scenario=scenario.name, holds=holds, vacuous=vacuous, first_failure=first, constants=constants,
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
-        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock)
+        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock, fit_status=fit_status(joints))
 
 
 def _empirical_stage(series, consts, slope, decay):

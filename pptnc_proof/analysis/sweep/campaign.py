@@ -70,8 +70,8 @@ CONVENTIONS = (
     "eqs. (28), (62) [recon]; sampling floors and physical lower bound from pptnc_proof.analysis.checker at the "
     "control period dt; residual_bound_e1 of the checker from [bounds] sigma, delta when given; audit_* "
     "columns from pptnc_proof.analysis.audit.audit(samples=0) on each point's nominal run (sigma-delta fit, "
-    "residual bound at the best trade-off point and with the empirical Lambda; audit_warnings keeps "
-    "solver warnings); residual_over_observed uses the [bounds] residual bound if given, else the audit's "
+    "residual bound at the best trade-off point and with the empirical Lambda; audit_fit_status gives the "
+    "solver status of the fits, audit_warnings other warnings); residual_over_observed uses the [bounds] residual bound if given, else the audit's "
     "(residual_bound_source); per-state numbers from pptnc_proof.analysis.audit.settling.monte_carlo; initial "
     "states uniform in q_d(0) +- box_q, dq_d(0) +- box_dq, seeded by hash(seed, grid point)."
 )
@@ -506,7 +506,7 @@ def _audit_values(audit):
     if audit is None:
         empty = {key: math.nan for key in AUDIT_COLUMNS}
         empty.update(audit_holds=False, audit_vacuous=True, audit_first_failure="", audit_error="not audited",
-                     audit_warnings="")
+                     audit_warnings="", audit_fit_status="")
         return empty
     return {key: audit[key][0].item() if hasattr(audit[key][0], "item") else audit[key][0] for key in AUDIT_COLUMNS}
 

@@ -45,7 +45,8 @@ __all__ = [
 #: Columns of an audit task's one-row result (prefixed ``audit_``), from :class:`pptnc_proof.analysis.audit.AuditResult`.
 AUDIT_COLUMNS = ("audit_holds", "audit_vacuous", "audit_first_failure", "audit_residual_bound_e1",
                  "audit_empirical_residual_bound_e1", "audit_sigma", "audit_delta", "audit_Lambda2",
-                 "audit_empirical_Lambda", "audit_nominal_error_after_Tc", "audit_error", "audit_warnings")
+                 "audit_empirical_Lambda", "audit_nominal_error_after_Tc", "audit_error", "audit_warnings",
+                 "audit_fit_status")
 _AUDIT_CONSTANTS = ("residual_bound_e1", "empirical_residual_bound_e1", "sigma", "delta", "Lambda2",
                     "empirical_Lambda")
 
@@ -299,8 +300,9 @@ def audit_task(scenario, task):
     dict of numpy.ndarray
         One row: :data:`AUDIT_COLUMNS` and ``point_id``. A run the audit cannot
         do (diverging nominal run, undefined constants) gives NaN numbers and
-        ``audit_error = "code: message"``; solver warnings are kept in
-        ``audit_warnings``.
+        ``audit_error = "code: message"``; the solver status of the fits is in
+        ``audit_fit_status`` (``optimal``, or which fits were inaccurate), other
+        warnings in ``audit_warnings``.
     """
     import warnings
 
@@ -312,8 +314,22 @@ def audit_task(scenario, task):
             result = audit(apply_point(scenario, dict(task.point)), samples=0, tol=task.tol)
         except PPTNCError as error:
             result = error
-    notes = "; ".join(sorted({str(w.message) for w in caught}))
+    # the solver's accuracy warnings are reported, per fit, in audit_fit_status; other warnings are kept
+    notes = "; ".join(sorted({str(w.message) for w in caught if "may be inaccurate" not in str(w.message)}))
     return {"point_id": np.array([task.point_id], dtype=np.int64), **_audit_row(result, notes)}
+
+
+def _fit_status_text(status):
+    """One cell for a point's fit status: ``optimal`` or what was inaccurate."""
+    if not status:
+        return ""
+    if status.get("all_optimal"):
+        return "optimal"
+    parts = []
+    for i, (minimax, best, bad, total) in enumerate(zip(status["minimax"], status["best"],
+                                                         status["tradeoff_inaccurate"], status["tradeoff_fits"])):
+        parts.append(f"joint {i + 1}: minimax {minimax}, chosen point {best}, {bad}/{total} trade-off fits inaccurate")
+    return "; ".join(parts)
 
 
 def _audit_row(result, notes):
@@ -324,12 +340,13 @@ def _audit_row(result, notes):
                 "audit_first_failure": np.array([""], dtype=object), **numbers,
                 "audit_nominal_error_after_Tc": np.array([np.nan]),
                 "audit_error": np.array([f"{result.code}: {result.message}"], dtype=object),
-                "audit_warnings": np.array([notes], dtype=object)}
+                "audit_warnings": np.array([notes], dtype=object), "audit_fit_status": np.array([""], dtype=object)}
     numbers = {f"audit_{key}": np.array([_float(result.constants.get(key))]) for key in _AUDIT_CONSTANTS}
     return {"audit_holds": np.array([bool(result.holds)]), "audit_vacuous": np.array([bool(result.vacuous)]),
             "audit_first_failure": np.array([result.first_failure or ""], dtype=object), **numbers,
             "audit_nominal_error_after_Tc": np.array([_float(result.observed_max_abs_error_after_Tc)]),
-            "audit_error": np.array([""], dtype=object), "audit_warnings": np.array([notes], dtype=object)}
+            "audit_error": np.array([""], dtype=object), "audit_warnings": np.array([notes], dtype=object),
+            "audit_fit_status": np.array([_fit_status_text(result.fit_status)], dtype=object)}
 
 
 def _float(value):

@@ -56,6 +56,11 @@ def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys):
     for name in names:
         assert (tmp_path / name).stat().st_size > 0, name
     assert sorted(Path(f).name for f in data["files"]) == sorted(names + ("audit.manifest.json",))
+    status = data["fit_status"]  # the solver status of every fit is reported, not suppressed
+    assert status["solver"] == "CLARABEL" and len(status["minimax"]) == len(status["best"]) == 2
+    assert set(status["minimax"] + status["best"]) <= {"optimal", "optimal_inaccurate"}
+    assert status["all_optimal"] == (set(status["minimax"] + status["best"]) == {"optimal"}
+                                     and not any(status["tradeoff_inaccurate"]))
 
 
 def test_bad_input_exit_2(capsys, tmp_path, monkeypatch):

@@ -58,6 +58,8 @@ def test_sweep_on_cluster_equals_direct_runs_and_resumes(plan, client, tmp_path)
     assert list(points["residual_bound_source"]) == ["audit", "", "audit", ""]
     assert np.isfinite(points["audit_residual_bound_e1"][[0, 2]]).all()
     assert list(points["audit_error"][[1, 3]]) == ["not audited"] * 2
+    assert all(status == "optimal" or "trade-off fits inaccurate" in status for status in points["audit_fit_status"][[0, 2]])
+    assert not any("may be inaccurate" in str(w) for w in points["audit_warnings"])  # reported as fit status
     second = run_campaign(plan, client, store)
     assert (second.computed, second.reused) == (0, total)
     again, _ = gather_tables(plan, store)
