@@ -25,7 +25,7 @@ __all__ = ["register", "simulate_command", "summary", "warnings_for", "csv_table
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
-def summary(scenario, record, joint_metrics, ee_errors, files, tol):
+def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     """The ``--json`` document of a run.
 
     Parameters
@@ -38,6 +38,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
     files : list of str
     tol : float
+    arm : pptnc_proof.dynamics.arms.Arm, optional
 
     Returns
     -------
@@ -47,7 +48,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
         "scenario": scenario.name, "dt": record.dt, "duration": record.duration, "Tc": record.Tc,
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
         "joints": joint_metrics,
-        "warnings": warnings_for(scenario, record, joint_metrics, tol),
+        "warnings": warnings_for(scenario, record, joint_metrics, tol, arm),
         "files": files,
     }
     if ee_errors is not None:
@@ -57,7 +58,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol):
     return out
 
 
-def warnings_for(scenario, record, joint_metrics, tol):
+def warnings_for(scenario, record, joint_metrics, tol, arm=None):
     """Plain statements of what fails in a run (saturation, no tracking after T_c).
 
     Parameters
@@ -66,6 +67,8 @@ def warnings_for(scenario, record, joint_metrics, tol):
     record : pptnc_proof.dynamics.simulate.SimulationRecord
     joint_metrics : list of dict
     tol : float
+    arm : pptnc_proof.dynamics.arms.Arm, optional
+        The simulated arm (its input gain bound enters the loop-gain hint).
 
     Returns
     -------
@@ -81,42 +84,44 @@ def warnings_for(scenario, record, joint_metrics, tol):
             messages.append(f"joint {i + 1} does not track: max |e1| after T_c = {error:.3g} rad "
                             f"(> 10 x tol = {10 * tol:g} rad)")
     if messages:
-        hint = _loop_gain_hint(scenario, record.dt)
+        hint = _loop_gain_hint(scenario, record.dt, tol, arm)
         if hint:
             messages.append(hint)
     return messages
 
 
-def _loop_gain_hint(scenario, dt):
-    """A hint naming the sampled loop whose gain exceeds its stability limit, or None.
+def _loop_gain_hint(scenario, dt, tol, arm=None):
+    """The checker's sampled-loop violations at the run's control period, as one hint, or None.
 
-    Uses the checker's sampled scalar loops (:func:`pptnc_proof.analysis.checker.loop_analysis`,
-    eqs. (26)-(27), (36)-(37) [recon]) at the run's control period: a loop
-    gain ``h·max u(x)/x`` of 2 or more cannot settle at that period. Nothing
-    is said when every loop gain is below the limit (the failure then has
-    another cause, e.g. the torque limits).
+    Reuses :func:`pptnc_proof.analysis.checker.loop_analysis` and
+    :func:`~pptnc_proof.analysis.checker.sampling_findings` (eqs. (26)-(27),
+    (36)-(37) [recon]) with the arm's input gain bound ``b̄ = max (M⁻¹)_ii``,
+    as ``pptnc check`` does. Nothing is said when the sampled loops are fine
+    at this period (the failure then has another cause, e.g. the torque limits).
     """
     from dataclasses import replace
 
-    from pptnc_proof.analysis.checker import LOOP_GAIN_LIMIT, loop_analysis
+    from pptnc_proof.analysis.checker import DEFAULT_SAMPLES, loop_analysis, sampling_findings
 
     s = _loop_gain_factor(scenario)
     if s is None:
         return None
+    b_bar = None
+    if arm is not None:
+        from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
+
+        b_bar = [float(b) for b in inverse_inertia_diagonal_bounds(arm, DEFAULT_SAMPLES, 0)[1]]
+    at_dt = replace(scenario, simulation=replace(scenario.simulation, dt=dt))
     try:
-        loops = loop_analysis(replace(scenario, simulation=replace(scenario.simulation, dt=dt)), s)
+        findings = sampling_findings(at_dt, loop_analysis(at_dt, s, b_bar), s, tol)
     except (ArithmeticError, ValueError):
         return None
-    worst = []
-    for label, gains in (("e1 (k1, c1, l1)", loops.gain_e1), ("s2 (k2, c2, l2)", loops.gain_s2)):
-        i = max(range(len(gains)), key=lambda j: gains[j])
-        if gains[i] >= LOOP_GAIN_LIMIT:
-            worst.append(f"the {label} loop of joint {i + 1} has gain {gains[i]:.3g}")
-    if not worst:
+    violations = [f for f in findings if f.severity == "violation"]
+    if not violations:
         return None
-    return ("sampled at dt = " + f"{dt:g} s, " + "; ".join(worst) + f" (>= {LOOP_GAIN_LIMIT:g}, the stability "
-            f"limit of a sampled loop; s = gamma/Tc = {s:.4g}, law (26)-(27), (36)-(37) [recon]): lower the "
-            "gains or shorten dt (`pptnc check --suggest` proposes gains with the same alpha, beta, gamma)")
+    return ("the sampled loops cannot settle at this control period: "
+            + "; ".join(f"{f.message} ({f.suggestion})" if f.suggestion else f.message for f in violations)
+            + "; `pptnc check --suggest` proposes gains with the same alpha, beta, gamma")
 
 
 def _loop_gain_factor(scenario):
@@ -303,7 +308,7 @@ def simulate_command(
         _stage_record(run, record, name)
         _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
-    result = summary(scenario, record, joint_metrics, ee_errors, files, tol)
+    result = summary(scenario, record, joint_metrics, ee_errors, files, tol, arm)
     if as_json:
         typer.echo(json.dumps(result))
     else:

@@ -29,8 +29,9 @@ TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note"
              "seconds", "elapsed", "wall", "timing_s", "date", "revision", "source", "hint", "detail", "statement"}
 
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
-_HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
-         "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
+_HINT = ("the closing hint of a failing run now gives the checker's sampled-loop violations at the run's dt "
+         "(or nothing when the sampled loops pass) instead of printing s*k1 as 'far beyond what dt allows' for "
+         "every failing run")
 DELIBERATE = {
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,

@@ -1,0 +1,153 @@
+"""pptnc_proof.cli.common and the terminal contract: help texts, markup, widths, progress, messages."""
+
+import os
+import pty
+import re
+import subprocess
+import sys
+import tomllib
+
+import pytest
+
+from pptnc_proof.cli import COMMAND_MODULES, app, main
+from pptnc_proof.cli.common import StageProgress, command_help, make_console, print_table, print_written
+
+COMMANDS = [name.rsplit(".", 1)[1].removesuffix("_cmd") for name in COMMAND_MODULES]
+ANSI = re.compile(r"\x1b\[[0-9;?]*[A-Za-z]")
+
+
+def _help(command, capsys):
+    """The --help text of a command."""
+    with pytest.raises(SystemExit) as done:
+        main([command, "--help"])
+    assert done.value.code == 0
+    return capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_lists_exit_codes_without_numpydoc_or_bool_metavars(command, capsys):
+    """Every command's --help: its exit codes, no numpydoc section, no double backticks, flags shown as flags."""
+    text = _help(command, capsys)
+    assert "Exit codes: 0 " in text
+    assert "----------" not in text and "``" not in text and "Parameters" not in text
+    assert "<bool>" not in text
+
+
+def test_help_keeps_bracketed_text(capsys):
+    """Brackets in help texts ([simulation], [recon]) are printed, not eaten as markup."""
+    assert "[simulation]" in _help("simulate", capsys)
+
+
+def test_command_help_drops_sections_and_old_exit_paragraphs():
+    """Teeth for command_help: a numpydoc docstring loses its sections and its own exit-code paragraph."""
+    def sample():
+        """Do a thing with ``x``.
+
+        Exit code 0 when fine.
+
+        Parameters
+        ----------
+        x : int
+        """
+
+    text = command_help(sample, {0: "fine", 2: "bad input"})
+    assert text == "Do a thing with `x`.\n\nExit codes: 0 fine; 2 bad input."
+
+
+def test_lemmas_table_keeps_bracketed_data(capsys):
+    """Data text such as '[ok]' or '[bold]x' reaches the terminal literally."""
+    from pptnc_proof.cli.lemmas_cmd import _print_table
+
+    _print_table([{"name": "Lemma [9]", "source": "s", "obligations": [
+        {"id": "a[b]", "method": "sampled", "ok": True, "detail": "[ok] all 200 samples; [bold]not bold[/bold]"}]}])
+    out = capsys.readouterr().out
+    assert "[ok] all 200 samples" in out and "[bold]not bold[/bold]" in out and "Lemma [9]" in out
+
+
+def test_piped_tables_are_not_truncated():
+    """`pptnc scenarios | cat` at COLUMNS=40 prints every description in full (no ellipsis, no folding)."""
+    from pptnc_proof.input.scenarios import list_scenarios
+
+    env = dict(os.environ, COLUMNS="40")
+    done = subprocess.run([sys.executable, "-m", "pptnc_proof", "scenarios"], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert done.returncode == 0
+    for name, description in list_scenarios():
+        assert description in done.stdout, name
+    assert "…" not in done.stdout
+
+
+def test_print_table_measures_piped_tables(capsys):
+    """A wide table printed to a pipe keeps every cell whole; print_written lists every file."""
+    from rich.table import Table
+
+    table = Table(title="t", expand=True)
+    table.add_column("a")
+    table.add_column("b")
+    table.add_row("x" * 150, "0.000412345678")
+    console = make_console()
+    print_table(console, table)
+    print_written(["/d/a.csv", "/d/b.png"], console)
+    out = capsys.readouterr().out
+    assert "x" * 150 in out and "0.000412345678" in out
+    assert "wrote 2 file(s) to /d: a.csv, b.png" in out
+
+
+def test_progress_only_on_a_terminal(capsys):
+    """The stage progress is silent when stderr is not a terminal (as under pytest) or when disabled."""
+    with StageProgress("audit x") as progress:
+        progress("network fits")
+    assert progress.status is None and capsys.readouterr().err == ""
+    assert StageProgress("x", enabled=False).enabled is False
+
+
+def test_simulate_hint_names_the_loop_and_only_when_it_is_too_fast():
+    """The closing hint gives the checker's sampled-loop violation (published 2-dof gains), and says nothing
+    for the tuned gains, whose sampled loops the checker passes at 5 ms."""
+    from pptnc_proof.cli.simulate_cmd import _loop_gain_hint
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    published, tuned = resolve_scenario("paper-2dof"), resolve_scenario("paper-2dof-tuned")
+    hint = _loop_gain_hint(published, 0.005, 0.01, resolve(published).arm)
+    assert hint and "the e1 loop sampled at dt = 0.005 s" in hint and "13.15" not in hint
+    assert _loop_gain_hint(tuned, 0.005, 0.01, resolve(tuned).arm) is None
+
+
+def test_audit_summary_formats_its_numbers():
+    """The physical lower bound is printed with four significant digits, 'n/a' when unknown."""
+    from pptnc_proof.cli.audit_cmd import _number
+
+    assert _number(0.1106698936112256) == "0.1107" and _number(None) == "n/a"
+
+
+def _suggest_on_a_terminal(columns):
+    """`pptnc check paper-2dof --suggest` on a pseudo-terminal COLUMNS wide; the text with ANSI codes removed."""
+    leader, follower = pty.openpty()
+    env = dict(os.environ, COLUMNS=str(columns), LINES="50", TERM="xterm")
+    proc = subprocess.Popen([sys.executable, "-m", "pptnc_proof", "check", "paper-2dof", "--suggest"],
+                            stdin=follower, stdout=follower, stderr=follower, env=env, close_fds=True)
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(leader, 65536)
+        except OSError:
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    proc.wait(timeout=300)
+    os.close(leader)
+    return ANSI.sub("", b"".join(chunks).decode("utf-8", "replace")).replace("\r", "")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("columns", [40, 80, 120])
+def test_suggested_toml_parses_as_printed_on_a_terminal(columns):
+    """The suggestion is printed plain on a terminal of any width: the lines after its header parse as TOML,
+    every comment line still starts with '#'."""
+    text = _suggest_on_a_terminal(columns)
+    snippet = text.split("# Suggested parameters (`pptnc check --suggest`):", 1)[1]
+    data = tomllib.loads(snippet)
+    assert "controller" in data and data["controller"]["Tc"] > 0
