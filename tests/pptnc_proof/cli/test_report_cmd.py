@@ -92,6 +92,22 @@ def test_second_run_reuses_and_no_tex_writes_tex(flagship, tmp_path):
     assert (out / "paper-2dof.tex").exists()
 
 
+@pytest.mark.slow
+@needs_tex
+def test_unchanged_report_is_rebuilt_byte_for_byte(flagship):
+    """Two runs on unchanged inputs (both reusing the verified cache) write the same .tex and the same PDF
+    bytes, so the README's main command leaves a checkout clean; the PDF says the results were reused."""
+    _, _, out = flagship
+    args = ("report", "paper-2dof", "--out", str(out), "--samples", SAMPLES, "--seed", "0")
+    first = _pptnc(*args)
+    assert first.returncode == 0, first.stderr + first.stdout
+    pdf, tex = (out / "paper-2dof.pdf").read_bytes(), (out / "paper-2dof.tex").read_bytes()
+    second = _pptnc(*args)
+    assert second.returncode == 0 and second.stdout.count("reused cached results") == 2
+    assert (out / "paper-2dof.tex").read_bytes() == tex and (out / "paper-2dof.pdf").read_bytes() == pdf
+    assert "reusedresultscomputedatrevision" in _pdf_text(out / "paper-2dof.pdf")
+
+
 def test_bad_input_exits_2(tmp_path):
     """An unknown scenario, a broken file or a negative sample count give exit 2 and one line, no traceback."""
     unknown = _pptnc("report", "no-such-scenario", "--out", str(tmp_path / "x"), "--no-pdf")
