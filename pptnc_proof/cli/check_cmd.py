@@ -78,6 +78,7 @@ def check_command(
 ):
     """Check a parameter file against Theorem 1 and the practical conditions."""
     from pptnc_proof.analysis.checker import check
+    from pptnc_proof.input.reference import reference_notes
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
@@ -87,13 +88,17 @@ def check_command(
         from pptnc_proof.analysis.suggest import suggest_parameters
 
         proposal = suggest_parameters(loaded, tol=tol, samples=samples)
+    notes = reference_notes(loaded)
     if as_json:
         out = report.as_dict()
+        out["input_notes"] = list(notes)
         if proposal is not None:
             out["suggest"] = proposal.as_dict()
         typer.echo(json.dumps(out, ensure_ascii=False))
     else:
         _print_human(report, proposal)
+        for note in notes:
+            typer.echo(f"note: {note}")
     if not report.valid:
         raise typer.Exit(1)
 

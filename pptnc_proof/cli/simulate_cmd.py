@@ -44,11 +44,14 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     -------
     dict
     """
+    from pptnc_proof.input.reference import reference_notes
+
     out = {
         "scenario": scenario.name, "dt": record.dt, "duration": record.duration, "Tc": record.Tc,
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
         "joints": joint_metrics,
         "warnings": warnings_for(scenario, record, joint_metrics, tol, arm),
+        "notes": list(reference_notes(scenario)),
         "files": files,
     }
     if ee_errors is not None:
@@ -257,6 +260,8 @@ def _print_table(result):
                       + " deg", markup=False)
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
+    for note in result.get("notes", []):
+        console.print(f"note: {note}", markup=False)
     print_written(result["files"], console)
 
 

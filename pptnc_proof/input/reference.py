@@ -27,6 +27,7 @@ __all__ = [
     "ReferenceSample",
     "Reference",
     "reference_expressions",
+    "reference_notes",
 ]
 
 #: The paper's desired trajectories (one expression for every joint) by arm model.
@@ -79,6 +80,28 @@ def reference_expressions(texts, n, where):
     if len(texts) == 1:
         texts = texts * n
     return [parse_expression(text, f"{where}[{i}]") for i, text in enumerate(texts)]
+
+
+def reference_notes(scenario):
+    """What the toolkit approximates in a scenario's reference (without sympy).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    tuple of str
+        One line per ``[reference] q_d`` expression whose derivatives pass
+        through ``abs``, ``sign`` or ``Heaviside`` (their impulses are set to
+        0; see :data:`pptnc_proof.input.expressions.PIECEWISE_NOTE`).
+    """
+    notes = []
+    for i, text in enumerate(scenario.reference.q_d):
+        parsed = parse_expression(text, f"[reference] q_d[{i}]")
+        second = parsed.derivative().derivative()
+        notes += [f"{parsed.where} = {parsed.text!r}: {note}" for note in second.notes]
+    return tuple(notes)
 
 
 def _lambdify_rows(expressions):

@@ -48,3 +48,17 @@ def test_wrong_number_of_expressions():
     """A list of expressions whose length is neither 1 nor n is an InputError."""
     with pytest.raises(InputError, match="expected 1 or 3"):
         reference_expressions(["t", "t"], 3, "[reference] q_d")
+
+
+def test_reference_notes_say_when_impulses_are_dropped():
+    """A reference through Heaviside gets a note naming its key; the paper's smooth reference none."""
+    from dataclasses import replace
+
+    from pptnc_proof.input.params import ReferenceSpec
+    from pptnc_proof.input.reference import reference_notes
+
+    scenario = resolve_scenario("paper-2dof-tuned")
+    assert reference_notes(scenario) == ()
+    stepped = replace(scenario, reference=ReferenceSpec(q_d=("1.25 + 0.1*Heaviside(t - 5)",)))
+    (note,) = reference_notes(stepped)
+    assert note.startswith("[reference] q_d[0] = '1.25 + 0.1*Heaviside(t - 5)'") and "impulse" in note
