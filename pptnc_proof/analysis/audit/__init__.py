@@ -65,6 +65,9 @@ class AuditResult:
     fit_status : dict
         The solver status of every fit (:func:`fit_status`): CVXPY's
         "solution may be inaccurate" warnings are reported here.
+    system : str
+        Which system the nominal run and the Monte Carlo batch are (the law at
+        a fixed RK4 step, or an implementation: control period and scheme).
     """
 
     scenario: str
@@ -82,6 +85,7 @@ class AuditResult:
     notes: tuple = ()
     timing: dict = field(default_factory=dict)
     fit_status: dict = field(default_factory=dict)
+    system: str = ""
 
     def to_json(self):
         """The audit's JSON object (NaN and inf become null).
@@ -91,7 +95,7 @@ class AuditResult:
         dict
         """
         return _json_safe({
-            "scenario": self.scenario, "holds": self.holds, "vacuous": self.vacuous,
+            "scenario": self.scenario, "system": self.system, "holds": self.holds, "vacuous": self.vacuous,
             "first_failure": self.first_failure, "constants": self.constants,
             "steps": [step.as_dict() for step in self.step_results],
             "gaps": [{"term": term, "max_abs": value} for term, value in self.gaps.items()],
@@ -397,7 +401,8 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         scenario=scenario.name, holds=holds, vacuous=vacuous, first_failure=first, constants=constants,
         step_results=step_results, gaps={k: float(np.max(np.abs(v))) for k, v in gaps.items()},
         settling=settle, observed_max_abs_error_after_Tc=float(np.max(observed)), tradeoff={"joints": joint_best},
-        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock, fit_status=fit_status(joints))
+        monte_carlo=mc, series=series, notes=tuple(notes), timing=clock, system=record.system,
+        fit_status=fit_status(joints))
 
 
 def _empirical_stage(series, consts, slope, decay):
@@ -473,7 +478,8 @@ def _settling_json(scenario, consts, physical, nominal_tol, nominal_res, mc, sam
 def _audit_notes(record, loop, max_fit_samples, grid):
     """How the numbers were obtained: step size, solver, thinning, tolerances, rules."""
     return [
-        f"simulation: {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, duration = {record.duration:g} s",
+        f"simulation: {record.system}; {record.mode}, dt = {record.dt:g} s, substeps = {record.substeps}, "
+        f"duration = {record.duration:g} s (the Monte Carlo batch runs the same system)",
         f"fits: CLARABEL, evenly thinned subsets of <= {max_fit_samples} of {loop.t.size} samples; "
         "delta re-evaluated on every sample; sigma_max grid "
         f"{grid[0]:.3g}..{grid[-1]:.3g} ({grid.size} log-spaced points)",
