@@ -40,8 +40,6 @@ ALLOWED = {
     "pptnc_proof/dynamics/arms/urdf.py": "ladder: URDF parsing and validation",
     "pptnc_proof/theory/lyapunov.py": "prover: the Lyapunov function, symbolic",
     "pptnc_proof/theory/proof/*": "prover: the step-by-step proof checker",
-    "pptnc_proof/cli/common.py": "robust: shared CLI plumbing",
-    "pptnc_proof/analysis/sweep/store.py": "robust: sweep fragments, store and resume",
 }
 
 
