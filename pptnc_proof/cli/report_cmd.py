@@ -46,6 +46,10 @@ def report_command(
     def progress(message):
         typer.echo(f"  {message}", err=True)
 
+    from pptnc_proof.cli.common import print_written
+    from pptnc_proof.output import committed_files
+
+    before = len(committed_files())
     result = build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
                           progress=progress)
     for variant, status in zip(result.variants, result.cache_status):
@@ -55,7 +59,10 @@ def report_command(
         else:
             state = f"computed ({status})"
         typer.echo(f"{variant.scenario.name}: {state} (sha256 {variant.provenance.sha256[:12]}…)")
-    typer.echo(f"wrote {result.tex}")
+    written = committed_files()[before:]
+    if result.build is not None and result.build.ok:
+        written.append(str(result.pdf))
+    print_written(written)
     if no_pdf:
         return
     if result.build.tex_missing:
@@ -65,7 +72,6 @@ def report_command(
         typer.echo(f"error: the PDF build failed; see {result.tex.with_suffix('.log')}\n{result.build.log_tail}",
                    err=True)
         raise typer.Exit(1)
-    typer.echo(f"wrote {result.pdf}")
 
 
 def register(app):

@@ -121,16 +121,17 @@ def _lambdify_rows(expressions):
     return evaluate
 
 
-def _derivative(expression):
-    """sympy's ``d/dt`` with Dirac impulses (from sign, Heaviside, the kink of abs) set to 0.
+def _derivative(expression, order):
+    """sympy's ``d^order/dt^order`` with Dirac impulses (from sign, Heaviside, the kink of abs) set to 0.
 
-    Returns the derivative and whether an impulse was dropped.
+    Returns the derivative and whether an impulse was dropped. (``sympy.diff(e, t, 2)`` in one call, as
+    before: differentiating twice in two calls can give another, numerically different, form.)
     """
     import sympy
 
     from pptnc_proof.input.expressions import time_symbol
 
-    derivative = sympy.diff(expression, time_symbol())
+    derivative = sympy.diff(expression, time_symbol(), order)
     if derivative.has(sympy.DiracDelta):
         return derivative.replace(sympy.DiracDelta, lambda *args: sympy.Integer(0)), True
     return derivative, False
@@ -170,8 +171,8 @@ class Reference:
         notes = set()
         first, second = [], []
         for parsed, expression in zip(q_d, self.q_d_expressions):
-            d1, dropped1 = _derivative(expression)
-            d2, dropped2 = _derivative(d1)
+            d1, dropped1 = _derivative(expression, 1)
+            d2, dropped2 = _derivative(expression, 2)
             first.append(d1)
             second.append(d2)
             if dropped1 or dropped2 or parsed.derivative().notes:

@@ -151,3 +151,31 @@ def test_suggested_toml_parses_as_printed_on_a_terminal(columns):
     snippet = text.split("# Suggested parameters (`pptnc check --suggest`):", 1)[1]
     data = tomllib.loads(snippet)
     assert "controller" in data and data["controller"]["Tc"] > 0
+
+
+@pytest.mark.parametrize("argv, target", [
+    (["audit", "paper-2dof-tuned", "--samples", "0"], "pptnc_proof.analysis.audit.audit"),
+    (["compare", "paper-2dof-tuned", "--controllers", "pid"], "pptnc_proof.analysis.compare.run_comparison"),
+    (["report", "paper-2dof-tuned", "--no-pdf"], "pptnc_proof.presentation.report.collect.compute_variant"),
+])
+def test_ctrl_c_exits_130_and_leaves_the_folder_as_it_was(argv, target, tmp_path, capsys):
+    """Ctrl-C in the middle of audit, compare or report: exit 130, a line saying what was kept, and the
+    output folder exactly as before (here: a previous file untouched, nothing half-written)."""
+    from unittest import mock
+
+    keep = tmp_path / "earlier.txt"
+    keep.write_text("previous run")
+    with mock.patch(target, side_effect=KeyboardInterrupt):
+        with pytest.raises(SystemExit) as done:
+            main(argv + ["--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert done.value.code == 130 and "interrupted" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["earlier.txt"] and keep.read_text() == "previous run"
+
+
+def test_bad_scheduler_address_is_one_line(capsys):
+    """`sweep --scheduler 'not a url'`: exit 2 with one line, before any work."""
+    with pytest.raises(SystemExit) as done:
+        main(["sweep", "paper-2dof-tuned", "--grid", "k1=0.3", "--scheduler", "not a url"])
+    err = capsys.readouterr().err
+    assert done.value.code == 2 and "--scheduler 'not a url'" in err and len(err.strip().splitlines()) == 1
