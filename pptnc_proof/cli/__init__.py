@@ -148,7 +148,7 @@ def _run(args, since):
         report_error(error, "--json" in args)
         sys.exit(error.exit_code)
     except typer.Exit as done:
-        if _INTERRUPTED:
+        if _INTERRUPTED or done.exit_code == 130:
             report_interrupt(since)
         sys.exit(done.exit_code)
     except (typer.Abort, KeyboardInterrupt):
@@ -169,7 +169,7 @@ def _run(args, since):
                 message = click_error.format_message() if hasattr(click_error, "format_message") else str(click_error)
                 typer.echo(json.dumps({"error": {"code": "usage", "message": message}}))
         sys.exit(exit_code)
-    if _INTERRUPTED:
+    if _INTERRUPTED or exit_code == 130:  # typer turns a KeyboardInterrupt into a returned 130
         report_interrupt(since)
         sys.exit(130)
     sys.exit(exit_code if isinstance(exit_code, int) else 0)
