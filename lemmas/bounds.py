@@ -29,12 +29,19 @@ B3 looks suspicious at first sight and B2's slack is easily mis-signed as
 """
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
 from lemmas.base import Lemma, no_counterexample, run_obligation, teeth_detail
+from lemmas.lemma5 import PROOF_INSTANCE
 
 __all__ = [
+    "POWER_BOUND_EXPONENT",
+    "POWER_BOUND_CONSTANT",
+    "SIGMA_HAT_WEIGHT",
+    "CUBIC_SPLIT_CONSTANT",
+    "sigma_hat_cubed_coefficients",
     "power_bound_constant",
     "sigma_hat_bound_rhs",
     "cubic_split_bound_rhs",
@@ -60,17 +67,51 @@ def power_bound_constant(p):
 
     Parameters
     ----------
-    p : float
+    p : float or fractions.Fraction
         Exponent, ``0 < p < 1``.
 
     Returns
     -------
-    float
-        The constant c(p) with ``x^p ≤ x + c(p)`` for every ``x ≥ 0``.
+    float or fractions.Fraction
+        The constant c(p) with ``x^p ≤ x + c(p)`` for every ``x ≥ 0``; exact
+        for a fraction ``p`` with ``p/(1−p)`` an integer (the proof's 3/4).
     """
     if not 0 < p < 1:
         raise ValueError("the power bound needs 0 < p < 1")
-    return (1.0 - p) * p ** (p / (1.0 - p))
+    return (1 - p) * p ** (p / (1 - p))
+
+
+#: The exponent of the proof's instance of B1 (``V3^{3/4} ≤ V3 + ¼(¾)³``, eq. (58)): the power 3/4 of (62).
+POWER_BOUND_EXPONENT = Fraction(3, 4)
+
+#: ``¼(¾)³ = 27/256``, B1's constant at :data:`POWER_BOUND_EXPONENT` (the ``r1(¾)³/4`` term of Λ2).
+POWER_BOUND_CONSTANT = power_bound_constant(POWER_BOUND_EXPONENT)
+
+#: The weight ½ of B2 ``σ̃σ̂ ≤ −½σ̃² + ½σ²`` (the ``(r1/2λ)σ²`` term of Λ2).
+SIGMA_HAT_WEIGHT = Fraction(1, 2)
+
+#: The sharp constant 1/12 of B3 ``σ̃σ³ − 3σ̃²σ² ≤ σ⁴/12`` (the ``(r2/12λ²)σ⁴`` term of Λ2).
+CUBIC_SPLIT_CONSTANT = Fraction(1, 12)
+
+
+def sigma_hat_cubed_coefficients():
+    """The constants of B4 ``σ̃σ̂³ ≤ (c + y ρ^{m})σ⁴ − (1 − x ρ^{k})σ̃⁴``, from B3 and Lemma 5.
+
+    Sai, Xu & Zhang 2023, proof of Theorem 1, eqs. (53)-(57): ``c`` is B3's
+    1/12, ``(x, k) = (9/4, 4/3)`` and ``(y, m) = (3/4, −4)`` are Lemma 5's
+    proof instance (:data:`lemmas.lemma5.PROOF_INSTANCE`).
+
+    Returns
+    -------
+    dict of str to fractions.Fraction
+        ``sigma4_constant`` (c), ``sigma4_rho_coefficient`` (y),
+        ``sigma4_rho_power`` (m), ``sigma_tilde4_rho_coefficient`` (x),
+        ``sigma_tilde4_rho_power`` (k).
+    """
+    inst = PROOF_INSTANCE
+    return {"sigma4_constant": CUBIC_SPLIT_CONSTANT, "sigma4_rho_coefficient": inst.y_coefficient,
+            "sigma4_rho_power": inst.y_rho_power, "sigma_tilde4_rho_coefficient": inst.x_coefficient,
+            "sigma_tilde4_rho_power": inst.x_rho_power}
 
 
 def sigma_hat_bound_rhs(sigma_tilde, sigma):
@@ -88,7 +129,8 @@ def sigma_hat_bound_rhs(sigma_tilde, sigma):
     float or ndarray
         ``−σ̃²/2 + σ²/2``.
     """
-    return -0.5 * np.square(sigma_tilde) + 0.5 * np.square(sigma)
+    w = float(SIGMA_HAT_WEIGHT)
+    return -w * np.square(sigma_tilde) + w * np.square(sigma)
 
 
 def cubic_split_bound_rhs(sigma):
@@ -107,7 +149,8 @@ def cubic_split_bound_rhs(sigma):
     float or ndarray
         ``σ⁴/12``.
     """
-    return np.asarray(sigma, dtype=float) ** 4 / 12.0
+    c = CUBIC_SPLIT_CONSTANT
+    return np.asarray(sigma, dtype=float) ** 4 * c.numerator / c.denominator
 
 
 def sigma_hat_cubed_bound_rhs(sigma_tilde, sigma, rho):
@@ -130,7 +173,9 @@ def sigma_hat_cubed_bound_rhs(sigma_tilde, sigma, rho):
     """
     st = np.asarray(sigma_tilde, dtype=float)
     s = np.asarray(sigma, dtype=float)
-    return s ** 4 / 12.0 + 0.75 * rho ** -4 * s ** 4 - (1.0 - 2.25 * rho ** (4.0 / 3.0)) * st ** 4
+    k = {key: float(value) for key, value in sigma_hat_cubed_coefficients().items()}
+    return (cubic_split_bound_rhs(s) + k["sigma4_rho_coefficient"] * rho ** k["sigma4_rho_power"] * s ** 4
+            - (1.0 - k["sigma_tilde4_rho_coefficient"] * rho ** k["sigma_tilde4_rho_power"]) * st ** 4)
 
 
 def rho_max():
@@ -167,19 +212,29 @@ def _b1_symbolic_general():
                     "ok" if v else "FAIL" for v in (stationary, concave, value)))
 
 
+def _rational(value):
+    """A fraction as a sympy Rational."""
+    import sympy as sp
+
+    return sp.Rational(value.numerator, value.denominator)
+
+
 def _b1_symbolic_instance():
     import sympy as sp
 
-    s = sp.Symbol("s", nonnegative=True)  # x = s⁴
-    const = sp.Rational(1, 4) * sp.Rational(3, 4) ** 3
-    slack = s ** 4 + const - s ** 3  # x + ¼(¾)³ − x^{3/4}
+    p = _rational(POWER_BOUND_EXPONENT)  # 3/4
+    const = _rational(POWER_BOUND_CONSTANT)  # the constant the theory and the audit use
+    s = sp.Symbol("s", nonnegative=True)  # x = s^b for p = a/b
+    a, b = p.p, p.q
+    s_star = p ** (1 / ((1 - p) * b))  # the maximiser x* = p^{1/(1−p)} in the variable s
+    slack = s ** b + const - s ** a  # x + c − x^p
     fact = sp.factor(slack)
-    quad, rem = sp.div(sp.Poly(slack, s), sp.Poly((s - sp.Rational(3, 4)) ** 2, s))
+    quad, rem = sp.div(sp.Poly(slack, s), sp.Poly((s - s_star) ** 2, s))
     poly = quad
     quad = quad.as_expr()
     nonneg_coeffs = all(cf >= 0 for cf in poly.all_coeffs())
-    exact = rem.is_zero and sp.expand((s - sp.Rational(3, 4)) ** 2 * quad - slack) == 0
-    general = sp.simplify(const - (1 - sp.Rational(3, 4)) * sp.Rational(3, 4) ** 3) == 0
+    exact = rem.is_zero and sp.expand((s - s_star) ** 2 * quad - slack) == 0
+    general = sp.simplify(const - (1 - p) * p ** (p / (1 - p))) == 0 and p == sp.Rational(3, 4)
     ok = nonneg_coeffs and exact and general
     return ok, (f"x = s⁴: x + ¼(¾)³ − x^{{3/4}} = {sp.sstr(fact)} = (s − 3/4)²·({sp.sstr(quad)}), "
                 f"a square times a polynomial with nonnegative coefficients [{'ok' if exact and nonneg_coeffs else 'FAIL'}]; "
@@ -241,7 +296,8 @@ def _b2_symbolic():
 
     st, s = sp.symbols("sigma_tilde sigma", real=True)
     sh = s - st
-    slack = (-st ** 2 / 2 + s ** 2 / 2) - st * sh
+    w = _rational(SIGMA_HAT_WEIGHT)
+    slack = (-w * st ** 2 + w * s ** 2) - st * sh
     ok = sp.expand(slack - (st - s) ** 2 / 2) == 0
     return ok, ("with σ̂ = σ − σ̃: (−σ̃²/2 + σ²/2) − σ̃σ̂ = (σ̃ − σ)²/2 = σ̂²/2 ≥ 0 [%s] (sympy expand; "
                 "note the slack is +(σ̃−σ)²/2)" % ("ok" if ok else "FAIL"))
@@ -284,8 +340,9 @@ class SigmaHatBound(Lemma):
         import sympy as sp
 
         st, s = sp.symbols("sigmatilde sigma", real=True)
+        w = _rational(SIGMA_HAT_WEIGHT)
         return Statement((sp.Eq(sp.Symbol("sigmahat", real=True), s - st),),
-                         sp.Le(st * (s - st), -st ** 2 / 2 + s ** 2 / 2),
+                         sp.Le(st * (s - st), -w * st ** 2 + w * s ** 2),
                          {"slack": (st - s) ** 2 / 2}, {"sigma_tilde": st, "sigma": s})
 
     def _obligations(self, samples, seed):
@@ -301,13 +358,14 @@ def _b3_symbolic():
     import sympy as sp
 
     st, s = sp.symbols("sigma_tilde sigma", real=True)
+    c = _rational(CUBIC_SPLIT_CONSTANT)
     lhs = st * s ** 3 - 3 * st ** 2 * s ** 2
-    slack = s ** 4 / 12 - lhs
+    slack = c * s ** 4 - lhs
     sq = 3 * s ** 2 * (st - s / 6) ** 2
     identity = sp.expand(slack - sq) == 0
     # the maximiser over σ̃ at fixed σ ≠ 0 and the sharp value
     crit = sp.solve(sp.diff(lhs, st), st)
-    sharp = crit == [s / 6] and sp.simplify(lhs.subs(st, s / 6) - s ** 4 / 12) == 0
+    sharp = crit == [s / 6] and sp.simplify(lhs.subs(st, s / 6) - c * s ** 4) == 0
     ok = identity and sharp
     return ok, ("σ⁴/12 − (σ̃σ³ − 3σ̃²σ²) = 3σ²(σ̃ − σ/6)² ≥ 0 [%s]; max over σ̃ at σ̃ = σ/6 equals "
                 "σ⁴/12 exactly [%s]: the bound holds and 1/12 is sharp (sympy)" % (
@@ -358,7 +416,7 @@ class CubicSplitBound(Lemma):
 
         st, s = sp.symbols("sigmatilde sigma")
         return Statement((sp.Contains(st, sp.Reals), sp.Contains(s, sp.Reals)),
-                         sp.Le(st * s ** 3 - 3 * st ** 2 * s ** 2, s ** 4 / 12),
+                         sp.Le(st * s ** 3 - 3 * st ** 2 * s ** 2, _rational(CUBIC_SPLIT_CONSTANT) * s ** 4),
                          {"slack": 3 * s ** 2 * (st - s / 6) ** 2, "argmax": s / 6},
                          {"sigma_tilde": st, "sigma": s})
 
@@ -371,6 +429,13 @@ class CubicSplitBound(Lemma):
 
 # -- B4 ------------------------------------------------------------------------------
 
+def _b4_rhs(sigma_tilde, sigma, rho):
+    """B4's right side as a sympy expression, built from :func:`sigma_hat_cubed_coefficients`."""
+    k = {key: _rational(value) for key, value in sigma_hat_cubed_coefficients().items()}
+    return ((k["sigma4_constant"] + k["sigma4_rho_coefficient"] * rho ** k["sigma4_rho_power"]) * sigma ** 4
+            - (1 - k["sigma_tilde4_rho_coefficient"] * rho ** k["sigma_tilde4_rho_power"]) * sigma_tilde ** 4)
+
+
 def _b4_symbolic():
     import sympy as sp
 
@@ -379,8 +444,7 @@ def _b4_symbolic():
     st, s = sp.symbols("sigma_tilde sigma", real=True)
     rho = sp.Symbol("rho", positive=True)
     lhs = st * (s - st) ** 3
-    rhs = s ** 4 / 12 + sp.Rational(3, 4) * rho ** -4 * s ** 4 \
-        - (1 - sp.Rational(9, 4) * rho ** sp.Rational(4, 3)) * st ** 4
+    rhs = _b4_rhs(st, s, rho)  # the right side the code uses (constants from B3 and Lemma 5)
     expansion = sp.expand(lhs - (st * s ** 3 - 3 * st ** 2 * s ** 2 + 3 * st ** 3 * s - st ** 4)) == 0
     b3 = s ** 4 / 12 - (st * s ** 3 - 3 * st ** 2 * s ** 2)
     young = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * st ** 4 \
@@ -442,8 +506,7 @@ class SigmaHatCubedBound(Lemma):
         import sympy as sp
 
         st, s, rho = sp.symbols("sigmatilde sigma rho", real=True)
-        rhs = s ** 4 / 12 + sp.Rational(3, 4) * rho ** -4 * s ** 4 \
-            - (1 - sp.Rational(9, 4) * rho ** sp.Rational(4, 3)) * st ** 4
+        rhs = _b4_rhs(st, s, rho)
         return Statement((sp.Gt(rho, 0),), sp.Le(st * (s - st) ** 3, rhs),
                          {"rhs": rhs, "rho_max": sp.Rational(2, 3) ** sp.Rational(3, 2)},
                          {"sigma_tilde": st, "sigma": s, "rho": rho})

@@ -35,6 +35,7 @@ import math
 import numpy as np
 
 from lemmas.base import Lemma, arb_precision, no_counterexample, run_obligation, teeth_detail
+from lemmas.errors import DomainError, HypothesisViolation
 
 __all__ = [
     "m_p_lemma1",
@@ -68,59 +69,60 @@ def check_lemma1_hypotheses(alpha, beta, p, q, k):
 
     Raises
     ------
-    pptnc_proof.errors.InputError
+    lemmas.errors.DomainError
         If a parameter is not a finite positive number.
-    pptnc_proof.errors.ConditionViolation
+    lemmas.errors.HypothesisViolation
         If ``kp ≥ 1`` or ``kq ≤ 1`` (the settling integral diverges).
     """
-    from pptnc_proof.errors import ConditionViolation, InputError
-
     for label, value in (("alpha", alpha), ("beta", beta), ("p", p), ("q", q), ("k", k)):
         if not (math.isfinite(value) and value > 0):
-            raise InputError(f"Lemma 1 needs {label} > 0 (finite), got {value!r}",
-                             code="lemma1-domain")
+            raise DomainError(f"Lemma 1 needs {label} > 0 (finite), got {value!r}",
+                              code="lemma1-domain")
     if not k * p < 1:
-        raise ConditionViolation(f"Lemma 1 needs k*p < 1, got k*p = {k * p!r}: the "
-                                 "settling integral diverges at V = 0", code="lemma1-kp")
+        raise HypothesisViolation(f"Lemma 1 needs k*p < 1, got k*p = {k * p!r}: the "
+                                  "settling integral diverges at V = 0", code="lemma1-kp")
     if not k * q > 1:
-        raise ConditionViolation(f"Lemma 1 needs k*q > 1, got k*q = {k * q!r}: the "
-                                 "settling integral diverges at V = ∞", code="lemma1-kq")
+        raise HypothesisViolation(f"Lemma 1 needs k*q > 1, got k*q = {k * q!r}: the "
+                                  "settling integral diverges at V = ∞", code="lemma1-kq")
 
 
-def m_p_lemma1(p, q, k=1.0):
-    """Exponent ``m_p = (1 − kp)/(q − p)``.
+def m_p_lemma1(p, q, k=1):
+    """Exponent ``m_p = (1 − kp)/(q − p)``; Lemma 2's ``m_p`` is the case ``k = 1``.
 
-    Sai, Xu & Zhang 2023, Lemma 1, definition after eq. (4).
+    Sai, Xu & Zhang 2023, Lemma 1, definition after eq. (4), and Lemma 2,
+    definition after eq. (6). The one definition of both: any numbers (float,
+    arb) or sympy expressions.
 
     Parameters
     ----------
-    p, q, k : float
+    p, q, k : float, flint.arb or sympy.Expr
         Powers of Lemma 1.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_p``.
     """
-    return (1.0 - k * p) / (q - p)
+    return (1 - k * p) / (q - p)
 
 
-def m_q_lemma1(p, q, k=1.0):
-    """Exponent ``m_q = (kq − 1)/(q − p)``.
+def m_q_lemma1(p, q, k=1):
+    """Exponent ``m_q = (kq − 1)/(q − p)``; Lemma 2's ``m_q`` is the case ``k = 1``.
 
-    Sai, Xu & Zhang 2023, Lemma 1, definition after eq. (4).
+    Sai, Xu & Zhang 2023, Lemma 1, definition after eq. (4), and Lemma 2,
+    definition after eq. (6); any numbers or sympy expressions.
 
     Parameters
     ----------
-    p, q, k : float
+    p, q, k : float, flint.arb or sympy.Expr
         Powers of Lemma 1.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_q``.
     """
-    return (k * q - 1.0) / (q - p)
+    return (k * q - 1) / (q - p)
 
 
 def gamma_lemma1_unchecked(alpha, beta, p, q, k=1.0):
@@ -163,7 +165,7 @@ def gamma_lemma1(alpha, beta, p, q, k=1.0):
 
     Raises
     ------
-    pptnc_proof.errors.InputError, pptnc_proof.errors.ConditionViolation
+    lemmas.errors.DomainError, lemmas.errors.HypothesisViolation
         If the hypotheses fail (see :func:`check_lemma1_hypotheses`).
     """
     check_lemma1_hypotheses(alpha, beta, p, q, k)
@@ -195,8 +197,7 @@ def gamma_lemma1_arb(alpha, beta, p, q, k=1, prec=ARB_PREC):
                             float(arb(p).mid()), float(arb(q).mid()), float(arb(k).mid()))
     with arb_precision(prec):
         a, b, pp, qq, kk = (arb(v) for v in (alpha, beta, p, q, k))
-        mp = (1 - kk * pp) / (qq - pp)
-        mq = (kk * qq - 1) / (qq - pp)
+        mp, mq = m_p_lemma1(pp, qq, kk), m_q_lemma1(pp, qq, kk)
         return (mp.gamma() * mq.gamma() / (a ** kk * kk.gamma() * (qq - pp))
                 * (a / b) ** mp)
 
@@ -219,8 +220,7 @@ def gamma_lemma1_expr(alpha, beta, p, q, k=1):
     import sympy as sp
 
     alpha, beta, p, q, k = (sp.sympify(v) for v in (alpha, beta, p, q, k))
-    mp = (1 - k * p) / (q - p)
-    mq = (k * q - 1) / (q - p)
+    mp, mq = m_p_lemma1(p, q, k), m_q_lemma1(p, q, k)
     return sp.gamma(mp) * sp.gamma(mq) / (alpha ** k * sp.gamma(k) * (q - p)) * (alpha / beta) ** mp
 
 

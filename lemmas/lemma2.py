@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lemmas.base import Lemma, arb_precision, no_counterexample, run_obligation, teeth_detail
-from lemmas.lemma1 import (ARB_PREC, gamma_lemma1_arb, gamma_lemma1_expr,
+from lemmas.errors import DomainError, HypothesisViolation
+from lemmas.lemma1 import (ARB_PREC, gamma_lemma1_arb, gamma_lemma1_expr, m_p_lemma1, m_q_lemma1,
                            settling_integral_arb)
 
 __all__ = [
@@ -63,65 +64,63 @@ def check_lemma2_hypotheses(alpha_bar, beta_bar, p, q, phi, eta=0.0, Tc=1.0):
 
     Raises
     ------
-    pptnc_proof.errors.InputError
+    lemmas.errors.DomainError
         If a constant is non-finite or out of its domain (``ᾱ, β̄, T_c ≤ 0``,
         ``η < 0``).
-    pptnc_proof.errors.ConditionViolation
+    lemmas.errors.HypothesisViolation
         If ``p ∉ (0, 1)``, ``q ≤ 1`` or ``φ ∉ (0, 1)``.
     """
-    from pptnc_proof.errors import ConditionViolation, InputError
-
     for label, value in (("alpha_bar", alpha_bar), ("beta_bar", beta_bar), ("p", p),
                          ("q", q), ("phi", phi), ("eta", eta), ("Tc", Tc)):
         if not math.isfinite(value):
-            raise InputError(f"Lemma 2 needs a finite {label}, got {value!r}", code="lemma2-domain")
+            raise DomainError(f"Lemma 2 needs a finite {label}, got {value!r}", code="lemma2-domain")
     for label, value in (("alpha_bar", alpha_bar), ("beta_bar", beta_bar), ("Tc", Tc)):
         if not value > 0:
-            raise InputError(f"Lemma 2 needs {label} > 0, got {value!r}", code="lemma2-domain")
+            raise DomainError(f"Lemma 2 needs {label} > 0, got {value!r}", code="lemma2-domain")
     if not eta >= 0:
-        raise InputError(f"Lemma 2 needs eta >= 0, got {eta!r}", code="lemma2-domain")
+        raise DomainError(f"Lemma 2 needs eta >= 0, got {eta!r}", code="lemma2-domain")
     if not 0 < p < 1:
-        raise ConditionViolation(f"Lemma 2 needs 0 < p < 1, got p = {p!r}", code="lemma2-p")
+        raise HypothesisViolation(f"Lemma 2 needs 0 < p < 1, got p = {p!r}", code="lemma2-p")
     if not q > 1:
-        raise ConditionViolation(f"Lemma 2 needs q > 1, got q = {q!r}", code="lemma2-q")
+        raise HypothesisViolation(f"Lemma 2 needs q > 1, got q = {q!r}", code="lemma2-q")
     if not 0 < phi < 1:
-        raise ConditionViolation(f"Lemma 2 needs 0 < phi < 1, got phi = {phi!r}", code="lemma2-phi")
+        raise HypothesisViolation(f"Lemma 2 needs 0 < phi < 1, got phi = {phi!r}", code="lemma2-phi")
 
 
 def m_p_lemma2(p, q):
-    """Exponent ``m_p = (1 − p)/(q − p)``.
+    """Exponent ``m_p = (1 − p)/(q − p)``: Lemma 1's with ``k = 1`` (:func:`lemmas.lemma1.m_p_lemma1`).
 
     Sai, Xu & Zhang 2023, Lemma 2, definition after eq. (6).
 
     Parameters
     ----------
-    p, q : float
+    p, q : float, flint.arb or sympy.Expr
         Powers of Lemma 2.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_p``.
     """
-    return (1.0 - p) / (q - p)
+    return m_p_lemma1(p, q)
 
 
 def m_q_lemma2(p, q):
-    """Exponent ``m_q = (q − 1)/(q − p)``.
+    """Exponent ``m_q = (q − 1)/(q − p)``: Lemma 1's with ``k = 1`` (:func:`lemmas.lemma1.m_q_lemma1`).
 
     Sai, Xu & Zhang 2023, Lemma 2, definition after eq. (6).
 
     Parameters
     ----------
-    p, q : float
+    p, q : float, flint.arb or sympy.Expr
         Powers of Lemma 2.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_q``.
     """
-    return (q - 1.0) / (q - p)
+    return m_q_lemma1(p, q)
 
 
 def gamma_bar(alpha_bar, beta_bar, p, q, phi):
@@ -173,8 +172,7 @@ def gamma_bar_arb(alpha_bar, beta_bar, p, q, phi, prec=ARB_PREC):
     check_lemma2_hypotheses(*(float(arb(v).mid()) for v in (alpha_bar, beta_bar, p, q, phi)))
     with arb_precision(prec):
         a, b, pp, qq, ph = (arb(v) for v in (alpha_bar, beta_bar, p, q, phi))
-        mp = (1 - pp) / (qq - pp)
-        mq = (qq - 1) / (qq - pp)
+        mp, mq = m_p_lemma2(pp, qq), m_q_lemma2(pp, qq)
         return mp.gamma() * mq.gamma() / (ph * a * (qq - pp)) * (a / b) ** mp
 
 
@@ -196,8 +194,7 @@ def gamma_bar_expr(alpha_bar, beta_bar, p, q, phi):
     import sympy as sp
 
     alpha_bar, beta_bar, p, q, phi = (sp.sympify(v) for v in (alpha_bar, beta_bar, p, q, phi))
-    mp = (1 - p) / (q - p)
-    mq = (q - 1) / (q - p)
+    mp, mq = m_p_lemma2(p, q), m_q_lemma2(p, q)
     return (sp.gamma(mp) * sp.gamma(mq) / (phi * alpha_bar * (q - p))
             * (alpha_bar / beta_bar) ** mp)
 
@@ -271,7 +268,7 @@ def residual_bound_V(alpha_bar, beta_bar, p, q, phi, eta, Tc):
     return min(th.case1, th.case2)
 
 
-def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
+def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc, gamma_bar=None):
     """Sympy expression of the residual bound on V of Lemma 2.
 
     Sai, Xu & Zhang 2023, Lemma 2, eq. (7), with γ̄ from eq. (6).
@@ -280,6 +277,8 @@ def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
     ----------
     alpha_bar, beta_bar, p, q, phi, eta, Tc : sympy expression or number
         Constants of Lemma 2.
+    gamma_bar : sympy expression, optional
+        γ̄ to use (e.g. its own symbol); default (6) of the other constants.
 
     Returns
     -------
@@ -290,7 +289,7 @@ def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
 
     alpha_bar, beta_bar, p, q, phi, eta, Tc = (
         sp.sympify(v) for v in (alpha_bar, beta_bar, p, q, phi, eta, Tc))
-    g = gamma_bar_expr(alpha_bar, beta_bar, p, q, phi)
+    g = gamma_bar_expr(alpha_bar, beta_bar, p, q, phi) if gamma_bar is None else sp.sympify(gamma_bar)
     return sp.Min((eta * Tc / ((1 - phi) * alpha_bar * g)) ** (1 / p),
                   (eta * Tc / ((1 - phi) * beta_bar * g)) ** (1 / q))
 

@@ -16,6 +16,7 @@ e^{−(κ*+1)}``, i.e. ``κ* e^{κ*} = e^{−1}``, ``κ* = W(e^{−1})``.
 """
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from lemmas.base import Lemma, arb_precision, no_counterexample, run_obligation,
 
 __all__ = [
     "KAPPA",
+    "KAPPA_RATIONAL",
     "KAPPA_EXACT",
     "tanh_gap",
     "kappa_exact_arb",
@@ -31,8 +33,11 @@ __all__ = [
     "LEMMA3",
 ]
 
-#: The paper's constant κ = 0.2785 (Sai, Xu & Zhang 2023, Lemma 3).
-KAPPA = 0.2785
+#: The paper's constant κ = 0.2785 as an exact rational (Sai, Xu & Zhang 2023, Lemma 3).
+KAPPA_RATIONAL = Fraction(2785, 10000)
+
+#: The paper's constant κ = 0.2785 (Sai, Xu & Zhang 2023, Lemma 3), the float of :data:`KAPPA_RATIONAL`.
+KAPPA = float(KAPPA_RATIONAL)
 
 #: Working precision (bits) of the certified obligations.
 ARB_PREC = 128
@@ -197,6 +202,13 @@ def _symbolic_stationary_point():
                                                     value_ok, fixed, lambert, check_w)))
 
 
+def _kappa_arb():
+    """κ of :data:`KAPPA_RATIONAL` as an arb ball (at the current working precision)."""
+    from flint import arb
+
+    return arb(KAPPA_RATIONAL.numerator) / KAPPA_RATIONAL.denominator
+
+
 def _certified_kappa():
     """Certified: x* bracket by sign change, h(x*) ∈ ball overlapping W(1/e) ≤ 0.2785."""
     from flint import arb
@@ -207,12 +219,13 @@ def _certified_kappa():
         h_star = ball * (1 - ball.tanh())  # contains h(x*) since x* ∈ [lo, hi]
         w = kappa_exact_arb()
         fixed = (w - (-(w + 1)).exp()).contains(0)
-        ok = bool(h_star.overlaps(w)) and bool(h_star < arb("0.2785")) and bool(w < arb("0.2785")) \
+        kappa = _kappa_arb()
+        ok = bool(h_star.overlaps(w)) and bool(h_star < kappa) and bool(w < kappa) \
             and bool(w > arb("0.27846")) and fixed
         return ok, (f"128-bit arb: h' > 0 at lo and h' < 0 at hi = lo + {float((hi - lo).mid()):.1e}, "
                     f"lo = {lo.str(25, radius=False)} (certified sign change) so x* ∈ [lo, hi]; "
                     f"h(x*) ∈ {h_star.str(25)}, W(1/e) ∈ {w.str(25)} (overlap "
-                    f"{bool(h_star.overlaps(w))}); both < 0.2785 by {float((arb('0.2785') - w).mid()):.2e}; "
+                    f"{bool(h_star.overlaps(w))}); both < 0.2785 by {float((_kappa_arb() - w).mid()):.2e}; "
                     f"κ = e^{{−(κ+1)}} holds on the W ball [{fixed}]")
 
 
@@ -221,7 +234,7 @@ def _certified_global_sup(limit=20.0):
     from flint import arb
 
     with arb_precision(64):
-        bound = arb("0.2785")
+        bound = _kappa_arb()
         stack = [(arb(0), arb(limit))]
         boxes = 0
         while stack:
@@ -286,7 +299,7 @@ class Lemma3(Lemma):
 
         theta, vs, kappa = sp.symbols("vartheta varsigma kappa", real=True)
         gapx = sp.Abs(theta) - theta * sp.tanh(theta / vs)
-        hyps = (sp.Gt(vs, 0), sp.Eq(kappa, sp.Rational(2785, 10000)))
+        hyps = (sp.Gt(vs, 0), sp.Eq(kappa, sp.Rational(KAPPA_RATIONAL.numerator, KAPPA_RATIONAL.denominator)))
         concl = sp.And(sp.Le(0, gapx), sp.Le(gapx, kappa * vs))
         derived = {"kappa_exact": sp.LambertW(sp.exp(-1)), "gap": gapx}
         params = {"theta": theta, "varsigma": vs, "kappa": kappa}

@@ -19,17 +19,48 @@ chains them is stated in the detail.
 """
 
 import itertools
+from fractions import Fraction
 
 import numpy as np
 
 from lemmas.base import Lemma, no_counterexample, run_obligation, teeth_detail
 
 __all__ = [
+    "zuo_factor",
     "zuo_lower_bound",
     "power_sum",
     "Lemma4",
     "LEMMA4",
 ]
+
+
+def zuo_factor(n, p):
+    """The factor of Lemma 4: 1 for ``0 < p ≤ 1``, ``n^{1−p}`` for ``p > 1``.
+
+    Sai, Xu & Zhang 2023, Lemma 4 (Zuo, ref. [11]). Exact (a
+    :class:`fractions.Fraction`) for an integer ``p``: the proof's instance
+    ``n = 3``, ``p = 2`` (the three terms of V (38), eq. (61)) gives 1/3, the
+    ``β/3`` of (62).
+
+    Parameters
+    ----------
+    n : int
+        Number of terms, ``n ≥ 1``.
+    p : int, float or fractions.Fraction
+        Exponent, ``p > 0``.
+
+    Returns
+    -------
+    fractions.Fraction or float
+        ``Σξ_i^p ≥ factor · (Σξ_i)^p``.
+    """
+    if not p > 0:
+        raise ValueError("Lemma 4 needs p > 0")
+    if p <= 1:
+        return Fraction(1)
+    if Fraction(p).denominator == 1:
+        return Fraction(int(n)) ** (1 - int(p))
+    return float(n) ** (1.0 - float(p))
 
 
 def power_sum(xi, p):
@@ -77,7 +108,7 @@ def zuo_lower_bound(xi, p):
         raise ValueError("Lemma 4 needs p > 0")
     n = xi.shape[-1]
     total = np.sum(xi, axis=-1) ** p
-    return total if p <= 1 else n ** (1.0 - p) * total
+    return total if p <= 1 else n ** (1.0 - p) * total  # n^{1−p}: zuo_factor in floating point
 
 
 def _symbolic_p2():
@@ -87,12 +118,13 @@ def _symbolic_p2():
     results = []
     for n in (2, 3):
         xi = sp.symbols(f"xi1:{n + 1}", nonnegative=True)
-        lhs = n * sum(x ** 2 for x in xi) - sum(xi) ** 2
-        sos = sum((a - b) ** 2 for a, b in itertools.combinations(xi, 2))
+        factor = zuo_factor(n, 2)  # the factor the proof's (61) uses for n = 3
+        lhs = sum(x ** 2 for x in xi) - sp.Rational(factor.numerator, factor.denominator) * sum(xi) ** 2
+        sos = sp.Rational(1, n) * sum((a - b) ** 2 for a, b in itertools.combinations(xi, 2))
         results.append(sp.expand(lhs - sos) == 0)
     ok = all(results)
-    return ok, ("p = 2: Σξ_i² − n^{−1}(Σξ_i)² = n^{−1}Σ_{i<j}(ξ_i−ξ_j)² ≥ 0, identity checked by "
-                "sympy expand for n = 2 [%s] and n = 3 [%s]" % tuple(
+    return ok, ("p = 2: Σξ_i² − zuo_factor(n, 2)(Σξ_i)² = n^{−1}Σ_{i<j}(ξ_i−ξ_j)² ≥ 0 with zuo_factor(n, 2) = "
+                "n^{−1}, identity checked by sympy expand for n = 2 [%s] and n = 3 [%s]" % tuple(
                     "ok" if r else "FAIL" for r in results))
 
 

@@ -17,15 +17,70 @@ Symbolic obligations: the general case is weighted AM–GM
 explicit factorisation ``3u⁴ + v⁴ − 4u³v = (u − v)²(2u² + (u + v)²)``.
 """
 
+from dataclasses import dataclass
+from fractions import Fraction
+
 import numpy as np
 
 from lemmas.base import Lemma, no_counterexample, run_obligation, teeth_detail
 
 __all__ = [
     "young_qian_lin_rhs",
+    "YoungInstance",
+    "PROOF_INSTANCE",
     "Lemma5",
     "LEMMA5",
 ]
+
+
+@dataclass(frozen=True)
+class YoungInstance:
+    """Lemma 5 at ``ι1, ι2`` and ``ι3 = ρ^{rho_power}``, both sides multiplied by ``scale``.
+
+    ``scale·|x|^{ι1}|y|^{ι2} ≤ x_coefficient·ρ^{x_rho_power}|x|^{ι1+ι2}
+    + y_coefficient·ρ^{y_rho_power}|y|^{ι1+ι2}`` with the weights of Lemma 5
+    (Sai, Xu & Zhang 2023, Lemma 5; Qian & Lin, ref. [42]), all exact.
+
+    Parameters
+    ----------
+    iota1, iota2 : fractions.Fraction
+        ι1, ι2 > 0.
+    rho_power : fractions.Fraction
+        ι3 = ρ^{rho_power}.
+    scale : fractions.Fraction
+        The factor of the left side in the proof.
+    """
+
+    iota1: Fraction
+    iota2: Fraction
+    rho_power: Fraction
+    scale: Fraction
+
+    @property
+    def x_coefficient(self):
+        """``scale · ι1/(ι1+ι2)``, the weight of ``|x|^{ι1+ι2}`` (exact)."""
+        return self.scale * self.iota1 / (self.iota1 + self.iota2)
+
+    @property
+    def x_rho_power(self):
+        """The power of ρ in the x term: ``ι3 = ρ^{rho_power}``."""
+        return self.rho_power
+
+    @property
+    def y_coefficient(self):
+        """``scale · ι2/(ι1+ι2)``, the weight of ``|y|^{ι1+ι2}`` (exact)."""
+        return self.scale * self.iota2 / (self.iota1 + self.iota2)
+
+    @property
+    def y_rho_power(self):
+        """The power of ρ in the y term: ``ι3^{−ι1/ι2} = ρ^{−rho_power·ι1/ι2}``."""
+        return -self.rho_power * self.iota1 / self.iota2
+
+
+#: The proof's instance (eq. (57)): ι1 = 3, ι2 = 1, ι3 = ρ^{4/3}, times 3, i.e.
+#: ``3σ̃³σ ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴`` — the 9/4 (hence the 9/2 of β) and
+#: the (3/4)ρ^{−4} of Λ2.
+PROOF_INSTANCE = YoungInstance(iota1=Fraction(3), iota2=Fraction(1), rho_power=Fraction(4, 3), scale=Fraction(3))
 
 
 def young_qian_lin_rhs(x, y, iota1, iota2, iota3):
@@ -89,12 +144,21 @@ def _symbolic_instance():
     """Symbolic: ι1=3, ι2=1, ι3=ρ^{4/3}: 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴ by SOS."""
     import sympy as sp
 
+    def exact(value):
+        """A fraction as a sympy Rational."""
+        return sp.Rational(value.numerator, value.denominator)
+
+    inst = PROOF_INSTANCE
     rho, a, b, u, v = sp.symbols("rho a b u v", positive=True)  # a = |σ̃|, b = |σ|
-    iota3 = rho ** sp.Rational(4, 3)
-    # Lemma 5 at (3, 1, ρ^{4/3}) times 3 equals the proof's form
-    lemma = 3 * (sp.Rational(3, 4) * iota3 * a ** 4 + sp.Rational(1, 4) * iota3 ** (-3) * b ** 4)
-    proof_form = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
-    const_ok = sp.simplify(lemma - proof_form) == 0
+    i1, i2 = exact(inst.iota1), exact(inst.iota2)
+    iota3 = rho ** exact(inst.rho_power)
+    # the general right side of Lemma 5 at (ι1, ι2, ι3), times the scale, equals the coefficients the code uses
+    lemma = exact(inst.scale) * (i1 / (i1 + i2) * iota3 * a ** (i1 + i2)
+                                 + i2 / (i1 + i2) * iota3 ** (-i1 / i2) * b ** (i1 + i2))
+    proof_form = (exact(inst.x_coefficient) * rho ** exact(inst.x_rho_power) * a ** 4
+                  + exact(inst.y_coefficient) * rho ** exact(inst.y_rho_power) * b ** 4)
+    const_ok = (sp.simplify(lemma - proof_form) == 0 and (inst.iota1, inst.iota2, inst.rho_power, inst.scale)
+                == (3, 1, Fraction(4, 3), 3))
     # difference with a = r^{−1/4}u, b = r^{3/4}v (r = ρ^{4/3}): (3/4)(u−v)²(2u² + (u+v)²)
     r = iota3
     diff = proof_form - 3 * a ** 3 * b

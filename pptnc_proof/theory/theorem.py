@@ -1,9 +1,16 @@
-"""Theorem 1 of Sai, Xu & Zhang (2023) and its constants, numeric and symbolic.
+"""Theorem 1 of Sai, Xu & Zhang (2023): its constants for one controller, assembled from plain numbers.
 
 Source: Sai, Xu & Zhang 2023, Theorem 1 and its proof, eqs. (28), (38)-(62);
 docs/reconstruction.md, sections "Theorem 1" and "Findings of the
-implementation". Every γ-type constant is built from :mod:`lemmas.lemma2`
-(eq. (6)) and never retyped here.
+implementation". Each formula is defined once, symbolically, in
+:mod:`pptnc_proof.theory.constants` (built on the lemma objects that prove
+its constants); this module evaluates them with the generated evaluators
+(:mod:`pptnc_proof.theory.constants_numeric`), checks the hypotheses the
+lemmas need (their errors become pptnc_proof errors here,
+:mod:`pptnc_proof.theory.lemma_errors`) and assembles
+:class:`TheoremConstants`. It takes numbers — a controller's parameters,
+torque limits, bounds — and builds no arm (a scenario's numbers come from
+:mod:`pptnc_proof.dynamics.plant`).
 
 Constants [text]::
 
@@ -43,6 +50,9 @@ import math
 from dataclasses import dataclass, replace
 
 from pptnc_proof.errors import ConditionViolation, InputError
+from pptnc_proof.theory import constants_numeric as numeric
+from pptnc_proof.theory.constants import BETA_SHARE_62, P62, Q62
+from pptnc_proof.theory.lemma_errors import translated
 
 __all__ = [
     "TANH_GAP",
@@ -71,15 +81,14 @@ __all__ = [
     "constants_expr",
 ]
 
-#: ``1 − tanh 1``: the largest gap ``|sat(τ) − g(τ)|/τ_max`` (31)-(33) [recon].
-TANH_GAP = 1.0 - math.tanh(1.0)
-
-#: Powers of (62) [recon]: forced by the 2^{3/4} of α and the (3/4)^3 of Λ2.
-P62, Q62 = 0.75, 2.0
+#: ``1 − tanh 1``: the largest gap ``|sat(τ) − g(τ)|/τ_max`` (31)-(33) [recon] (Δ̄ at τ_max = 1).
+TANH_GAP = numeric.Delta_bar(1.0)
 
 #: One line to print next to any number from this module.
 RECON_NOTE = ("(28), (62) and Δ̄ are reconstructions [recon] of formulas lost from the paper's text "
               "(docs/reconstruction.md); `pptnc audit` checks them on simulations.")
+
+_P62, _Q62 = float(P62), float(Q62)
 
 
 @dataclass(frozen=True)
@@ -174,7 +183,7 @@ def k_min(controller):
     -------
     float
     """
-    return float(controller.k_min)
+    return float(controller.k_min)  # the one definition: ControllerParams.k_min
 
 
 def c_min(controller):
@@ -190,11 +199,11 @@ def c_min(controller):
     -------
     float
     """
-    return float(controller.c_min)
+    return float(controller.c_min)  # the one definition: ControllerParams.c_min
 
 
 def alpha(controller):
-    """``α = min{2^{3/4} k_min, r1}``.
+    """``α = min{2^{3/4} k_min, r1}`` (constant ``alpha`` of :mod:`pptnc_proof.theory.constants`).
 
     Sai, Xu & Zhang 2023, Theorem 1 [text] (used in (28) and (62)).
 
@@ -206,7 +215,7 @@ def alpha(controller):
     -------
     float
     """
-    return min(2.0 ** 0.75 * k_min(controller), controller.r1)  # α, Theorem 1
+    return numeric.alpha(k_min(controller), controller.r1)  # α, Theorem 1
 
 
 def alpha_branch(controller):
@@ -222,14 +231,20 @@ def alpha_branch(controller):
         ``"r1"`` when ``r1 ≤ 2^{3/4} k_min`` (k can be lowered without changing
         α), else ``"k_min"``.
     """
-    return "r1" if controller.r1 <= 2.0 ** 0.75 * k_min(controller) else "k_min"
+    return "r1" if controller.r1 <= numeric.alpha_k(k_min(controller)) else "k_min"
+
+
+def _check_rho(rho):
+    """ConditionViolation ``rho-range`` unless ρ > 0 (ρ^{4/3} of β is not defined for the proof otherwise)."""
+    if not rho > 0:
+        raise ConditionViolation(f"rho must be > 0 for beta, got {rho!r}", code="rho-range")
 
 
 def beta_leakage_term(r2, rho):
-    """``2 r2 − (9/2) ρ^{4/3} r2``, the σ̂-leakage branch of β.
+    """``2 r2 − (9/2) ρ^{4/3} r2``, the σ̂-leakage branch of β (constant ``beta_r``).
 
     Sai, Xu & Zhang 2023, Theorem 1 [text]; from Lemma 5 with ι1 = 3, ι2 = 1,
-    ι3 = ρ^{4/3} (docs/reconstruction.md, "Lemmas"). Positive iff ``ρ < (2/3)^{3/2}``.
+    ι3 = ρ^{4/3} (through bound B4). Positive iff ``ρ < (2/3)^{3/2}``.
 
     Parameters
     ----------
@@ -247,13 +262,12 @@ def beta_leakage_term(r2, rho):
     ConditionViolation
         If ``ρ ≤ 0`` (ρ^{4/3} is then not defined for the proof).
     """
-    if not rho > 0:
-        raise ConditionViolation(f"rho must be > 0 for beta, got {rho!r}", code="rho-range")
-    return 2.0 * r2 - 4.5 * rho ** (4.0 / 3.0) * r2  # β's second branch, Theorem 1
+    _check_rho(rho)
+    return numeric.beta_r(rho, r2)  # β's second branch, Theorem 1
 
 
 def beta(controller):
-    """``β = min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}``.
+    """``β = min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}`` (constant ``beta``).
 
     Sai, Xu & Zhang 2023, Theorem 1 [text] (used in (28) and (62)).
 
@@ -264,8 +278,14 @@ def beta(controller):
     Returns
     -------
     float
+
+    Raises
+    ------
+    ConditionViolation
+        If ``ρ ≤ 0``.
     """
-    return min(2.0 * c_min(controller), beta_leakage_term(controller.r2, controller.rho))  # β
+    _check_rho(controller.rho)
+    return numeric.beta(controller.rho, c_min(controller), controller.r2)  # β
 
 
 def beta_branch(controller):
@@ -281,13 +301,14 @@ def beta_branch(controller):
         ``"r2"`` when the leakage term is the smaller (c can be lowered without
         changing β), else ``"c_min"``.
     """
-    return "r2" if beta_leakage_term(controller.r2, controller.rho) <= 2.0 * c_min(controller) else "c_min"
+    leakage = beta_leakage_term(controller.r2, controller.rho)
+    return "r2" if leakage <= numeric.beta_c(c_min(controller)) else "c_min"
 
 
 def alpha_keeping_k_min(controller):
-    """Smallest ``k_min`` that keeps ``α = r1``: ``r1 / 2^{3/4}``.
+    """Smallest ``k_min`` that keeps ``α = r1``: ``r1 / 2^{3/4}`` (constant ``alpha_keeping_k_min``).
 
-    Sai, Xu & Zhang 2023, Theorem 1 [text] (α's definition).
+    Sai, Xu & Zhang 2023, Theorem 1 [text] (α's definition), solved for k_min symbolically.
 
     Parameters
     ----------
@@ -297,13 +318,14 @@ def alpha_keeping_k_min(controller):
     -------
     float
     """
-    return controller.r1 / 2.0 ** 0.75
+    return numeric.alpha_keeping_k_min(controller.r1)
 
 
 def beta_keeping_c_min(controller):
-    """Smallest ``c_min`` that keeps β at its leakage branch: ``(2r2 − 4.5ρ^{4/3}r2)/2``.
+    """Smallest ``c_min`` that keeps β at its leakage branch (constant ``beta_keeping_c_min``).
 
-    Sai, Xu & Zhang 2023, Theorem 1 [text] (β's definition).
+    Sai, Xu & Zhang 2023, Theorem 1 [text] (β's definition), solved for c_min symbolically:
+    ``(2r2 − (9/2)ρ^{4/3}r2)/2``.
 
     Parameters
     ----------
@@ -312,17 +334,23 @@ def beta_keeping_c_min(controller):
     Returns
     -------
     float
+
+    Raises
+    ------
+    ConditionViolation
+        If ``ρ ≤ 0``.
     """
-    return beta_leakage_term(controller.r2, controller.rho) / 2.0
+    _check_rho(controller.rho)
+    return numeric.beta_keeping_c_min(controller.rho, controller.r2)
 
 
 # ---------------------------------------------------------------- γ
 
 
 def exponents(p, q):
-    """``m_p = (1 − p)/(q − p)``, ``m_q = (q − 1)/(q − p)`` of (28).
+    """``m_p = (1 − p)/(q − p)``, ``m_q = (q − 1)/(q − p)`` of (28) (constants ``m_p``, ``m_q``).
 
-    Sai, Xu & Zhang 2023, eq. (6)/(28); from :mod:`lemmas.lemma2`.
+    Sai, Xu & Zhang 2023, eq. (6)/(28); Lemma 1's exponents at k = 1.
 
     Parameters
     ----------
@@ -333,13 +361,39 @@ def exponents(p, q):
     tuple of float
         ``(m_p, m_q)``.
     """
-    from lemmas.lemma2 import m_p_lemma2, m_q_lemma2
+    return numeric.m_p(p, q), numeric.m_q(p, q)
 
-    return m_p_lemma2(p, q), m_q_lemma2(p, q)
+
+def _gamma_of(alpha_value, beta_value, p, q, phi):
+    """γ̄ of Lemma 2 (6), through the lemma's own float evaluator (the fast path of constant ``gamma``).
+
+    :func:`lemmas.lemma2.gamma_bar` checks Lemma 2's hypotheses and evaluates
+    (6) in a fixed order of operations; the simulator's loop gain ``s = γ/T_c``
+    depends on its last bit (chaotic runs amplify it), so this hand-written
+    form stays, and the tests check it against the generated evaluator of the
+    symbolic definition on random parameters covering both branches of α and β.
+    """
+    from lemmas.lemma2 import gamma_bar
+
+    with translated():
+        return gamma_bar(alpha_value, beta_value, p, q, phi)  # (28) = (6)
+
+
+def _beta_share(beta_value):
+    """``β/3`` of (62): β times Lemma 4's factor 1/3, as an exact division."""
+    return beta_value * BETA_SHARE_62.numerator / BETA_SHARE_62.denominator
+
+
+def _gamma_required_of(alpha_value, beta_value, phi):
+    """γ̄ of Lemma 2 (6) for (62), ``(α, β/3, 3/4, 2, φ)`` (the fast path of constant ``gamma_required``)."""
+    from lemmas.lemma2 import gamma_bar
+
+    with translated():
+        return gamma_bar(alpha_value, _beta_share(beta_value), _P62, _Q62, phi)  # (62) -> (6)
 
 
 def gamma(controller):
-    """γ of Theorem 1: ``γ̄(α, β, p, q, φ)`` of Lemma 2.
+    """γ of Theorem 1: ``γ̄(α, β, p, q, φ)`` of Lemma 2 (constant ``gamma``).
 
     Sai, Xu & Zhang 2023, eq. (28) [recon: = (6) with ᾱ = α, β̄ = β].
 
@@ -354,16 +408,14 @@ def gamma(controller):
     Raises
     ------
     ConditionViolation, InputError
-        From :func:`lemmas.lemma2.check_lemma2_hypotheses` when a hypothesis fails.
+        When a hypothesis of Lemma 2 fails.
     """
-    from lemmas.lemma2 import gamma_bar
-
     c = controller
-    return gamma_bar(alpha(c), beta(c), c.p, c.q, c.phi)  # (28)
+    return _gamma_of(alpha(c), beta(c), c.p, c.q, c.phi)  # (28)
 
 
 def gamma_required(controller):
-    """γ̄ that Lemma 2 needs for (62): ``γ̄(α, β/3, 3/4, 2, φ)``.
+    """γ̄ that Lemma 2 needs for (62): ``γ̄(α, β/3, 3/4, 2, φ)`` (constant ``gamma_required``).
 
     Sai, Xu & Zhang 2023, eq. (62) [recon] with Lemma 2 eq. (6); the project's
     finding under (62).
@@ -376,14 +428,12 @@ def gamma_required(controller):
     -------
     float
     """
-    from lemmas.lemma2 import gamma_bar
-
     c = controller
-    return gamma_bar(alpha(c), beta(c) / 3.0, P62, Q62, c.phi)  # (62) -> (6)
+    return _gamma_required_of(alpha(c), beta(c), c.phi)  # (62) -> (6)
 
 
 def guaranteed_settling_time(Tc, gamma_value, gamma_required_value):
-    """Settling time Theorem 1 really guarantees: ``T_c · γ_required / γ``.
+    """Settling time Theorem 1 really guarantees: ``T_c · γ_required / γ`` (constant ``guaranteed_settling_time``).
 
     Sai, Xu & Zhang 2023, eq. (62) [recon] and Lemma 2 (the project's finding
     under (62)): (62) is Lemma 2 with coefficient ``γ/T_c = γ_required/T_c'``.
@@ -401,14 +451,14 @@ def guaranteed_settling_time(Tc, gamma_value, gamma_required_value):
     -------
     float
     """
-    return Tc * gamma_required_value / gamma_value  # T_c' = T_c γ_required / γ
+    return numeric.guaranteed_settling_time(Tc, gamma_value, gamma_required_value)  # T_c' = T_c γ_required / γ
 
 
 # ---------------------------------------------------------------- Λ1, Λ2
 
 
 def Delta_bar(tau_max):
-    """Saturation-approximation gap ``Δ̄_i = τ_max,i (1 − tanh 1)`` per joint.
+    """Saturation-approximation gap ``Δ̄_i = τ_max,i (1 − tanh 1)`` per joint (constant ``Delta_bar``).
 
     Sai, Xu & Zhang 2023, eqs. (31)-(33) [recon, after Wen et al. 2011]:
     ``|sat(τ) − τ_max tanh(τ/τ_max)| ≤ Δ̄``.
@@ -422,11 +472,11 @@ def Delta_bar(tau_max):
     -------
     tuple of float
     """
-    return tuple(float(t) * TANH_GAP for t in tau_max)  # (33)
+    return tuple(numeric.Delta_bar(float(t)) for t in tau_max)  # (33)
 
 
 def Lambda1(controller, Delta_bar_max, d_bar, delta, a=None):
-    """``Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²)``; without Δ̄² for ``eta_drive = "sat"``.
+    """``Λ1 = l1 + l2 + ½(a² + Δ̄² + d̄² + δ²)``; without Δ̄² for ``eta_drive = "sat"`` (constants ``Lambda1``, ``Lambda1_sat``).
 
     Sai, Xu & Zhang 2023, Theorem 1 [text] (Λ1), and the variant [recon] for
     ``eta_drive = "sat"`` (docs/reconstruction.md, "Controller").
@@ -447,17 +497,20 @@ def Lambda1(controller, Delta_bar_max, d_bar, delta, a=None):
     -------
     float
     """
-    a = controller.a if a is None else a
-    gap2 = 0.0 if controller.eta_drive == "sat" else Delta_bar_max ** 2
-    return controller.l1 + controller.l2 + 0.5 * (a ** 2 + gap2 + d_bar ** 2 + delta ** 2)  # Λ1
+    c = controller
+    a = c.a if a is None else a
+    if c.eta_drive == "sat":
+        return numeric.Lambda1_sat(a, c.l1, c.l2, d_bar, delta)  # Λ1 without Δ̄²
+    return numeric.Lambda1(a, c.l1, c.l2, d_bar, delta, Delta_bar_max)  # Λ1
 
 
 def Lambda2(controller, gamma_value, sigma, Lambda1_value):
-    """Λ2 of Theorem 1, the constant η of (62).
+    """Λ2 of Theorem 1, the constant η of (62) (constant ``Lambda2``).
 
     Sai, Xu & Zhang 2023, Theorem 1 [text]:
     ``Λ2 = γ/(2T_c)(r1/λ)σ² + γ/(4T_c) r1(¾)³ + γ/(12T_c)(r2/λ²)σ⁴
-    + 3γ/(4T_c) r2/(λ²ρ⁴) σ⁴ + Λ1``.
+    + 3γ/(4T_c) r2/(λ²ρ⁴) σ⁴ + Λ1`` — the ½, ¼(¾)³, 1/12 and (3/4)ρ^{−4} are the
+    constants of bounds B2, B1, B3 and Lemma 5 (through B4).
 
     Parameters
     ----------
@@ -474,16 +527,11 @@ def Lambda2(controller, gamma_value, sigma, Lambda1_value):
     float
     """
     c = controller
-    s = gamma_value / c.Tc
-    return (s / 2.0 * (c.r1 / c.lam) * sigma ** 2                            # Λ2, σ² term
-            + s / 4.0 * c.r1 * 0.75 ** 3                                     # (3/4)^3 term
-            + s / 12.0 * (c.r2 / c.lam ** 2) * sigma ** 4                    # σ⁴ (AM-GM)
-            + 3.0 * s / 4.0 * c.r2 / (c.lam ** 2 * c.rho ** 4) * sigma ** 4  # σ⁴ (Lemma 5)
-            + Lambda1_value)
+    return numeric.Lambda2(c.rho, c.r1, c.r2, c.lam, c.Tc, sigma, gamma_value, Lambda1_value)  # Λ2
 
 
 def residual_bounds(constants, Lambda2_value):
-    """Residual set (7) applied to (62): bounds on V and on ``|e1|``.
+    """Residual set (7) applied to (62): bounds on V and on ``|e1|`` (constants ``residual_bound_V``, ``_e1``).
 
     Sai, Xu & Zhang 2023, Lemma 2 eq. (7) with ``ᾱ = α, β̄ = β/3, p = 3/4,
     q = 2, φ, η = Λ2`` and the effective time ``T_c' = T_c γ_required/γ``
@@ -492,7 +540,7 @@ def residual_bounds(constants, Lambda2_value):
     Parameters
     ----------
     constants : TheoremConstants
-        Uses ``alpha``, ``beta``, ``phi`` and ``guaranteed_settling_time``.
+        Uses ``alpha``, ``beta``, ``phi``, ``gamma_required`` and ``guaranteed_settling_time``.
     Lambda2_value : float
         Λ2 (η of (62)).
 
@@ -500,13 +548,21 @@ def residual_bounds(constants, Lambda2_value):
     -------
     tuple of float
         ``(V_bound, e1_bound)``.
+
+    Raises
+    ------
+    InputError, ConditionViolation
+        When a hypothesis of Lemma 2 fails (e.g. Λ2 < 0).
     """
-    from lemmas.lemma2 import residual_bound_V
+    from lemmas.lemma2 import check_lemma2_hypotheses
 
     c = constants
-    V = residual_bound_V(c.alpha, c.beta / 3.0, P62, Q62, c.phi,
-                         Lambda2_value, c.guaranteed_settling_time)  # (7) with T_c'
-    return V, math.sqrt(2.0 * V)  # |e1| ≤ sqrt(2V), (38)
+    with translated():
+        check_lemma2_hypotheses(c.alpha, _beta_share(c.beta), _P62, _Q62, c.phi, Lambda2_value,
+                                c.guaranteed_settling_time)
+    V = numeric.residual_bound_V(c.phi, c.alpha, c.beta, c.gamma_required, c.guaranteed_settling_time,
+                                 Lambda2_value)  # (7) with T_c'
+    return V, numeric.residual_bound_e1(V)  # |e1| ≤ sqrt(2V), (38)
 
 
 # ---------------------------------------------------------------- assembly
@@ -548,12 +604,12 @@ def theorem_constants(controller, tau_max=None, d_bar=None, sigma=None, delta=No
     if not be > 0:
         raise ConditionViolation(f"beta = {be:g} must be > 0 (need c1, c2, r2 > 0 and rho < (2/3)^(3/2))",
                                  code="beta-nonpositive")
-    g, g_req = gamma(c), gamma_required(c)
+    g, g_req = _gamma_of(al, be, c.p, c.q, c.phi), _gamma_required_of(al, be, c.phi)
     m_p, m_q = exponents(c.p, c.q)
     base = TheoremConstants(
         k_min=k_min(c), c_min=c_min(c), alpha=al, beta=be,
         alpha_branch=alpha_branch(c), beta_branch=beta_branch(c), m_p=m_p, m_q=m_q,
-        gamma=g, s=g / c.Tc, Tc=c.Tc, phi=c.phi, gamma_required=g_req,
+        gamma=g, s=numeric.s(c.Tc, g), Tc=c.Tc, phi=c.phi, gamma_required=g_req,
         guaranteed_settling_time=guaranteed_settling_time(c.Tc, g, g_req),
         eta_drive=c.eta_drive)
     return _with_lambdas(base, c, tau_max, d_bar, sigma, delta, a)
@@ -586,18 +642,6 @@ def _with_lambdas(base, controller, tau_max, d_bar, sigma, delta, a):
 # ---------------------------------------------------------------- certified
 
 
-def _arb_alpha_beta(controller):
-    """α and β as arb balls (the float parameters taken as exact binary numbers)."""
-    from flint import arb
-
-    c = controller
-    al = min(arb(2) ** arb(0.75) * arb(k_min(c)), arb(c.r1), key=lambda v: float(v.mid()))
-    two_c = arb(2) * arb(c_min(c))
-    leak = 2 * arb(c.r2) - arb(4.5) * arb(c.rho) ** (arb(4) / 3) * arb(c.r2)
-    be = min(two_c, leak, key=lambda v: float(v.mid()))
-    return al, be
-
-
 def _ball(value):
     """An arb ball as a dict: its string, lower and upper bounds (floats, widened by one ulp outward)."""
     lo, hi = float(value.lower()), float(value.upper())
@@ -606,11 +650,11 @@ def _ball(value):
 
 
 def certified_constants(controller, prec=128):
-    """Certified ball (arb) enclosures of γ, γ_required and the guaranteed time.
+    """Certified ball (arb) enclosures of α, β, γ, γ_required and the guaranteed time.
 
-    Sai, Xu & Zhang 2023, eqs. (28), (62) [recon] through
-    :func:`lemmas.lemma2.gamma_bar_arb` (eq. (6)). The file's decimal
-    parameters are taken as the binary doubles the program holds; the
+    Sai, Xu & Zhang 2023, eqs. (28), (62) [recon], evaluated by the generated
+    ``*_arb`` evaluators of :mod:`pptnc_proof.theory.constants`. The file's
+    decimal parameters are taken as the binary doubles the program holds; the
     min-branches of α and β are chosen at their midpoints (their balls do not
     overlap unless the two branches agree to ~1e-30).
 
@@ -625,26 +669,40 @@ def certified_constants(controller, prec=128):
     dict
         ``{"alpha", "beta", "gamma", "gamma_required", "guaranteed_settling_time"}``,
         each ``{"arb", "lower", "upper", "mid"}``, plus ``"prec"``.
+
+    Raises
+    ------
+    ConditionViolation, InputError
+        When a hypothesis of Lemma 2 fails at the midpoints.
     """
     from flint import arb
 
     from lemmas.base import arb_precision
-    from lemmas.lemma2 import gamma_bar_arb
+    from lemmas.lemma2 import check_lemma2_hypotheses
 
+    c = controller
     with arb_precision(prec):
-        al, be = _arb_alpha_beta(controller)
-        g = gamma_bar_arb(al, be, arb(controller.p), arb(controller.q), arb(controller.phi), prec=prec)
-        g_req = gamma_bar_arb(al, be / 3, arb(3) / 4, arb(2), arb(controller.phi), prec=prec)
-        t = arb(controller.Tc) * g_req / g
+        al = numeric.alpha_arb(arb(k_min(c)), arb(c.r1))
+        be = numeric.beta_arb(arb(c.rho), arb(c_min(c)), arb(c.r2))
+        mid_al, mid_be = float(al.mid()), float(be.mid())
+        with translated():
+            check_lemma2_hypotheses(mid_al, mid_be, c.p, c.q, c.phi)
+            check_lemma2_hypotheses(mid_al, _beta_share(mid_be), _P62, _Q62, c.phi)
+        g = numeric.gamma_arb(arb(c.p), arb(c.q), arb(c.phi), al, be)
+        g_req = numeric.gamma_required_arb(arb(c.phi), al, be)
+        t = numeric.guaranteed_settling_time_arb(arb(c.Tc), g, g_req)
         return {"alpha": _ball(al), "beta": _ball(be), "gamma": _ball(g), "gamma_required": _ball(g_req),
                 "guaranteed_settling_time": _ball(t), "prec": prec}
 
 
 # ---------------------------------------------------------------- symbolic
 
+_SYMBOL_NAMES = ("p", "q", "phi", "rho", "k_min", "c_min", "a", "l1", "l2", "r1", "r2", "lam", "Tc",
+                 "Delta_bar", "d_bar", "delta", "sigma")
+
 
 def theorem_symbols():
-    """Sympy symbols of the controller constants of Theorem 1.
+    """Sympy symbols of the controller constants of Theorem 1 (those of :mod:`pptnc_proof.theory.constants`).
 
     Returns
     -------
@@ -652,21 +710,18 @@ def theorem_symbols():
         Positive symbols ``p q phi rho k_min c_min a l1 l2 r1 r2 lam Tc
         Delta_bar d_bar delta sigma``.
     """
-    import sympy as sp
+    from pptnc_proof.theory.constants import symbols
 
-    latex = {"phi": r"\varphi", "rho": r"\rho", "k_min": "k_{min}", "c_min": "c_{min}", "lam": r"\lambda",
-             "Tc": "T_c", "Delta_bar": r"\bar{\Delta}", "d_bar": r"\bar{d}", "delta": r"\delta",
-             "sigma": r"\sigma", "l1": "l_1", "l2": "l_2", "r1": "r_1", "r2": "r_2"}
-    names = ("p", "q", "phi", "rho", "k_min", "c_min", "a", "l1", "l2", "r1", "r2", "lam", "Tc",
-             "Delta_bar", "d_bar", "delta", "sigma")
-    return {name: sp.Symbol(latex.get(name, name), positive=True) for name in names}
+    S = symbols()
+    return {name: S[name] for name in _SYMBOL_NAMES}
 
 
 def constants_expr(eta_drive="g"):
-    """Sympy expressions of α, β, γ, γ_required, T_guaranteed, Λ1, Λ2.
+    """Sympy expressions of α, β, γ, γ_required, T_guaranteed, Λ1, Λ2 in the parameters.
 
-    Sai, Xu & Zhang 2023, Theorem 1 [text], eqs. (28), (62) [recon]; γ's via
-    :func:`lemmas.lemma2.gamma_bar_expr` (eq. (6)).
+    Sai, Xu & Zhang 2023, Theorem 1 [text], eqs. (28), (62) [recon]: the
+    definitions of :mod:`pptnc_proof.theory.constants`, expanded down to the
+    symbols of :func:`theorem_symbols` (Δ̄ kept as a symbol).
 
     Parameters
     ----------
@@ -679,22 +734,17 @@ def constants_expr(eta_drive="g"):
         Keys ``alpha beta gamma gamma_required guaranteed_settling_time
         Lambda1 Lambda2``; ``"symbols"`` maps names to the symbols used.
     """
-    import sympy as sp
-
-    from lemmas.lemma2 import gamma_bar_expr
+    from pptnc_proof.theory.constants import expression, symbols
 
     if eta_drive not in ("g", "sat"):
         raise InputError(f"eta_drive must be 'g' or 'sat', got {eta_drive!r}", code="out-of-range")
-    S = theorem_symbols()
-    al = sp.Min(2 ** sp.Rational(3, 4) * S["k_min"], S["r1"])
-    be = sp.Min(2 * S["c_min"], 2 * S["r2"] - sp.Rational(9, 2) * S["rho"] ** sp.Rational(4, 3) * S["r2"])
-    g = gamma_bar_expr(al, be, S["p"], S["q"], S["phi"])                          # (28)
-    g_req = gamma_bar_expr(al, be / 3, sp.Rational(3, 4), 2, S["phi"])            # (62)
-    gap2 = 0 if eta_drive == "sat" else S["Delta_bar"] ** 2
-    lam1 = S["l1"] + S["l2"] + sp.Rational(1, 2) * (S["a"] ** 2 + gap2 + S["d_bar"] ** 2 + S["delta"] ** 2)
-    s = g / S["Tc"]
-    lam2 = (s / 2 * (S["r1"] / S["lam"]) * S["sigma"] ** 2 + s / 4 * S["r1"] * sp.Rational(3, 4) ** 3
-            + s / 12 * (S["r2"] / S["lam"] ** 2) * S["sigma"] ** 4
-            + 3 * s / 4 * S["r2"] / (S["lam"] ** 2 * S["rho"] ** 4) * S["sigma"] ** 4 + lam1)
-    return {"alpha": al, "beta": be, "gamma": g, "gamma_required": g_req,
-            "guaranteed_settling_time": S["Tc"] * g_req / g, "Lambda1": lam1, "Lambda2": lam2, "symbols": S}
+    keep = ("Delta_bar",)
+    out = {name: expression(name, expand=True, keep=keep)
+           for name in ("alpha", "beta", "gamma", "gamma_required", "guaranteed_settling_time")}
+    lam1_name = "Lambda1_sat" if eta_drive == "sat" else "Lambda1"
+    out["Lambda1"] = expression(lam1_name, expand=True, keep=keep)
+    S = symbols()
+    lam2 = expression("Lambda2", expand=True, keep=keep + ("Lambda1",))
+    out["Lambda2"] = lam2.xreplace({S["Lambda1"]: out["Lambda1"]})
+    out["symbols"] = theorem_symbols()
+    return out

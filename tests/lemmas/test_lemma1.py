@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 from lemmas.lemma1 import (LEMMA1, gamma_lemma1, gamma_lemma1_arb, gamma_lemma1_expr,
                            gamma_lemma1_unchecked, partial_settling_integral, settling_integral,
                            settling_integral_arb)
-from pptnc_proof.errors import ConditionViolation, InputError
+from lemmas.errors import DomainError, HypothesisViolation
 
 rho_strategy = st.tuples(
     st.floats(0.05, 20.0), st.floats(0.05, 20.0),  # alpha, beta
@@ -59,14 +59,14 @@ def test_arb_enclosure_contains_float_and_quadrature():
 @pytest.mark.parametrize("rho", [(1, 1, 1.0, 2.0, 1.0), (1, 1, 0.6, 2.0, 2.0),
                                  (1, 1, 0.3, 0.9, 1.0), (1, 1, 0.2, 1.0, 1.0)])
 def test_hypotheses_violations_raise(rho):
-    """kp ≥ 1 or kq ≤ 1 raises ConditionViolation (the settling integral diverges)."""
-    with pytest.raises(ConditionViolation):
+    """kp ≥ 1 or kq ≤ 1 raises HypothesisViolation (the settling integral diverges)."""
+    with pytest.raises(HypothesisViolation):
         gamma_lemma1(*rho)
 
 
 def test_nonpositive_parameter_is_input_error():
     """A nonpositive α is an input error, not a silently wrong γ."""
-    with pytest.raises(InputError):
+    with pytest.raises(DomainError):
         gamma_lemma1(-1.0, 1.0, 0.5, 1.5, 1.0)
 
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 from lemmas.lemma1 import gamma_lemma1
 from lemmas.lemma2 import (LEMMA2, gamma_bar, gamma_bar_arb, gamma_bar_expr, residual_bound_V,
                            residual_set_expr, thresholds, time_to_residual_set)
-from pptnc_proof.errors import ConditionViolation
+from lemmas.errors import HypothesisViolation
 
 consts = st.tuples(st.floats(0.01, 10), st.floats(0.01, 10), st.floats(0.05, 0.95),
                    st.floats(1.05, 4.0), st.floats(0.05, 0.99), st.floats(1e-3, 100),
@@ -94,10 +94,10 @@ def test_arb_enclosure():
 
 @pytest.mark.parametrize("bad", [dict(p=1.2), dict(q=0.9), dict(phi=1.0), dict(phi=0.0)])
 def test_hypothesis_violation_raises(bad):
-    """p ∉ (0,1), q ≤ 1 or φ ∉ (0,1) raise ConditionViolation."""
+    """p ∉ (0,1), q ≤ 1 or φ ∉ (0,1) raise HypothesisViolation."""
     kw = dict(alpha_bar=1.0, beta_bar=1.0, p=0.5, q=2.0, phi=0.5)
     kw.update(bad)
-    with pytest.raises(ConditionViolation):
+    with pytest.raises(HypothesisViolation):
         gamma_bar(**kw)
 
 

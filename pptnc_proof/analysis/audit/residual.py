@@ -25,6 +25,8 @@ q = 2, φ, η = Λ) — computed by :func:`pptnc_proof.theory.theorem.residual_b
 
 import numpy as np
 
+from pptnc_proof.theory.constants import BETA_SHARE_62, P62, Q62
+
 __all__ = [
     "lyapunov_terms",
     "vdot_actual",
@@ -138,7 +140,8 @@ def decay_62(V, s, alpha, beta):
     -------
     numpy.ndarray
     """
-    return s * (alpha * V**0.75 + beta / 3 * V**2)  # (62)
+    share = BETA_SHARE_62  # Lemma 4's 1/3; powers 3/4 (bound B1) and 2 (Lemma 4)
+    return s * (alpha * V ** float(P62) + beta * share.numerator / share.denominator * V ** int(Q62))  # (62)
 
 
 def rhs_62(V, s, alpha, beta, Lambda2):

@@ -20,12 +20,22 @@ or stated bound — δ, d̄, Λ2 — covers the data).
 
 Equation numbers are the paper's; the individual σ̃ bounds (49), (52)–(57) are
 the project's reconstruction [recon] of lost displays (docs/reconstruction.md, "Proof of Theorem 1").
+
+The constants of the ``lemma`` steps are the lemma objects' own numbers, so
+``pptnc lemmas`` passing says something about them: Lemma 5's proof instance
+(the 9/4 ρ^{4/3} and 3/4 ρ^{−4}, :data:`lemmas.lemma5.PROOF_INSTANCE`), bounds
+B1–B4 (¼(¾)³, ½, 1/12, :mod:`lemmas.bounds`) and Lemma 4's factor 1/3
+(:func:`lemmas.lemma4.zuo_factor`); Lemma 3's κ is passed in by the caller.
 """
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from lemmas.bounds import (POWER_BOUND_CONSTANT, POWER_BOUND_EXPONENT, SIGMA_HAT_WEIGHT, cubic_split_bound_rhs,
+                           sigma_hat_cubed_coefficients)
+from lemmas.lemma4 import zuo_factor
+from lemmas.lemma5 import PROOF_INSTANCE
 from pptnc_proof.analysis.audit.residual import decay_62
 
 __all__ = [
@@ -333,9 +343,11 @@ def step_49(t, sigma_tilde, sigma_hat, sigma):
     -------
     StepResult
     """
-    constant = np.asarray(sigma, dtype=float) ** 2 / 2
+    w = SIGMA_HAT_WEIGHT  # bound B2's ½
+    constant = np.asarray(sigma, dtype=float) ** 2 * w.numerator / w.denominator
     return check_inequality("(49)", "sigma_tilde*sigma_hat <= -sigma_tilde^2/2 + sigma^2/2", "identity",
-                            t, sigma_tilde * sigma_hat, -sigma_tilde**2 / 2, constant)  # (49)
+                            t, sigma_tilde * sigma_hat, -sigma_tilde**2 * w.numerator / w.denominator,
+                            constant)  # (49)
 
 
 def step_am_gm(t, sigma_tilde, sigma):
@@ -357,7 +369,7 @@ def step_am_gm(t, sigma_tilde, sigma):
     sigma = np.asarray(sigma, dtype=float)
     lhs = sigma_tilde * sigma**3 - 3 * sigma_tilde**2 * sigma**2
     return check_inequality("(52)-(57)", "sigma_tilde*sigma^3 - 3*sigma_tilde^2*sigma^2 <= sigma^4/12 (AM-GM)",
-                            "lemma", t, lhs, np.zeros_like(lhs), sigma**4 / 12)  # (52)-(57)
+                            "lemma", t, lhs, np.zeros_like(lhs), cubic_split_bound_rhs(sigma))  # (52)-(57), B3
 
 
 def step_lemma5(t, sigma_tilde, sigma, rho):
@@ -379,10 +391,12 @@ def step_lemma5(t, sigma_tilde, sigma, rho):
     StepResult
     """
     sigma = np.asarray(sigma, dtype=float)
-    lhs = 3 * sigma_tilde**3 * sigma
-    variable = 2.25 * rho ** (4 / 3) * sigma_tilde**4
+    inst = PROOF_INSTANCE  # ι = (3, 1, ρ^{4/3}), times 3
+    lhs = float(inst.scale) * sigma_tilde**3 * sigma
+    variable = float(inst.x_coefficient) * rho ** float(inst.x_rho_power) * sigma_tilde**4
+    constant = float(inst.y_coefficient) * rho ** float(inst.y_rho_power) * sigma**4
     return check_inequality("(52)-(57)", "3*sigma_tilde^3*sigma <= (9/4)rho^(4/3)*sigma_tilde^4 + (3/4)rho^-4*sigma^4 (Lemma 5)",
-                            "lemma", t, lhs, variable, 0.75 * rho**-4 * sigma**4)  # (52)-(57)
+                            "lemma", t, lhs, variable, constant)  # (52)-(57)
 
 
 def step_sigma_cubic(t, sigma_tilde, sigma_hat, sigma, rho):
@@ -404,8 +418,9 @@ def step_sigma_cubic(t, sigma_tilde, sigma_hat, sigma, rho):
     StepResult
     """
     sigma = np.asarray(sigma, dtype=float)
-    variable = -(1 - 2.25 * rho ** (4 / 3)) * sigma_tilde**4
-    constant = sigma**4 / 12 + 0.75 * rho**-4 * sigma**4
+    k = {key: float(value) for key, value in sigma_hat_cubed_coefficients().items()}  # bound B4
+    variable = -(1 - k["sigma_tilde4_rho_coefficient"] * rho ** k["sigma_tilde4_rho_power"]) * sigma_tilde**4
+    constant = cubic_split_bound_rhs(sigma) + k["sigma4_rho_coefficient"] * rho ** k["sigma4_rho_power"] * sigma**4
     return check_inequality("(52)-(57)", "sigma_tilde*sigma_hat^3 <= sigma^4/12 + (3/4)rho^-4 sigma^4 - (1-(9/4)rho^(4/3))sigma_tilde^4",
                             "lemma", t, sigma_tilde * sigma_hat**3, variable, constant)  # (52)-(57)
 
@@ -425,7 +440,7 @@ def step_power_bound(t, V3):
     StepResult
     """
     return check_inequality("(58)", "V3^(3/4) <= V3 + (1/4)(3/4)^3 (x^p <= x + (1-p)p^(p/(1-p)))",
-                            "lemma", t, V3**0.75, V3, 0.25 * 0.75**3)
+                            "lemma", t, V3 ** float(POWER_BOUND_EXPONENT), V3, float(POWER_BOUND_CONSTANT))  # B1
 
 
 def step_60(t, V1, V2, V3):
@@ -442,8 +457,9 @@ def step_60(t, V1, V2, V3):
     -------
     StepResult
     """
+    p = float(POWER_BOUND_EXPONENT)  # (60) at (62)'s slow power; Lemma 4's factor is 1 for p ≤ 1
     return check_inequality("(60)", "V^(3/4) <= V1^(3/4) + V2^(3/4) + V3^(3/4) (Lemma 4)", "lemma",
-                            t, (V1 + V2 + V3) ** 0.75, V1**0.75 + V2**0.75 + V3**0.75)  # (60)
+                            t, (V1 + V2 + V3) ** p, V1**p + V2**p + V3**p)  # (60)
 
 
 def step_61(t, V1, V2, V3):
@@ -460,8 +476,10 @@ def step_61(t, V1, V2, V3):
     -------
     StepResult
     """
+    factor = zuo_factor(3, 2)  # Lemma 4, n = 3 terms of V, p = 2: 1/3
     return check_inequality("(61)", "V^2/3 <= V1^2 + V2^2 + V3^2 (Lemma 4)", "lemma",
-                            t, (V1 + V2 + V3) ** 2 / 3, V1**2 + V2**2 + V3**2)  # (61)
+                            t, (V1 + V2 + V3) ** 2 * factor.numerator / factor.denominator,
+                            V1**2 + V2**2 + V3**2)  # (61)
 
 
 def step_62(t, Vdot, V, s, alpha, beta, Lambda2, label="(62)", description=None):

@@ -1,0 +1,640 @@
+"""Evaluators of Theorem 1's constants, GENERATED from :mod:`pptnc_proof.theory.constants` — do not edit.
+
+Regenerate with ``python -m pptnc_proof.theory.constants``;
+``tests/pptnc_proof/theory/test_constants.py`` fails when this file is stale.
+Each constant has a float function (IEEE double precision: an evaluation,
+not a certificate) and an ``*_arb`` function (flint arb ball arithmetic: an
+enclosure of the exact value of the formula at the given inputs). The
+sympy definitions, their sources and tags are in
+:data:`pptnc_proof.theory.constants.CONSTANTS`.
+
+Generated with sympy 1.14.0.
+"""
+
+import math
+
+__all__ = [
+    "arb_min",
+    "alpha_k",
+    "alpha",
+    "alpha_keeping_k_min",
+    "beta_c",
+    "beta_r",
+    "beta",
+    "beta_keeping_c_min",
+    "m_p",
+    "m_q",
+    "gamma",
+    "gamma_required",
+    "s",
+    "guaranteed_settling_time",
+    "Delta_bar",
+    "Lambda1",
+    "Lambda1_sat",
+    "Lambda2",
+    "residual_bound_V",
+    "residual_bound_e1",
+    "alpha_k_arb",
+    "alpha_arb",
+    "alpha_keeping_k_min_arb",
+    "beta_c_arb",
+    "beta_r_arb",
+    "beta_arb",
+    "beta_keeping_c_min_arb",
+    "m_p_arb",
+    "m_q_arb",
+    "gamma_arb",
+    "gamma_required_arb",
+    "s_arb",
+    "guaranteed_settling_time_arb",
+    "Delta_bar_arb",
+    "Lambda1_arb",
+    "Lambda1_sat_arb",
+    "Lambda2_arb",
+    "residual_bound_V_arb",
+    "residual_bound_e1_arb",
+]
+
+
+def arb_min(*values):
+    """The ball of the smallest midpoint (a ``min`` whose branches are told apart by their midpoints).
+
+    Parameters
+    ----------
+    *values : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    return min(values, key=lambda v: float(v.mid()))
+
+
+def alpha_k(k_min):
+    """alpha_k (Theorem 1 [text]), floating-point evaluation: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
+
+    Parameters
+    ----------
+    k_min : float
+
+    Returns
+    -------
+    float
+    """
+    return 2**(3/4)*k_min
+
+
+def alpha(k_min, r1):
+    """alpha (Theorem 1 [text]), floating-point evaluation: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
+
+    Parameters
+    ----------
+    k_min, r1 : float
+
+    Returns
+    -------
+    float
+    """
+    return min(r1, 2**(3/4)*k_min)
+
+
+def alpha_keeping_k_min(r1):
+    """alpha_keeping_k_min (Theorem 1 [derived]), floating-point evaluation: the smallest k_min with α = r1 (where the two branches of α meet).
+
+    Parameters
+    ----------
+    r1 : float
+
+    Returns
+    -------
+    float
+    """
+    return (1/2)*2**(1/4)*r1
+
+
+def beta_c(c_min):
+    """beta_c (Theorem 1 [text]), floating-point evaluation: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
+
+    Parameters
+    ----------
+    c_min : float
+
+    Returns
+    -------
+    float
+    """
+    return 2*c_min
+
+
+def beta_r(rho, r2):
+    """beta_r (Theorem 1 [text]), floating-point evaluation: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
+
+    Parameters
+    ----------
+    rho, r2 : float
+
+    Returns
+    -------
+    float
+    """
+    return -9/2*rho**(4/3)*r2 + 2*r2
+
+
+def beta(rho, c_min, r2):
+    """beta (Theorem 1 [text]), floating-point evaluation: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+
+    Parameters
+    ----------
+    rho, c_min, r2 : float
+
+    Returns
+    -------
+    float
+    """
+    return min(2*c_min, -9/2*rho**(4/3)*r2 + 2*r2)
+
+
+def beta_keeping_c_min(rho, r2):
+    """beta_keeping_c_min (Theorem 1 [derived]), floating-point evaluation: the smallest c_min with β on its leakage branch (where the two branches of β meet).
+
+    Parameters
+    ----------
+    rho, r2 : float
+
+    Returns
+    -------
+    float
+    """
+    return (1/4)*r2*(4 - 9*rho**(4/3))
+
+
+def m_p(p, q):
+    """m_p ((6)/(28) [text]), floating-point evaluation: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
+
+    Parameters
+    ----------
+    p, q : float
+
+    Returns
+    -------
+    float
+    """
+    return (1 - p)/(-p + q)
+
+
+def m_q(p, q):
+    """m_q ((6)/(28) [text]), floating-point evaluation: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
+
+    Parameters
+    ----------
+    p, q : float
+
+    Returns
+    -------
+    float
+    """
+    return (q - 1)/(-p + q)
+
+
+def gamma(p, q, phi, alpha, beta):
+    """gamma ((28) [recon]), floating-point evaluation: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
+
+    Parameters
+    ----------
+    p, q, phi, alpha, beta : float
+
+    Returns
+    -------
+    float
+    """
+    return (alpha/beta)**((1 - p)/(-p + q))*math.gamma((1 - p)/(-p + q))*math.gamma((q - 1)/(-p + q))/(alpha*phi*(-p + q))
+
+
+def gamma_required(phi, alpha, beta):
+    """gamma_required ((62) with Lemma 2 (6) [derived]), floating-point evaluation: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
+
+    Parameters
+    ----------
+    phi, alpha, beta : float
+
+    Returns
+    -------
+    float
+    """
+    return (4/5)*3**(1/5)*math.gamma(1/5)*math.gamma(4/5)/(alpha**(4/5)*beta**(1/5)*phi)
+
+
+def s(Tc, gamma):
+    """s ((27), (30), (37) [recon]), floating-point evaluation: the loop-gain factor γ/T_c of the law.
+
+    Parameters
+    ----------
+    Tc, gamma : float
+
+    Returns
+    -------
+    float
+    """
+    return gamma/Tc
+
+
+def guaranteed_settling_time(Tc, gamma, gamma_required):
+    """guaranteed_settling_time ((62) with Lemma 2 [derived]), floating-point evaluation: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
+
+    Parameters
+    ----------
+    Tc, gamma, gamma_required : float
+
+    Returns
+    -------
+    float
+    """
+    return Tc*gamma_required/gamma
+
+
+def Delta_bar(tau_max):
+    """Delta_bar ((31)-(33) [recon]), floating-point evaluation: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
+
+    Parameters
+    ----------
+    tau_max : float
+
+    Returns
+    -------
+    float
+    """
+    return tau_max*(1 - math.tanh(1))
+
+
+def Lambda1(a, l1, l2, d_bar, delta, Delta_bar):
+    """Lambda1 (Theorem 1 [text]), floating-point evaluation: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
+
+    Parameters
+    ----------
+    a, l1, l2, d_bar, delta, Delta_bar : float
+
+    Returns
+    -------
+    float
+    """
+    return (1/2)*Delta_bar**2 + (1/2)*d_bar**2 + (1/2)*delta**2 + (1/2)*a**2 + l1 + l2
+
+
+def Lambda1_sat(a, l1, l2, d_bar, delta):
+    """Lambda1_sat (Theorem 1, eta_drive = "sat" [recon]), floating-point evaluation: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
+
+    Parameters
+    ----------
+    a, l1, l2, d_bar, delta : float
+
+    Returns
+    -------
+    float
+    """
+    return (1/2)*d_bar**2 + (1/2)*delta**2 + (1/2)*a**2 + l1 + l2
+
+
+def Lambda2(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
+    """Lambda2 (Theorem 1 [text]), floating-point evaluation: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
+
+    Parameters
+    ----------
+    rho, r1, r2, lam, Tc, sigma, gamma, Lambda1 : float
+
+    Returns
+    -------
+    float
+    """
+    return Lambda1 + (27/256)*gamma*r1/Tc + (1/2)*gamma*sigma**2*r1/(Tc*lam) + (1/12)*gamma*sigma**4*r2/(Tc*lam**2) + (3/4)*gamma*sigma**4*r2/(Tc*lam**2*rho**4)
+
+
+def residual_bound_V(phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2):
+    """residual_bound_V ((7) with (62) [derived]), floating-point evaluation: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
+
+    Parameters
+    ----------
+    phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2 : float
+
+    Returns
+    -------
+    float
+    """
+    return min(guaranteed_settling_time**(4/3)*Lambda2**(4/3)*(1/(1 - phi))**(4/3)/(alpha**(4/3)*gamma_required**(4/3)), math.sqrt(3)*math.sqrt(guaranteed_settling_time)*math.sqrt(Lambda2)*math.sqrt(1/(1 - phi))/(math.sqrt(beta)*math.sqrt(gamma_required)))
+
+
+def residual_bound_e1(residual_bound_V):
+    """residual_bound_e1 ((7), (38) [derived]), floating-point evaluation: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+
+    Parameters
+    ----------
+    residual_bound_V : float
+
+    Returns
+    -------
+    float
+    """
+    return math.sqrt(2)*math.sqrt(residual_bound_V)
+
+
+def alpha_k_arb(k_min):
+    """alpha_k (Theorem 1 [text]), certified arb enclosure: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
+
+    Parameters
+    ----------
+    k_min : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (arb(2)) ** ((arb(3) / 4))*k_min
+
+
+def alpha_arb(k_min, r1):
+    """alpha (Theorem 1 [text]), certified arb enclosure: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
+
+    Parameters
+    ----------
+    k_min, r1 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb_min(r1, (arb(2)) ** ((arb(3) / 4))*k_min)
+
+
+def alpha_keeping_k_min_arb(r1):
+    """alpha_keeping_k_min (Theorem 1 [derived]), certified arb enclosure: the smallest k_min with α = r1 (where the two branches of α meet).
+
+    Parameters
+    ----------
+    r1 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(1) / 2))*(arb(2)) ** ((arb(1) / 4))*r1
+
+
+def beta_c_arb(c_min):
+    """beta_c (Theorem 1 [text]), certified arb enclosure: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
+
+    Parameters
+    ----------
+    c_min : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb(2)*c_min
+
+
+def beta_r_arb(rho, r2):
+    """beta_r (Theorem 1 [text]), certified arb enclosure: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
+
+    Parameters
+    ----------
+    rho, r2 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return -(arb(9) / 2)*(rho) ** ((arb(4) / 3))*r2 + arb(2)*r2
+
+
+def beta_arb(rho, c_min, r2):
+    """beta (Theorem 1 [text]), certified arb enclosure: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+
+    Parameters
+    ----------
+    rho, c_min, r2 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb_min(arb(2)*c_min, -(arb(9) / 2)*(rho) ** ((arb(4) / 3))*r2 + arb(2)*r2)
+
+
+def beta_keeping_c_min_arb(rho, r2):
+    """beta_keeping_c_min (Theorem 1 [derived]), certified arb enclosure: the smallest c_min with β on its leakage branch (where the two branches of β meet).
+
+    Parameters
+    ----------
+    rho, r2 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(1) / 4))*r2*(arb(4) - arb(9)*(rho) ** ((arb(4) / 3)))
+
+
+def m_p_arb(p, q):
+    """m_p ((6)/(28) [text]), certified arb enclosure: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
+
+    Parameters
+    ----------
+    p, q : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (arb(1) - p)/(-p + q)
+
+
+def m_q_arb(p, q):
+    """m_q ((6)/(28) [text]), certified arb enclosure: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
+
+    Parameters
+    ----------
+    p, q : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (q + arb(-1))/(-p + q)
+
+
+def gamma_arb(p, q, phi, alpha, beta):
+    """gamma ((28) [recon]), certified arb enclosure: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
+
+    Parameters
+    ----------
+    p, q, phi, alpha, beta : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (alpha/beta) ** ((arb(1) - p)/(-p + q))*((arb(1) - p)/(-p + q)).gamma()*((q + arb(-1))/(-p + q)).gamma()/(alpha*phi*(-p + q))
+
+
+def gamma_required_arb(phi, alpha, beta):
+    """gamma_required ((62) with Lemma 2 (6) [derived]), certified arb enclosure: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
+
+    Parameters
+    ----------
+    phi, alpha, beta : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(4) / 5))*(arb(3)) ** ((arb(1) / 5))*((arb(1) / 5)).gamma()*((arb(4) / 5)).gamma()/((alpha) ** ((arb(4) / 5))*(beta) ** ((arb(1) / 5))*phi)
+
+
+def s_arb(Tc, gamma):
+    """s ((27), (30), (37) [recon]), certified arb enclosure: the loop-gain factor γ/T_c of the law.
+
+    Parameters
+    ----------
+    Tc, gamma : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return gamma/Tc
+
+
+def guaranteed_settling_time_arb(Tc, gamma, gamma_required):
+    """guaranteed_settling_time ((62) with Lemma 2 [derived]), certified arb enclosure: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
+
+    Parameters
+    ----------
+    Tc, gamma, gamma_required : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return Tc*gamma_required/gamma
+
+
+def Delta_bar_arb(tau_max):
+    """Delta_bar ((31)-(33) [recon]), certified arb enclosure: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
+
+    Parameters
+    ----------
+    tau_max : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return tau_max*(arb(1) - (arb(1)).tanh())
+
+
+def Lambda1_arb(a, l1, l2, d_bar, delta, Delta_bar):
+    """Lambda1 (Theorem 1 [text]), certified arb enclosure: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
+
+    Parameters
+    ----------
+    a, l1, l2, d_bar, delta, Delta_bar : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(1) / 2))*(Delta_bar) ** (arb(2)) + ((arb(1) / 2))*(d_bar) ** (arb(2)) + ((arb(1) / 2))*(delta) ** (arb(2)) + ((arb(1) / 2))*(a) ** (arb(2)) + l1 + l2
+
+
+def Lambda1_sat_arb(a, l1, l2, d_bar, delta):
+    """Lambda1_sat (Theorem 1, eta_drive = "sat" [recon]), certified arb enclosure: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
+
+    Parameters
+    ----------
+    a, l1, l2, d_bar, delta : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(1) / 2))*(d_bar) ** (arb(2)) + ((arb(1) / 2))*(delta) ** (arb(2)) + ((arb(1) / 2))*(a) ** (arb(2)) + l1 + l2
+
+
+def Lambda2_arb(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
+    """Lambda2 (Theorem 1 [text]), certified arb enclosure: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
+
+    Parameters
+    ----------
+    rho, r1, r2, lam, Tc, sigma, gamma, Lambda1 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return Lambda1 + ((arb(27) / 256))*gamma*r1/Tc + ((arb(1) / 2))*gamma*(sigma) ** (arb(2))*r1/(Tc*lam) + ((arb(1) / 12))*gamma*(sigma) ** (arb(4))*r2/(Tc*(lam) ** (arb(2))) + ((arb(3) / 4))*gamma*(sigma) ** (arb(4))*r2/(Tc*(lam) ** (arb(2))*(rho) ** (arb(4)))
+
+
+def residual_bound_V_arb(phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2):
+    """residual_bound_V ((7) with (62) [derived]), certified arb enclosure: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
+
+    Parameters
+    ----------
+    phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb_min((guaranteed_settling_time) ** ((arb(4) / 3))*(Lambda2) ** ((arb(4) / 3))*((arb(1) - phi) ** (arb(-1))) ** ((arb(4) / 3))/((alpha) ** ((arb(4) / 3))*(gamma_required) ** ((arb(4) / 3))), (arb(3)).sqrt()*(guaranteed_settling_time).sqrt()*(Lambda2).sqrt()*((arb(1) - phi) ** (arb(-1))).sqrt()/((beta).sqrt()*(gamma_required).sqrt()))
+
+
+def residual_bound_e1_arb(residual_bound_V):
+    """residual_bound_e1 ((7), (38) [derived]), certified arb enclosure: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+
+    Parameters
+    ----------
+    residual_bound_V : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (arb(2)).sqrt()*(residual_bound_V).sqrt()
