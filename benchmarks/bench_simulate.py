@@ -1,7 +1,18 @@
 """Speed of the closed-loop simulator (prints measurements; not a test).
 
 Run: ``python benchmarks/bench_simulate.py [--quick] [--solve-ivp-samples 3] [--solve-ivp-cap 60]
-[--solve-ivp-method LSODA]``
+[--solve-ivp-method LSODA]``, or, against another revision side by side,
+``python benchmarks/bench_simulate.py --baseline /path/to/checkout [--rounds 3]``.
+
+With ``--baseline PATH`` (a checkout of an earlier revision, e.g. a ``git
+worktree``) it measures only the two cases the layout redesign must not slow
+down — the 1000-trajectory two-joint batch (section 2 below) and the nine-joint
+run (paper-9dof, its own mode and duration) — each in a fresh subprocess with
+``PYTHONPATH`` pointing at this checkout or at PATH, the two revisions
+interleaved round by round (the order alternating, so drift in the machine's
+load hits both alike), and prints best and median wall and CPU seconds side
+by side with the ratio this/baseline (target ≤ 1.10). Timings exclude
+imports and set-up (a short warm-up run precedes each measured run).
 
 Prints, measured in one run:
 
@@ -32,15 +43,30 @@ sample capped at 10 s) for a smoke run.
 """
 
 import argparse
+import json
 import os
+import statistics
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from pptnc_proof.dynamics.arms.base import unchecked_forward_dynamics
-from pptnc_proof.dynamics.plant import resolve
-from pptnc_proof.dynamics.simulate import simulate
-from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
+#: The checkout this script belongs to (``PYTHONPATH`` of the "this" side with ``--baseline``).
+ROOT = Path(__file__).resolve().parent.parent
+
+
+
+def _api():
+    """``(resolve_scenario, scenario_path, simulate)`` of whichever revision is on the path (old or new layout)."""
+    try:
+        from pptnc_proof.dynamics.simulate import simulate
+        from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
+    except ImportError:  # the flat layout before the redesign
+        from pptnc_proof.scenarios import resolve_scenario, scenario_path
+        from pptnc_proof.simulate import simulate
+    return resolve_scenario, scenario_path, simulate
 
 
 class _TimeCap(Exception):
@@ -49,6 +75,7 @@ class _TimeCap(Exception):
 
 def per_simulated_second(name, duration=None, repeats=2):
     """(scenario, set-up s, wall s per simulated s, CPU s per simulated s), best of ``repeats``."""
+    resolve_scenario, _, simulate = _api()
     scenario = resolve_scenario(name)
     if duration is not None:
         scenario = scenario.with_simulation(duration=duration)
@@ -76,6 +103,8 @@ def batch_initial_states(batch, spread=0.1, seed=0):
 
 def closed_loop_rhs(controller, arm, reference, deadline):
     """``ẏ = f(t, y)`` of the continuous closed loop, ``y = [q, q̇, σ̂, η]`` (raises _TimeCap past ``deadline``)."""
+    from pptnc_proof.dynamics.arms.base import unchecked_forward_dynamics
+
     n = arm.n
     accel = unchecked_forward_dynamics(arm)
     tau_max = np.asarray(arm.tau_max, dtype=float)
@@ -125,6 +154,7 @@ def print_per_simulated_second(names, duration):
 
 def run_batch(batch, duration):
     """Section 2: the batch; returns (scenario, wall s, initial states)."""
+    resolve_scenario, _, simulate = _api()
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=duration)
     q0, dq0 = batch_initial_states(batch)
     simulate(scenario.with_simulation(duration=0.05), batch_initial=(q0, dq0), keep=("e1",))
@@ -142,6 +172,8 @@ def run_batch(batch, duration):
 
 def run_solve_ivp(scenario, starts, samples, cap, batch, batch_wall, method="LSODA"):
     """Section 3: solve_ivp one trajectory at a time, extrapolated to the batch size; prints the ratio."""
+    from pptnc_proof.dynamics.plant import resolve
+
     continuous = scenario.with_simulation(mode="continuous")
     plant = resolve(continuous)
     arm, controller, reference = plant.arm, plant.pptnc_controller(), plant.reference
@@ -167,6 +199,79 @@ def run_solve_ivp(scenario, starts, samples, cap, batch, batch_wall, method="LSO
           f"measured wall time): {floor:.0f} s for {batch}, speed-up >= {floor / batch_wall:.0f}x")
 
 
+# ---------------------------------------------------------------- side by side with another revision
+
+
+def worker(case, batch, duration):
+    """Time one case in this process (the revision on ``sys.path``); print one JSON line."""
+    resolve_scenario, _, simulate = _api()
+    import pptnc_proof
+
+    if case == "batch":
+        scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=duration or 10.0)
+        starts = batch_initial_states(batch)
+        kwargs = {"batch_initial": starts, "keep": ("e1",)}
+    else:
+        scenario = resolve_scenario("paper-9dof")
+        if duration:
+            scenario = scenario.with_simulation(duration=duration)
+        kwargs = {}
+    simulate(scenario.with_simulation(duration=0.05), **kwargs)  # warm-up: imports, lambdify, arm build
+    start, start_cpu = time.perf_counter(), time.process_time()
+    record = simulate(scenario, **kwargs)
+    wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
+    e1 = np.asarray(record.e1)
+    print(json.dumps({"case": case, "wall": wall, "cpu": cpu, "steps": int(record.t.size),
+                      "simulated": float(record.t[-1]), "checksum": float(np.abs(e1[-1]).sum()),
+                      "mode": scenario.simulation.mode, "dt": float(scenario.simulation.dt),
+                      "package": str(Path(pptnc_proof.__file__).parent)}))
+
+
+def _run_worker(path, case, batch, duration):
+    """One measurement in a subprocess with ``PYTHONPATH=path``; the worker's JSON."""
+    env = {**os.environ, "PYTHONPATH": str(path)}
+    args = [sys.executable, str(Path(__file__).resolve()), "--worker", case, "--batch", str(batch)]
+    if duration:
+        args += ["--duration", str(duration)]
+    done = subprocess.run(args, env=env, capture_output=True, text=True, cwd=str(path), timeout=3600)
+    if done.returncode != 0:
+        raise SystemExit(f"worker {case} at {path} failed:\n{done.stderr[-3000:]}")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def side_by_side(baseline, rounds, batch, duration):
+    """Interleave this checkout and ``baseline`` round by round; print best/median and the ratios."""
+    revisions = {"this": ROOT, "baseline": Path(baseline).resolve()}
+    results = {(rev, case): [] for rev in revisions for case in ("batch", "ninejoint")}
+    for r in range(rounds):
+        order = list(revisions) if r % 2 == 0 else list(reversed(list(revisions)))
+        for case in ("batch", "ninejoint"):
+            for rev in order:
+                out = _run_worker(revisions[rev], case, batch, duration)
+                results[(rev, case)].append(out)
+                print(f"  round {r + 1} {case:9s} {rev:8s} wall {out['wall']:7.3f} s, CPU {out['cpu']:7.3f} s "
+                      f"({out['package']})", flush=True)
+    print(f"\nside by side, {rounds} rounds interleaved, load average now {os.getloadavg()[0]:.2f} "
+          f"on {os.cpu_count()} cores")
+    verdicts = []
+    for case, label in (("batch", f"{batch} two-joint trajectories x {duration or 10:g} s"),
+                        ("ninejoint", "nine-joint paper-9dof")):
+        this, base = results[("this", case)], results[("baseline", case)]
+        same = all(a["checksum"] == b["checksum"] and a["steps"] == b["steps"] for a, b in zip(this, base))
+        row = {}
+        for rev, runs in (("this", this), ("baseline", base)):
+            walls, cpus = [x["wall"] for x in runs], [x["cpu"] for x in runs]
+            row[rev] = (min(walls), statistics.median(walls), min(cpus), statistics.median(cpus))
+        t, b = row["this"], row["baseline"]
+        ratio_best, ratio_median, ratio_cpu = t[0] / b[0], t[1] / b[1], t[2] / b[2]
+        print(f"{label} ({this[0]['mode']}, dt = {this[0]['dt']:g} s, {this[0]['steps']} steps): "
+              f"wall best/median this {t[0]:.3f}/{t[1]:.3f} s vs baseline {b[0]:.3f}/{b[1]:.3f} s; "
+              f"CPU best this {t[2]:.3f} vs {b[2]:.3f} s; ratio this/baseline: wall best {ratio_best:.3f}, "
+              f"wall median {ratio_median:.3f}, CPU best {ratio_cpu:.3f}; same final |e1|: {same}")
+        verdicts.append(ratio_best <= 1.10)
+    print("within 10 % of the baseline (best wall): " + ("yes" if all(verdicts) else "NO"))
+
+
 def main():
     """Run the measurements and print them."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -176,7 +281,19 @@ def main():
     parser.add_argument("--solve-ivp-cap", type=float, default=None, help="wall-time cap per solve_ivp trajectory")
     parser.add_argument("--solve-ivp-method", default="LSODA", choices=("LSODA", "Radau", "BDF", "RK45"),
                         help="solve_ivp method (LSODA: the fastest of these on this loop in a 2 s probe)")
+    parser.add_argument("--baseline", default=None,
+                        help="a checkout of another revision: time the batch and nine-joint cases side by side")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds with --baseline")
+    parser.add_argument("--duration", type=float, default=None, help="simulated seconds (worker, --baseline)")
+    parser.add_argument("--worker", default=None, choices=("batch", "ninejoint"), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.worker:
+        worker(args.worker, args.batch or 1000, args.duration)
+        return
+    if args.baseline:
+        side_by_side(args.baseline, args.rounds, args.batch or (200 if args.quick else 1000),
+                     args.duration or (2.0 if args.quick else None))
+        return
     duration = 2.0 if args.quick else None
     batch = args.batch or (200 if args.quick else 1000)
     samples = args.solve_ivp_samples or (1 if args.quick else 3)
@@ -185,6 +302,7 @@ def main():
     print(f"load average at start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
           f"(wall times suffer when the cores are shared; CPU times less so)")
     names = ["paper-2dof-tuned", "paper-9dof"]
+    _, scenario_path, _ = _api()
     try:
         scenario_path("paper-9dof-tuned").resolve(strict=True)
         names.append("paper-9dof-tuned")

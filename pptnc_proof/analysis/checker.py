@@ -686,13 +686,9 @@ def _gravity_findings(scenario, arm, samples, seed):
 
 def _build_arm(scenario):
     """The scenario's arm (lazy import), or the error that prevented it."""
-    spec = scenario.arm
-    try:
-        from pptnc_proof.dynamics.arms import build_arm
+    from pptnc_proof.dynamics.plant import arm_or_error
 
-        return build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters)), None
-    except (ImportError, InputError) as error:
-        return None, error
+    return arm_or_error(scenario)
 
 
 def arm_findings(scenario, arm, tol, samples=DEFAULT_SAMPLES, seed=0):

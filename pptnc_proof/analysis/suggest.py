@@ -278,9 +278,9 @@ def _scenario_arm(scenario):
     """The scenario's arm, or None when it has none or it cannot be built."""
     if scenario.arm is None:
         return None
-    from pptnc_proof.analysis.checker import _build_arm
+    from pptnc_proof.dynamics.plant import arm_or_error
 
-    return _build_arm(scenario)[0]
+    return arm_or_error(scenario)[0]
 
 
 def suggest_parameters(scenario, arm=None, tol=0.01, samples=1000, seed=0):

@@ -42,7 +42,9 @@ __all__ = [
     "scenario_bounds",
     "constants_for_scenario",
     "loop_gain",
+    "scenario_arm",
     "build_plant",
+    "arm_or_error",
     "initial_conditions",
     "scenario_reference",
     "event_steps",
@@ -168,6 +170,31 @@ def loop_gain(controller):
 # ---------------------------------------------------------------- the arm and the start
 
 
+def scenario_arm(scenario):
+    """The arm of a scenario's ``[arm]`` at ``t = 0`` (the one place a scenario's arm is built).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    pptnc_proof.dynamics.arms.Arm
+
+    Raises
+    ------
+    InputError
+        No ``[arm]`` section, or an arm the arm builder rejects.
+    """
+    from pptnc_proof.dynamics.arms import build_arm
+
+    spec = scenario.arm
+    if spec is None:
+        raise InputError("[arm] is required to simulate (model = \"two_link\"|\"nine_link\" or urdf)",
+                         code="missing-key")
+    return build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters))
+
+
 def build_plant(scenario):
     """The arm of a scenario, and the arms in force after each ``[[arm.events]]`` entry.
 
@@ -186,18 +213,32 @@ def build_plant(scenario):
     InputError
         No ``[arm]`` section, or an arm/event the arm builder rejects.
     """
-    from pptnc_proof.dynamics.arms import build_arm
-
-    spec = scenario.arm
-    if spec is None:
-        raise InputError("[arm] is required to simulate (model = \"two_link\"|\"nine_link\" or urdf)",
-                         code="missing-key")
-    arm = build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters))
+    arm = scenario_arm(scenario)
     events, current = [], arm
-    for event in sorted(spec.events, key=lambda e: e.time):
+    for event in sorted(scenario.arm.events, key=lambda e: e.time):
         current = current.with_parameters(**dict(event.parameters))
         events.append((float(event.time), current))
     return arm, events
+
+
+def arm_or_error(scenario):
+    """The scenario's arm at ``t = 0``, or the error that prevented building it (checks that can go without).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+        With an ``[arm]`` section.
+
+    Returns
+    -------
+    tuple
+        ``(arm, None)`` or ``(None, error)`` with the :class:`~pptnc_proof.errors.InputError`
+        (or ImportError) raised by the arm builder.
+    """
+    try:
+        return scenario_arm(scenario), None
+    except (ImportError, InputError) as error:
+        return None, error
 
 
 def initial_conditions(scenario, n, batch_initial=None):

@@ -49,7 +49,6 @@ import math
 
 import numpy as np
 
-from pptnc_proof.dynamics.controller import PPTNCController
 from pptnc_proof.dynamics.plant import (ResolvedScenario, event_steps, initial_conditions, loop_gain, resolve,
                                         scenario_reference)
 from pptnc_proof.dynamics.record import DIAGNOSTIC_SIGNALS, SIGNALS, Recorder, SimulationRecord
@@ -130,6 +129,8 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
     sim = scenario.simulation
     q, dq = initial_conditions(scenario, n, batch_initial)
     if controller is None:
+        from pptnc_proof.dynamics.controller import PPTNCController
+
         s = plant.s if plant is not None else loop_gain(scenario.controller)
         controller = PPTNCController(scenario.controller, scenario.network, arm.tau_max, n, s=s)
     keep = SIGNALS if keep is None else tuple(keep)

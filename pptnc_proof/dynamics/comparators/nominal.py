@@ -35,9 +35,9 @@ def scenario_arm(scenario):
     -------
     pptnc_proof.dynamics.arms.Arm
     """
-    from pptnc_proof.dynamics.plant import build_plant
+    from pptnc_proof.dynamics.plant import scenario_arm as resolved_arm
 
-    return build_plant(scenario)[0]
+    return resolved_arm(scenario)
 
 
 def scenario_tau_max(scenario):

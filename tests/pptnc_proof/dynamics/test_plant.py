@@ -132,3 +132,16 @@ def test_simulating_a_resolved_scenario_is_simulating_the_file():
     a, b = simulate(scenario), simulate(resolve(scenario))
     for key in ("q", "dq", "tau", "sigma_hat", "eta", "xi1_dot"):
         np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+
+
+def test_arm_or_error_reports_instead_of_raising(tmp_path):
+    """A missing URDF is an error returned (the checker goes on without the arm); a model arm is built."""
+    from pptnc_proof.dynamics.plant import arm_or_error, scenario_arm
+    from pptnc_proof.input.params import ArmSpec
+
+    scenario = resolve_scenario("paper-2dof-tuned")
+    arm, error = arm_or_error(scenario)
+    assert error is None and arm.n == 2 and scenario_arm(scenario).n == 2
+    missing = dataclasses.replace(scenario, arm=ArmSpec(urdf=str(tmp_path / "none.urdf"), tau_max=(1.0, 1.0)))
+    arm, error = arm_or_error(missing)
+    assert arm is None and isinstance(error, InputError)
