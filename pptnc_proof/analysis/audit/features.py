@@ -35,7 +35,11 @@ __all__ = [
 
 
 def xi1_symbolic():
-    """Symbolic ξ̄1 and ξ1 on ``e1 = x > 0`` (eqs. (26)–(27) [recon]).
+    """Symbolic ξ̄1 and ξ1 on ``e1 = x > 0`` (eqs. (26)–(27) [recon]), from the law's single source.
+
+    The expressions are :meth:`pptnc_proof.theory.law.PPTNCLaw.xi1_bar` and
+    :meth:`~pptnc_proof.theory.law.PPTNCLaw.xi1` at a positive ``e1 = x``
+    (where ``sig^{1/2}(x) = sqrt(x)``), in plain-named symbols.
 
     Returns
     -------
@@ -46,9 +50,13 @@ def xi1_symbolic():
     """
     import sympy as sp
 
+    from pptnc_proof.theory.law import law
+
+    L = law()
     x, s, k1, c1, l1 = sp.symbols("x s k1 c1 l1", positive=True)
-    xi1_bar = s * (k1 * sp.sqrt(x) + c1 / 2 * x**3)  # (27), sig^{1/2}(x) = sqrt(x) on x > 0
-    xi1 = -xi1_bar * sp.tanh(x * xi1_bar / l1)  # (26)
+    rename = {L.symbols.s: s, L.symbols.k1: k1, L.symbols.c1: c1, L.symbols.l1: l1}
+    xi1_bar = L.xi1_bar(x).xreplace(rename)  # (27), sig^{1/2}(x) = sqrt(x) on x > 0
+    xi1 = L.xi1(x).xreplace(rename)  # (26)
     return (x, s, k1, c1, l1), xi1_bar, xi1
 
 
