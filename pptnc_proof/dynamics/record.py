@@ -46,6 +46,16 @@ class SimulationRecord:
         ``(n,)`` torque limits.
     diverged : dict or None
         ``{"time", "joint", "member", "reason"}`` after a divergence.
+    eta_update, sigma_update : str or None
+        The digital update scheme of η (34) and σ̂ (30) (``"held"``,
+        ``"implicit"``, ``"explicit"``); None in continuous mode or for a
+        controller without schemes.
+    record_every : int
+        Rows are every ``record_every``-th step (``t`` spacing ``record_every·dt``).
+    divergence_time : numpy.ndarray or None
+        ``(B,)`` time at which each member was dropped as diverged (NaN: it
+        ran to the end), for runs with ``on_divergence="drop"``; its rows
+        after that time are NaN.
     """
 
     t: np.ndarray
@@ -79,6 +89,34 @@ class SimulationRecord:
     Tc: float = 0.0
     tau_max: np.ndarray = None
     diverged: dict = None
+    eta_update: str = None
+    sigma_update: str = None
+    record_every: int = 1
+    divergence_time: np.ndarray = None
+
+    @property
+    def scheme(self):
+        """The digital scheme's name (``"held"``, ``"eta=implicit,sigma=held"``, …), None when not digital."""
+        if self.mode != "digital" or self.eta_update is None:
+            return None
+        if self.sigma_update in (None, self.eta_update):
+            return self.eta_update
+        return f"eta={self.eta_update},sigma={self.sigma_update}"
+
+    @property
+    def system(self):
+        """Which system this record is about, in words.
+
+        ``"the law (continuous, RK4 at h = 0.0002 s)"`` or ``"the 5 ms
+        implementation, scheme held"`` (a comparator: ``"<name>, digital at
+        5 ms"``).
+        """
+        if self.mode == "continuous":
+            return f"the law (continuous, RK4 at h = {self.dt:g} s)"
+        period = f"{self.dt * 1e3:g} ms"
+        if self.scheme is None:
+            return f"{self.controller}, digital at {period}"
+        return f"the {period} implementation, scheme {self.scheme}"
 
     @property
     def n(self):
@@ -165,7 +203,7 @@ class Recorder:
                            np.full((steps, batch, n_states), np.nan))
         self.rows = 0
 
-    def store(self, k, t, diagnostics, **values):
+    def store(self, k, t, diagnostics, members=None, **values):
         """Write row ``k`` from the controller's diagnostics (or None) and the plant's ``(B, n)`` arrays.
 
         Parameters
@@ -176,18 +214,23 @@ class Recorder:
             Time ``t_k``.
         diagnostics : dict or None
             The controller's diagnostics at ``t_k``.
+        members : numpy.ndarray, optional
+            The batch members the arrays belong to (default all); the other
+            members' rows stay NaN.
         **values : numpy.ndarray
             The signals, and ``state`` (the controller state at ``t_k``).
         """
         self.t[k] = t
+        row = k if members is None else (k, members)
         for key, buffer in self.items:
             value = values.get(key)
             if value is None and diagnostics is not None:
                 value = diagnostics.get(key)
             if value is not None:
-                buffer[k] = value
+                buffer[row] = value
         if self.inputs is not None:
-            self.inputs[0][k], self.inputs[1][k], self.inputs[2][k] = values["q"], values["dq"], values["state"]
+            self.inputs[0][row], self.inputs[1][row], self.inputs[2][row] = (values["q"], values["dq"],
+                                                                              values["state"])
         self.rows = k + 1
 
     def _rebuilt_signals(self, chunk=1 << 15):

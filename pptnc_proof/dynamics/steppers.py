@@ -131,11 +131,17 @@ class Stepper:
 
 
 class Sampled(NamedTuple):
-    """A lean step's controller output (the attributes of ``ControlOutput`` the loop reads)."""
+    """A lean step's controller output (the attributes of ``ControlOutput`` the loop reads).
+
+    ``law_state`` is the controller state the law was evaluated with at the
+    sample, when it is not the incoming state (the implicit digital scheme;
+    :meth:`pptnc_proof.dynamics.controller.PPTNCController.digital_sample`).
+    """
 
     tau: np.ndarray
     state_dot: np.ndarray
     diagnostics: dict
+    law_state: np.ndarray = None
 
 
 def is_lean(controller):
@@ -253,8 +259,13 @@ def _digital_sample(step, k, q, dq, c):
     """The controller at ``t_k`` (τ to hold, backward-Euler states) and the plant's ``q̈(t_k)``."""
     j = 2 * step.m * k
     if step.lean:
-        tau, new_c = step.controller.digital_update(k * step.h, q, dq, step.refs[j], c, step.h)
-        out = Sampled(tau, None, None)
+        sample = getattr(step.controller, "digital_sample", None)
+        if sample is None:
+            tau, new_c = step.controller.digital_update(k * step.h, q, dq, step.refs[j], c, step.h)
+            out = Sampled(tau, None, None)
+        else:
+            tau, new_c, law_c = sample(k * step.h, q, dq, step.refs[j], c, step.h)
+            out = Sampled(tau, None, None, None if law_c is c else law_c)
     else:
         out, new_c = step.controller.digital_step(k * step.h, q, dq, step.refs[j], c, step.h)
     step.check((out.tau, new_c), ("commanded tau", "controller state"))

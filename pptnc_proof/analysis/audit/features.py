@@ -1,6 +1,6 @@
 """The unknown function F(Z) of the proof, evaluated along recorded trajectories.
 
-Per joint i (Sai, Xu & Zhang 2023, eqs. (24), (29) [recon]; computed by
+Per joint i (Sai, Xu & Zhang 2023, eqs. (24) [text], (29) [recon]; computed by
 :func:`pptnc_proof.dynamics.plant.unknown_function_along`, with the arm in
 force at each step)::
 
