@@ -31,10 +31,6 @@ ALLOWED = {
     "pptnc_proof/theory/__init__.py": "docstring-only package",
     "pptnc_proof/analysis/sweep/__init__.py": "docstring-only package",
     # Under active rewrite; the owner lands the tests with the new code.
-    "pptnc_proof/theory/constants.py": "single: theory constants rewrite",
-    "pptnc_proof/theory/constants_numeric.py": "single: generated evaluators of theory/constants.py",
-    "pptnc_proof/theory/lemma_errors.py": "single: lemma exception types",
-    "lemmas/errors.py": "single: lemma exception types",
     "pptnc_proof/analysis/checker/*": "ladder: the checker's verdict ladder",
     "pptnc_proof/analysis/sweep/verdict.py": "ladder: sweep rows carry the verdict ladder",
     "pptnc_proof/dynamics/arms/urdf.py": "ladder: URDF parsing and validation",

@@ -105,8 +105,9 @@ class Constant:
         LaTeX of its symbol.
     equation : str
         Where it is defined (``"Theorem 1"``, ``"(28)"``, ``"(62) with Lemma 2"``).
-    tag : str
-        ``"text"`` (in the surviving text), ``"derived"`` or ``"recon"``.
+    entry : str
+        Its entry in the reconstruction registry (``pptnc_proof/data/reconstruction.toml``,
+        shown as ``docs/reconstruction.md``), which gives its tag.
     summary : str
         One sentence: what it is and why it has this form.
     build : callable
@@ -118,9 +119,14 @@ class Constant:
     name: str
     latex_name: str
     equation: str
-    tag: str
+    entry: str
     summary: str
     build: object
+
+    @property
+    def tag(self):
+        """The registry's tag: ``"text"``, ``"derived"``, ``"recon"`` or ``"project"``."""
+        return _registry().entry(self.entry).tag
 
     def definition(self):
         """The sympy definition (in parameters and earlier constants' symbols).
@@ -132,13 +138,21 @@ class Constant:
         return expression(self.name)
 
     def explain(self):
-        """``name = definition  (equation [tag]): summary``.
+        """``name = definition  [tag] (equation; registry entry): summary``.
 
         Returns
         -------
         str
         """
         return explain(self.name)
+
+
+@lru_cache(maxsize=1)
+def _registry():
+    """The reconstruction registry (loaded once)."""
+    from pptnc_proof.input.reconstruction import load_registry
+
+    return load_registry()
 
 
 def _sympy():
@@ -225,53 +239,53 @@ def _m(S, which):
 
 #: Every constant, in the order of definition (each uses only those before it).
 CONSTANTS = (
-    Constant("alpha_k", r"2^{3/4}k_{min}", "Theorem 1", "text",
+    Constant("alpha_k", r"2^{3/4}k_{min}", "Theorem 1", "alpha",
              "α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}", _alpha_k),
-    Constant("alpha", r"\alpha", "Theorem 1", "text",
+    Constant("alpha", r"\alpha", "Theorem 1", "alpha",
              "the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}",
              lambda S, E: _sympy().Min(E["alpha_k"], S["r1"])),
-    Constant("alpha_keeping_k_min", r"k_{min}^{\alpha}", "Theorem 1", "derived",
+    Constant("alpha_keeping_k_min", r"k_{min}^{\alpha}", "Theorem 1", "alpha",
              "the smallest k_min with α = r1 (where the two branches of α meet)",
              lambda S, E: _solve_for(E["alpha_k"], S["r1"], S["k_min"])),
-    Constant("beta_c", r"2c_{min}", "Theorem 1", "text",
+    Constant("beta_c", r"2c_{min}", "Theorem 1", "beta",
              "β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1²", lambda S, E: 2 * S["c_min"]),
-    Constant("beta_r", r"2r_2 - \frac{9}{2}\rho^{4/3}r_2", "Theorem 1", "text",
+    Constant("beta_r", r"2r_2 - \frac{9}{2}\rho^{4/3}r_2", "Theorem 1", "beta",
              "β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3}))",
              _beta_r),
-    Constant("beta", r"\beta", "Theorem 1", "text",
+    Constant("beta", r"\beta", "Theorem 1", "beta",
              "the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}",
              lambda S, E: _sympy().Min(E["beta_c"], E["beta_r"])),
-    Constant("beta_keeping_c_min", r"c_{min}^{\beta}", "Theorem 1", "derived",
+    Constant("beta_keeping_c_min", r"c_{min}^{\beta}", "Theorem 1", "beta",
              "the smallest c_min with β on its leakage branch (where the two branches of β meet)",
              lambda S, E: _solve_for(E["beta_c"], E["beta_r"], S["c_min"])),
-    Constant("m_p", "m_p", "(6)/(28)", "text", "Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1)",
+    Constant("m_p", "m_p", "(6)/(28)", "lemma2_gamma_bar", "Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1)",
              lambda S, E: _m(S, "p")),
-    Constant("m_q", "m_q", "(6)/(28)", "text", "Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1)",
+    Constant("m_q", "m_q", "(6)/(28)", "lemma2_gamma_bar", "Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1)",
              lambda S, E: _m(S, "q")),
-    Constant("gamma", r"\gamma", "(28)", "recon", "γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ",
+    Constant("gamma", r"\gamma", "(28)", "gamma_28", "γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ",
              _gamma),
-    Constant("gamma_required", r"\gamma_{req}", "(62) with Lemma 2 (6)", "derived",
+    Constant("gamma_required", r"\gamma_{req}", "(62) with Lemma 2 (6)", "gamma_required",
              "what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q", _gamma_required),
-    Constant("s", "s", "(27), (30), (37)", "recon", "the loop-gain factor γ/T_c of the law",
+    Constant("s", "s", "(27), (30), (37)", "gamma_28", "the loop-gain factor γ/T_c of the law",
              lambda S, E: S["gamma"] / S["Tc"]),
-    Constant("guaranteed_settling_time", r"T_c'", "(62) with Lemma 2", "derived",
+    Constant("guaranteed_settling_time", r"T_c'", "(62) with Lemma 2", "gamma_required",
              "the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'",
              lambda S, E: S["Tc"] * S["gamma_required"] / S["gamma"]),
-    Constant("Delta_bar", r"\bar{\Delta}", "(31)-(33)", "recon",
+    Constant("Delta_bar", r"\bar{\Delta}", "(31)-(33)", "g_tau",
              "the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1)",
              lambda S, E: S["tau_max"] * (1 - _sympy().tanh(1))),
-    Constant("Lambda1", r"\Lambda_1", "Theorem 1", "text",
+    Constant("Lambda1", r"\Lambda_1", "Theorem 1", "Lambda1",
              "l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47))",
              lambda S, E: S["l1"] + S["l2"] + _r(Fraction(1, 2)) * (
                  S["a"] ** 2 + S["Delta_bar"] ** 2 + S["d_bar"] ** 2 + S["delta"] ** 2)),
-    Constant("Lambda1_sat", r"\Lambda_1^{sat}", "Theorem 1, eta_drive = \"sat\"", "recon",
+    Constant("Lambda1_sat", r"\Lambda_1^{sat}", "Theorem 1, eta_drive = \"sat\"", "eta_dot_sat",
              "Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2",
              lambda S, E: S["l1"] + S["l2"] + _r(Fraction(1, 2)) * (S["a"] ** 2 + S["d_bar"] ** 2 + S["delta"] ** 2)),
-    Constant("Lambda2", r"\Lambda_2", "Theorem 1", "text",
+    Constant("Lambda2", r"\Lambda_2", "Theorem 1", "Lambda2",
              "the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1", _lambda2),
-    Constant("residual_bound_V", r"\bar{V}", "(7) with (62)", "derived",
+    Constant("residual_bound_V", r"\bar{V}", "(7) with (62)", "residual_set_62",
              "the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ", _residual_V),
-    Constant("residual_bound_e1", r"\bar{e}_1", "(7), (38)", "derived",
+    Constant("residual_bound_e1", r"\bar{e}_1", "(7), (38)", "residual_set_62",
              "|e1| ≤ sqrt(2V) because V ≥ e1²/2 (38)",
              lambda S, E: _sympy().sqrt(2 * S["residual_bound_V"])),
 )
@@ -419,7 +433,7 @@ def evaluate_arb(name, **values):
 
 
 def explain(name):
-    """One line: ``name = definition  (equation [tag]): summary``.
+    """One line: ``name = definition  [tag] (equation; registry entry): summary``.
 
     Parameters
     ----------
@@ -430,7 +444,7 @@ def explain(name):
     str
     """
     c = constant(name)
-    return f"{c.name} = {expression(name)}  ({c.equation} [{c.tag}]): {c.summary}"
+    return f"{c.name} = {expression(name)}  [{c.tag}] ({c.equation}; registry entry {c.entry}): {c.summary}"
 
 
 def latex(name, expand=False):
@@ -565,7 +579,7 @@ def _function(name, printer_class, suffix, kind):
     summary = c.summary.replace("\\", "\\\\").replace('"""', "'''")
     what = "floating-point evaluation" if kind == "float" else "certified arb enclosure"
     return (f"\n\ndef {name}{suffix}({', '.join(args)}):\n"
-            f'    """{c.name} ({c.equation} [{c.tag}]), {what}: {summary}.\n\n'
+            f'    """{c.name} [{c.tag}] ({c.equation}), {what}: {summary}.\n\n'
             f"    Parameters\n    ----------\n    {', '.join(args)} : {kind_text}\n\n"
             f"    Returns\n    -------\n    {kind_text}\n    \"\"\"\n"
             f"{head}    return {body}\n")

@@ -71,7 +71,7 @@ def arb_min(*values):
 
 
 def alpha_k(k_min):
-    """alpha_k (Theorem 1 [text]), floating-point evaluation: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
+    """alpha_k [text] (Theorem 1), floating-point evaluation: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
 
     Parameters
     ----------
@@ -85,7 +85,7 @@ def alpha_k(k_min):
 
 
 def alpha(k_min, r1):
-    """alpha (Theorem 1 [text]), floating-point evaluation: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
+    """alpha [text] (Theorem 1), floating-point evaluation: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
 
     Parameters
     ----------
@@ -99,7 +99,7 @@ def alpha(k_min, r1):
 
 
 def alpha_keeping_k_min(r1):
-    """alpha_keeping_k_min (Theorem 1 [derived]), floating-point evaluation: the smallest k_min with α = r1 (where the two branches of α meet).
+    """alpha_keeping_k_min [text] (Theorem 1), floating-point evaluation: the smallest k_min with α = r1 (where the two branches of α meet).
 
     Parameters
     ----------
@@ -113,7 +113,7 @@ def alpha_keeping_k_min(r1):
 
 
 def beta_c(c_min):
-    """beta_c (Theorem 1 [text]), floating-point evaluation: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
+    """beta_c [text] (Theorem 1), floating-point evaluation: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
 
     Parameters
     ----------
@@ -127,7 +127,7 @@ def beta_c(c_min):
 
 
 def beta_r(rho, r2):
-    """beta_r (Theorem 1 [text]), floating-point evaluation: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
+    """beta_r [text] (Theorem 1), floating-point evaluation: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
 
     Parameters
     ----------
@@ -141,7 +141,7 @@ def beta_r(rho, r2):
 
 
 def beta(rho, c_min, r2):
-    """beta (Theorem 1 [text]), floating-point evaluation: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+    """beta [text] (Theorem 1), floating-point evaluation: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
 
     Parameters
     ----------
@@ -155,7 +155,7 @@ def beta(rho, c_min, r2):
 
 
 def beta_keeping_c_min(rho, r2):
-    """beta_keeping_c_min (Theorem 1 [derived]), floating-point evaluation: the smallest c_min with β on its leakage branch (where the two branches of β meet).
+    """beta_keeping_c_min [text] (Theorem 1), floating-point evaluation: the smallest c_min with β on its leakage branch (where the two branches of β meet).
 
     Parameters
     ----------
@@ -169,7 +169,7 @@ def beta_keeping_c_min(rho, r2):
 
 
 def m_p(p, q):
-    """m_p ((6)/(28) [text]), floating-point evaluation: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
+    """m_p [derived] ((6)/(28)), floating-point evaluation: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
 
     Parameters
     ----------
@@ -183,7 +183,7 @@ def m_p(p, q):
 
 
 def m_q(p, q):
-    """m_q ((6)/(28) [text]), floating-point evaluation: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
+    """m_q [derived] ((6)/(28)), floating-point evaluation: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
 
     Parameters
     ----------
@@ -197,7 +197,7 @@ def m_q(p, q):
 
 
 def gamma(p, q, phi, alpha, beta):
-    """gamma ((28) [recon]), floating-point evaluation: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
+    """gamma [recon] ((28)), floating-point evaluation: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
 
     Parameters
     ----------
@@ -211,7 +211,7 @@ def gamma(p, q, phi, alpha, beta):
 
 
 def gamma_required(phi, alpha, beta):
-    """gamma_required ((62) with Lemma 2 (6) [derived]), floating-point evaluation: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
+    """gamma_required [recon] ((62) with Lemma 2 (6)), floating-point evaluation: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
 
     Parameters
     ----------
@@ -225,7 +225,7 @@ def gamma_required(phi, alpha, beta):
 
 
 def s(Tc, gamma):
-    """s ((27), (30), (37) [recon]), floating-point evaluation: the loop-gain factor γ/T_c of the law.
+    """s [recon] ((27), (30), (37)), floating-point evaluation: the loop-gain factor γ/T_c of the law.
 
     Parameters
     ----------
@@ -239,7 +239,7 @@ def s(Tc, gamma):
 
 
 def guaranteed_settling_time(Tc, gamma, gamma_required):
-    """guaranteed_settling_time ((62) with Lemma 2 [derived]), floating-point evaluation: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
+    """guaranteed_settling_time [recon] ((62) with Lemma 2), floating-point evaluation: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
 
     Parameters
     ----------
@@ -253,7 +253,7 @@ def guaranteed_settling_time(Tc, gamma, gamma_required):
 
 
 def Delta_bar(tau_max):
-    """Delta_bar ((31)-(33) [recon]), floating-point evaluation: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
+    """Delta_bar [recon] ((31)-(33)), floating-point evaluation: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
 
     Parameters
     ----------
@@ -267,7 +267,7 @@ def Delta_bar(tau_max):
 
 
 def Lambda1(a, l1, l2, d_bar, delta, Delta_bar):
-    """Lambda1 (Theorem 1 [text]), floating-point evaluation: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
+    """Lambda1 [text] (Theorem 1), floating-point evaluation: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
 
     Parameters
     ----------
@@ -281,7 +281,7 @@ def Lambda1(a, l1, l2, d_bar, delta, Delta_bar):
 
 
 def Lambda1_sat(a, l1, l2, d_bar, delta):
-    """Lambda1_sat (Theorem 1, eta_drive = "sat" [recon]), floating-point evaluation: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
+    """Lambda1_sat [project] (Theorem 1, eta_drive = "sat"), floating-point evaluation: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
 
     Parameters
     ----------
@@ -295,7 +295,7 @@ def Lambda1_sat(a, l1, l2, d_bar, delta):
 
 
 def Lambda2(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
-    """Lambda2 (Theorem 1 [text]), floating-point evaluation: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
+    """Lambda2 [text] (Theorem 1), floating-point evaluation: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
 
     Parameters
     ----------
@@ -309,7 +309,7 @@ def Lambda2(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
 
 
 def residual_bound_V(phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2):
-    """residual_bound_V ((7) with (62) [derived]), floating-point evaluation: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
+    """residual_bound_V [recon] ((7) with (62)), floating-point evaluation: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
 
     Parameters
     ----------
@@ -323,7 +323,7 @@ def residual_bound_V(phi, alpha, beta, gamma_required, guaranteed_settling_time,
 
 
 def residual_bound_e1(residual_bound_V):
-    """residual_bound_e1 ((7), (38) [derived]), floating-point evaluation: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+    """residual_bound_e1 [recon] ((7), (38)), floating-point evaluation: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
 
     Parameters
     ----------
@@ -337,7 +337,7 @@ def residual_bound_e1(residual_bound_V):
 
 
 def alpha_k_arb(k_min):
-    """alpha_k (Theorem 1 [text]), certified arb enclosure: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
+    """alpha_k [text] (Theorem 1), certified arb enclosure: α's gain branch: with V1 = e1²/2, s k1|e1|^{3/2} = 2^{3/4} s k1 V1^{3/4}.
 
     Parameters
     ----------
@@ -353,7 +353,7 @@ def alpha_k_arb(k_min):
 
 
 def alpha_arb(k_min, r1):
-    """alpha (Theorem 1 [text]), certified arb enclosure: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
+    """alpha [text] (Theorem 1), certified arb enclosure: the decay rate of the V^{3/4} term: min{2^{3/4} k_min, r1}.
 
     Parameters
     ----------
@@ -369,7 +369,7 @@ def alpha_arb(k_min, r1):
 
 
 def alpha_keeping_k_min_arb(r1):
-    """alpha_keeping_k_min (Theorem 1 [derived]), certified arb enclosure: the smallest k_min with α = r1 (where the two branches of α meet).
+    """alpha_keeping_k_min [text] (Theorem 1), certified arb enclosure: the smallest k_min with α = r1 (where the two branches of α meet).
 
     Parameters
     ----------
@@ -385,7 +385,7 @@ def alpha_keeping_k_min_arb(r1):
 
 
 def beta_c_arb(c_min):
-    """beta_c (Theorem 1 [text]), certified arb enclosure: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
+    """beta_c [text] (Theorem 1), certified arb enclosure: β's gain branch: with V1 = e1²/2, (s c1/2) e1⁴ = 2 s c1 V1².
 
     Parameters
     ----------
@@ -401,7 +401,7 @@ def beta_c_arb(c_min):
 
 
 def beta_r_arb(rho, r2):
-    """beta_r (Theorem 1 [text]), certified arb enclosure: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
+    """beta_r [text] (Theorem 1), certified arb enclosure: β's leakage branch: 2 r2 times B4's σ̃⁴ coefficient 1 − (9/4)ρ^{4/3} (Lemma 5 at ι = (3, 1, ρ^{4/3})).
 
     Parameters
     ----------
@@ -417,7 +417,7 @@ def beta_r_arb(rho, r2):
 
 
 def beta_arb(rho, c_min, r2):
-    """beta (Theorem 1 [text]), certified arb enclosure: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+    """beta [text] (Theorem 1), certified arb enclosure: the decay rate of the V² term: min{2 c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
 
     Parameters
     ----------
@@ -433,7 +433,7 @@ def beta_arb(rho, c_min, r2):
 
 
 def beta_keeping_c_min_arb(rho, r2):
-    """beta_keeping_c_min (Theorem 1 [derived]), certified arb enclosure: the smallest c_min with β on its leakage branch (where the two branches of β meet).
+    """beta_keeping_c_min [text] (Theorem 1), certified arb enclosure: the smallest c_min with β on its leakage branch (where the two branches of β meet).
 
     Parameters
     ----------
@@ -449,7 +449,7 @@ def beta_keeping_c_min_arb(rho, r2):
 
 
 def m_p_arb(p, q):
-    """m_p ((6)/(28) [text]), certified arb enclosure: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
+    """m_p [derived] ((6)/(28)), certified arb enclosure: Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1).
 
     Parameters
     ----------
@@ -465,7 +465,7 @@ def m_p_arb(p, q):
 
 
 def m_q_arb(p, q):
-    """m_q ((6)/(28) [text]), certified arb enclosure: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
+    """m_q [derived] ((6)/(28)), certified arb enclosure: Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1).
 
     Parameters
     ----------
@@ -481,7 +481,7 @@ def m_q_arb(p, q):
 
 
 def gamma_arb(p, q, phi, alpha, beta):
-    """gamma ((28) [recon]), certified arb enclosure: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
+    """gamma [recon] ((28)), certified arb enclosure: γ̄ of Lemma 2 (6) with ᾱ = α, β̄ = β and the user's p, q, φ.
 
     Parameters
     ----------
@@ -497,7 +497,7 @@ def gamma_arb(p, q, phi, alpha, beta):
 
 
 def gamma_required_arb(phi, alpha, beta):
-    """gamma_required ((62) with Lemma 2 (6) [derived]), certified arb enclosure: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
+    """gamma_required [recon] ((62) with Lemma 2 (6)), certified arb enclosure: what Lemma 2 needs for (62): γ̄(α, β/3, 3/4, 2, φ) — (62)'s powers, not the user's p, q.
 
     Parameters
     ----------
@@ -513,7 +513,7 @@ def gamma_required_arb(phi, alpha, beta):
 
 
 def s_arb(Tc, gamma):
-    """s ((27), (30), (37) [recon]), certified arb enclosure: the loop-gain factor γ/T_c of the law.
+    """s [recon] ((27), (30), (37)), certified arb enclosure: the loop-gain factor γ/T_c of the law.
 
     Parameters
     ----------
@@ -529,7 +529,7 @@ def s_arb(Tc, gamma):
 
 
 def guaranteed_settling_time_arb(Tc, gamma, gamma_required):
-    """guaranteed_settling_time ((62) with Lemma 2 [derived]), certified arb enclosure: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
+    """guaranteed_settling_time [recon] ((62) with Lemma 2), certified arb enclosure: the settling time Theorem 1 guarantees: (62) is Lemma 2 with γ/T_c = γ_required/T_c'.
 
     Parameters
     ----------
@@ -545,7 +545,7 @@ def guaranteed_settling_time_arb(Tc, gamma, gamma_required):
 
 
 def Delta_bar_arb(tau_max):
-    """Delta_bar ((31)-(33) [recon]), certified arb enclosure: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
+    """Delta_bar [recon] ((31)-(33)), certified arb enclosure: the largest gap |sat(τ) − τ_max tanh(τ/τ_max)| = τ_max (1 − tanh 1).
 
     Parameters
     ----------
@@ -561,7 +561,7 @@ def Delta_bar_arb(tau_max):
 
 
 def Lambda1_arb(a, l1, l2, d_bar, delta, Delta_bar):
-    """Lambda1 (Theorem 1 [text]), certified arb enclosure: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
+    """Lambda1 [text] (Theorem 1), certified arb enclosure: l1 + l2 (Lemma 3 in (43), (44), with κ ≤ 1) plus ½ of each squared bound (Young in (45)-(47)).
 
     Parameters
     ----------
@@ -577,7 +577,7 @@ def Lambda1_arb(a, l1, l2, d_bar, delta, Delta_bar):
 
 
 def Lambda1_sat_arb(a, l1, l2, d_bar, delta):
-    """Lambda1_sat (Theorem 1, eta_drive = "sat" [recon]), certified arb enclosure: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
+    """Lambda1_sat [project] (Theorem 1, eta_drive = "sat"), certified arb enclosure: Λ1 without Δ̄²: driving η by sat(τ) − τ removes ς = sat − g from ṡ2.
 
     Parameters
     ----------
@@ -593,7 +593,7 @@ def Lambda1_sat_arb(a, l1, l2, d_bar, delta):
 
 
 def Lambda2_arb(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
-    """Lambda2 (Theorem 1 [text]), certified arb enclosure: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
+    """Lambda2 [text] (Theorem 1), certified arb enclosure: the constant η of (62): s(r1/2λ)σ² + s r1(¾)³/4 + s(r2/12λ²)σ⁴ + (3s/4) r2 σ⁴/(λ²ρ⁴) + Λ1.
 
     Parameters
     ----------
@@ -609,7 +609,7 @@ def Lambda2_arb(rho, r1, r2, lam, Tc, sigma, gamma, Lambda1):
 
 
 def residual_bound_V_arb(phi, alpha, beta, gamma_required, guaranteed_settling_time, Lambda2):
-    """residual_bound_V ((7) with (62) [derived]), certified arb enclosure: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
+    """residual_bound_V [recon] ((7) with (62)), certified arb enclosure: the residual set of Lemma 2 (7) for (62), with T_c' = T_c γ_required/γ.
 
     Parameters
     ----------
@@ -625,7 +625,7 @@ def residual_bound_V_arb(phi, alpha, beta, gamma_required, guaranteed_settling_t
 
 
 def residual_bound_e1_arb(residual_bound_V):
-    """residual_bound_e1 ((7), (38) [derived]), certified arb enclosure: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+    """residual_bound_e1 [recon] ((7), (38)), certified arb enclosure: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
 
     Parameters
     ----------

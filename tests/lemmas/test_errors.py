@@ -61,17 +61,3 @@ def test_error_kinds_and_codes():
         gamma_bar(0.1, 0.1, 1.5, 2.0, 0.5)
     assert info.value.code == "lemma2-p" and "0 < p < 1" in info.value.message
     assert LemmaError("x").code == "lemma" and DomainError("x", code="c").code == "c"
-
-
-def test_pptnc_proof_translates_lemma_errors_at_the_theory_boundary():
-    """Through pptnc_proof's theory the same failures are InputError (exit 2) and ConditionViolation (exit 1)."""
-    from pptnc_proof.errors import ConditionViolation, InputError
-    from pptnc_proof.theory.lemma_errors import translate, translated
-
-    assert isinstance(translate(DomainError("d", code="k")), InputError)
-    violation = translate(HypothesisViolation("h", code="lemma2-q"))
-    assert isinstance(violation, ConditionViolation) and violation.code == "lemma2-q" and violation.exit_code == 1
-    with pytest.raises(InputError) as info:
-        with translated():
-            raise DomainError("bad", code="lemma2-domain")
-    assert info.value.exit_code == 2 and isinstance(info.value.__cause__, DomainError)

@@ -93,7 +93,7 @@ def test_every_constant_has_both_evaluators_and_its_arguments():
     for c in C.CONSTANTS:
         for fn in (getattr(N, c.name), getattr(N, c.name + "_arb")):
             assert tuple(inspect.signature(fn).parameters) == C.arguments(c.name), c.name
-        assert c.tag in ("text", "derived", "recon")
+        assert c.tag in ("text", "derived", "recon", "project")
         assert C.explain(c.name).startswith(f"{c.name} = ")
         assert C.latex(c.name)
 
