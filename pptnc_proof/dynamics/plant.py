@@ -44,7 +44,6 @@ __all__ = [
     "loop_gain",
     "scenario_arm",
     "build_plant",
-    "arm_or_error",
     "initial_conditions",
     "scenario_reference",
     "event_steps",
@@ -219,26 +218,6 @@ def build_plant(scenario):
         current = current.with_parameters(**dict(event.parameters))
         events.append((float(event.time), current))
     return arm, events
-
-
-def arm_or_error(scenario):
-    """The scenario's arm at ``t = 0``, or the error that prevented building it (checks that can go without).
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-        With an ``[arm]`` section.
-
-    Returns
-    -------
-    tuple
-        ``(arm, None)`` or ``(None, error)`` with the :class:`~pptnc_proof.errors.InputError`
-        (or ImportError) raised by the arm builder.
-    """
-    try:
-        return scenario_arm(scenario), None
-    except (ImportError, InputError) as error:
-        return None, error
 
 
 def initial_conditions(scenario, n, batch_initial=None):
