@@ -141,7 +141,7 @@ def test_scenario_arm_is_the_base_arm():
 
     load = resolve_scenario("paper-2dof-load")
     base, events = build_plant(load)
-    assert scenario_arm(load).masses == base.masses != events[0][1].masses
+    assert scenario_arm(load).parameters == base.parameters != events[0][1].parameters
     missing = dataclasses.replace(load, arm=ArmSpec(urdf="/nonexistent/none.urdf", tau_max=(1.0, 1.0)))
     with pytest.raises(InputError):
         scenario_arm(missing)
