@@ -5,7 +5,7 @@
     import pptnc_proof as pp
     scenario = pp.load_scenario("paper-2dof-tuned")      # a validated file (name or path)
     k = pp.theorem_constants(scenario)                   # Theorem 1's constants: γ, γ_required, ...
-    report = pp.check(scenario)                          # the checker's findings
+    report = pp.check(scenario)                          # the checker's verdict ladder
     record = pp.simulate(scenario, duration=5.0)         # a SimulationRecord, (T, B, n) signals
 
 Every function accepts a scenario name (``"paper-2dof"``), a path to a TOML
@@ -118,19 +118,18 @@ def check(scenario, **options):
     ----------
     scenario : str, pathlib.Path, Scenario or ResolvedScenario
     **options
-        ``tol``, ``samples``, ``seed`` of :func:`pptnc_proof.analysis.checker.check`.
+        Keyword options of :func:`pptnc_proof.analysis.checker.check` (``tol``, ``samples``, ``seed``,
+        ``simulate=False`` to skip the empirical level, ...).
 
     Returns
     -------
     pptnc_proof.analysis.checker.CheckReport
-        Findings (violations, warnings) and the constants; a clean report
-        means the hypotheses hold and the sampled checks found nothing, not
-        that a simulation succeeds.
+        The verdict ladder (hypotheses, coverage, practical, empirical), each
+        level with its evidence; ``passed`` only when every level that ran
+        holds — and an empirical pass is "no counterexample found", not a proof.
     """
     from pptnc_proof.analysis.checker import check as run
 
-    if isinstance(scenario, _resolved_type()):
-        options.setdefault("arm", scenario.arm)
     return run(_scenario(scenario), **options)
 
 

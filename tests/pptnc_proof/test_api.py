@@ -25,6 +25,7 @@ def test_import_is_lazy():
         pp.no_such_function
 
 
+@pytest.mark.slow
 def test_readme_python_example_runs():
     """The README's Python block runs as printed."""
     block = re.search(r"## Python API.*?```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S).group(1)
@@ -57,9 +58,10 @@ def test_check_simulate_audit_return_their_documented_types():
     from pptnc_proof.analysis.checker import CheckReport
     from pptnc_proof.dynamics.record import SimulationRecord
 
-    assert isinstance(pp.check("paper-2dof-tuned"), CheckReport) and pp.check("paper-2dof-tuned").valid
-    assert not pp.check(pp.resolve_scenario("paper-2dof")).valid  # the published gains: sampling floor
-    record = pp.simulate(pp.resolve_scenario("paper-2dof-tuned"))
+    tuned = pp.check("paper-2dof-tuned", simulate=False)
+    assert isinstance(tuned, CheckReport) and tuned.passed and "empirical" not in tuned.levels_run
+    assert not pp.check(pp.resolve_scenario("paper-2dof"), simulate=False).passed  # published gains: sampling floor
+    record = pp.simulate(pp.resolve_scenario(pp.load_scenario("paper-2dof-tuned").with_simulation(duration=0.5)))
     short = pp.simulate("paper-2dof-tuned", duration=0.1, mode="continuous", dt=0.001)
-    assert isinstance(record, SimulationRecord) and record.duration == 10.0
+    assert isinstance(record, SimulationRecord) and record.duration == 0.5
     assert short.mode == "continuous" and short.t.size == 101
