@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lemmas.base import Lemma, arb_precision, no_counterexample, run_obligation, teeth_detail
-from lemmas.lemma1 import (ARB_PREC, gamma_lemma1_arb, gamma_lemma1_expr,
+from lemmas.errors import DomainError, HypothesisViolation
+from lemmas.lemma1 import (ARB_PREC, gamma_lemma1_arb, gamma_lemma1_expr, m_p_lemma1, m_q_lemma1,
                            settling_integral_arb)
 
 __all__ = [
@@ -63,65 +64,63 @@ def check_lemma2_hypotheses(alpha_bar, beta_bar, p, q, phi, eta=0.0, Tc=1.0):
 
     Raises
     ------
-    pptnc_proof.errors.InputError
+    lemmas.errors.DomainError
         If a constant is non-finite or out of its domain (``ᾱ, β̄, T_c ≤ 0``,
         ``η < 0``).
-    pptnc_proof.errors.ConditionViolation
+    lemmas.errors.HypothesisViolation
         If ``p ∉ (0, 1)``, ``q ≤ 1`` or ``φ ∉ (0, 1)``.
     """
-    from pptnc_proof.errors import ConditionViolation, InputError
-
     for label, value in (("alpha_bar", alpha_bar), ("beta_bar", beta_bar), ("p", p),
                          ("q", q), ("phi", phi), ("eta", eta), ("Tc", Tc)):
         if not math.isfinite(value):
-            raise InputError(f"Lemma 2 needs a finite {label}, got {value!r}", code="lemma2-domain")
+            raise DomainError(f"Lemma 2 needs a finite {label}, got {value!r}", code="lemma2-domain")
     for label, value in (("alpha_bar", alpha_bar), ("beta_bar", beta_bar), ("Tc", Tc)):
         if not value > 0:
-            raise InputError(f"Lemma 2 needs {label} > 0, got {value!r}", code="lemma2-domain")
+            raise DomainError(f"Lemma 2 needs {label} > 0, got {value!r}", code="lemma2-domain")
     if not eta >= 0:
-        raise InputError(f"Lemma 2 needs eta >= 0, got {eta!r}", code="lemma2-domain")
+        raise DomainError(f"Lemma 2 needs eta >= 0, got {eta!r}", code="lemma2-domain")
     if not 0 < p < 1:
-        raise ConditionViolation(f"Lemma 2 needs 0 < p < 1, got p = {p!r}", code="lemma2-p")
+        raise HypothesisViolation(f"Lemma 2 needs 0 < p < 1, got p = {p!r}", code="lemma2-p")
     if not q > 1:
-        raise ConditionViolation(f"Lemma 2 needs q > 1, got q = {q!r}", code="lemma2-q")
+        raise HypothesisViolation(f"Lemma 2 needs q > 1, got q = {q!r}", code="lemma2-q")
     if not 0 < phi < 1:
-        raise ConditionViolation(f"Lemma 2 needs 0 < phi < 1, got phi = {phi!r}", code="lemma2-phi")
+        raise HypothesisViolation(f"Lemma 2 needs 0 < phi < 1, got phi = {phi!r}", code="lemma2-phi")
 
 
 def m_p_lemma2(p, q):
-    """Exponent ``m_p = (1 − p)/(q − p)``.
+    """Exponent ``m_p = (1 − p)/(q − p)``: Lemma 1's with ``k = 1`` (:func:`lemmas.lemma1.m_p_lemma1`).
 
     Sai, Xu & Zhang 2023, Lemma 2, definition after eq. (6).
 
     Parameters
     ----------
-    p, q : float
+    p, q : float, flint.arb or sympy.Expr
         Powers of Lemma 2.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_p``.
     """
-    return (1.0 - p) / (q - p)
+    return m_p_lemma1(p, q)
 
 
 def m_q_lemma2(p, q):
-    """Exponent ``m_q = (q − 1)/(q − p)``.
+    """Exponent ``m_q = (q − 1)/(q − p)``: Lemma 1's with ``k = 1`` (:func:`lemmas.lemma1.m_q_lemma1`).
 
     Sai, Xu & Zhang 2023, Lemma 2, definition after eq. (6).
 
     Parameters
     ----------
-    p, q : float
+    p, q : float, flint.arb or sympy.Expr
         Powers of Lemma 2.
 
     Returns
     -------
-    float
+    same type as the arguments
         ``m_q``.
     """
-    return (q - 1.0) / (q - p)
+    return m_q_lemma1(p, q)
 
 
 def gamma_bar(alpha_bar, beta_bar, p, q, phi):
@@ -173,8 +172,7 @@ def gamma_bar_arb(alpha_bar, beta_bar, p, q, phi, prec=ARB_PREC):
     check_lemma2_hypotheses(*(float(arb(v).mid()) for v in (alpha_bar, beta_bar, p, q, phi)))
     with arb_precision(prec):
         a, b, pp, qq, ph = (arb(v) for v in (alpha_bar, beta_bar, p, q, phi))
-        mp = (1 - pp) / (qq - pp)
-        mq = (qq - 1) / (qq - pp)
+        mp, mq = m_p_lemma2(pp, qq), m_q_lemma2(pp, qq)
         return mp.gamma() * mq.gamma() / (ph * a * (qq - pp)) * (a / b) ** mp
 
 
@@ -196,8 +194,7 @@ def gamma_bar_expr(alpha_bar, beta_bar, p, q, phi):
     import sympy as sp
 
     alpha_bar, beta_bar, p, q, phi = (sp.sympify(v) for v in (alpha_bar, beta_bar, p, q, phi))
-    mp = (1 - p) / (q - p)
-    mq = (q - 1) / (q - p)
+    mp, mq = m_p_lemma2(p, q), m_q_lemma2(p, q)
     return (sp.gamma(mp) * sp.gamma(mq) / (phi * alpha_bar * (q - p))
             * (alpha_bar / beta_bar) ** mp)
 
@@ -271,7 +268,7 @@ def residual_bound_V(alpha_bar, beta_bar, p, q, phi, eta, Tc):
     return min(th.case1, th.case2)
 
 
-def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
+def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc, gamma_bar=None):
     """Sympy expression of the residual bound on V of Lemma 2.
 
     Sai, Xu & Zhang 2023, Lemma 2, eq. (7), with γ̄ from eq. (6).
@@ -280,6 +277,8 @@ def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
     ----------
     alpha_bar, beta_bar, p, q, phi, eta, Tc : sympy expression or number
         Constants of Lemma 2.
+    gamma_bar : sympy expression, optional
+        γ̄ to use (e.g. its own symbol); default (6) of the other constants.
 
     Returns
     -------
@@ -290,7 +289,7 @@ def residual_set_expr(alpha_bar, beta_bar, p, q, phi, eta, Tc):
 
     alpha_bar, beta_bar, p, q, phi, eta, Tc = (
         sp.sympify(v) for v in (alpha_bar, beta_bar, p, q, phi, eta, Tc))
-    g = gamma_bar_expr(alpha_bar, beta_bar, p, q, phi)
+    g = gamma_bar_expr(alpha_bar, beta_bar, p, q, phi) if gamma_bar is None else sp.sympify(gamma_bar)
     return sp.Min((eta * Tc / ((1 - phi) * alpha_bar * g)) ** (1 / p),
                   (eta * Tc / ((1 - phi) * beta_bar * g)) ** (1 / q))
 
@@ -331,8 +330,9 @@ def time_to_residual_set(alpha_bar, beta_bar, p, q, phi, eta, Tc, V0):
     return value
 
 
-def _case_reduction(case):
-    """Symbolic: the case-k inequality is the threshold condition plus a nonnegative rest."""
+def _case_reduction(case, threshold_scale=1):
+    """Symbolic: the case-k inequality is the threshold condition plus a nonnegative rest
+    (``threshold_scale`` multiplies the claimed threshold: ≠ 1 in tests, where it must fail)."""
     import sympy as sp
 
     ab, bb, p, q, g, Tc, V, omega, eta = sp.symbols(
@@ -344,6 +344,7 @@ def _case_reduction(case):
         main, rest, coef, power, thr = ab * V ** p, bb * V ** q, ab, V ** p, eta * Tc / (ab * g * omega)
     else:
         main, rest, coef, power, thr = bb * V ** q, ab * V ** p, bb, V ** q, eta * Tc / (bb * g * omega)
+    thr = threshold_scale * thr
     # rhs − lhs = [ω(γ̄/T_c)·main − η] + ω(γ̄/T_c)·rest
     split = sp.expand((rhs - lhs) - ((omega * g / Tc * main - eta) + omega * g / Tc * rest)) == 0
     # ω(γ̄/T_c)·main − η = (ωγ̄·coef/T_c)·(power − threshold), with a positive factor
@@ -359,13 +360,14 @@ def _case_reduction(case):
                 "⇔ η − (1−φ)(γ̄/T_c)·(its term) ≤ 0, which implies the inequality (sympy, ω = 1 − φ > 0)")
 
 
-def _symbolic_phi_share():
-    """Symbolic: γ̄(ᾱ, β̄, φ) = γ_Lemma1(φᾱ, φβ̄, p, q, k=1)."""
+def _symbolic_phi_share(gamma_of=None):
+    """Symbolic: γ̄(ᾱ, β̄, φ) = γ_Lemma1(φᾱ, φβ̄, p, q, k=1) (``gamma_of`` replaces :func:`gamma_bar_expr`)."""
     import sympy as sp
 
     ab, bb, p, d, phi = sp.symbols("alpha_bar beta_bar p d phi", positive=True)
     q = 1 + d  # q > 1
-    diff = gamma_bar_expr(ab, bb, p, q, phi) - gamma_lemma1_expr(phi * ab, phi * bb, p, q, 1)
+    diff = (gamma_bar_expr if gamma_of is None else gamma_of)(ab, bb, p, q, phi) \
+        - gamma_lemma1_expr(phi * ab, phi * bb, p, q, 1)
     ok = sp.simplify(sp.powsimp(sp.expand_power_base(diff, force=True), force=True)) == 0
     mp_ok = sp.simplify((1 - 1 * p) / (q - p) - (1 - p) / (q - p)) == 0 and sp.gamma(1) == 1
     return ok and mp_ok, ("γ̄ = Γ(m_p)Γ(m_q)/(φᾱ(q−p))(ᾱ/β̄)^{m_p} equals Lemma 1's γ with "
@@ -373,8 +375,9 @@ def _symbolic_phi_share():
                           f"simplify(difference) == 0 [{'ok' if ok else 'FAIL'}]")
 
 
-def _certified_phi_share(seed, n=3):
-    """Certified: arb γ̄ overlaps a rigorous arb quadrature of ∫ dV/(φᾱV^p+φβ̄V^q)."""
+def _certified_phi_share(seed, n=3, gamma_of=None):
+    """Certified: arb γ̄ overlaps a rigorous arb quadrature of ∫ dV/(φᾱV^p+φβ̄V^q) (``gamma_of`` replaces
+    :func:`gamma_bar_arb` in tests)."""
     rng = np.random.default_rng(seed + 10)
     cases = [("0.1", str(0.021417 / 3), "0.75", "2", "0.95")]  # Sect. 4.1 of the paper, eq. (62)
     for _ in range(n - 1):
@@ -384,7 +387,7 @@ def _certified_phi_share(seed, n=3):
     from flint import arb
 
     for ab, bb, p, q, phi in cases:
-        g = gamma_bar_arb(ab, bb, p, q, phi)
+        g = (gamma_bar_arb if gamma_of is None else gamma_of)(ab, bb, p, q, phi)
         integral = settling_integral_arb(arb(phi) * arb(ab), arb(phi) * arb(bb), p, q, 1)
         lemma1 = gamma_lemma1_arb(arb(phi) * arb(ab), arb(phi) * arb(bb), p, q, 1)
         if not (g.overlaps(integral) and g.overlaps(lemma1)):
@@ -411,12 +414,13 @@ def _case_gap(consts, V):
     return rhs - lhs, max(abs(lhs), abs(rhs), eta)
 
 
-def _sampled_cases(samples, seed):
-    """Sampled: above the smaller threshold the case inequality holds."""
+def _sampled_cases(samples, seed, bound_of=None):
+    """Sampled: above the smaller threshold the case inequality holds (``bound_of`` replaces
+    :func:`residual_bound_V` in tests)."""
     rng = np.random.default_rng(seed + 11)
     for _ in range(samples):
         consts = _sample_constants(rng)
-        vr = residual_bound_V(*consts)
+        vr = (residual_bound_V if bound_of is None else bound_of)(*consts)
         V = vr * float(1 + 10 ** rng.uniform(-6, 3))
         gap, scale = _case_gap(consts, V)
         if gap < -1e-12 * scale:
@@ -425,15 +429,16 @@ def _sampled_cases(samples, seed):
                                             "−(γ̄/T_c)φ(ᾱV^p+β̄V^q)")
 
 
-def _sampled_settling(samples, seed):
-    """Sampled: the worst-case ODE reaches the residual set within T_c."""
+def _sampled_settling(samples, seed, reach_of=None):
+    """Sampled: the worst-case ODE reaches the residual set within T_c (``reach_of`` replaces
+    :func:`time_to_residual_set` in tests)."""
     rng = np.random.default_rng(seed + 12)
     n = max(1, min(samples, 100))
     worst = 0.0
     for _ in range(n):
         consts = _sample_constants(rng)
         V0 = float(10 ** rng.uniform(-2, 12))
-        t = time_to_residual_set(*consts, V0)
+        t = (time_to_residual_set if reach_of is None else reach_of)(*consts, V0)
         worst = max(worst, t / consts[-1])
         if t > consts[-1] * (1 + 1e-9):
             return False, f"reaching time {t!r} > T_c at constants {consts}, V0 = {V0!r}"
@@ -441,8 +446,9 @@ def _sampled_settling(samples, seed):
                                       f"residual set (7) ≤ T_c (worst ratio {worst:.3f})")
 
 
-def _teeth_below_threshold(samples, seed):
-    """Teeth: without its threshold the case inequality fails (η > 0, V small).
+def _teeth_below_threshold(samples, seed, below=True):
+    """Teeth: without its threshold the case inequality fails (η > 0, V small; ``below=False`` searches above
+    the residual bound instead, where nothing may be found).
 
     V is drawn below both thresholds scaled by 2^{−1/p}, 2^{−1/q}, where the (1−φ) share
     ``(1−φ)(γ̄/T_c)(ᾱV^p + β̄V^q)`` is below η. (Just below the bound of (7) the inequality
@@ -454,7 +460,10 @@ def _teeth_below_threshold(samples, seed):
         th = thresholds(*consts)
         p, q = consts[2], consts[3]
         vr = min(th.case1 * 2 ** (-1 / p), th.case2 * 2 ** (-1 / q))
-        V = vr * float(rng.uniform(0.01, 0.99))
+        if below:
+            V = vr * float(rng.uniform(0.01, 0.99))
+        else:  # the true statement: above the residual bound the inequality holds, so nothing may be found
+            V = residual_bound_V(*consts) * float(1 + 10 ** rng.uniform(-6, 3))
         gap, scale = _case_gap(consts, V)
         if gap < -1e-9 * scale:
             return True, teeth_detail(True, i + 1, "the case inequality without its threshold",

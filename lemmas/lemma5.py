@@ -17,15 +17,70 @@ Symbolic obligations: the general case is weighted AM–GM
 explicit factorisation ``3u⁴ + v⁴ − 4u³v = (u − v)²(2u² + (u + v)²)``.
 """
 
+from dataclasses import dataclass
+from fractions import Fraction
+
 import numpy as np
 
 from lemmas.base import Lemma, no_counterexample, run_obligation, teeth_detail
 
 __all__ = [
     "young_qian_lin_rhs",
+    "YoungInstance",
+    "PROOF_INSTANCE",
     "Lemma5",
     "LEMMA5",
 ]
+
+
+@dataclass(frozen=True)
+class YoungInstance:
+    """Lemma 5 at ``ι1, ι2`` and ``ι3 = ρ^{rho_power}``, both sides multiplied by ``scale``.
+
+    ``scale·|x|^{ι1}|y|^{ι2} ≤ x_coefficient·ρ^{x_rho_power}|x|^{ι1+ι2}
+    + y_coefficient·ρ^{y_rho_power}|y|^{ι1+ι2}`` with the weights of Lemma 5
+    (Sai, Xu & Zhang 2023, Lemma 5; Qian & Lin, ref. [42]), all exact.
+
+    Parameters
+    ----------
+    iota1, iota2 : fractions.Fraction
+        ι1, ι2 > 0.
+    rho_power : fractions.Fraction
+        ι3 = ρ^{rho_power}.
+    scale : fractions.Fraction
+        The factor of the left side in the proof.
+    """
+
+    iota1: Fraction
+    iota2: Fraction
+    rho_power: Fraction
+    scale: Fraction
+
+    @property
+    def x_coefficient(self):
+        """``scale · ι1/(ι1+ι2)``, the weight of ``|x|^{ι1+ι2}`` (exact)."""
+        return self.scale * self.iota1 / (self.iota1 + self.iota2)
+
+    @property
+    def x_rho_power(self):
+        """The power of ρ in the x term: ``ι3 = ρ^{rho_power}``."""
+        return self.rho_power
+
+    @property
+    def y_coefficient(self):
+        """``scale · ι2/(ι1+ι2)``, the weight of ``|y|^{ι1+ι2}`` (exact)."""
+        return self.scale * self.iota2 / (self.iota1 + self.iota2)
+
+    @property
+    def y_rho_power(self):
+        """The power of ρ in the y term: ``ι3^{−ι1/ι2} = ρ^{−rho_power·ι1/ι2}``."""
+        return -self.rho_power * self.iota1 / self.iota2
+
+
+#: The proof's instance (eq. (57)): ι1 = 3, ι2 = 1, ι3 = ρ^{4/3}, times 3, i.e.
+#: ``3σ̃³σ ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴`` — the 9/4 (hence the 9/2 of β) and
+#: the (3/4)ρ^{−4} of Λ2.
+PROOF_INSTANCE = YoungInstance(iota1=Fraction(3), iota2=Fraction(1), rho_power=Fraction(4, 3), scale=Fraction(3))
 
 
 def young_qian_lin_rhs(x, y, iota1, iota2, iota3):
@@ -51,13 +106,13 @@ def young_qian_lin_rhs(x, y, iota1, iota2, iota3):
             + iota2 / s * iota3 ** (-iota1 / iota2) * np.abs(y) ** s)
 
 
-def _symbolic_general():
-    """Symbolic: weighted AM–GM and the product identity, general ι."""
+def _symbolic_general(weight=None):
+    """Symbolic: weighted AM–GM and the product identity, general ι (``weight(ι1, ι2)``: the claimed w)."""
     import sympy as sp
 
     i1, i2, i3, a, b, t, c = sp.symbols("iota1 iota2 iota3 a b t c", positive=True)  # a=|x|, b=|y|
     s = i1 + i2
-    w = i1 / s
+    w = i1 / s if weight is None else weight(i1, i2)
     A = i3 * a ** s
     B = i3 ** (-i1 / i2) * b ** s
     prod = sp.simplify(sp.powsimp(sp.expand_power_base(A ** w * B ** (1 - w), force=True), force=True)
@@ -85,16 +140,27 @@ def _symbolic_general():
                     "ok" if v else "FAIL" for v in (prod, rhs_ok, hom, f1, d1, convex)))
 
 
-def _symbolic_instance():
-    """Symbolic: ι1=3, ι2=1, ι3=ρ^{4/3}: 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴ by SOS."""
+def _symbolic_instance(coefficient=None):
+    """Symbolic: ι1=3, ι2=1, ι3=ρ^{4/3}: 3|σ̃|³|σ| ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴ by SOS
+    (``coefficient``: the claimed 9/4)."""
     import sympy as sp
 
+    def exact(value):
+        """A fraction as a sympy Rational."""
+        return sp.Rational(value.numerator, value.denominator)
+
+    inst = PROOF_INSTANCE
     rho, a, b, u, v = sp.symbols("rho a b u v", positive=True)  # a = |σ̃|, b = |σ|
-    iota3 = rho ** sp.Rational(4, 3)
-    # Lemma 5 at (3, 1, ρ^{4/3}) times 3 equals the proof's form
-    lemma = 3 * (sp.Rational(3, 4) * iota3 * a ** 4 + sp.Rational(1, 4) * iota3 ** (-3) * b ** 4)
-    proof_form = sp.Rational(9, 4) * rho ** sp.Rational(4, 3) * a ** 4 + sp.Rational(3, 4) * rho ** (-4) * b ** 4
-    const_ok = sp.simplify(lemma - proof_form) == 0
+    i1, i2 = exact(inst.iota1), exact(inst.iota2)
+    iota3 = rho ** exact(inst.rho_power)
+    # the general right side of Lemma 5 at (ι1, ι2, ι3), times the scale, equals the coefficients the code uses
+    lemma = exact(inst.scale) * (i1 / (i1 + i2) * iota3 * a ** (i1 + i2)
+                                 + i2 / (i1 + i2) * iota3 ** (-i1 / i2) * b ** (i1 + i2))
+    nine_quarters = exact(inst.x_coefficient) if coefficient is None else sp.nsimplify(coefficient)
+    proof_form = (nine_quarters * rho ** exact(inst.x_rho_power) * a ** 4
+                  + exact(inst.y_coefficient) * rho ** exact(inst.y_rho_power) * b ** 4)
+    const_ok = (sp.simplify(lemma - proof_form) == 0 and (inst.iota1, inst.iota2, inst.rho_power, inst.scale)
+                == (3, 1, Fraction(4, 3), 3))
     # difference with a = r^{−1/4}u, b = r^{3/4}v (r = ρ^{4/3}): (3/4)(u−v)²(2u² + (u+v)²)
     r = iota3
     diff = proof_form - 3 * a ** 3 * b
@@ -120,8 +186,9 @@ def _draw(rng, n):
     return x, y, i1, i2, i3
 
 
-def _sampled_general(samples, seed):
-    """Sampled: Lemma 5 for random x, y, ι (ratios near equality included)."""
+def _sampled_general(samples, seed, rhs_of=None):
+    """Sampled: Lemma 5 for random x, y, ι (ratios near equality included; ``rhs_of`` replaces
+    :func:`young_qian_lin_rhs` in tests)."""
     rng = np.random.default_rng(seed + 50)
     x, y, i1, i2, i3 = _draw(rng, samples)
     # half of the samples on the equality curve |y|^s = ι3^{1+ι1/ι2}|x|^s (scaled slightly)
@@ -130,7 +197,7 @@ def _sampled_general(samples, seed):
     y[:half] = np.abs(x[:half]) * i3[:half] ** ((1 + i1[:half] / i2[:half]) / s[:half]) \
         * (1 + rng.uniform(-1e-3, 1e-3, half))
     lhs = np.abs(x) ** i1 * np.abs(y) ** i2
-    rhs = young_qian_lin_rhs(x, y, i1, i2, i3)
+    rhs = (young_qian_lin_rhs if rhs_of is None else rhs_of)(x, y, i1, i2, i3)
     bad = lhs > rhs * (1 + 1e-12)
     if bad.any():
         k = int(np.argmax(bad))
@@ -139,8 +206,9 @@ def _sampled_general(samples, seed):
                                             "samples within 1e-3 of the equality curve)")
 
 
-def _teeth_swapped_weights(samples, seed):
-    """Teeth: with the weights ι1/s and ι2/s swapped the search must find a violation."""
+def _teeth_swapped_weights(samples, seed, swapped=True):
+    """Teeth: with the weights ι1/s and ι2/s swapped the search must find a violation (``swapped=False``:
+    the true statement, where it must not)."""
     rng = np.random.default_rng(seed + 51)
     x, y, i1, i2, i3 = _draw(rng, max(samples, 50))
     s = i1 + i2
@@ -148,7 +216,8 @@ def _teeth_swapped_weights(samples, seed):
     half = len(x) // 2
     y[:half] = np.abs(x[:half]) * i3[:half] ** ((1 + i1[:half] / i2[:half]) / s[:half]) \
         * np.exp(rng.uniform(-0.5, 0.5, half))
-    wrong = i2 / s * i3 * np.abs(x) ** s + i1 / s * i3 ** (-i1 / i2) * np.abs(y) ** s
+    w1, w2 = (i2 / s, i1 / s) if swapped else (i1 / s, i2 / s)
+    wrong = w1 * i3 * np.abs(x) ** s + w2 * i3 ** (-i1 / i2) * np.abs(y) ** s
     lhs = np.abs(x) ** i1 * np.abs(y) ** i2
     bad = lhs > wrong * (1 + 1e-9)
     if bad.any():

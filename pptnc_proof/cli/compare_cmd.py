@@ -98,6 +98,8 @@ def _print_table(comparison, document):
             cells[7:7] = [_fmt(row["peak_error_after_event"]), _fmt(row["recovery_time"], ".3f")]
         table.add_row(*(escape(cell) for cell in cells))
     print_table(console, table)
+    for message in document.get("arm_warnings", ()):
+        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for entry in document["controllers"]:
         if entry["diverged"] is not None:
             console.print(f"[bold red]{entry['name']} diverged:[/bold red] {escape(entry['diverged']['message'])}")
@@ -163,9 +165,11 @@ def compare_command(
     with StageProgress(f"compare {scenario.name}", enabled=not as_json) as progress:
         comparison = run_comparison(scenario, names, tol=tol, progress=progress)
         document = comparison_json(comparison)
+        arm = resolve(scenario).arm
+        document["arm_warnings"] = list(getattr(arm, "warnings", ()))
         progress("writing tables and figures")
         with RunOutputs(out_dir, run_name(scenario), "compare") as run:
-            document["files"] = write_outputs(comparison, document, resolve(scenario).arm, run, figures)
+            document["files"] = write_outputs(comparison, document, arm, run, figures)
     if as_json:
         typer.echo(json.dumps(document))
     else:

@@ -27,7 +27,7 @@ _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
 def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
-    """The ``--json`` document of a run.
+    """The ``--json`` document of a run (with the arm's own findings, e.g. missing armature).
 
     Parameters
     ----------
@@ -40,6 +40,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     files : list of str
     tol : float
     arm : pptnc_proof.dynamics.arms.Arm, optional
+        The simulated arm: its input-gain bound enters the loop-gain hint, its ``warnings`` the document.
 
     Returns
     -------
@@ -55,6 +56,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
         "joints": joint_metrics,
         "warnings": warnings,
         "notes": list(reference_notes(scenario)),
+        "arm_warnings": list(getattr(arm, "warnings", ())),
         "attribution": attribution(record, joint_metrics, tol),
         "files": files,
     }
@@ -391,6 +393,8 @@ def _print_table(result):
                       + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
                       "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
                       + " deg", markup=False)
+    for message in result.get("arm_warnings", ()):
+        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
     for note in result.get("notes", []):

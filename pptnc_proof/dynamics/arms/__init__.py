@@ -52,7 +52,7 @@ __all__ = [
 #: Names served lazily by :func:`__getattr__`: Pinocchio (~0.2 s to import) loads only when an arm needs it.
 _LAZY = {
     "NINE_LINK_GRAVITY": "nine_link", "NINE_LINK_TAU_MAX": "nine_link", "nine_link_arm": "nine_link",
-    "PinocchioArm": "pinocchio_arm", "TwoLinkPinocchioArm": "pinocchio_arm", "from_urdf": "pinocchio_arm",
+    "PinocchioArm": "pinocchio_arm", "TwoLinkPinocchioArm": "pinocchio_arm", "from_urdf": "urdf",
     "two_link_pinocchio": "pinocchio_arm",
 }
 
@@ -159,7 +159,7 @@ def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
         limits = check_tau_max(NINE_LINK_TAU_MAX if tau_max is None else tau_max, 9)
         arm = nine_link_arm(limits, parameters.pop("gravity", NINE_LINK_GRAVITY))
         return arm.with_parameters(**parameters) if parameters else arm
-    from pptnc_proof.dynamics.arms.pinocchio_arm import from_urdf
+    from pptnc_proof.dynamics.arms.urdf import from_urdf
 
     _check_keys(parameters, _URDF_KEYS, f"URDF {urdf}")
     arm = from_urdf(urdf, tau_max, parameters.pop("end_effector_frame", None),
