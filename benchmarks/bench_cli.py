@@ -7,11 +7,11 @@ process (what a user waits for), interleaved so that a busy machine slows
 both alike:
 
 1. ``pptnc --help`` — the floor: the interpreter, typer, the command table;
-2. ``pptnc check SCENARIO`` of a bundled two-joint scenario (the checker
-   without an empirical level: hypotheses, constants, sampled loops, the
-   arm's 1000 sampled poses) — and which heavy libraries it imported
-   (sympy, pinocchio, cvxpy, matplotlib, scipy must not be among them for a
-   two-joint file).
+2. ``pptnc check SCENARIO --no-simulate`` of a bundled two-joint scenario
+   (the ladder without its empirical level: hypotheses, constants, coverage,
+   sampled loops, the arm's 1000 sampled poses) — and which heavy libraries
+   it imported (sympy, pinocchio, cvxpy, matplotlib, scipy must not be among
+   them for a two-joint file).
 
 Prints the median and best wall time and CPU time of each, the ratio of the
 medians, and the heavy modules ``check`` loaded. Target: ``check`` of a
@@ -46,7 +46,7 @@ def _run(args):
 
 def heavy_imports(scenario):
     """The heavy top-level modules a ``check`` process imports (from ``-X importtime``)."""
-    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pptnc_proof", "check", scenario],
+    done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pptnc_proof", "check", scenario, "--no-simulate"],
                           capture_output=True, text=True)
     names = set()
     for line in done.stderr.splitlines():
@@ -72,11 +72,12 @@ def main(argv=None):
     parser.add_argument("--scenario", default="paper-2dof-tuned")
     args = parser.parse_args(argv)
     _run(["--help"])  # warm the file cache
-    _run(["check", args.scenario])
+    check = ["check", args.scenario, "--no-simulate"]
+    _run(check)
     results = {"--help": [], "check": []}
     for _ in range(args.repeats):
         results["--help"].append(_run(["--help"]))
-        results["check"].append(_run(["check", args.scenario]))
+        results["check"].append(_run(check))
     print(f"pptnc CLI start-up, {args.repeats} interleaved runs each, {os.cpu_count()} cores "
           f"(load average {os.getloadavg()[0]:.2f})")
     medians = {}

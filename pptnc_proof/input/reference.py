@@ -104,6 +104,16 @@ def reference_notes(scenario):
     return tuple(notes)
 
 
+def _tree_rows(expressions):
+    """A numpy function of t evaluating parsed trees, ``(len(expressions),) + shape(t)`` (no sympy)."""
+    def evaluate(times):
+        """Evaluate every tree on ``times`` (constants broadcast)."""
+        times = np.asarray(times, dtype=float)
+        return np.stack([expression(times) for expression in expressions])
+
+    return evaluate
+
+
 def _lambdify_rows(expressions):
     """A numpy function of t returning an array ``(len(expressions),) + shape(t)``."""
     import sympy
@@ -153,20 +163,27 @@ class Reference:
         One expression in ``t`` per joint.
     tau_d : list of pptnc_proof.input.expressions.TimeExpression or None
         One expression per joint, or None for no disturbance.
+    exact : bool, optional
+        False: evaluate the parsed trees and their own derivatives instead of
+        sympy's (no sympy import; see :meth:`from_scenario`).
 
     Attributes
     ----------
     q_d_expressions, dq_d_expressions, ddq_d_expressions : tuple of sympy.Expr
-        The reference and its derivatives.
+        The reference and its derivatives (parsed trees with ``exact=False``).
     tau_d_expressions : tuple of sympy.Expr or None
     notes : tuple of str
         The keys whose derivatives dropped an impulse, with :data:`~pptnc_proof.input.expressions.PIECEWISE_NOTE`.
     """
 
-    def __init__(self, q_d, tau_d=None):
+    def __init__(self, q_d, tau_d=None, exact=True):
         from pptnc_proof.input.expressions import PIECEWISE_NOTE
 
         self.n = len(q_d)
+        self.exact = bool(exact)
+        if not self.exact:
+            self._init_fast(q_d, tau_d)
+            return
         self.q_d_expressions = tuple(e.to_sympy() for e in q_d)
         notes = set()
         first, second = [], []
@@ -183,8 +200,19 @@ class Reference:
         self._all = _lambdify_rows(self.q_d_expressions + self.dq_d_expressions + self.ddq_d_expressions)
         self._tau_d = None if tau_d is None else _lambdify_rows(self.tau_d_expressions)
 
+    def _init_fast(self, q_d, tau_d):
+        """The tree-evaluated form (``exact=False``): derivatives on the parsed trees, no sympy."""
+        self.q_d_expressions = tuple(q_d)
+        self.dq_d_expressions = tuple(e.derivative() for e in q_d)
+        self.ddq_d_expressions = tuple(e.derivative() for e in self.dq_d_expressions)
+        self.tau_d_expressions = None if tau_d is None else tuple(tau_d)
+        self.notes = tuple(sorted({f"{e.where} = {e.text!r}: {note}" for e in self.ddq_d_expressions
+                                   for note in e.notes}))
+        self._all = _tree_rows(self.q_d_expressions + self.dq_d_expressions + self.ddq_d_expressions)
+        self._tau_d = None if tau_d is None else _tree_rows(self.tau_d_expressions)
+
     @classmethod
-    def from_scenario(cls, scenario, n=None):
+    def from_scenario(cls, scenario, n=None, exact=True):
         """Build the reference of a scenario (the paper's default when ``[reference]`` is absent).
 
         Parameters
@@ -192,6 +220,11 @@ class Reference:
         scenario : pptnc_proof.input.params.Scenario
         n : int, optional
             Number of joints; default ``scenario.n_joints``.
+        exact : bool, optional
+            True (default, what the simulator uses): sympy's exact
+            derivatives, lambdified. False: the parsed trees' own derivatives
+            and evaluation, without importing sympy (the checker's path; the
+            two agree to 1e-12, see the tests).
 
         Returns
         -------
@@ -217,7 +250,7 @@ class Reference:
         tau_d = None
         if scenario.disturbance.tau_d:
             tau_d = reference_expressions(scenario.disturbance.tau_d, n, "[disturbance] tau_d")
-        return cls(q_d, tau_d)
+        return cls(q_d, tau_d, exact=exact)
 
     def sample(self, t):
         """``(q_d, q̇_d, q̈_d)`` at time(s) ``t``.

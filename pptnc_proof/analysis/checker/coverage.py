@@ -122,7 +122,7 @@ def initial_torque_ratio(scenario, controller, n, samples=256, seed=0):
     if scenario.initial.q is not None:
         nominal = np.concatenate([scenario.initial.q, scenario.initial.dq or np.zeros(n)])
         x = np.vstack([nominal[None, :], x])
-    start = Reference.from_scenario(scenario, n).sample(np.zeros(1))
+    start = Reference.from_scenario(scenario, n, exact=False).sample(np.zeros(1))  # no sympy on the check path
     ref = ReferenceSample(*(np.broadcast_to(v, (x.shape[0], n)) for v in (start.q_d, start.dq_d, start.ddq_d)))
     with np.errstate(over="ignore", invalid="ignore"):
         tau, _ = controller.stage_derivative(0.0, x[:, :n], x[:, n:], ref, controller.initial_state(x.shape[0]))

@@ -400,10 +400,11 @@ def _joints(indices):
 
 
 def _reference(scenario, n):
-    """The scenario's :class:`~pptnc_proof.input.reference.Reference` (the simulator's own)."""
+    """The scenario's :class:`~pptnc_proof.input.reference.Reference`, evaluated on its parsed trees
+    (``exact=False``: no sympy on the check path; equal to the simulator's to 1e-12)."""
     from pptnc_proof.input.reference import Reference
 
-    return Reference.from_scenario(scenario, n)
+    return Reference.from_scenario(scenario, n, exact=False)
 
 
 def reference_samples(scenario, times, n=None):

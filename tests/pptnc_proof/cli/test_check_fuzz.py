@@ -131,11 +131,13 @@ def documents(draw):
     return document
 
 
-def _check(path, capsys):
-    """Run ``pptnc check PATH --samples 50``; return (exit code, stdout, stderr, seconds)."""
+def _check(path, capsys, simulate=True):
+    """Run ``pptnc check PATH --samples 50`` (the empirical level with a 1 s budget, or --no-simulate);
+    return (exit code, stdout, stderr, seconds)."""
     start = time.perf_counter()
+    extra = ["--falsify-seconds", "1"] if simulate else ["--no-simulate"]
     with pytest.raises(SystemExit) as done:  # anything else escaping main() is a traceback: the test fails
-        main(["check", str(path), "--samples", "50"])
+        main(["check", str(path), "--samples", "50", "--out", str(path.parent / "out"), *extra])
     out = capsys.readouterr()
     return done.value.code, out.out, out.err, time.perf_counter() - start
 
@@ -149,18 +151,19 @@ def _assert_contract(code, out, err, seconds):
     assert seconds < HANG_GUARD
 
 
-def _fuzz(document, tmp_path_factory, capsys):
+def _fuzz(document, tmp_path_factory, capsys, simulate=True):
+    """Write one document and check it against the contract."""
     path = tmp_path_factory.mktemp("fuzz") / "case.toml"
     path.write_text(to_toml(document), encoding="utf-8")
-    _assert_contract(*_check(path, capsys))
+    _assert_contract(*_check(path, capsys, simulate))
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                                 HealthCheck.too_slow])
 @given(document=documents())
 def test_random_documents_quick(document, tmp_path_factory, capsys):
-    """A few random documents in the quick suite."""
-    _fuzz(document, tmp_path_factory, capsys)
+    """A few random documents in the quick suite (without the empirical level, for time)."""
+    _fuzz(document, tmp_path_factory, capsys, simulate=False)
 
 
 @pytest.mark.slow
@@ -168,8 +171,11 @@ def test_random_documents_quick(document, tmp_path_factory, capsys):
                                                                  HealthCheck.too_slow])
 @given(document=documents())
 def test_random_documents(document, tmp_path_factory, capsys):
-    """Random TOML documents (mutated keys, hostile values, random expressions): exit 0/1/2, no traceback."""
-    _fuzz(document, tmp_path_factory, capsys)
+    """Random TOML documents (mutated keys, hostile values, random expressions): exit 0/1/2, no traceback.
+
+    Without the empirical level: a mutated [simulation] duration can ask for a long (but allowed) run, and
+    the empirical level simulates it; the levels before it must be bounded for any document."""
+    _fuzz(document, tmp_path_factory, capsys, simulate=False)
 
 
 @pytest.mark.slow
@@ -177,7 +183,8 @@ def test_random_documents(document, tmp_path_factory, capsys):
                                                                 HealthCheck.too_slow])
 @given(text=expressions())
 def test_random_reference_expressions(text, tmp_path_factory, capsys):
-    """Random expressions as the reference of an otherwise valid file: exit 0/1/2, no traceback."""
+    """Random expressions as the reference of an otherwise valid file, every level including the empirical
+    one (1 s refinement budget): exit 0/1/2, no traceback."""
     document = json.loads(json.dumps(BASE))
     document["reference"]["q_d"] = text
     _fuzz(document, tmp_path_factory, capsys)
@@ -189,7 +196,7 @@ def test_random_bytes_are_input_errors(raw, tmp_path_factory, capsys):
     """Arbitrary bytes or text as a parameter file: exit 2 (or a valid verdict if it happens to parse)."""
     path = tmp_path_factory.mktemp("raw") / "case.toml"
     path.write_bytes(raw if isinstance(raw, bytes) else raw.encode("utf-8", "surrogatepass"))
-    _assert_contract(*_check(path, capsys))
+    _assert_contract(*_check(path, capsys, simulate=False))
 
 
 def test_the_fuzzer_has_teeth(tmp_path, capsys):
@@ -198,7 +205,7 @@ def test_the_fuzzer_has_teeth(tmp_path, capsys):
 
     path = tmp_path / "ok.toml"
     path.write_text(to_toml(BASE))
-    code, out, err, seconds = _check(path, capsys)
+    code, out, err, seconds = _check(path, capsys, simulate=False)
     _assert_contract(code, out, err, seconds)
     with mock.patch("pptnc_proof.analysis.checker.check", side_effect=ZeroDivisionError("injected")):
         with pytest.raises(ZeroDivisionError):

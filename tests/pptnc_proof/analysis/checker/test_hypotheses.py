@@ -84,8 +84,13 @@ def test_rho_range_makes_beta_nonpositive(tuned):
 
 
 def test_gamma_not_finite(tuned):
-    """An α/β ratio that overflows gives gamma-not-finite and JSON-safe constants."""
-    report = quick(tuned.with_controller(k1=1e300, k2=1e300, r1=1e300, c1=1e-300, c2=1e-300))
+    """An α/β ratio that overflows gives gamma-not-finite and JSON-safe constants. (A file or a CLI override
+    cannot carry such numbers -- they are input errors, outside the numeric range -- so the controller is
+    built directly, as a library caller could.)"""
+    from dataclasses import replace
+
+    extreme = replace(tuned.controller, k1=(1e300,), k2=(1e300,), r1=1e300, c1=(1e-300,), c2=(1e-300,))
+    report = quick(replace(tuned, controller=extreme))
     assert codes(report) == {"gamma-not-finite"}
     json.dumps(report.as_dict(), allow_nan=False)
 

@@ -254,7 +254,7 @@ def test_overflowing_s_is_input_error(tuned, Tc):
 
 def test_huge_gain_is_input_error_naming_it(tuned):
     """k1 = 1e300 keeps γ finite (α = r1) but makes the law overflow: an input error naming k1."""
-    with pytest.raises(InputError, match=r"\[controller\] k1\[0\]"):
+    with pytest.raises(InputError, match=r"\[controller\] k1\b"):  # the file's range check, or the checker's
         quick(tuned.with_controller(k1=1e300))
 
 
@@ -285,7 +285,8 @@ def test_reference_pole_on_the_grid_is_input_error(tuned):
         quick(with_section(tuned, reference={"q_d": "1/(t-3)"}))
 
 
-def test_reference_pole_between_grid_points_is_infeasible(tuned):
-    """tan(t) has a pole at π/2 (not a grid time): the reference torque is far beyond τ_max — a violation."""
-    report = quick(with_section(tuned, reference={"q_d": "0.1*tan(t/2)"}))
-    assert "reference-torque-infeasible" in codes(report)
+def test_reference_pole_between_grid_points_is_an_input_error(tuned):
+    """tan(t/2) has a pole at π (not a grid time): the file is refused when read, naming the key, the
+    expression and where the pole is (the denominator cos(t/2) changes sign inside the run)."""
+    with pytest.raises(InputError, match=r"\[reference\] q_d\[0\]: '0.1\*tan\(t/2\)' has a pole .* t = 3.14"):
+        quick(with_section(tuned, reference={"q_d": "0.1*tan(t/2)"}))
