@@ -28,6 +28,7 @@ COMMAND_MODULES = (
     "pptnc_proof.cli.compare_cmd",
     "pptnc_proof.cli.fidelity_cmd",
     "pptnc_proof.cli.sweep_cmd",
+    "pptnc_proof.cli.tune_cmd",
     "pptnc_proof.cli.report_cmd",
 )
 
