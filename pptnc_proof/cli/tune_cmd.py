@@ -56,7 +56,9 @@ def tune_command(
     budget: int = typer.Option(200, "--budget", help="Candidates to simulate."),
     seed: int = typer.Option(0, "--seed", help="Seed of CMA-ES and of the Sobol start set (an integer >= 0)."),
     starts: int = typer.Option(8, "--starts", help="Sobol starts in the [initial] box besides the nominal one."),
-    popsize: int = typer.Option(None, "--popsize", help="Candidates per generation (default max(16, CMA-ES's))."),
+    popsize: int = typer.Option(None, "--popsize", help="Candidates per generation (default max(32, CMA-ES's 4 + 3 ln d); 16 for Pinocchio arms)."),
+    saturation_weight: float = typer.Option(1.0, "--saturation-weight", help="Weight of the worst saturated "
+                                            "fraction in the objective log10(error) + weight*saturated (>= 0)."),
     tol: float = typer.Option(0.01, "--tol", help="The checker's tolerance: chattering floor and settling band (rad)."),
     workers: int = typer.Option(None, "--workers", help="Worker processes of a Dask LocalCluster (default: "
                                 "evaluate in this process)."),
@@ -77,6 +79,7 @@ def tune_command(
     dt : float or None
     budget, seed, starts : int
     popsize : int or None
+    saturation_weight : float
     tol : float
     workers : int or None
     scheduler : str or None
@@ -105,13 +108,17 @@ def tune_command(
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     if dt is not None and not (math.isfinite(dt) and dt > 0):
         raise InputError(f"--dt must be a finite number > 0, got {dt!r}", code="out-of-range")
+    if not (math.isfinite(saturation_weight) and saturation_weight >= 0):
+        raise InputError(f"--saturation-weight must be a finite number >= 0, got {saturation_weight!r}",
+                         code="out-of-range")
     goal = parse_target(target)
     loaded = resolve_scenario(scenario)
     if name is not None and not name.strip():
         raise InputError("--name must not be empty", code="out-of-range")
     setup = prepare(loaded, goal, free=parse_names(free, FREE_PARAMETERS, "--free"),
                     keep=parse_names(keep, KEEP_CONSTANTS, "--keep"), per_joint=per_joint, dt=dt, budget=budget,
-                    seed=seed, starts=starts, popsize=popsize, tol=tol, name=name)
+                    seed=seed, starts=starts, popsize=popsize, tol=tol, saturation_weight=saturation_weight,
+                    name=name)
     store = FragmentStore(output_dir(out, "tune", safe_stem(setup.name)))
     with store.lock("pptnc tune"):
         result = _search(setup, store, workers, scheduler, as_json)
@@ -325,9 +332,11 @@ def _print_human(result, summary, files):
     if setup.screener.standing:
         say("standing violations (no design of this space can remove them): " + ", ".join(setup.screener.standing))
     table = Table(title=escape("the file's design and the chosen one (worst over the start set)"))
-    for column in ("design", spec.target.label, "max |e1| after Tc", "saturated", "settled by Tc", "diverged",
+    label = spec.target.label
+    for column in ("design", label, "max |e1| after Tc", "saturated", "settled by Tc", "diverged",
                    "held-out worst"):
-        table.add_column(escape(column))
+        table.add_column(escape(column if column != label or spec.target.after is not None else
+                                f"{label} (target)"))
     start = summary["start"]
     if start is not None:
         if start["simulated"]:
@@ -353,7 +362,8 @@ def _print_human(result, summary, files):
             "`pptnc check` that ran (simulated evidence, not a proof)")
     if result.front:
         front = Table(title=escape(f"trade-off front ({len(result.front)} designs)"))
-        for column in (spec.target.label, "saturated", "guaranteed settling (s)"):
+        label = spec.target.label
+        for column in (label, "saturated", "guaranteed settling (s)"):
             front.add_column(escape(column))
         for row in summary["front"][:12]:
             front.add_row(_fmt(row["error"]), _fmt(row["saturated"]), _fmt(row["guaranteed_settling_time"], ".4g"))

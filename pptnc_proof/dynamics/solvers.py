@@ -169,8 +169,18 @@ def _solve_sigma_hat_array(C, A, B, scale, inner):
 
     The same arithmetic entry by entry: Cardano and its certified polish where
     ``A > 0``, ``C/B`` where ``A = 0``, monotone Newton elsewhere or where the
-    polish is not certified.
+    polish is not certified. When every ``A, B > 0`` (gains inside the
+    theorem) the constants broadcast as they are, without masks.
     """
+    if (A > 0).all() and (B > 0).all():
+        x = scale * np.sinh(np.arcsinh(C * inner) / 3.0)  # Cardano, hyperbolic form
+        x2 = x * x
+        step = ((A * x2 + B) * x - C) / (3.0 * A * x2 + B)  # Newton polish of A x³ + B x − C
+        x = x - step
+        certified = np.abs(step) <= 1e-8 * np.abs(x)
+        if certified.all():
+            return x
+        return np.where(certified, x, _sigma_hat_monotone(C, A, B))
     A, B, scale, inner = (np.broadcast_to(x, np.shape(C)) for x in (A, B, scale, inner))
     cardano = (A > 0) & (B > 0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):

@@ -108,7 +108,8 @@ def _check_without_simulation(scenario, tol):
 
 
 def prepare(scenario, target, free=None, keep=None, per_joint=False, dt=None, budget=200, seed=0, starts=8,
-            popsize=None, tol=0.01, saturation_weight=SATURATION_WEIGHT, source_text=None, name=None):
+            popsize=None, tol=0.01, saturation_weight=SATURATION_WEIGHT, source_text=None, name=None,
+            held_out=HELD_OUT_STARTS):
     """Validate a tuning run and build what the search needs (module docstring).
 
     Parameters
@@ -123,7 +124,8 @@ def prepare(scenario, target, free=None, keep=None, per_joint=False, dt=None, bu
         Control period (replaces ``[simulation] dt``).
     budget, seed, starts : int, optional
     popsize : int, optional
-        Default :func:`~pptnc_proof.analysis.tune.search.default_popsize`.
+        Default :func:`~pptnc_proof.analysis.tune.search.default_popsize` (vectorised unless the arm is a
+        Pinocchio model).
     tol : float, optional
     saturation_weight : float, optional
     source_text : str, optional
@@ -131,6 +133,8 @@ def prepare(scenario, target, free=None, keep=None, per_joint=False, dt=None, bu
     name : str, optional
         The tuned file's name (default ``<scenario>-tuned``, or the name itself
         when it already ends in ``-tuned``).
+    held_out : int, optional
+        Box starts of the held-out set the result is re-simulated from.
 
     Returns
     -------
@@ -163,18 +167,21 @@ def prepare(scenario, target, free=None, keep=None, per_joint=False, dt=None, bu
         source_text = Path(scenario.source).read_text(encoding="utf-8")
     space = design_space(scenario, FREE_PARAMETERS if free is None else free,
                          KEEP_CONSTANTS if keep is None else keep, per_joint)
-    spec = TuneSpec(scenario=scenario, target=target, space=space, budget=budget, seed=seed, starts=starts,
-                    popsize=int(popsize) if popsize is not None else default_popsize(space.dimension),
-                    tol=tol, saturation_weight=saturation_weight)
-    spec.validate()
     plant = resolve(scenario)
+    if popsize is None:
+        from pptnc_proof.dynamics.arms.pinocchio_arm import PinocchioArm
+
+        popsize = default_popsize(space.dimension, vectorised=not isinstance(plant.arm, PinocchioArm))
+    spec = TuneSpec(scenario=scenario, target=target, space=space, budget=budget, seed=seed, starts=starts,
+                    popsize=int(popsize), tol=tol, saturation_weight=saturation_weight)
+    spec.validate()
     report = _check_without_simulation(scenario, tol)
     b_bar = [float(b) for b in inverse_inertia_diagonal_bounds(plant.arm, 1000, 0)[1]]  # the checker's poses
     screener = Screener(scenario, space, b_bar, tol, Screener.standing_codes(report))
     base = scenario.name
     name = name or (base if base.endswith("-tuned") else f"{base}-tuned")
     return TuneSetup(spec=spec, plant=plant, screener=screener, starts=start_set(plant, starts, seed),
-                     held_out=start_set(plant, HELD_OUT_STARTS, seed + 1), base_check=ladder(report),
+                     held_out=start_set(plant, held_out, seed + 1), base_check=ladder(report),
                      source_text=source_text, name=name)
 
 

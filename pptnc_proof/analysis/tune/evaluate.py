@@ -207,9 +207,13 @@ def _scores(record, plant, P, S, after, tol):
 
 def _max_after(e, mask):
     """``max |e1|`` over the masked samples and the joints, per member (NaN when no sample is selected)."""
+    import warnings
+
     if not mask.any():
         return np.full(e.shape[1], np.nan)
-    return np.nanmax(e[mask], axis=(0, 2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a dropped member's rows are NaN: its max is NaN
+        return np.nanmax(e[mask], axis=(0, 2))
 
 
 def objective(scores, measure=None, saturation_weight=SATURATION_WEIGHT, starts=1):

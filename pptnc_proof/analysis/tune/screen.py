@@ -199,19 +199,15 @@ class Screener:
         return out
 
     def _loop_measure(self, loops):
-        """Σ of log-ratios over the limits: loop gains over 2, finite e1 floors and s2 ripples ``h·A`` over tol.
+        """Σ over the e1 and s2 loops of ``ln(gain/2)`` where the sampled loop's gain exceeds 2.
 
-        An unbounded orbit (infinite floor) adds only its gain term, which
-        still falls as the gains come down.
+        A sampled-loop violation needs a gain above 2 (below it the ideal
+        sampled loop has no period-2 orbit), so the measure is positive for
+        every such violation, and it falls monotonically as the gains come
+        down (a chattering floor's amplitude does not: it can grow before the
+        orbit disappears).
         """
-        out = 0.0
-        for gain in tuple(loops.gain_e1) + tuple(loops.gain_s2):
-            out += _log_excess(gain, 2.0)
-        for floor in loops.floor_e1:
-            out += _log_excess(floor, self.tol) if math.isfinite(floor) else 1.0
-        for floor in loops.floor_s2:
-            out += _log_excess(loops.h * floor, self.tol) if math.isfinite(floor) else 1.0
-        return out
+        return float(sum(_log_excess(gain, 2.0) for gain in tuple(loops.gain_e1) + tuple(loops.gain_s2)))
 
     def with_scenario(self, scenario):
         """The same screener for another version of the file (for example another ``--dt``).

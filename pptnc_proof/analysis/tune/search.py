@@ -214,18 +214,27 @@ class TuneRun:
         return 0 if self.rows else None
 
 
-def default_popsize(dimension):
-    """CMA-ES's default population ``4 + ⌊3 ln d⌋``, at least 16 (a batch large enough to amortise a run).
+def default_popsize(dimension, vectorised=True):
+    """CMA-ES's default population ``4 + ⌊3 ln d⌋``, raised to 32 (16 for an arm evaluated member by member).
+
+    A population is one vectorised run, whose cost per control step is a
+    fixed overhead plus a part per member: with the closed-form two-joint
+    arm 32 candidates × 9 starts cost about 1/11 of 32 runs of one candidate
+    (``benchmarks/bench_tune.py``), 16 about 1/8. A Pinocchio arm computes
+    the dynamics member by member, so a large batch amortises less; there
+    more, smaller generations adapt the search faster.
 
     Parameters
     ----------
     dimension : int
+    vectorised : bool, optional
+        The arm's dynamics are vectorised over the batch.
 
     Returns
     -------
     int
     """
-    return max(16, 4 + int(3 * math.log(max(dimension, 1))))
+    return max(32 if vectorised else 16, 4 + int(3 * math.log(max(dimension, 1))))
 
 
 def run_fingerprint(spec, starts):
@@ -250,10 +259,10 @@ def run_fingerprint(spec, starts):
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def _generation_key(fingerprint, generation, restart, X):
-    """The fragment key of one generation."""
+def _generation_key(fingerprint, generation, restart, X, cap):
+    """The fragment key of one generation (``cap``: candidates it may simulate, None for all)."""
     digest = hashlib.sha256()
-    digest.update(f"{fingerprint}:{restart}:{generation}".encode())
+    digest.update(f"{fingerprint}:{restart}:{generation}:{'all' if cap is None else int(cap)}".encode())
     digest.update(np.ascontiguousarray(X, dtype=float).tobytes())
     return digest.hexdigest()[:32]
 
@@ -312,11 +321,12 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
                 best_x = _best_x(run, space)
                 es = _strategy(best_x, spec.sigma0, (lo, hi), popsize, seed + 1000 * restart)
             X = np.clip(np.array(es.ask(), dtype=float), lo, hi)
-            key = _generation_key(fingerprint, generation, restart, X)
+            remaining = spec.budget - simulated
+            key = _generation_key(fingerprint, generation, restart, X, None if remaining >= len(X) else remaining)
             columns = store.load("generation", key) if store is not None and store.has("generation", key) else None
             if columns is None:
                 columns, seconds = _evaluate_generation(X, space, screener, evaluator, starts, after, spec,
-                                                        spec.budget - simulated)
+                                                        remaining)
                 run.simulate_seconds += seconds
                 run.computed += 1
                 if store is not None:

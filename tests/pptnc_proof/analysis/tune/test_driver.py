@@ -1,0 +1,40 @@
+"""A small tuning run end to end: the returned design is at least as good as the start and passes the checker."""
+
+import pytest
+
+from pptnc_proof.analysis.checker import check
+from pptnc_proof.analysis.tune.driver import prepare, tune
+from pptnc_proof.analysis.tune.target import parse_target
+from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
+
+
+def _setup(name, budget, **options):
+    """A short, cheap version of a bundled file: 5 s simulated, the held scheme, 2 box starts."""
+    scenario = resolve_scenario(name).with_simulation(duration=5.0, eta_update="held")
+    return prepare(scenario, parse_target("max-error-after-Tc=0.002"), budget=budget, starts=2, popsize=8,
+                   held_out=2, source_text=scenario_path(name).read_text(encoding="utf-8"), **options)
+
+
+@pytest.mark.slow
+def test_from_the_published_gains_the_result_is_admissible_and_passes_the_checker():
+    """paper-2dof's own gains fail the sampling floor; the tuned file passes every level the checker runs."""
+    result = tune(_setup("paper-2dof", 24))
+    start = result.start_scores()
+    assert not start["admissible"] and "sampling-floor" in start["rejected_by"]
+    chosen = result.result
+    assert chosen is not None and chosen.screen.admissible and chosen.passed
+    assert result.run.history["objective"][chosen.row] < start["objective"]
+    assert check(chosen.scenario).violations == ()  # the written file, read back
+    assert chosen.scenario.simulation.eta_update == "held" and chosen.scenario.name == "paper-2dof-tuned"
+    assert result.front and all(result.run.history["admissible"][i] for i in result.front)
+
+
+@pytest.mark.slow
+def test_the_returned_design_is_at_least_as_good_as_the_start():
+    """From paper-2dof-tuned (admissible) the chosen design's objective is not worse than the file's."""
+    result = tune(_setup("paper-2dof-tuned", 16))
+    h, chosen = result.run.history, result.result
+    assert h["admissible"][0] and h["simulated"][0]
+    assert h["objective"][chosen.row] <= h["objective"][0]
+    assert chosen.scores["error"] == pytest.approx(h["error"][chosen.row], rel=0.2)  # rounded to 4 digits
+    assert chosen.target_met == (chosen.scores["error"] <= 0.002)

@@ -1,0 +1,61 @@
+"""Hard constraints before simulation: the checker's own rules, kept constants, standing violations."""
+
+import pytest
+
+from pptnc_proof.analysis.checker import check
+from pptnc_proof.analysis.tune.screen import Screener
+from pptnc_proof.analysis.tune.space import design_space
+from pptnc_proof.input.scenarios import resolve_scenario
+
+
+def _screener(name, **space_options):
+    scenario = resolve_scenario(name)
+    return Screener(scenario, design_space(scenario, **space_options), None, 0.01)
+
+
+def test_an_admissible_file_and_the_published_gains():
+    """paper-2dof-tuned passes; the published gains fail the sampling floor, as `pptnc check` says."""
+    tuned = _screener("paper-2dof-tuned")
+    verdict = tuned.screen(tuned.space.start)
+    assert verdict.admissible and verdict.measure == 0 and verdict.codes == ()
+    assert verdict.s == pytest.approx(tuned.base_constants.s) and verdict.guaranteed_settling_time == pytest.approx(1.7411,
+                                                                                                                  rel=1e-4)
+    published = _screener("paper-2dof")
+    bad = published.screen(published.space.start)
+    assert not bad.admissible and bad.rejected_by == ("sampling-floor",) and bad.measure > 0
+    assert "sampling-floor" in {f.code for f in check(published.scenario).violations}
+
+
+def test_the_measure_falls_toward_admissible_gains():
+    """Lower k1 (towards the loop-gain limit) lowers the violation measure until the design is admissible."""
+    s = _screener("paper-2dof")
+    measures = [s.screen_design({"k1": k1}).measure for k1 in (20.0, 5.0, 1.5, 0.3)]
+    assert measures[0] > measures[1] > measures[2] > measures[3] == 0.0
+
+
+def test_kept_constants_are_enforced_and_fixed_violations_stand():
+    """A gain below the keep floor moves alpha (rejected); the guaranteed time the kept constants fix stands."""
+    s = _screener("paper-2dof-tuned")
+    low = s.screen_design({"k1": 0.01})
+    assert "keep-alpha" in low.rejected_by and not low.admissible
+    experiment = _screener("paper-experiment-tuned")
+    assert experiment.standing == ("settling-bound-exceeds-Tc",)
+    verdict = experiment.screen(experiment.space.start)
+    assert verdict.admissible and verdict.codes == ("settling-bound-exceeds-Tc",)
+    free = _screener("paper-experiment-tuned", keep=())
+    assert free.standing == () and not free.screen(free.space.start).admissible
+
+
+def test_standing_codes_of_a_checker_report():
+    """Only practical violations that no gain moves stand (not the sampled loops, not the hypotheses)."""
+    class Finding:
+        def __init__(self, code):
+            self.code = code
+
+    class Report:
+        violations = [Finding("sampling-floor"), Finding("reference-unholdable"), Finding("rho-range"),
+                      Finding("torque-limit-settling-time")]
+
+    assert Screener.standing_codes(Report()) == ("reference-unholdable", "torque-limit-settling-time")
+    negative = _screener("paper-2dof-tuned").screen_design({"k1": -1.0})
+    assert "gain-nonpositive" in negative.rejected_by and negative.measure > 0
