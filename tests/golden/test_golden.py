@@ -28,18 +28,36 @@ RTOL = 1e-12
 TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note", "files", "title",
              "seconds", "elapsed", "wall", "timing_s", "date", "revision", "source", "hint", "detail", "statement"}
 
-#: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
+_LADDER = ("the check's verdict is a ladder of levels (hypotheses, coverage, practical, empirical): "
+           "'valid' is replaced by 'passed', 'failing_levels' and 'ladder'")
+_TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
+              "so the audit's first failing claim and 'holds' change where members never settle")
+
 _HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
          "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
 _IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
              "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
              "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
+#: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
+    ("check", "*", ".valid"): _LADDER,
+    ("audit", "*", ".first_failure"): _TOL_CLAIM,
+    ("audit", "*", ".holds"): _TOL_CLAIM,
+    ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
+                                            "'residual bound by Tc' (|e1| enters the residual bound by T_c)",
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
     **{(command, scenario, ""): _IMPLICIT for command in ("simulate", "audit", "compare")
        for scenario in ("paper-2dof-tuned", "paper-2dof-load")},
+}
+
+#: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden
+#: entries must still equal the first entries of the fresh list.
+APPENDED = {
+    ("check", "*", ".warnings"): "coverage findings (input gain, e1*eta, |tau_d| <= d_bar, reference torque) and "
+                                 "the reference-torque information follow the earlier findings",
+    ("audit", "*", ".steps"): "the settling-within-tol claim over the runs follows the residual-bound claim",
 }
 
 
@@ -51,7 +69,12 @@ def _deliberate(command, scenario, path):
     return None
 
 
-def compare(golden, fresh, path=""):
+def _appended(command, scenario, path):
+    """True when the list at ``path`` may have grown at its end (:data:`APPENDED`)."""
+    return any(cmd == command and scen in ("*", scenario) and key == path for (cmd, scen, key) in APPENDED)
+
+
+def compare(golden, fresh, path="", grown=lambda path: False):
     """Differences between a golden JSON value and a fresh one, as ``[(path, golden, fresh)]``.
 
     Parameters
@@ -60,6 +83,9 @@ def compare(golden, fresh, path=""):
         Parsed JSON values.
     path : str
         Key path of these values (for the report).
+    grown : callable, optional
+        ``grown(path)`` is True where a fresh list may be longer than the golden one (its first entries
+        are compared).
 
     Returns
     -------
@@ -75,13 +101,15 @@ def compare(golden, fresh, path=""):
             if key not in fresh:
                 diffs.append((f"{path}.{key}", value, "<missing>"))
                 continue
-            diffs += compare(value, fresh[key], f"{path}.{key}")
+            diffs += compare(value, fresh[key], f"{path}.{key}", grown)
         return diffs
     if isinstance(golden, list):
-        if not isinstance(fresh, list) or len(golden) != len(fresh):
+        if not isinstance(fresh, list):
+            return [(path, golden, fresh)]
+        if len(golden) != len(fresh) and not (grown(path) and len(fresh) > len(golden)):
             return [(path, golden, fresh)]
         for i, (g, f) in enumerate(zip(golden, fresh)):
-            diffs += compare(g, f, f"{path}[{i}]")
+            diffs += compare(g, f, f"{path}[{i}]", grown)
         return diffs
     if isinstance(golden, bool) or golden is None or isinstance(golden, str):
         return [] if golden == fresh else [(path, golden, fresh)]
@@ -103,6 +131,9 @@ def test_compare_sees_a_change_in_the_last_digits():
     assert compare(golden, {"a": [1.0, {"b": 2.0 * (1 + 1e-10)}], "verdict": "holds"}) != []
     assert compare(golden, {"a": [1.0, {"b": 2.0}], "verdict": "fails"}) != []
     assert compare(golden, {"a": [1.0], "verdict": "holds"}) != []
+    grown = {"a": [1.0, {"b": 2.0}, 3.0], "verdict": "holds"}
+    assert compare(golden, grown) != [] and compare(golden, grown, grown=lambda p: p == ".a") == []
+    assert compare(golden, {"a": [1.5, {"b": 2.0}, 3.0], "verdict": "holds"}, grown=lambda p: p == ".a") != []
 
 
 @pytest.mark.slow
@@ -113,7 +144,7 @@ def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
     code, data, err = run_command(command, scenario)
     assert data is not None, err[-2000:]
-    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data)
+    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=lambda p: _appended(command, scenario, p))
              if _deliberate(command, scenario, p) is None]
     if _deliberate(command, scenario, ".exit_code") is None:
         assert code == golden["exit_code"], err[-2000:]
@@ -128,6 +159,9 @@ def test_pinned_old_behaviour_reproduces_the_golden_copy(variant, scenario):
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
     code, data, err = run_command(variant, scenario)
     assert data is not None, err[-2000:]
-    diffs = compare(golden["output"], data)
-    assert code == golden["exit_code"], err[-2000:]
+    grown = lambda path: _appended(command, scenario, path)  # noqa: E731
+    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=grown)
+             if _deliberate(command, scenario, p) in (None, _IMPLICIT)]
+    if _deliberate(command, scenario, ".exit_code") in (None, _IMPLICIT):
+        assert code == golden["exit_code"], err[-2000:]
     assert not diffs, "\n".join(f"{p}: {g!r} -> {f!r}" for p, g, f in diffs[:20])
