@@ -8,9 +8,9 @@ from pptnc_proof.analysis.tune.space import design_space
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
-def _screener(name, **space_options):
+def _screener(name, b_bar=None, **space_options):
     scenario = resolve_scenario(name)
-    return Screener(scenario, design_space(scenario, **space_options), None, 0.01)
+    return Screener(scenario, design_space(scenario, **space_options), b_bar, 0.01)
 
 
 def test_an_admissible_file_and_the_published_gains():
@@ -20,16 +20,22 @@ def test_an_admissible_file_and_the_published_gains():
     assert verdict.admissible and verdict.measure == 0 and verdict.codes == ()
     assert verdict.s == pytest.approx(tuned.base_constants.s) and verdict.guaranteed_settling_time == pytest.approx(1.7411,
                                                                                                                   rel=1e-4)
-    published = _screener("paper-2dof")
+    from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
+    from pptnc_proof.dynamics.plant import resolve
+
+    arm = resolve(resolve_scenario("paper-2dof")).arm
+    published = _screener("paper-2dof", b_bar=inverse_inertia_diagonal_bounds(arm, 1000, 0)[1])  # the checker's
     bad = published.screen(published.space.start)
-    assert not bad.admissible and bad.rejected_by == ("sampling-floor",) and bad.measure > 0
-    assert "sampling-floor" in {f.code for f in check(published.scenario).violations}
+    assert not bad.admissible and "sampling-floor" in bad.rejected_by and bad.measure > 0
+    report = check(published.scenario, simulate=False)
+    assert set(bad.rejected_by) == {f.code for f in report.violations if f.code.startswith("sampling-floor")}
 
 
 def test_the_measure_falls_toward_admissible_gains():
-    """Lower k1 (towards the loop-gain limit) lowers the violation measure until the design is admissible."""
+    """Lower k1, k2 (towards the loop-gain limit) lower the violation measure until the design is admissible."""
     s = _screener("paper-2dof")
-    measures = [s.screen_design({"k1": k1}).measure for k1 in (20.0, 5.0, 1.5, 0.3)]
+    measures = [s.screen_design({"k1": k1, "k2": k2}).measure for k1, k2 in ((20.0, 15.0), (5.0, 8.0), (1.5, 5.0),
+                                                                              (0.3, 2.0))]
     assert measures[0] > measures[1] > measures[2] > measures[3] == 0.0
 
 
