@@ -115,3 +115,27 @@ def test_citations_of_the_reconstruction_page_name_its_sections():
                     problems.append(f"{path.relative_to(ROOT)}: {title!r}")
     assert seen > 20
     assert not problems, "\n".join(problems)
+
+
+def _test_files():
+    """Every test module and helper under ``tests/`` except this one (whose parameters are citations on purpose)."""
+    return sorted(p for p in (ROOT / "tests").rglob("*.py")
+                  if "__pycache__" not in p.parts and p.resolve() != Path(__file__).resolve())
+
+
+def test_no_internal_citations_in_tests():
+    """Test docstrings and comments cite the paper, the repository and docs/reconstruction.md (with a section that
+    exists) — never an internal note, an issue number or a path outside the repository."""
+    titles = set(section_titles())
+    problems = []
+    files = _test_files()
+    assert len(files) > 50
+    for path in files:
+        text = path.read_text(encoding="utf-8", errors="replace")
+        for line, name, matched in citations(text):
+            problems.append(f"{path.relative_to(ROOT)}:{line}: {name}: {matched!r}")
+        for match in _DOC_CITATION.finditer(" ".join(text.split())):
+            for title in re.findall(r"\"([^\"]+)\"", match.group(1)):
+                if title not in titles:
+                    problems.append(f"{path.relative_to(ROOT)}: no section {title!r} in docs/reconstruction.md")
+    assert not problems, "\n".join(problems)

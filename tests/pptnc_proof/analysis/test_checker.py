@@ -90,7 +90,7 @@ def test_sampling_floor_tolerance(tuned):
 
 
 def test_floor_matches_crude_estimate_without_smoothing(tuned):
-    """When tanh smoothing is negligible the floor is the spec's (s·k1·dt/2)² (9-joint published gains)."""
+    """When tanh smoothing is negligible the floor is the crude (s·k1·dt/2)² (9-joint published gains)."""
     nine = resolve_scenario("paper-9dof")
     s = check(nine).constants["s"]
     loops = loop_analysis(nine, s)
