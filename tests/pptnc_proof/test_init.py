@@ -10,4 +10,4 @@ def test_version_matches_pyproject():
     """``pptnc_proof.__version__`` equals ``[project] version`` of pyproject.toml."""
     data = tomllib.loads((Path(__file__).resolve().parents[2] / "pyproject.toml").read_text())
     assert pptnc_proof.__version__ == data["project"]["version"]
-    assert pptnc_proof.__all__ == ["__version__"] or "__version__" in pptnc_proof.__all__
+    assert "__version__" in pptnc_proof.__all__
