@@ -48,6 +48,7 @@ def test_latex_output(capsys):
     assert r"\Gamma" in out and "Lemma 5" in out and r"\tanh" in out
 
 
+@pytest.mark.slow
 def test_failing_obligation_exits_1(capsys, monkeypatch):
     """If any obligation fails the command exits with code 1."""
     from lemmas.base import Obligation

@@ -56,6 +56,7 @@ def test_counterexample_toml_replays():
     assert np.max(np.abs(record.e1[late])) == pytest.approx(worst.error_after_Tc, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_a_settling_design_has_no_counterexample_and_is_not_called_a_proof(tuned):
     """The tuned gains from a tiny box: no counterexample in N trajectories (not a proof), refinement ran."""
     result = falsify(small_box(tuned), 0.01, Budget(samples=8, population=5, generations=1, seconds=None))
@@ -67,6 +68,7 @@ def test_a_settling_design_has_no_counterexample_and_is_not_called_a_proof(tuned
     assert "simulated, not proved" in level.evidence and "differential-evolution" in level.evidence
 
 
+@pytest.mark.slow
 def test_the_tolerance_decides(tuned):
     """The same runs fail tol = 1e-4 (errors ~6e-4 rad after T_c) and pass tol = 0.01: both sides of tol."""
     loose = falsify(small_box(tuned), 0.01, replace(SMALL, generations=0))
@@ -138,6 +140,7 @@ def test_to_toml_escapes_and_rejects_non_finite():
         to_toml({"x": math.inf})
 
 
+@pytest.mark.slow
 def test_check_runs_the_empirical_level_by_default(tuned):
     """check() simulates unless told not to; --no-simulate says "not simulated"."""
     off = check(tuned, simulate=False).level("empirical")
@@ -146,6 +149,7 @@ def test_check_runs_the_empirical_level_by_default(tuned):
     assert on.ran and on.status == "no counterexample"
 
 
+@pytest.mark.slow
 def test_time_budget_stops_the_refinement(tuned):
     """With a time budget already spent by the sample, the refinement does not run, and the evidence says why."""
     result = falsify(small_box(tuned), 0.01, Budget(samples=4, population=5, generations=3, seconds=1e-9))

@@ -29,27 +29,54 @@ def test_a_divergence_becomes_one_sentence_with_time_and_joint():
     assert (got is None and figures == {}) or len(got) == 2
 
 
-def test_suggestion_only_for_a_failing_file():
-    """A check whose every level holds gives no suggestion (None); a failing one gives TOML with the changed
-    [controller] keys."""
+def test_suggestion_only_for_a_failing_file(monkeypatch):
+    """A check whose every level holds gives no suggestion (None); a failing one gives the suggester's notes as
+    comments and the changed [controller] keys as TOML (4 significant digits, the old value beside it); no change
+    or a refusal say so. The suggester itself (seconds, through the checker) is tested in test_suggest and
+    stubbed here."""
+    import tomllib
+    from types import SimpleNamespace
+
+    import pptnc_proof.analysis.suggest as suggest
+    from pptnc_proof.errors import InputError
+
     scenario = resolve_scenario("paper-2dof")
+    proposal = SimpleNamespace(notes=["lower k1"], changes={"k1": (20.0, 0.463219), "k2": ([15.0, 15.0], [1.76, 1.75])})
+    monkeypatch.setattr(suggest, "suggest_parameters", lambda sc: proposal)
     assert run_suggest(scenario, {"passed": True}) is None
     text = run_suggest(scenario, {"passed": False})
-    assert "[controller]  # only the changed keys" in text and "# was " in text
-    import tomllib
-
+    assert text.startswith("# lower k1\n[controller]  # only the changed keys\n")
+    assert "k1 = 0.4632  # was 20\n" in text and "k2 = [1.76, 1.75]  # was [15, 15]\n" in text
     body = text.split("[controller]", 1)[1].split("\n", 1)[1]
-    changed = tomllib.loads("\n".join(line.split("#")[0] for line in body.splitlines()))
-    assert changed and all(isinstance(v, (float, int, list)) for v in changed.values())
+    assert tomllib.loads(body) == {"k1": 0.4632, "k2": [1.76, 1.75]}
+    monkeypatch.setattr(suggest, "suggest_parameters", lambda sc: SimpleNamespace(notes=["nothing"], changes={}))
+    assert run_suggest(scenario, {"passed": False}) is None
+
+    def refuse(sc):
+        raise InputError("no arm")
+
+    monkeypatch.setattr(suggest, "suggest_parameters", refuse)
+    assert run_suggest(scenario, {"passed": False}) == "# no suggestion: no arm"
 
 
-def test_certificate_is_none_when_gamma_is_undefined():
-    """With ρ too large (β ≤ 0) the arb certificate is None, not a made-up ball; a valid file gets a narrow ball
-    around γ (the float γ is within a few ulps of it: it is an evaluation, the ball encloses the exact value)."""
+def test_certificate_is_none_when_gamma_is_undefined(monkeypatch):
+    """run_check returns the checker's JSON object as it is, and the arb certificate: None with ρ too large
+    (β ≤ 0), not a made-up ball; for a valid file a narrow ball around γ (the float γ is within a few ulps of it:
+    it is an evaluation, the ball encloses the exact value). The checker itself (seconds, with its falsification
+    runs) is tested in tests/pptnc_proof/analysis/checker/ and stubbed here."""
+    import pptnc_proof.analysis.checker as checker
     from pptnc_proof.theory.theorem import theorem_constants
 
-    _, cert = run_check(resolve_scenario("paper-2dof").with_controller(rho=0.6))
-    assert cert is None
+    class Report:
+        def __init__(self, scenario):
+            self.scenario = scenario
+
+        def as_dict(self):
+            return {"scenario": self.scenario.name, "passed": None}
+
+    monkeypatch.setattr(checker, "check", Report)
+    report, cert = run_check(resolve_scenario("paper-2dof").with_controller(rho=0.6))
+    assert cert is None and report == {"scenario": "paper-2dof", "passed": None}
     _, cert = run_check(resolve_scenario("paper-2dof"))
     gamma = theorem_constants(resolve_scenario("paper-2dof").controller).gamma
     assert cert["gamma"]["lower"] <= gamma * (1 + 1e-14) and gamma * (1 - 1e-14) <= cert["gamma"]["upper"]
