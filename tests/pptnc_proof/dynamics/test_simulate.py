@@ -73,7 +73,7 @@ def test_load_change_event_switches_the_arm():
     assert record.tau is None
 
 
-@pytest.mark.parametrize("mode, bound", [("continuous", 3e-3), ("digital", 1e-3)])
+@pytest.mark.parametrize("mode, bound", [("continuous", 3e-3), pytest.param("digital", 1e-3, marks=pytest.mark.slow)])
 def test_tuned_two_joint_tracks(mode, bound):
     """paper-2dof-tuned at dt = 5 ms: |e1| stays below the bound for 4 <= t <= 6 s (measured 2.15e-3 rad
     continuous RK4, 6.5e-4 rad digital) and the torque saturates less than 5 % of the time."""
@@ -240,12 +240,12 @@ def _transcribed_run(scenario, q0, dq0):
 
 
 @pytest.mark.parametrize("name, changes, batch", [
-    ("paper-2dof-tuned", dict(duration=3.0, eta_update="held"), 1),
+    pytest.param("paper-2dof-tuned", dict(duration=3.0, eta_update="held"), 1, marks=pytest.mark.slow),
     ("paper-2dof-tuned", dict(duration=1.0, eta_update="held"), 5),
-    ("paper-2dof-tuned", dict(duration=1.0, eta_update="implicit"), 1),
+    pytest.param("paper-2dof-tuned", dict(duration=1.0, eta_update="implicit"), 1, marks=pytest.mark.slow),
     ("paper-2dof-tuned", dict(duration=0.3, eta_update="implicit"), 5),
     ("paper-2dof-tuned", dict(duration=0.4, mode="continuous"), 1),
-    ("paper-2dof-load", dict(duration=5.5, eta_update="held"), 1),
+    pytest.param("paper-2dof-load", dict(duration=5.5, eta_update="held"), 1, marks=pytest.mark.slow),
     ("paper-9dof", dict(duration=0.15), 1),
     ("paper-experiment-tuned", dict(duration=1.0), 1),
 ])
