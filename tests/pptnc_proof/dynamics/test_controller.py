@@ -46,10 +46,15 @@ def test_law_matches_scalar_transcription(s0, drive):
     tau_max = np.array([300.0, 250.0])
     ctrl = PPTNCController(params, scenario.network, tau_max, 2, s=S)
     rng = np.random.default_rng(7)
-    B = 6
-    q, dq = rng.normal(size=(B, 2)), rng.normal(size=(B, 2))
-    state = np.column_stack([rng.uniform(0, 3, (B, 2)), rng.normal(scale=0.5, size=(B, 2))])
     ref = ReferenceSample(np.array([0.2, -0.1]), np.array([0.5, 0.0]), np.array([-1.0, 0.3]))
+    # far from the reference (tanh saturated) and near it (errors 1e-6..1e-2 rad, where the smoothing widths
+    # l1, l2 decide the numbers), both signs
+    near = lambda size: 10.0 ** rng.uniform(-6, -2, size) * rng.choice((-1.0, 1.0), size)  # noqa: E731
+    q = np.vstack([rng.normal(size=(6, 2)), ref.q_d + near((10, 2))])
+    dq = np.vstack([rng.normal(size=(6, 2)), ref.dq_d + near((10, 2))])
+    eta = np.vstack([rng.normal(scale=0.5, size=(6, 2)), near((10, 2))])
+    B = q.shape[0]
+    state = np.column_stack([rng.uniform(0, 3, (B, 2)), eta])
     out = ctrl.derivative(0.0, q, dq, ref, state)
     for b in range(B):
         for i in range(2):
