@@ -618,9 +618,10 @@ def write_source(path=None):
     """
     from pathlib import Path
 
+    from pptnc_proof.output import atomic_write_text
+
     target = Path(path) if path is not None else Path(__file__).with_name("constants_numeric.py")
-    target.write_text(generate_source(), encoding="utf-8")
-    return target
+    return atomic_write_text(target, generate_source())
 
 
 if __name__ == "__main__":  # pragma: no cover - developer tool
