@@ -11,8 +11,11 @@ run (paper-9dof, its own mode and duration) — each in a fresh subprocess with
 ``PYTHONPATH`` pointing at this checkout or at PATH, the two revisions
 interleaved round by round (the order alternating, so drift in the machine's
 load hits both alike), and prints best and median wall and CPU seconds side
-by side with the ratio this/baseline (target ≤ 1.10). Timings exclude
-imports and set-up (a short warm-up run precedes each measured run).
+by side with the ratio this/baseline (target ≤ 1.10). Both sides run the
+same digital scheme (``eta_update = "held"``, the only one before the
+redesign); this revision's default scheme is timed once more, for
+information. Timings exclude imports and set-up (a short warm-up run
+precedes each measured run); the final ``|e1|`` of both sides is compared.
 
 Prints, measured in one run:
 
@@ -58,12 +61,24 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 
+def _only_pythonpath():
+    """Drop editable-install finders from ``sys.meta_path``: a worker imports the revision on PYTHONPATH only.
+
+    (An editable install maps ``pptnc_proof.*`` to its own checkout, even for
+    submodules a different checkout on ``PYTHONPATH`` lacks.)
+    """
+    sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in type(f).__module__.lower()
+                        and "editable" not in getattr(f, "__name__", "").lower()]
+
+
 def _api():
     """``(resolve_scenario, scenario_path, simulate)`` of whichever revision is on the path (old or new layout)."""
-    try:
+    import pptnc_proof
+
+    if (Path(pptnc_proof.__file__).parent / "dynamics").is_dir():
         from pptnc_proof.dynamics.simulate import simulate
         from pptnc_proof.input.scenarios import resolve_scenario, scenario_path
-    except ImportError:  # the flat layout before the redesign
+    else:  # the flat layout before the redesign
         from pptnc_proof.scenarios import resolve_scenario, scenario_path
         from pptnc_proof.simulate import simulate
     return resolve_scenario, scenario_path, simulate
@@ -202,17 +217,25 @@ def run_solve_ivp(scenario, starts, samples, cap, batch, batch_wall, method="LSO
 # ---------------------------------------------------------------- side by side with another revision
 
 
-def worker(case, batch, duration):
-    """Time one case in this process (the revision on ``sys.path``); print one JSON line."""
+def _scheme(scenario, scheme):
+    """The scenario with ``[simulation] eta_update = scheme`` where the revision has digital schemes."""
+    if scheme == "default" or not hasattr(scenario.simulation, "eta_update"):
+        return scenario
+    return scenario.with_simulation(eta_update=scheme)
+
+
+def worker(case, batch, duration, scheme="held"):
+    """Time one case in this process (the revision on ``PYTHONPATH``); print one JSON line."""
+    _only_pythonpath()
     resolve_scenario, _, simulate = _api()
     import pptnc_proof
 
     if case == "batch":
-        scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=duration or 10.0)
+        scenario = _scheme(resolve_scenario("paper-2dof-tuned").with_simulation(duration=duration or 10.0), scheme)
         starts = batch_initial_states(batch)
         kwargs = {"batch_initial": starts, "keep": ("e1",)}
     else:
-        scenario = resolve_scenario("paper-9dof")
+        scenario = _scheme(resolve_scenario("paper-9dof"), scheme)
         if duration:
             scenario = scenario.with_simulation(duration=duration)
         kwargs = {}
@@ -224,13 +247,15 @@ def worker(case, batch, duration):
     print(json.dumps({"case": case, "wall": wall, "cpu": cpu, "steps": int(record.t.size),
                       "simulated": float(record.t[-1]), "checksum": float(np.abs(e1[-1]).sum()),
                       "mode": scenario.simulation.mode, "dt": float(scenario.simulation.dt),
+                      "scheme": getattr(scenario.simulation, "eta_update", "held"),
                       "package": str(Path(pptnc_proof.__file__).parent)}))
 
 
-def _run_worker(path, case, batch, duration):
+def _run_worker(path, case, batch, duration, scheme="held"):
     """One measurement in a subprocess with ``PYTHONPATH=path``; the worker's JSON."""
     env = {**os.environ, "PYTHONPATH": str(path)}
-    args = [sys.executable, str(Path(__file__).resolve()), "--worker", case, "--batch", str(batch)]
+    args = [sys.executable, str(Path(__file__).resolve()), "--worker", case, "--batch", str(batch),
+            "--scheme", scheme]
     if duration:
         args += ["--duration", str(duration)]
     done = subprocess.run(args, env=env, capture_output=True, text=True, cwd=str(path), timeout=3600)
@@ -270,6 +295,10 @@ def side_by_side(baseline, rounds, batch, duration):
               f"wall median {ratio_median:.3f}, CPU best {ratio_cpu:.3f}; same final |e1|: {same}")
         verdicts.append(ratio_best <= 1.10)
     print("within 10 % of the baseline (best wall): " + ("yes" if all(verdicts) else "NO"))
+    for case in ("batch", "ninejoint"):  # for information: this revision's default digital scheme
+        out = _run_worker(revisions["this"], case, batch, duration, scheme="default")
+        print(f"for information, {case} with this revision's default scheme ({out['scheme']}): wall "
+              f"{out['wall']:.3f} s, CPU {out['cpu']:.3f} s")
 
 
 def main():
@@ -286,9 +315,10 @@ def main():
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds with --baseline")
     parser.add_argument("--duration", type=float, default=None, help="simulated seconds (worker, --baseline)")
     parser.add_argument("--worker", default=None, choices=("batch", "ninejoint"), help=argparse.SUPPRESS)
+    parser.add_argument("--scheme", default="held", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        worker(args.worker, args.batch or 1000, args.duration)
+        worker(args.worker, args.batch or 1000, args.duration, args.scheme)
         return
     if args.baseline:
         side_by_side(args.baseline, args.rounds, args.batch or (200 if args.quick else 1000),
