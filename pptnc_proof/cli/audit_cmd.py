@@ -120,6 +120,13 @@ def _summary(result):
                  f"{number_text(c['empirical_residual_bound_e1'])}); observed after Tc "
                  f"{number_text(result.observed_max_abs_error_after_Tc)}")
     lines.append("  gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items()))
+    status = result.fit_status
+    if status:
+        lines.append("  fits (CLARABEL): " + ("every fit optimal" if status["all_optimal"] else
+                     "; ".join(f"joint {i + 1}: minimax {m}, chosen point {b}, {bad}/{n} trade-off fits inaccurate"
+                               for i, (m, b, bad, n) in enumerate(zip(status["minimax"], status["best"],
+                                                                      status["tradeoff_inaccurate"],
+                                                                      status["tradeoff_fits"])))))
     lines.append(f"  settling: Tc={s['Tc']:g}, Theorem 1's bound={s['guaranteed']:.4g} s, physical lower bound="
                  f"{_number(s['physical_lower_bound'], '.3g')} s, fraction of runs settling within "
                  f"tol by Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} Monte Carlo samples"
@@ -156,6 +163,7 @@ def audit_command(
     from pptnc_proof.analysis.audit import audit
     from pptnc_proof.cli.common import StageProgress, check_seed, print_written
     from pptnc_proof.errors import InputError
+    from pptnc_proof.input.params import check_resources
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import RunOutputs, output_dir, safe_stem
 
@@ -167,6 +175,7 @@ def audit_command(
     from pptnc_proof.cli.simulate_cmd import scheme_overrides
 
     resolved = resolve_scenario(scenario).with_simulation(**scheme_overrides(eta_update, sigma_update))
+    check_resources(resolved, batch=max(samples, 1), what=f"the audit's Monte Carlo batch of {samples} states")
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
