@@ -23,6 +23,7 @@ from lemmas.lemma2 import LEMMA2
 from lemmas.lemma3 import LEMMA3
 from lemmas.lemma4 import LEMMA4
 from lemmas.lemma5 import LEMMA5
+from lemmas import smt  # noqa: F401  (registers the z3 checks of the polynomial statements with verify())
 
 __all__ = [
     "Lemma",

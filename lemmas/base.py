@@ -33,6 +33,7 @@ from typing import Callable, Literal
 
 __all__ = [
     "METHODS",
+    "EXTRA_OBLIGATIONS",
     "Obligation",
     "Statement",
     "Lemma",
@@ -44,6 +45,10 @@ __all__ = [
 
 #: The admissible obligation methods.
 METHODS = ("symbolic", "certified", "smt", "sampled")
+
+#: Functions ``lemma -> list of Obligation`` run by :meth:`Lemma.verify` after a lemma's own
+#: obligations (:mod:`lemmas.smt` registers its z3 checks here when the package is imported).
+EXTRA_OBLIGATIONS = []
 
 
 @dataclass(frozen=True)
@@ -290,9 +295,8 @@ class Lemma:
             The results, symbolic first, then certified, then sampled, then the
             z3 checks of :mod:`lemmas.smt` (for the lemmas with a polynomial statement).
         """
-        from lemmas.smt import smt_obligations
-
-        return tuple(self._obligations(int(samples), int(seed))) + tuple(smt_obligations(self))
+        extra = tuple(ob for hook in EXTRA_OBLIGATIONS for ob in hook(self))
+        return tuple(self._obligations(int(samples), int(seed))) + extra
 
     def __repr__(self):
         return f"<{type(self).__name__} {self.name!r}>"

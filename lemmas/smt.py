@@ -17,7 +17,7 @@ z3 (``z3-solver``) is imported only when a check runs; nothing here needs
 import time
 from fractions import Fraction
 
-from lemmas.base import run_obligation
+from lemmas.base import EXTRA_OBLIGATIONS, run_obligation
 
 __all__ = ["TIMEOUT", "z3_proves", "smt_check", "smt_obligations"]
 
@@ -161,11 +161,11 @@ def _lemma5():
 
 def _bound(name, **values):
     """A bound's conclusion (from its statement) at some parameter values, with its own hypotheses."""
-    import lemmas
-
     import sympy as sp
 
-    lemma = getattr(lemmas, name)
+    from lemmas import bounds
+
+    lemma = getattr(bounds, name)
     st = lemma.statement
     subs = {st.parameters[k]: sp.sympify(v) for k, v in values.items()}
     hyps = tuple(h.subs(subs) for h in st.hypotheses if not isinstance(h.subs(subs), sp.logic.boolalg.BooleanAtom)
@@ -218,3 +218,6 @@ def smt_obligations(lemma):
     """
     return [run_obligation(ob_id, "smt", lambda ob_id=ob_id: smt_check(ob_id))
             for ob_id, _ in _CHECKS.get(type(lemma).__name__, [])]
+
+
+EXTRA_OBLIGATIONS.append(smt_obligations)
