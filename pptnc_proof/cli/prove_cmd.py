@@ -73,7 +73,15 @@ def prove_command(
     cross_check: bool = typer.Option(False, "--cross-check", help="Re-check every solver verdict with cvc5."),
     timeout: float = typer.Option(10.0, "--timeout", help="Seconds allowed to each solver query."),
 ):
-    """Check Theorem 1's proof step by step for all states (exit 0 proved, 1 refuted or unknown, 2 bad input)."""
+    """Check Theorem 1's proof step by step, for every state.
+
+    Each step of the reconstructed proof is discharged by sympy, by an
+    instance of a verified lemma, or by z3; a failing step is refuted with a
+    replayed counterexample, a timeout is reported as unknown. "Proved"
+    means: for every state (with --general, every parameter satisfying
+    Theorem 1's hypotheses), for the reconstructed law and under the listed
+    assumptions.
+    """
     import math
 
     from pptnc_proof.analysis.proof_check import prove_general, prove_scenario
@@ -109,4 +117,9 @@ def register(app):
     ----------
     app : typer.Typer
     """
-    app.command("prove")(prove_command)
+    from pptnc_proof.cli.common import register_command
+
+    register_command(app, "prove", prove_command, {
+        0: "every obligation proved (or a listed modelling assumption)",
+        1: "an obligation is refuted (with a replayed counterexample) or unknown (solver timeout)",
+        2: "bad input (no scenario and no --general, both, an unknown scenario, a bad option)"})
