@@ -20,7 +20,7 @@ them and continues, to the same numbers). Ctrl-C keeps the finished
 generations and exits 130.
 
 ``--json`` prints the summary: ``{"scenario", "system", "target", "space",
-"search", "start", "result", "tried", "front", "base_check", "standing",
+"search", "start", "result", "tried", "rounds", "front", "base_check", "standing",
 "files", "ok"}``.
 """
 
@@ -53,7 +53,10 @@ def tune_command(
     per_joint: bool = typer.Option(False, "--per-joint", help="One variable per joint for each free gain "
                                    "(k1, k2, c1, c2); otherwise one factor scales the file's per-joint profile."),
     dt: float = typer.Option(None, "--dt", help="Control period in s (replaces [simulation] dt)."),
-    budget: int = typer.Option(200, "--budget", help="Candidates to simulate."),
+    budget: int = typer.Option(200, "--budget", help="Candidates to simulate (per round)."),
+    rounds: int = typer.Option(2, "--rounds", help="Search rounds at most: when the chosen design fails from "
+                               "held-out starts, they join the start set and the search goes on (counterexample "
+                               "rounds)."),
     seed: int = typer.Option(0, "--seed", help="Seed of CMA-ES and of the Sobol start set (an integer >= 0)."),
     starts: int = typer.Option(8, "--starts", help="Sobol starts in the [initial] box besides the nominal one."),
     popsize: int = typer.Option(None, "--popsize", help="Candidates per generation (default max(32, CMA-ES's 4 + 3 ln d); 16 for Pinocchio arms)."),
@@ -78,6 +81,7 @@ def tune_command(
     per_joint : bool
     dt : float or None
     budget, seed, starts : int
+    rounds : int
     popsize : int or None
     saturation_weight : float
     tol : float
@@ -121,7 +125,7 @@ def tune_command(
                     name=name)
     store = FragmentStore(output_dir(out, "tune", safe_stem(setup.name)))
     with store.lock("pptnc tune"):
-        result = _search(setup, store, workers, scheduler, as_json)
+        result = _search(setup, store, workers, scheduler, as_json, rounds)
         files = [] if result.run.interrupted and not result.run.rows else _write(result, store.out_dir)
     summary = _summary(result, store, files, workers, scheduler)
     if as_json:
@@ -133,20 +137,21 @@ def tune_command(
     raise typer.Exit(0 if result.ok else 1)
 
 
-def _search(setup, store, workers, scheduler, as_json):
+def _search(setup, store, workers, scheduler, as_json, rounds):
     """Run the search with a progress bar (none with ``--json``), locally or on Dask."""
     from pptnc_proof.analysis.tune.driver import tune
 
     bar = None if as_json else _ProgressBar(setup)
     try:
         if workers is None and not scheduler:
-            return tune(setup, store=store, on_progress=None if bar is None else bar.update)
+            return tune(setup, store=store, on_progress=None if bar is None else bar.update, rounds=rounds)
         from pptnc_proof.analysis.sweep.campaign import local_client
         from pptnc_proof.analysis.tune.evaluate import DaskEvaluator
 
         with local_client(scheduler, workers or 2) as client:
             evaluator = DaskEvaluator(client, setup.spec.scenario)
-            return tune(setup, evaluator=evaluator, store=store, on_progress=None if bar is None else bar.update)
+            return tune(setup, evaluator=evaluator, store=store, on_progress=None if bar is None else bar.update,
+                        rounds=rounds)
     finally:
         if bar is not None:
             bar.close()
@@ -277,7 +282,7 @@ def _summary(result, store, files, workers, scheduler):
         "result": None if result.result is None else result.result.as_dict(),
         "tried": [v.as_dict() for v in result.tried[:-1]] if result.result is not None and result.tried and
         result.tried[-1] is result.result else [v.as_dict() for v in result.tried],
-        "front": front, "base_check": setup.base_check, "standing": list(setup.screener.standing),
+        "rounds": result.rounds, "front": front, "base_check": setup.base_check, "standing": list(setup.screener.standing),
         "out": None if store is None else str(store.out_dir),
         "rejected_fragments": {} if store is None else dict(store.rejected),
         "files": files, "ok": result.ok,
@@ -329,6 +334,10 @@ def _print_human(result, summary, files):
         f"{s['simulated']} candidates simulated, {s['rejected']} rejected before simulation, "
         f"{s['reused']} generation(s) reused, {s['seconds']:.1f} s ({s['evaluation']}); starts: nominal + "
         f"{spec.starts} Sobol in [initial]")
+    if len(result.rounds) > 1:
+        say("rounds: " + "; ".join(f"{i + 1}: {r['starts']} starts ({r['added']} counterexamples added), "
+                                   f"{r['simulated']} simulated, {'passed' if r['passed'] else 'not passed'}"
+                                   for i, r in enumerate(result.rounds)))
     if setup.screener.standing:
         say("standing violations (no design of this space can remove them): " + ", ".join(setup.screener.standing))
     table = Table(title=escape("the file's design and the chosen one (worst over the start set)"))

@@ -10,6 +10,14 @@ and verifies the best candidates in order
 passes every level of ``pptnc check`` that ran and meets the target (at most
 ``candidates`` are tried; the best one is reported either way, with what it
 fails).
+
+Counterexample rounds (``rounds > 1``): when no verified candidate passes,
+the held-out starts from which the best one does not settle (or misses the
+target) are added to the start set — at most :data:`ADDED_STARTS`, worst
+first — and the search runs again, ``budget`` more candidates, from the best
+design so far. The falsification set thus grows where the tuned design
+failed, as in counterexample-guided synthesis; each round's starts, and so
+its fragments, are its own.
 """
 
 import inspect
@@ -17,12 +25,14 @@ from dataclasses import dataclass, field
 
 from pptnc_proof.analysis.tune.evaluate import SATURATION_WEIGHT
 
-__all__ = ["TuneSetup", "TuneResult", "prepare", "tune", "HELD_OUT_STARTS", "VERIFY_CANDIDATES"]
+__all__ = ["TuneSetup", "TuneResult", "prepare", "tune", "HELD_OUT_STARTS", "VERIFY_CANDIDATES", "ADDED_STARTS"]
 
 #: Box starts of the held-out set the result is re-simulated from (another Sobol seed).
 HELD_OUT_STARTS = 32
 #: Candidates verified at most, in order of objective.
 VERIFY_CANDIDATES = 5
+#: Counterexample starts added to the start set between rounds, at most.
+ADDED_STARTS = 8
 
 
 @dataclass
@@ -61,6 +71,7 @@ class TuneResult:
     ----------
     setup : TuneSetup
     run : pptnc_proof.analysis.tune.search.TuneRun
+        Every round's history merged (column ``round``).
     result : pptnc_proof.analysis.tune.verify.Verification or None
         The chosen design (the first verified one that passes every level and
         meets the target, else the best verified one); None when no
@@ -68,7 +79,9 @@ class TuneResult:
     tried : list of pptnc_proof.analysis.tune.verify.Verification
         Every verified candidate, in order.
     front : list of int
-        History rows on the trade-off front.
+        History rows on the trade-off front (rows of the last round: its start set judges them alike).
+    rounds : list of dict
+        Per round: ``{"starts", "added", "simulated", "passed"}``.
     """
 
     setup: TuneSetup
@@ -76,6 +89,7 @@ class TuneResult:
     result: object = None
     tried: list = field(default_factory=list)
     front: list = field(default_factory=list)
+    rounds: list = field(default_factory=list)
 
     @property
     def ok(self):
@@ -185,8 +199,8 @@ def prepare(scenario, target, free=None, keep=None, per_joint=False, dt=None, bu
                      source_text=source_text, name=name)
 
 
-def tune(setup, evaluator=None, store=None, on_progress=None, candidates=VERIFY_CANDIDATES, check=None):
-    """Search, then verify the best candidates (module docstring).
+def tune(setup, evaluator=None, store=None, on_progress=None, candidates=VERIFY_CANDIDATES, check=None, rounds=1):
+    """Search, then verify the best candidates; with ``rounds > 1``, learn from counterexamples (module docstring).
 
     Parameters
     ----------
@@ -198,9 +212,11 @@ def tune(setup, evaluator=None, store=None, on_progress=None, candidates=VERIFY_
     on_progress : callable, optional
         :class:`~pptnc_proof.analysis.tune.search.TuneProgress` callback.
     candidates : int, optional
-        Candidates verified at most.
+        Candidates verified at most per round.
     check : callable, optional
         ``check(scenario) -> CheckReport`` (default the checker with the run's tol).
+    rounds : int, optional
+        Search rounds at most (each with ``budget`` candidates).
 
     Returns
     -------
@@ -208,27 +224,58 @@ def tune(setup, evaluator=None, store=None, on_progress=None, candidates=VERIFY_
     """
     from pptnc_proof.analysis.tune.evaluate import LocalEvaluator
     from pptnc_proof.analysis.tune.front import front_rows
-    from pptnc_proof.analysis.tune.search import run_search
+    from pptnc_proof.analysis.tune.search import merge_runs, run_search
+    from pptnc_proof.errors import InputError
+
+    if isinstance(rounds, bool) or not isinstance(rounds, int) or rounds < 1:
+        raise InputError(f"--rounds must be an integer >= 1, got {rounds!r}", code="out-of-range")
+    spec = setup.spec
+    evaluator = evaluator or LocalEvaluator(spec.scenario)
+    starts, x0, runs, offset = setup.starts, None, [], 0
+    result = TuneResult(setup=setup, run=None)
+    for index in range(rounds):
+        run = run_search(spec, setup.screener, evaluator, starts, store, on_progress, x0=x0, round_index=index)
+        runs.append(run)
+        result.run = merge_runs(runs)
+        if run.interrupted:
+            break
+        tried = _verify(setup, run, starts, candidates, check)
+        for verified in tried:
+            verified.row += offset
+        result.tried += tried
+        chosen = next((v for v in tried if v.ok), tried[0] if tried else None)
+        result.rounds.append({"starts": starts.size, "added": starts.added, "simulated": sum(run.history["simulated"]),
+                              "passed": bool(chosen is not None and chosen.ok)})
+        result.front = [offset + i for i in front_rows(run.history)]
+        if chosen is not None:
+            result.result = chosen
+        if chosen is None or chosen.ok or index == rounds - 1:
+            break
+        q0, dq0, _ = chosen.failing_starts
+        if len(q0) == 0:
+            break  # it fails the checker, not a start of the held-out set: nothing to learn from
+        starts = starts.extended(q0[:ADDED_STARTS], dq0[:ADDED_STARTS])
+        best = run.best_row()
+        x0 = [run.history[f"x_{name}"][best] for name in spec.space.names]
+        offset += run.rows
+    return result
+
+
+def _verify(setup, run, starts, candidates, check):
+    """Verify the best rows of one round in order until one is ok (module docstring)."""
     from pptnc_proof.analysis.tune.verify import verify_candidate
 
     spec = setup.spec
-    evaluator = evaluator or LocalEvaluator(spec.scenario)
-    run = run_search(spec, setup.screener, evaluator, setup.starts, store, on_progress)
-    result = TuneResult(setup=setup, run=run, front=front_rows(run.history))
-    if run.interrupted:
-        return result
     description = (f"{spec.scenario.description} -- tuned by pptnc tune for {spec.target.text} at dt = "
                    f"{spec.scenario.simulation.dt:g} s").strip(" -")
+    tried = []
     for rank in range(candidates):
         row = run.best_row(rank)
         if row is None:
             break
-        verified = verify_candidate(run, row, setup.screener, setup.starts, setup.held_out, setup.source_text,
+        verified = verify_candidate(run, row, setup.screener, starts, setup.held_out, setup.source_text,
                                     setup.name, description, spec.tol, check)
-        result.tried.append(verified)
+        tried.append(verified)
         if verified.ok:
-            result.result = verified
             break
-    if result.result is None and result.tried:
-        result.result = result.tried[0]
-    return result
+    return tried

@@ -90,8 +90,28 @@ class StartSet:
         -------
         dict
         """
-        return {"nominal": 1, "box_sobol": self.count, "seed": self.seed, "q0": self.q0.tolist(),
-                "dq0": self.dq0.tolist()}
+        return {"nominal": 1, "box_sobol": self.count, "seed": self.seed, "added": self.added,
+                "q0": self.q0.tolist(), "dq0": self.dq0.tolist()}
+
+    @property
+    def added(self):
+        """Starts added after the Sobol points (counterexamples of an earlier round)."""
+        return self.size - 1 - self.count
+
+    def extended(self, q0, dq0):
+        """This set with more starts appended (for example the counterexamples of a verification).
+
+        Parameters
+        ----------
+        q0, dq0 : numpy.ndarray
+            ``(k, n)``.
+
+        Returns
+        -------
+        StartSet
+        """
+        return StartSet(np.vstack([self.q0, np.atleast_2d(q0)]), np.vstack([self.dq0, np.atleast_2d(dq0)]),
+                        self.count, self.seed)
 
 
 def start_set(plant, count=8, seed=0):
@@ -160,8 +180,9 @@ def score_population(scenario, values, starts, after, tol, s=None):
 
     Returns
     -------
-    dict of numpy.ndarray
-        :data:`SCORE_COLUMNS`, each ``(P,)``.
+    dict
+        :data:`SCORE_COLUMNS`, each ``(P,)``, and ``per_start``: ``error``,
+        ``error_Tc``, ``saturated``, ``diverged`` of every start, ``(P, S)``.
     """
     from pptnc_proof.dynamics.controller import PPTNCController
     from pptnc_proof.dynamics.simulate import simulate
@@ -180,8 +201,11 @@ def score_population(scenario, values, starts, after, tol, s=None):
         record = simulate(plant, controller=controller, batch_initial=(q0, dq0), keep=_KEEP, on_divergence="drop")
     except DivergenceError:  # every member diverged
         inf = np.full(P, np.inf)
+        every = np.full((P, S), np.inf)
         return {"error": inf, "error_Tc": inf.copy(), "saturated": np.ones(P), "diverged": np.full(P, float(S)),
-                "settled": np.zeros(P), "error_nominal": inf.copy()}
+                "settled": np.zeros(P), "error_nominal": inf.copy(),
+                "per_start": {"error": every, "error_Tc": every.copy(), "saturated": np.ones((P, S)),
+                              "diverged": np.ones((P, S), dtype=bool)}}
     return _scores(record, plant, P, S, after, tol)
 
 
@@ -202,7 +226,8 @@ def _scores(record, plant, P, S, after, tol):
     err_after, err_Tc, saturated, diverged = (x.reshape(shape) for x in (err_after, err_Tc, saturated, diverged))
     return {"error": err_after.max(axis=1), "error_Tc": err_Tc.max(axis=1), "saturated": saturated.max(axis=1),
             "diverged": diverged.sum(axis=1).astype(float), "settled": (err_Tc <= tol).mean(axis=1),
-            "error_nominal": err_after[:, 0].copy()}
+            "error_nominal": err_after[:, 0].copy(),
+            "per_start": {"error": err_after, "error_Tc": err_Tc, "saturated": saturated, "diverged": diverged}}
 
 
 def _max_after(e, mask):
@@ -269,8 +294,10 @@ def _split(values, s, parts):
 
 
 def _concat(results):
-    """Concatenate per-chunk score dicts."""
-    return {key: np.concatenate([r[key] for r in results]) for key in SCORE_COLUMNS}
+    """Concatenate per-chunk score dicts (``per_start`` too)."""
+    out = {key: np.concatenate([r[key] for r in results]) for key in SCORE_COLUMNS}
+    out["per_start"] = {key: np.concatenate([r["per_start"][key] for r in results]) for key in results[0]["per_start"]}
+    return out
 
 
 class LocalEvaluator:

@@ -47,11 +47,11 @@ import numpy as np
 from pptnc_proof.analysis.tune.evaluate import REJECTED, SATURATION_WEIGHT, SCORE_COLUMNS, objective
 from pptnc_proof.errors import InputError
 
-__all__ = ["TuneSpec", "TuneProgress", "TuneRun", "run_search", "default_popsize", "run_fingerprint",
+__all__ = ["TuneSpec", "TuneProgress", "TuneRun", "run_search", "merge_runs", "default_popsize", "run_fingerprint",
            "HISTORY_COLUMNS"]
 
 #: Columns of the history besides the design variables (``x_<name>`` log10, ``<name>`` value).
-HISTORY_COLUMNS = ("generation", "member", "restart", "admissible", "rejected_by", "codes", "measure", "objective",
+HISTORY_COLUMNS = ("round", "generation", "member", "restart", "admissible", "rejected_by", "codes", "measure", "objective",
                    "simulated") + SCORE_COLUMNS + ("s", "alpha", "beta", "gamma", "guaranteed_settling_time")
 #: Extra generations allowed, beyond ``budget/popsize``, for populations that are all rejected.
 _SPARE_GENERATIONS = 40
@@ -237,13 +237,15 @@ def default_popsize(dimension, vectorised=True):
     return max(32 if vectorised else 16, 4 + int(3 * math.log(max(dimension, 1))))
 
 
-def run_fingerprint(spec, starts):
+def run_fingerprint(spec, starts, x0=None):
     """A hash of everything that determines the search's numbers.
 
     Parameters
     ----------
     spec : TuneSpec
     starts : pptnc_proof.analysis.tune.evaluate.StartSet
+    x0 : array_like, optional
+        The first point (default the file's design).
 
     Returns
     -------
@@ -255,7 +257,8 @@ def run_fingerprint(spec, starts):
     text = json.dumps({"version": __version__, "scenario": scenario_fingerprint(spec.scenario),
                        "space": spec.space.as_dict(), "target": spec.target.as_dict(), "starts": starts.digest(),
                        "seed": spec.seed, "popsize": spec.popsize, "sigma0": spec.sigma0, "tol": spec.tol,
-                       "saturation_weight": spec.saturation_weight}, sort_keys=True, default=str)
+                       "saturation_weight": spec.saturation_weight,
+                       "x0": None if x0 is None else [float(v).hex() for v in x0]}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
@@ -278,7 +281,7 @@ def _strategy(x0, sigma0, bounds, popsize, seed):
     return cma.CMAEvolutionStrategy(list(x0), float(sigma0), options)
 
 
-def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
+def run_search(spec, screener, evaluator, starts, store=None, on_progress=None, x0=None, round_index=0):
     """Search the design space (module docstring).
 
     Parameters
@@ -294,6 +297,10 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
         Where generations are saved and replayed from (None: no resume).
     on_progress : callable, optional
         Called with a :class:`TuneProgress` after every generation.
+    x0 : array_like, optional
+        The first point (default the file's design, ``space.start``).
+    round_index : int, optional
+        Written in the history's ``round`` column.
 
     Returns
     -------
@@ -302,13 +309,14 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
     spec.validate()
     space = spec.space
     after = spec.target.after_time(spec.scenario.controller.Tc)
-    fingerprint = run_fingerprint(spec, starts)
+    fingerprint = run_fingerprint(spec, starts, x0)
+    x0 = space.start if x0 is None else np.asarray(x0, dtype=float)
     run = TuneRun(spec=spec, history={name: [] for name in _columns(space)}, fingerprint=fingerprint)
     began = time.perf_counter()
     lo, hi = space.bounds
     popsize, restart, seed = spec.popsize, 0, spec.seed
-    es = _strategy(space.start, spec.sigma0, (lo, hi), popsize, seed)
-    es.inject([space.start], force=True)
+    es = _strategy(x0, spec.sigma0, (lo, hi), popsize, seed)
+    es.inject([x0], force=True)
     simulated = rejected = 0
     best = (math.inf, math.inf)
     limit = math.ceil(spec.budget / 2) + _SPARE_GENERATIONS + spec.budget // max(popsize, 1)
@@ -318,7 +326,7 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
             if es.stop():
                 restart += 1
                 popsize *= 2
-                best_x = _best_x(run, space)
+                best_x = _best_x(run, x0, space)
                 es = _strategy(best_x, spec.sigma0, (lo, hi), popsize, seed + 1000 * restart)
             X = np.clip(np.array(es.ask(), dtype=float), lo, hi)
             remaining = spec.budget - simulated
@@ -334,7 +342,7 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
                                                                        "fingerprint": fingerprint})
             else:
                 run.reused += 1
-            _append(run, columns, generation, restart, X, space)
+            _append(run, columns, generation, restart, X, space, round_index)
             done = np.asarray(columns["simulated"], dtype=bool)
             simulated += int(done.sum())
             rejected += int((~np.asarray(columns["admissible"], dtype=bool)).sum())
@@ -353,11 +361,11 @@ def run_search(spec, screener, evaluator, starts, store=None, on_progress=None):
     return run
 
 
-def _best_x(run, space):
-    """The log10 point of the best row so far (the start when none)."""
+def _best_x(run, x0, space):
+    """The log10 point of the best row so far (``x0`` when none)."""
     row = run.best_row()
     if row is None:
-        return space.start
+        return x0
     return np.array([run.history[f"x_{name}"][row] for name in space.names])
 
 
@@ -401,16 +409,46 @@ def _columns(space):
     return HISTORY_COLUMNS + tuple(f"x_{name}" for name in space.names) + space.names
 
 
-def _append(run, columns, generation, restart, X, space):
+def _append(run, columns, generation, restart, X, space, round_index=0):
     """Add one generation's rows to the history."""
     h = run.history
     P = X.shape[0]
+    h["round"] += [round_index] * P
     h["generation"] += [generation] * P
     h["member"] += list(range(P))
     h["restart"] += [restart] * P
-    for name in HISTORY_COLUMNS[3:]:
+    for name in HISTORY_COLUMNS[4:]:
         values = columns[name]
         h[name] += [v.item() if hasattr(v, "item") else v for v in values]
     for j, name in enumerate(space.names):
         h[f"x_{name}"] += [float(v) for v in X[:, j]]
         h[name] += [float(10.0 ** v) for v in X[:, j]]
+
+
+def merge_runs(runs):
+    """One :class:`TuneRun` of several rounds: histories concatenated, counters added.
+
+    Parameters
+    ----------
+    runs : sequence of TuneRun
+        In order (the last round's spec is kept).
+
+    Returns
+    -------
+    TuneRun
+    """
+    if len(runs) == 1:
+        return runs[0]
+    merged = TuneRun(spec=runs[-1].spec, history={key: [] for key in runs[0].history},
+                     fingerprint=runs[-1].fingerprint)
+    for run in runs:
+        for key in merged.history:
+            merged.history[key] += list(run.history[key])
+        merged.generations += run.generations
+        merged.computed += run.computed
+        merged.reused += run.reused
+        merged.seconds += run.seconds
+        merged.simulate_seconds += run.simulate_seconds
+        merged.restarts += run.restarts
+        merged.interrupted = merged.interrupted or run.interrupted
+    return merged

@@ -267,6 +267,10 @@ class Verification:
         ``scores["error"] ≤ target`` (worst over the nominal start and the box starts).
     passed : bool
         Every level that ran passes.
+    failing_starts : tuple
+        ``(q0, dq0, error)`` of the held-out starts that do not settle within
+        tol by T_c, diverge or miss the target, worst first (set by
+        :func:`verify_candidate`).
     """
 
     def __init__(self, row, design, text, scenario, screen, check, scores, held_out, target):
@@ -274,6 +278,7 @@ class Verification:
         self.screen, self.check, self.scores, self.held_out = screen, check, scores, held_out
         self.target_met = bool(math.isfinite(scores["error"]) and scores["error"] <= target.value)
         self.passed = bool(check["passed"])
+        self.failing_starts = (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0))
 
     @property
     def ok(self):
@@ -326,7 +331,7 @@ def verify_candidate(run, row, screener, starts, held_out, source_text, name, de
     simulation = {"dt": float(sim.dt), "mode": sim.mode, "eta_update": sim.eta_update}
     if sim.sigma_update is not None:
         simulation["sigma_update"] = sim.sigma_update
-    comments = _comments(run, row, design)
+    comments = _comments(run, row, design, starts)
     text = tuned_toml(source_text, name, description, design, simulation, comments)
     from pptnc_proof.input.params import parse_scenario
 
@@ -343,12 +348,29 @@ def verify_candidate(run, row, screener, starts, held_out, source_text, name, de
     values = {k: (np.broadcast_to(v, (1, space.n)).copy() if k in _GAINS else v) for k, v in values.items()}
     after = spec.target.after_time(scenario.controller.Tc)
     s = None if screen.s == screener.base_constants.s else np.array([screen.s])
-    scores = {k: float(v[0]) for k, v in score_population(scenario, values, starts, after, tol, s).items()}
-    held = {k: float(v[0]) for k, v in score_population(scenario, values, held_out, after, tol, s).items()}
-    return Verification(row, design, text, scenario, screen, verdict, scores, held, spec.target)
+    from pptnc_proof.analysis.tune.evaluate import SCORE_COLUMNS
+
+    on_starts = score_population(scenario, values, starts, after, tol, s)
+    on_held = score_population(scenario, values, held_out, after, tol, s)
+    scores = {k: float(on_starts[k][0]) for k in SCORE_COLUMNS}
+    held = {k: float(on_held[k][0]) for k in SCORE_COLUMNS}
+    verified = Verification(row, design, text, scenario, screen, verdict, scores, held, spec.target)
+    verified.failing_starts = _failing(held_out, on_held["per_start"], tol, spec.target.value)
+    return verified
 
 
-def _comments(run, row, design):
+def _failing(starts, per_start, tol, target):
+    """``(q0, dq0, error)`` of the starts that did not settle within ``tol`` by T_c, diverged, or miss the target.
+
+    Worst first.
+    """
+    error, error_Tc, diverged = (np.asarray(per_start[k])[0] for k in ("error", "error_Tc", "diverged"))
+    bad = np.flatnonzero(diverged | ~(error_Tc <= tol) | ~(error <= target))
+    order = bad[np.argsort(-np.nan_to_num(error[bad], nan=np.inf, posinf=np.finfo(float).max))]
+    return starts.q0[order], starts.dq0[order], error[order]
+
+
+def _comments(run, row, design, starts):
     """The provenance lines written at the top of ``[controller]``."""
     spec = run.spec
     sim = spec.scenario.simulation
@@ -357,7 +379,9 @@ def _comments(run, row, design):
     keep = ", ".join(spec.space.keep) or "nothing"
     return (f"Tuned by `pptnc tune` (CMA-ES, seed {spec.seed}, population {spec.popsize}, "
             f"{sum(bool(v) for v in h['simulated'])} candidates simulated): {free} free, {keep} kept.",
-            f"Objective over the nominal start and {spec.starts} Sobol starts of [initial], simulated by the "
+            f"Objective over the nominal start, {starts.count} Sobol starts of [initial]"
+            + (f" and {starts.added} counterexample starts of an earlier round" if starts.added else "")
+            + ", simulated by the "
             f"{sim.mode} {'implementation' if sim.mode == 'digital' else 'form'} at dt = {sim.dt:g} s"
             + (f", scheme {sim.scheme}" if sim.mode == "digital" else "") + ": "
             f"{spec.target.label} = {h['error'][row]:.4g} rad (target {spec.target.value:.4g} rad), "

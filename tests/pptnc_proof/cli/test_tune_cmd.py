@@ -38,7 +38,7 @@ def test_json_contract_files_and_resume(short_file, tmp_path, capsys):
     out = tmp_path / "out"
     code, stdout, _ = run(_args(short_file, out), capsys)
     data = json.loads(stdout)
-    for key in ("scenario", "system", "target", "space", "search", "start", "result", "tried", "front",
+    for key in ("scenario", "system", "target", "space", "search", "start", "result", "tried", "rounds", "front",
                 "base_check", "standing", "files", "ok"):
         assert key in data, key
     assert code == (0 if data["ok"] else 1)

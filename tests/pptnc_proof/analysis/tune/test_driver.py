@@ -46,3 +46,29 @@ def test_the_returned_design_is_at_least_as_good_as_the_start():
     assert h["objective"][chosen.row] <= h["objective"][0]
     assert chosen.scores["error"] == pytest.approx(h["error"][chosen.row], rel=0.2)  # rounded to 4 digits
     assert chosen.target_met == (chosen.scores["error"] <= 0.002)
+
+
+@pytest.mark.slow
+def test_a_second_round_learns_the_held_out_counterexamples():
+    """When the chosen design fails from held-out starts, those starts join the set and round 2 runs from them."""
+    setup = _setup("paper-2dof", 16)
+    setup.held_out = setup.held_out.__class__(*_wide_held_out(setup))
+    result = tune(setup, rounds=2, candidates=1)
+    first = result.rounds[0]
+    assert first["starts"] == setup.starts.size and first["added"] == 0
+    if first["passed"]:
+        assert len(result.rounds) == 1
+        return
+    assert len(result.rounds) == 2 and result.rounds[1]["added"] >= 1
+    assert result.rounds[1]["starts"] == setup.starts.size + result.rounds[1]["added"]
+    rounds = result.run.history["round"]
+    assert rounds[0] == 0 and rounds[-1] == 1 and sum(result.run.history["simulated"]) == 32
+    assert all(rounds[i] == 1 for i in result.front)   # the front is judged on the last round's starts
+
+
+def _wide_held_out(setup):
+    """The setup's held-out set with 6 box starts instead of 2 (more chances to find a failing start)."""
+    from pptnc_proof.analysis.tune.evaluate import start_set
+
+    held = start_set(setup.plant, 6, setup.spec.seed + 1)
+    return held.q0, held.dq0, held.count, held.seed

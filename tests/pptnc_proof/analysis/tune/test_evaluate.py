@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from pptnc_proof.analysis.tune.evaluate import (DIVERGED, LocalEvaluator, objective, score_population,
-                                                start_set)
+from pptnc_proof.analysis.tune.evaluate import (DIVERGED, SCORE_COLUMNS, LocalEvaluator, objective,
+                                                score_population, start_set)
 from pptnc_proof.dynamics.plant import resolve
 from pptnc_proof.dynamics.simulate import simulate
 from pptnc_proof.errors import DivergenceError
@@ -53,8 +53,12 @@ def test_population_scores_equal_each_design_simulated_alone():
         saturated = (np.abs(record.tau) >= plant.tau_max).any(axis=2).mean(axis=0)
         assert scores["saturated"][p] == saturated.max() and scores["diverged"][p] == 0
     split = LocalEvaluator(plant, chunk_size=1)(values, starts, 0.5, 0.01)  # one candidate per simulation
-    for key in scores:
+    for key in SCORE_COLUMNS:
         np.testing.assert_array_equal(split[key], scores[key])
+    for key, value in scores["per_start"].items():
+        np.testing.assert_array_equal(split["per_start"][key], value)
+    assert scores["per_start"]["error"].shape == (2, starts.size)
+    assert np.array_equal(scores["per_start"]["error"].max(axis=1), scores["error"])
 
 
 @pytest.mark.slow
