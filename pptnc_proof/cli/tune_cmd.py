@@ -39,8 +39,8 @@ _EXITS = {0: "a design passes every level of `pptnc check` that ran and meets th
 
 _HELP = ("Tune the controller gains of SCENARIO (CMA-ES, population scored in one vectorised run) for a tracking "
          "target, keeping Theorem 1's constants; every candidate passes the hypotheses and practical levels before "
-         "it is simulated, and the chosen design passes every level of `pptnc check`. Rerun with the same options "
-         "and --out to resume.")
+         "it is simulated, and the chosen design is run through every level of `pptnc check` (and re-simulated from "
+         "held-out starts) before it is reported. Rerun with the same options and --out to resume.")
 
 
 def tune_command(
@@ -341,23 +341,28 @@ def _print_human(result, summary, files):
     if setup.screener.standing:
         say("standing violations (no design of this space can remove them): " + ", ".join(setup.screener.standing))
     table = Table(title=escape("the file's design and the chosen one (worst over the start set)"))
-    label = spec.target.label
-    for column in ("design", label, "max |e1| after Tc", "saturated", "settled by Tc", "diverged",
-                   "held-out worst"):
-        table.add_column(escape(column if column != label or spec.target.after is not None else
-                                f"{label} (target)"))
+    both = spec.target.after is not None  # the target's time differs from Tc: show both errors
+    columns = ["design", f"{spec.target.label} (target)"] + (["max |e1| after Tc"] if both else []) + [
+        "saturated", "settled by Tc", "diverged", "held-out worst"]
+    for column in columns:
+        table.add_column(escape(column))
+
+    def cells(scores):
+        """The error columns of one row."""
+        return [_fmt(scores["error"])] + ([_fmt(scores["error_Tc"])] if both else [])
+
     start = summary["start"]
     if start is not None:
         if start["simulated"]:
-            table.add_row("file", _fmt(start["error"]), _fmt(start["error_Tc"]), _fmt(start["saturated"]),
-                          _fmt(start["settled"]), _fmt(start["diverged"], "g"), "—")
+            table.add_row("file", *cells(start), _fmt(start["saturated"]), _fmt(start["settled"]),
+                          _fmt(start["diverged"], "g"), "—")
         else:
-            table.add_row("file", escape(f"rejected ({start['rejected_by']})"), "", "", "", "", "")
+            table.add_row("file", escape(f"rejected ({start['rejected_by']})"), *([""] * (len(columns) - 2)))
     chosen = result.result
     if chosen is not None:
         sc, ho = chosen.scores, chosen.held_out
-        table.add_row("chosen", _fmt(sc["error"]), _fmt(sc["error_Tc"]), _fmt(sc["saturated"]), _fmt(sc["settled"]),
-                      _fmt(sc["diverged"], "g"), _fmt(ho["error"]))
+        table.add_row("chosen", *cells(sc), _fmt(sc["saturated"]), _fmt(sc["settled"]), _fmt(sc["diverged"], "g"),
+                      _fmt(ho["error"]))
     print_table(console, table)
     if chosen is None:
         say("no candidate passed the hard constraints: nothing to write")
