@@ -61,7 +61,9 @@ def _root(
 
 
 def _register_all():
-    """Import every command module and let it add its commands to ``app``."""
+    """Import every command module and let it add its commands to ``app`` (once per process)."""
+    if app.registered_commands:
+        return
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(app)
 
@@ -147,7 +149,7 @@ def _run(args, since):
         report_error(error, "--json" in args)
         sys.exit(error.exit_code)
     except typer.Exit as done:
-        if _INTERRUPTED:
+        if _INTERRUPTED or done.exit_code == 130:
             report_interrupt(since)
         sys.exit(done.exit_code)
     except (typer.Abort, KeyboardInterrupt):
@@ -168,7 +170,7 @@ def _run(args, since):
                 message = click_error.format_message() if hasattr(click_error, "format_message") else str(click_error)
                 typer.echo(json.dumps({"error": {"code": "usage", "message": message}}))
         sys.exit(exit_code)
-    if _INTERRUPTED:
+    if _INTERRUPTED or exit_code == 130:  # typer turns a KeyboardInterrupt into a returned 130
         report_interrupt(since)
         sys.exit(130)
     sys.exit(exit_code if isinstance(exit_code, int) else 0)

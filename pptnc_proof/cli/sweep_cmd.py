@@ -23,7 +23,8 @@ tables of what finished and exits 130.
 
     {"scenario", "out", "grid": [specs], "samples", "seed", "tol", "dt", "mode", "duration",
      "points": {"total", "simulated", "hypotheses_violated", "incomplete"},
-     "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason"}]}, "interrupted": bool,
+     "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason", "recomputed"}]},
+     "interrupted": bool,
      "files": [...], "plots_skipped": [...],
      "table": [{"point_id", "grid": {name: value}, "status", "hypotheses", "coverage", "practical", "hypotheses_hold", "codes",
                 "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
@@ -137,6 +138,7 @@ def sweep_command(
     from pptnc_proof.cli.common import check_seed
     from pptnc_proof.analysis.sweep.grid import parse_grid
     from pptnc_proof.analysis.sweep.store import FragmentStore
+    from pptnc_proof.input.params import check_resources
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import output_dir, safe_stem
 
@@ -146,6 +148,8 @@ def sweep_command(
     loaded = resolve_scenario(scenario)
     if duration is not None:
         loaded = loaded.with_simulation(duration=duration)
+    if isinstance(batch_size, int) and batch_size >= 1:
+        check_resources(loaded, batch=batch_size, what=f"a sweep task of {batch_size} states")
     spec = CampaignSpec(scenario=loaded, axes=parse_grid(grid), samples=samples, seed=seed,
                         batch_size=batch_size, tol=tol, include_invalid=include_invalid, audit=audit)
     plan = plan_campaign(spec)  # every input validated before anything is written
@@ -249,7 +253,8 @@ def _summary(plan, store, outcome, files, skipped, points):
                    "hypotheses_violated": status.count("not simulated (hypotheses violated)"),
                    "incomplete": status.count("incomplete")},
         "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused,
-                  "rejected": [{"fragment": name, "reason": reason} for name, reason in sorted(store.rejected.items())]},
+                  "rejected": [{"fragment": name, "reason": reason, "recomputed": name in store.recomputed}
+                               for name, reason in sorted(store.rejected.items())]},
         "interrupted": outcome.interrupted, "files": files, "plots_skipped": skipped,
         "table": _rows(plan, points),
     }
@@ -284,7 +289,8 @@ def _print_human(plan, store, outcome, files, points):
         if row["codes"]:
             console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
     for name, reason in sorted(store.rejected.items()):
-        console.print(f"fragment {name} not reused: {reason}; its task was computed again", markup=False)
+        again = "its task was computed again" if name in store.recomputed else "its task is still to be computed"
+        console.print(f"fragment {name} not reused: {reason}; {again}", markup=False)
     state = "[red]interrupted[/red]" if outcome.interrupted else "done"
     console.print(f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of {outcome.total}")
     print_written(files, console)

@@ -33,8 +33,9 @@ _LADDER = ("the check's verdict is a ladder of levels (hypotheses, coverage, pra
 _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
               "so the audit's first failing claim and 'holds' change where members never settle")
 
-_HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
-         "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
+_HINT = ("the closing hint of a failing run now gives the checker's sampled-loop violations at the run's dt "
+         "(or nothing when the sampled loops pass) instead of printing s*k1 as 'far beyond what dt allows' for "
+         "every failing run")
 _IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
              "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
              "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
