@@ -4,7 +4,7 @@
 - ``margins``: each proof step's margin over time (symlog scale);
 - ``tradeoff``: the σ–δ trade-off and the residual bound along it;
 - ``residual``: the residual bounds (best point, W = 0, empirical Λ) against |e1|;
-- ``settling``: Monte Carlo settling-time histogram with T_c, the guaranteed
+- ``settling``: Monte Carlo settling-time histogram with T_c, Theorem 1's
   bound and the physical lower bound marked.
 """
 
@@ -124,7 +124,7 @@ def residual_figure(result):
 
 
 def settling_figure(result):
-    """Monte Carlo settling-time histogram with T_c, the guaranteed and the physical bounds.
+    """Monte Carlo settling-time histogram with T_c, Theorem 1's settling bound and the physical lower bound.
 
     Parameters
     ----------
@@ -144,7 +144,7 @@ def settling_figure(result):
     ax = axes[0, 0]
     if finite.size:
         ax.hist(finite, bins=30)
-    marks = (("T_c", result.settling["Tc"], "k"), ("guaranteed", result.settling["guaranteed"], "r"),
+    marks = (("T_c", result.settling["Tc"], "k"), ("Theorem 1's bound", result.settling["guaranteed"], "r"),
              ("physical lower bound", result.settling["physical_lower_bound"], "g"))
     for label, value, colour in marks:
         if value is not None:

@@ -28,7 +28,7 @@ __all__ = ["QUANTITIES", "WORST_IS_LOW", "axis_matrix", "axis_line", "heatmap_fi
 #: Plotted quantities and their labels.
 QUANTITIES = {
     "settling_over_Tc": "observed max settling time / T_c",
-    "guaranteed_over_Tc": "guaranteed bound T_c·γ_req/γ / T_c  [recon]",
+    "guaranteed_over_Tc": "Theorem 1's bound T_c·γ_req/γ / T_c  [recon]",
     "fraction_meeting_Tc": "fraction of initial states meeting T_c",
     "residual_over_observed": "residual bound / observed max |e1| after T_c  [recon]",
 }

@@ -102,7 +102,8 @@ def _numbers(raw, count, what):
     except ValueError:
         values = []
     if len(values) != count or not all(math.isfinite(v) for v in values):
-        raise InputError(f"{what} must be {count} finite number(s), got {raw!r}", code="bad-urdf")
+        need = "a finite number" if count == 1 else f"{count} finite numbers"
+        raise InputError(f"{what} must be {need}, got {raw!r}", code="bad-urdf")
     return values
 
 

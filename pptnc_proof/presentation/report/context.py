@@ -43,7 +43,7 @@ HYPOTHESES = (
     ("gain-nonpositive", "k1 k2 c1 c2 a l1 l2 r1 r2 lam Tc", "all gains > 0"),
     ("beta-nonpositive", "c1, c2, r2, rho", "β = min{2 c_min, 2 r2 − 4.5 ρ^(4/3) r2} > 0"),
     ("gamma-not-finite", "p, q, phi", "γ (28) and γ_required finite and > 0"),
-    ("settling-bound-exceeds-Tc", "p, q, Tc", "guaranteed settling time T_c·γ_required/γ ≤ T_c"),
+    ("settling-bound-exceeds-Tc", "p, q, Tc", "Theorem 1's own settling bound T_c·γ_required/γ ≤ T_c"),
 )
 
 #: Simulation figures: kind, caption.
@@ -66,7 +66,7 @@ AUDIT_FIGURES = (
 
 #: Monte Carlo figures: kind, caption.
 SETTLING_FIGURES = (
-    ("settling", "Monte Carlo settling times, with T_c, the guaranteed bound and the physical "
+    ("settling", "Monte Carlo settling times, with T_c, Theorem 1's settling bound and the physical "
                            "lower bound marked."),
 )
 
@@ -245,7 +245,7 @@ _CONSTANTS = (
     ("gamma", r"$\gamma$ (28) \recon"),
     ("s", r"$s = \gamma/T_c$ (loop-gain factor)"),
     ("gamma_required", r"$\gamma_{required} = \bar\gamma(\alpha, \beta/3, 3/4, 2, \varphi)$ for (62)"),
-    ("guaranteed_settling_time", r"guaranteed settling time $T_c\gamma_{required}/\gamma$ [s]"),
+    ("guaranteed_settling_time", r"Theorem 1's settling bound $T_c\gamma_{required}/\gamma$ [s]"),
     ("Tc", r"$T_c$ [s]"),
     ("m_p", r"$m_p$"),
     ("m_q", r"$m_q$"),
@@ -305,11 +305,11 @@ def gamma_finding(constants):
     if None in (g, g_req, t, tc):
         return LatexSafe("γ or γ_required is not computable for these parameters (see the hypotheses).")
     head = (rf"$\gamma = {format_plain(g)}$ is computed with the user's $p, q$, but (62) has the powers 3/4 and 2, "
-            rf"which need $\gamma_{{required}} = {format_plain(g_req)}$; the settling time actually guaranteed is "
+            rf"which need $\gamma_{{required}} = {format_plain(g_req)}$; the settling time the theorem's own argument gives is "
             rf"$T_c\gamma_{{required}}/\gamma = {format_plain(t)}$ s")
     if t > tc:
         return LatexSafe(head + rf", \textbf{{above}} $T_c = {format_plain(tc)}$ s: the claimed $T_c$ is not "
-                                "guaranteed (a violation).")
+                                "reached even by the theorem's own bound (a violation).")
     return LatexSafe(head + rf" $\le T_c = {format_plain(tc)}$ s (conservative by a factor "
                             rf"{format_plain(tc / t, 3)}).")
 
@@ -651,8 +651,15 @@ def settling_rows(variants):
             ("fraction_meeting_Tc", r"fraction settling within the tolerance by $T_c$"),
             ("never_settled", "starts that never settled (by the end of the run)"),
             ("diverged", "starts that diverged"), ("samples", "initial states"))
-    out = [_row(label, [format_number(_first(_audit_get(v, "settling", key))) for v in variants])
-           for key, label in rows]
+    def value(v, key):
+        """A settling number; the longest *finite* settling time for ``observed_max`` (never-settled runs are
+        counted in their own row)."""
+        if key == "observed_max":
+            finite = _audit_get(v, "settling", "settling_quantiles", "q100")
+            return finite if finite is not None else _audit_get(v, "settling", key)
+        return _first(_audit_get(v, "settling", key))
+
+    out = [_row(label, [format_number(value(v, key)) for v in variants]) for key, label in rows]
     out.append(_row("worst start (diverged or never settled first, else the slowest)",
                     [_worst_start(v) for v in variants]))
     out.append(_row("system simulated", [escape_latex(_audit_get(v, "settling", "system") or "--")

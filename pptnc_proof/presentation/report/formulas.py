@@ -85,7 +85,7 @@ def theorem_formulas(eta_drive="g"):
     gamma_req = ex["gamma_required"].subs(to_ab)
     time = S["Tc"] * GR / G
     time = _checked(time, {GR: ex["gamma_required"], G: ex["gamma"]}, ex["guaranteed_settling_time"],
-                    "guaranteed settling time")
+                    "Theorem 1's settling bound")
     bracket = sp.expand(sp.cancel((ex["Lambda2"] - ex["Lambda1"]) * S["Tc"] / ex["gamma"]))
     lam2 = _checked(L1 + G / S["Tc"] * bracket, {L1: ex["Lambda1"], G: ex["gamma"]}, ex["Lambda2"], "Lambda2")
     note = {key: load_registry().entry(key).tag_note
@@ -96,7 +96,7 @@ def theorem_formulas(eta_drive="g"):
         (r"\gamma", note["gamma_28"], _checked(gamma, back_ab, ex["gamma"], "gamma")),
         (r"\gamma_{required}", "for (62) " + note["gamma_required"],
          _checked(gamma_req, back_ab, ex["gamma_required"], "gamma_required")),
-        (r"T_{guaranteed}", "finding under (62) " + note["gamma_required"], time),
+        (r"T_{bound}", "Theorem 1's settling bound, finding under (62) " + note["gamma_required"], time),
         (r"\Lambda_1", note["Lambda1"], ex["Lambda1"]),
         (r"\Lambda_2", note["Lambda2"], lam2),
     ]

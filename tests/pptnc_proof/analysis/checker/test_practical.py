@@ -55,6 +55,7 @@ def test_sampling_floor_published_gain(tuned):
     assert codes(report) == {"sampling-floor"} and report.level("practical").fails
     assert "discrete-loop-gain" in codes(report, "warning")
     assert "sampling-floor" not in codes(quick(tuned))
+    assert "discrete-loop-gain" not in codes(quick(tuned), "warning")
 
 
 def test_sampling_floor_tolerance(nine):
@@ -91,7 +92,9 @@ def test_s2_loop_without_bounded_orbit_is_a_violation(tuned):
     assert found["sampling-floor-s2"].severity == "violation" and "no bounded orbit" in found["sampling-floor-s2"].message
     assert "inf" not in " ".join(f.message + f.suggestion for f in found.values()).replace("info", "")
     ok = {f.code for f in sampling_findings(tuned, loop_analysis(tuned, s, b_bar=[0.18, 0.18]), s, 0.01)}
-    assert "sampling-floor-s2" not in ok
+    assert "sampling-floor-s2" not in ok and "discrete-loop-gain-s2" in ok
+    calm = {f.code for f in sampling_findings(tuned, loop_analysis(tuned, s, b_bar=[0.01, 0.01]), s, 0.01)}
+    assert "discrete-loop-gain-s2" not in calm
 
 
 def test_s2_ripple_against_tol(tuned):
@@ -122,7 +125,7 @@ def test_reference_unholdable(tuned):
     assert "reference-unholdable" in codes(report) and "reference-torque-infeasible" not in codes(report)
     assert "reference-limits" in codes(report, "gap", "coverage")
     assert "gravity-workspace" in codes(report, "warning")
-    assert "reference-unholdable" not in codes(quick(tuned))
+    assert "reference-unholdable" not in codes(quick(tuned)) and "gravity-workspace" not in codes(quick(tuned), "warning")
 
 
 def test_bang_bang_time():

@@ -75,3 +75,34 @@ def test_missing_audit_is_stated(variant_factory):
     assert context.audit_block(variant) is None
     assert "diverged" in context.findings([variant])[1]
     assert AUDIT_FIXTURE["holds"] is False
+
+
+def test_summary_shows_the_ladder_and_never_guaranteed_when_not_covered(variant_factory):
+    """The summary rows carry each level of the check's ladder for every variant; with the proof not covering
+    the plant, the settling-time row says "bound", not "guaranteed"."""
+    variants = [variant_factory(resolve_scenario("paper-2dof")), variant_factory(resolve_scenario("paper-2dof-tuned"))]
+    rows = {str(row["label"]): row["cells"] for row in context.summary_rows(variants)}
+    assert "hold" in str(rows["hypotheses (Theorem 1 as stated; exact)"][1])
+    assert all("not covered" in str(cell) for cell in rows["proof covers this plant"])
+    practical = [str(c) for c in rows["practical checks (sampled loops at the control period, torque; sampled)"]]
+    assert "violated" in practical[0] and "hold" in practical[1]
+    assert all("not simulated" in str(c) for c in rows["empirical falsification of the file's implementation"])
+    assert not any("guaranteed" in label for label in rows)
+
+
+def test_monte_carlo_rows_count_never_settled_and_name_the_worst(variant_factory):
+    """The Monte Carlo table has a never-settled count, the finite longest settling time and the worst start."""
+    import copy
+
+    audit = copy.deepcopy(AUDIT_FIXTURE)
+    audit["settling"].update(never_settled=3, diverged=0, settling_quantiles={"q100": 2.5}, observed_max=None,
+                             system="the 5 ms implementation, scheme held",
+                             worst_members=[{"member": 7, "q0": [1.0, -0.6], "dq0": [0.0, 0.0], "diverged": False,
+                                             "settling_time": None, "max_abs_error_after_Tc": 6.3}])
+    variant = variant_factory(resolve_scenario("paper-2dof-tuned"), audit=audit)
+    rows = {str(row["label"]): [str(c) for c in row["cells"]] for row in context.settling_rows([variant])}
+    assert rows["starts that never settled (by the end of the run)"] == ["3"]
+    assert rows["longest observed settling time [s] (finite ones)"] == ["2.5"]
+    worst = rows["worst start (diverged or never settled first, else the slowest)"][0]
+    assert "(1, -0.6)" in worst.replace("-{}", "-") and "6.3" in worst
+    assert rows["system simulated"] == ["the 5 ms implementation, scheme held"]

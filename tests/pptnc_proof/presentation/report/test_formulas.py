@@ -10,7 +10,7 @@ from pptnc_proof.presentation.report.formulas import FormulaMismatch, theorem_fo
 def test_formulas_render_and_match_the_theorem():
     """Every displayed formula renders with sympy.latex; the Lambda2 display factors gamma/T_c out."""
     shown = {lhs: expr for lhs, _, expr in theorem_formulas()}
-    assert set(shown) == {r"\alpha", r"\beta", r"\gamma", r"\gamma_{required}", r"T_{guaranteed}",
+    assert set(shown) == {r"\alpha", r"\beta", r"\gamma", r"\gamma_{required}", r"T_{bound}",
                           r"\Lambda_1", r"\Lambda_2"}
     assert r"\Gamma" in sp.latex(shown[r"\gamma"])
     assert r"\Lambda_{1}" in sp.latex(shown[r"\Lambda_2"])
