@@ -151,3 +151,39 @@ def test_time_budget_stops_the_refinement(tuned):
     result = falsify(small_box(tuned), 0.01, Budget(samples=4, population=5, generations=3, seconds=1e-9))
     assert not result.refined and "budget" in result.refinement
     assert "took more than" in empirical.empirical_level(result).evidence
+
+
+def test_replay_names_the_system_that_failed(monkeypatch):
+    """--replay: a counterexample the law's converged reference settles from is a discretization counterexample
+    of the named implementation (with the period where it disappears), not one of Theorem 1; one it does not
+    settle from is the law's; a reference that did not converge is 'cannot tell'."""
+    import types
+
+    import pptnc_proof.analysis.fidelity as fidelity
+
+    def fake_attribute(scenario, starts, tol, max_seconds):
+        reference = types.SimpleNamespace(system="the law (continuous, converged at h = 0.000156 s)")
+        return types.SimpleNamespace(verdicts=["discretization", "law", "cannot tell"], reference=reference,
+                                     fixed_at={0: 0.002})
+
+    monkeypatch.setattr(fidelity, "attribute", fake_attribute)
+    scenario = resolve_scenario("paper-2dof")
+    trials = [empirical.Trial(q0=np.zeros(2), dq0=np.zeros(2), stage="sobol", error_after_Tc=1.0, settling_time=np.inf,
+                              saturated_fraction=1.0) for _ in range(3)]
+    status = empirical.replay_status(scenario, trials, 0.01, run=True)
+    assert status["status"] == "replayed" and status["verdicts"] == ["discretization", "law", "cannot tell"]
+    message = status["message"]
+    assert "1 discretization counterexample(s): the 5 ms implementation, scheme held fails where the law" in message
+    assert "disappears at 2 ms" in message and "not counterexamples to Theorem 1" in message
+    assert "1 counterexample(s) of the law itself" in message and "1 cannot tell" in message
+    assert empirical.replay_status(scenario, trials, 0.01)["status"] == "not run"
+    assert empirical.replay_status(scenario, [], 0.01)["status"] == "not needed"
+
+
+def test_all_discretization_counterexamples_say_so_in_the_level(monkeypatch):
+    """When every replayed counterexample is the discretization's, the level's words say "not of the law"."""
+    result = falsify(published(), 0.01, replace(SMALL, samples=2, generations=0))
+    replay = {"status": "replayed", "message": "replayed: 1 discretization counterexample(s)",
+              "verdicts": ["discretization"]}
+    level = empirical.empirical_level(replace(result, replay=replay))
+    assert level.fails and "not of the law" in level.words
