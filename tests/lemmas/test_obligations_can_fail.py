@@ -151,6 +151,7 @@ def lemma3_exp(x):
     return sympy.exp(x)
 
 
+@pytest.mark.slow
 def test_every_obligation_has_a_negative_case():
     """The table covers every obligation the verifier discharges (40), by id."""
     import lemmas

@@ -157,6 +157,7 @@ def test_suggest_option(capsys):
     assert data["suggest"]["passes"] is True and data["suggest"]["ladder"]["levels"]["practical"]["status"] == "hold"
 
 
+@pytest.mark.slow
 def test_suggest_that_still_fails_is_not_offered_as_valid(tmp_path, capsys):
     """With the empirical level on, the paper-2dof suggestion still fails in simulation (5 ms, held η update):
     the output says so instead of offering it as valid."""

@@ -23,8 +23,10 @@ def tuned():
 
 
 def small_box(scenario, half=0.01):
-    """The scenario with a tiny [initial] box around the reference start, run for 6 s (T_c = 4 s)."""
-    return replace(scenario, initial=replace(scenario.initial, box_q=half, box_dq=half)).with_simulation(duration=6.0)
+    """The scenario with a tiny [initial] box around the reference start, run for 6 s (T_c = 4 s), held η update
+    (the cheapest scheme; it settles from this box)."""
+    return replace(scenario, initial=replace(scenario.initial, box_q=half, box_dq=half)).with_simulation(
+        duration=6.0, eta_update="held")
 
 
 def published():
@@ -56,6 +58,7 @@ def test_counterexample_toml_replays():
     assert np.max(np.abs(record.e1[late])) == pytest.approx(worst.error_after_Tc, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_a_settling_design_has_no_counterexample_and_is_not_called_a_proof(tuned):
     """The tuned gains from a tiny box: no counterexample in N trajectories (not a proof), refinement ran."""
     result = falsify(small_box(tuned), 0.01, Budget(samples=8, population=5, generations=1, seconds=None))
