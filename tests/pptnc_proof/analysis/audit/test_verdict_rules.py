@@ -174,3 +174,17 @@ def test_actual_62_is_fed_the_actual_vdot():
     by_name = {r.equation: r for r in results}
     assert by_name["(62) proof model"].holds
     assert not by_name["(62)"].holds
+
+
+def test_a_run_not_longer_than_tc_is_an_input_error():
+    """duration ≤ T_c: settling by T_c cannot be audited — an input error naming [simulation] duration, raised
+    before anything is simulated; without the settling claims (the sweep's use) the same run is accepted."""
+    from pptnc_proof.errors import InputError
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    short = resolve_scenario("paper-2dof-tuned").with_simulation(duration=4.0)
+    with pytest.raises(InputError, match=r"\[simulation\] duration = 4 s does not exceed Tc = 4 s"):
+        audit_pkg.audit(short, samples=0)
+    result = audit_pkg.audit(short.with_simulation(duration=0.5), samples=0, settling_claims=False,
+                             max_fit_samples=50, sigma_grid=[1.0])
+    assert not any(s.equation in ("residual bound by Tc", "settling within tol by Tc") for s in result.step_results)
