@@ -141,8 +141,10 @@ MUTANTS = [
     ("checker", _P + "analysis/checker/empirical.py", "        return self.evaluated and (self.diverged or not "
      "self.error_after_Tc <= tol)", "        return self.evaluated and self.diverged",
      "only divergence is a counterexample"),
-    ("checker", _P + "analysis/checker/empirical.py", "        late = record.t >= scenario.controller.Tc - 1e-12",
-     "        late = record.t >= scenario.controller.Tc + 1.0", "errors judged 1 s after Tc"),
+    ("checker", _P + "analysis/checker/empirical.py", "    late = t >= Tc - 1e-12", "    late = t >= Tc + 1.0",
+     "errors judged 1 s after Tc"),
+    ("checker", _P + "analysis/checker/empirical.py", "    outside = np.any(abs_e1 > tol, axis=2)  # (T, B)",
+     "    outside = np.all(abs_e1 > tol, axis=2)  # (T, B)", "settling judged on the best joint"),
     ("checker", _P + "analysis/checker/empirical.py", "    if not sim.duration > c.Tc:", "    if False:",
      "runs shorter than Tc accepted"),
     ("checker", _P + "analysis/checker/report.py", "        return not self.failing_levels", "        return True",

@@ -42,6 +42,7 @@ __all__ = [
     "box_bounds",
     "system_description",
     "simulate_starts",
+    "score",
     "falsify",
     "replay_status",
     "REPLAY_SECONDS",
@@ -329,16 +330,8 @@ def simulate_starts(scenario, q0, dq0, tol, stage):
     if record is not None:
         alive = np.isnan(when)
         members = members[alive[members]]
-        abs_e1 = np.abs(record.e1[:, members])
-        late = record.t >= scenario.controller.Tc - 1e-12
-        after[members] = np.max(abs_e1[late], axis=(0, 2))
-        outside = np.any(abs_e1 > tol, axis=2)  # (T, members)
-        T = outside.shape[0]
-        last = T - 1 - np.argmax(outside[::-1], axis=0)
-        index = np.where(outside.any(axis=0), last + 1, 0)
-        settle[members] = np.where(index < T, record.t[np.minimum(index, T - 1)], np.inf)
-        saturated[members] = np.mean(np.any(np.abs(record.tau[:, members]) >= np.asarray(record.tau_max), axis=2),
-                                     axis=0)
+        after[members], settle[members], saturated[members] = score(
+            record.t, record.e1[:, members], record.tau[:, members], record.tau_max, scenario.controller.Tc, tol)
     trials = []
     for b in range(B):
         diverged = not math.isnan(when[b])
@@ -348,6 +341,39 @@ def simulate_starts(scenario, q0, dq0, tol, stage):
                             saturated_fraction=float(saturated[b]), diverged=diverged,
                             divergence_time=float(when[b])))
     return trials
+
+
+def score(t, e1, tau, tau_max, Tc, tol):
+    """Per member: the largest ``|e1|`` from T_c to the end, the settling time into ``tol``, the saturated fraction.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(T,)`` times.
+    e1, tau : numpy.ndarray
+        ``(T, B, n)`` tracking errors and commanded torques.
+    tau_max : array_like
+        ``(n,)`` limits.
+    Tc : float
+    tol : float
+        Settling band (rad).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(error_after_Tc, settling_time, saturated_fraction)``, each ``(B,)``; the settling time is the first
+        recorded time after which every joint stays within ``tol`` (inf: never).
+    """
+    abs_e1 = np.abs(e1)
+    late = t >= Tc - 1e-12
+    after = np.max(abs_e1[late], axis=(0, 2)) if late.any() else np.full(abs_e1.shape[1], np.inf)
+    outside = np.any(abs_e1 > tol, axis=2)  # (T, B)
+    T = outside.shape[0]
+    last = T - 1 - np.argmax(outside[::-1], axis=0)
+    index = np.where(outside.any(axis=0), last + 1, 0)
+    settle = np.where(index < T, t[np.minimum(index, T - 1)], np.inf)
+    saturated = np.mean(np.any(np.abs(tau) >= np.asarray(tau_max), axis=2), axis=0)
+    return after, settle, saturated
 
 
 def _sobol(lo, hi, samples, seed):

@@ -190,3 +190,20 @@ def test_all_discretization_counterexamples_say_so_in_the_level(monkeypatch):
               "verdicts": ["discretization"]}
     level = empirical.empirical_level(replace(result, replay=replay))
     assert level.fails and "not of the law" in level.words
+
+
+def test_score_judges_every_sample_from_tc_and_every_joint():
+    """score(): an error spike just after T_c counts (just before it does not); the worst joint decides the
+    settling time; the saturated fraction counts samples with any joint at its limit."""
+    t = np.linspace(0.0, 6.0, 601)
+    e1 = np.zeros((601, 3, 2))
+    e1[:, :, 0] = 1e-3
+    e1[np.searchsorted(t, 4.3), 0, 1] = 0.05    # member 0: a spike 0.3 s after Tc on joint 2
+    e1[np.searchsorted(t, 3.7), 1, 1] = 0.05    # member 1: the same spike 0.3 s before Tc
+    e1[:200, 2, 0] = 0.5                        # member 2: joint 1 settles at t = 2
+    tau = np.zeros((601, 3, 2))
+    tau[:60, 2, 1] = 10.0
+    after, settle, saturated = empirical.score(t, e1, tau, [10.0, 10.0], 4.0, 0.01)
+    assert after[0] == 0.05 and after[1] == pytest.approx(1e-3) and after[2] == pytest.approx(1e-3)
+    assert settle[0] == pytest.approx(t[np.searchsorted(t, 4.3) + 1]) and settle[2] == pytest.approx(2.0)
+    assert saturated[2] == pytest.approx(60 / 601) and saturated[0] == 0.0
