@@ -42,6 +42,7 @@ __all__ = [
     "scenario_bounds",
     "constants_for_scenario",
     "loop_gain",
+    "scenario_arm",
     "build_plant",
     "initial_conditions",
     "scenario_reference",
@@ -168,6 +169,31 @@ def loop_gain(controller):
 # ---------------------------------------------------------------- the arm and the start
 
 
+def scenario_arm(scenario):
+    """The arm of a scenario's ``[arm]`` at ``t = 0`` (the one place a scenario's arm is built).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    pptnc_proof.dynamics.arms.Arm
+
+    Raises
+    ------
+    InputError
+        No ``[arm]`` section, or an arm the arm builder rejects.
+    """
+    from pptnc_proof.dynamics.arms import build_arm
+
+    spec = scenario.arm
+    if spec is None:
+        raise InputError("[arm] is required to simulate (model = \"two_link\"|\"nine_link\" or urdf)",
+                         code="missing-key")
+    return build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters))
+
+
 def build_plant(scenario):
     """The arm of a scenario, and the arms in force after each ``[[arm.events]]`` entry.
 
@@ -186,15 +212,9 @@ def build_plant(scenario):
     InputError
         No ``[arm]`` section, or an arm/event the arm builder rejects.
     """
-    from pptnc_proof.dynamics.arms import build_arm
-
-    spec = scenario.arm
-    if spec is None:
-        raise InputError("[arm] is required to simulate (model = \"two_link\"|\"nine_link\" or urdf)",
-                         code="missing-key")
-    arm = build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters))
+    arm = scenario_arm(scenario)
     events, current = [], arm
-    for event in sorted(spec.events, key=lambda e: e.time):
+    for event in sorted(scenario.arm.events, key=lambda e: e.time):
         current = current.with_parameters(**dict(event.parameters))
         events.append((float(event.time), current))
     return arm, events

@@ -132,3 +132,16 @@ def test_simulating_a_resolved_scenario_is_simulating_the_file():
     a, b = simulate(scenario), simulate(resolve(scenario))
     for key in ("q", "dq", "tau", "sigma_hat", "eta", "xi1_dot"):
         np.testing.assert_array_equal(getattr(a, key), getattr(b, key), err_msg=key)
+
+
+def test_scenario_arm_is_the_base_arm():
+    """``scenario_arm`` builds the arm at t = 0 (no event applied); a missing URDF is an input error."""
+    from pptnc_proof.dynamics.plant import scenario_arm
+    from pptnc_proof.input.params import ArmSpec
+
+    load = resolve_scenario("paper-2dof-load")
+    base, events = build_plant(load)
+    assert scenario_arm(load).parameters == base.parameters != events[0][1].parameters
+    missing = dataclasses.replace(load, arm=ArmSpec(urdf="/nonexistent/none.urdf", tau_max=(1.0, 1.0)))
+    with pytest.raises(InputError):
+        scenario_arm(missing)
