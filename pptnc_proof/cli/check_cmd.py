@@ -168,6 +168,7 @@ def check_command(
     from dataclasses import replace
 
     from pptnc_proof.analysis.checker import DEFAULT_BUDGET, check
+    from pptnc_proof.input.reference import reference_notes
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
@@ -184,14 +185,18 @@ def check_command(
     from pptnc_proof.output import safe_stem
 
     written = write_counterexamples(report, out, safe_stem(loaded.name))
+    notes = reference_notes(loaded)
     if as_json:
         data = report.as_dict()
         data["counterexample_files"] = [str(p) for p in written]
+        data["input_notes"] = list(notes)
         if proposal is not None:
             data["suggest"] = proposal.as_dict()
         typer.echo(json.dumps(data, ensure_ascii=False))
     else:
         _print_human(report, proposal, written)
+        for note in notes:
+            typer.echo(f"note: {note}")
     if not report.passed:
         raise typer.Exit(1)
 

@@ -9,7 +9,7 @@ controller's theory gives one, and with ``[[arm.events]]`` (the load change)
 the peak |e| after the change and the recovery time to ``--tol``. Writes
 ``<run>.csv``, ``<run>.json`` and the figures ``<run>_<kind>.pdf/.png``
 (tracking, errors, end-effector path, torques, load change), with the run
-name ``<scenario>-<mode>``, into ``--out`` (default
+name of :func:`pptnc_proof.cli.simulate_cmd.run_name` (scenario, mode, digital scheme), into ``--out`` (default
 ``pptnc-runs/compare/<scenario>``), renamed into place as one set. ``--json`` prints the JSON
 contract instead of the table.
 """
@@ -148,6 +148,7 @@ def compare_command(
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
     from pptnc_proof.cli.common import StageProgress
+    from pptnc_proof.cli.simulate_cmd import run_name
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.dynamics.plant import resolve
@@ -167,7 +168,7 @@ def compare_command(
         arm = resolve(scenario).arm
         document["arm_warnings"] = list(getattr(arm, "warnings", ()))
         progress("writing tables and figures")
-        with RunOutputs(out_dir, f"{safe_stem(scenario.name)}-{scenario.simulation.mode}", "compare") as run:
+        with RunOutputs(out_dir, run_name(scenario), "compare") as run:
             document["files"] = write_outputs(comparison, document, arm, run, figures)
     if as_json:
         typer.echo(json.dumps(document))

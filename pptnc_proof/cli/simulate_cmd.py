@@ -26,8 +26,8 @@ __all__ = ["register", "simulate_command", "summary", "warnings_for", "attributi
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
-def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm_warnings=()):
-    """The ``--json`` document of a run (``arm_warnings``: the arm's own findings, e.g. missing armature).
+def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
+    """The ``--json`` document of a run (with the arm's own findings, e.g. missing armature).
 
     Parameters
     ----------
@@ -39,20 +39,24 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm_warnings
         From :func:`pptnc_proof.dynamics.metrics.end_effector_errors`.
     files : list of str
     tol : float
-    arm_warnings : sequence of str, optional
+    arm : pptnc_proof.dynamics.arms.Arm, optional
+        The simulated arm: its input-gain bound enters the loop-gain hint, its ``warnings`` the document.
 
     Returns
     -------
     dict
     """
-    warnings = warnings_for(scenario, record, joint_metrics, tol)
+    from pptnc_proof.input.reference import reference_notes
+
+    warnings = warnings_for(scenario, record, joint_metrics, tol, arm)
     out = {
         "scenario": scenario.name, "dt": record.dt, "duration": record.duration, "Tc": record.Tc,
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
         "system": record.system, "eta_update": record.eta_update, "sigma_update": record.sigma_update,
         "joints": joint_metrics,
         "warnings": warnings,
-        "arm_warnings": list(arm_warnings),
+        "notes": list(reference_notes(scenario)),
+        "arm_warnings": list(getattr(arm, "warnings", ())),
         "attribution": attribution(record, joint_metrics, tol),
         "files": files,
     }
@@ -106,7 +110,7 @@ def attribution(record, joint_metrics, tol):
     return text + " (a fixed step: `pptnc simulate --reference` certifies a step for the law)"
 
 
-def warnings_for(scenario, record, joint_metrics, tol):
+def warnings_for(scenario, record, joint_metrics, tol, arm=None):
     """Plain statements of what fails in a run (saturation, no tracking after T_c).
 
     Parameters
@@ -115,6 +119,8 @@ def warnings_for(scenario, record, joint_metrics, tol):
     record : pptnc_proof.dynamics.simulate.SimulationRecord
     joint_metrics : list of dict
     tol : float
+    arm : pptnc_proof.dynamics.arms.Arm, optional
+        The simulated arm (its input gain bound enters the loop-gain hint).
 
     Returns
     -------
@@ -130,7 +136,7 @@ def warnings_for(scenario, record, joint_metrics, tol):
             messages.append(f"joint {i + 1} does not track: max |e1| after T_c = {error:.3g} rad "
                             f"(> 10 x tol = {10 * tol:g} rad)")
     if messages:
-        hint = _loop_gain_hint(scenario, record.dt)
+        hint = _loop_gain_hint(scenario, record.dt, tol, arm)
         if hint:
             messages.append(hint)
     return messages
@@ -217,36 +223,38 @@ def _say(message):
     typer.echo(f"reference: {message}", err=True)
 
 
-def _loop_gain_hint(scenario, dt):
-    """A hint naming the sampled loop whose gain exceeds its stability limit, or None.
+def _loop_gain_hint(scenario, dt, tol, arm=None):
+    """The checker's sampled-loop violations at the run's control period, as one hint, or None.
 
-    Uses the checker's sampled scalar loops (:func:`pptnc_proof.analysis.checker.loop_analysis`,
-    eqs. (26)-(27), (36)-(37) [recon]) at the run's control period: a loop
-    gain ``h·max u(x)/x`` of 2 or more cannot settle at that period. Nothing
-    is said when every loop gain is below the limit (the failure then has
-    another cause, e.g. the torque limits).
+    Reuses :func:`pptnc_proof.analysis.checker.loop_analysis` and
+    :func:`~pptnc_proof.analysis.checker.sampling_findings` (eqs. (26)-(27),
+    (36)-(37) [recon]) with the arm's input gain bound ``b̄ = max (M⁻¹)_ii``,
+    as ``pptnc check`` does. Nothing is said when the sampled loops are fine
+    at this period (the failure then has another cause, e.g. the torque limits).
     """
     from dataclasses import replace
 
-    from pptnc_proof.analysis.checker import LOOP_GAIN_LIMIT, loop_analysis
+    from pptnc_proof.analysis.checker import DEFAULT_SAMPLES, loop_analysis, sampling_findings
 
     s = _loop_gain_factor(scenario)
     if s is None:
         return None
+    b_bar = None
+    if arm is not None:
+        from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
+
+        b_bar = [float(b) for b in inverse_inertia_diagonal_bounds(arm, DEFAULT_SAMPLES, 0)[1]]
+    at_dt = replace(scenario, simulation=replace(scenario.simulation, dt=dt))
     try:
-        loops = loop_analysis(replace(scenario, simulation=replace(scenario.simulation, dt=dt)), s)
+        findings = sampling_findings(at_dt, loop_analysis(at_dt, s, b_bar), s, tol)
     except (ArithmeticError, ValueError):
         return None
-    worst = []
-    for label, gains in (("e1 (k1, c1, l1)", loops.gain_e1), ("s2 (k2, c2, l2)", loops.gain_s2)):
-        i = max(range(len(gains)), key=lambda j: gains[j])
-        if gains[i] >= LOOP_GAIN_LIMIT:
-            worst.append(f"the {label} loop of joint {i + 1} has gain {gains[i]:.3g}")
-    if not worst:
+    violations = [f for f in findings if f.severity == "violation"]
+    if not violations:
         return None
-    return ("sampled at dt = " + f"{dt:g} s, " + "; ".join(worst) + f" (>= {LOOP_GAIN_LIMIT:g}, the stability "
-            f"limit of a sampled loop; s = gamma/Tc = {s:.4g}, law (26)-(27), (36)-(37) [recon]): lower the "
-            "gains or shorten dt (`pptnc check --suggest` proposes gains with the same alpha, beta, gamma)")
+    return ("the sampled loops cannot settle at this control period: "
+            + "; ".join(f"{f.message} ({f.suggestion})" if f.suggestion else f.message for f in violations)
+            + "; `pptnc check --suggest` proposes gains with the same alpha, beta, gamma")
 
 
 def _loop_gain_factor(scenario):
@@ -286,10 +294,10 @@ def csv_table(record, b=0):
 
 
 def run_name(scenario):
-    """The name of a run's files: the scenario's safe stem and the integration mode.
+    """The name of a run's files: the scenario's safe stem, the mode and, for a digital run, the scheme.
 
-    A continuous-mode run and a digital run of the same scenario therefore
-    never overwrite each other's record.
+    Runs of one scenario in different modes or digital update schemes
+    therefore never overwrite each other's record.
 
     Parameters
     ----------
@@ -298,11 +306,16 @@ def run_name(scenario):
     Returns
     -------
     str
-        E.g. ``"paper-2dof-digital"``.
+        E.g. ``"paper-2dof-continuous"``, ``"paper-2dof-digital-held"``,
+        ``"paper-2dof-digital-eta_implicit_sigma_held"``.
     """
     from pptnc_proof.output import safe_stem
 
-    return f"{safe_stem(scenario.name)}-{scenario.simulation.mode}"
+    simulation = scenario.simulation
+    name = f"{safe_stem(scenario.name)}-{simulation.mode}"
+    if simulation.mode == "digital":
+        name += "-" + safe_stem(simulation.scheme.replace("=", "_").replace(",", "_"))
+    return name
 
 
 def _stage_record(run, record, name):
@@ -384,6 +397,8 @@ def _print_table(result):
         console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
     for message in result["warnings"]:
         console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
+    for note in result.get("notes", []):
+        console.print(f"note: {note}", markup=False)
     console.print(result["attribution"], markup=False)
     reference = result.get("reference")
     if reference is not None:
@@ -454,7 +469,7 @@ def simulate_command(
         _stage_record(run, record, name)
         _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
-    result = summary(scenario, record, joint_metrics, ee_errors, files, tol, getattr(arm, "warnings", ()))
+    result = summary(scenario, record, joint_metrics, ee_errors, files, tol, arm)
     if reference:
         result["reference"] = reference_verdict(plant, record, joint_metrics, tol, reference_budget,
                                                 progress=None if (quiet or as_json) else _say)

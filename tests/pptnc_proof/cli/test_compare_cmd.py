@@ -39,7 +39,7 @@ def test_json_contract_with_load_change(tmp_path, capsys):
     assert by_name["dafc"]["guarantee"] is None
     files = doc["files"]
     assert all(Path(f).exists() for f in files)
-    run = "paper-2dof-load-digital"
+    run = "paper-2dof-load-digital-implicit"
     assert any(f.endswith(f"{run}_load_change.png") for f in files)
     assert any(f.endswith(f"{run}_end_effector.pdf") for f in files)
     rows = list(csv.DictReader((tmp_path / f"{run}.csv").open()))
@@ -54,7 +54,7 @@ def test_table_output_without_figures(tmp_path, capsys):
                       "--out", str(tmp_path), "--no-figures"], capsys)
     assert code == 0
     assert "sfsmc" in out.out and "pptnc" in out.out and "[recon]" in out.out
-    run = "paper-2dof-tuned-digital"
+    run = "paper-2dof-tuned-digital-implicit"
     assert sorted(p.name for p in tmp_path.iterdir()) == [f"{run}.csv", f"{run}.json", f"{run}.manifest.json"]
     assert f"wrote 3 file(s) to {tmp_path}" in out.out
 
