@@ -228,9 +228,12 @@ def _lemma_instance(step, setting, hyps, options, L, R):
         parts.append(f"{label} [{res['method']}]")
     cross = None
     if crosses:
-        cross = {"solver": crosses[0]["solver"], "verdict": "proved" if all(c["agrees"] for c in crosses) else "mixed",
-                 "seconds": round(sum(c["seconds"] for c in crosses), 4),
-                 "agrees": all(c["agrees"] for c in crosses), "contradicts": any(c["contradicts"] for c in crosses),
-                 "detail": f"{len(crosses)} sub-check(s)"}
+        contradicts = any(c["contradicts"] for c in crosses)
+        agrees = all(c["agrees"] for c in crosses)
+        verdict = "proved" if agrees else ("refuted" if contradicts else "unknown")
+        cross = {"solver": crosses[0]["solver"], "verdict": verdict,
+                 "seconds": round(sum(c["seconds"] for c in crosses), 4), "agrees": agrees,
+                 "contradicts": contradicts,
+                 "detail": f"{sum(c['agrees'] for c in crosses)} of {len(crosses)} solver sub-check(s) re-proved"}
     return {"ok": True, "solver": solver, "cross_check": cross,
             "detail": "; ".join(parts) + f"; {name} verified ({', '.join(ids)})"}

@@ -250,8 +250,12 @@ def _verdict_text(setting, obligations, gap_terms, eta_drive):
     if setting.b_range:
         lo, hi = setting.b_range
         uncovered = "every interval with τ ≠ 0" if eta_drive == "g" else "saturated intervals"
-        text += (f" For this arm the proof does not cover b ∈ [{lo:.3g}, {hi:.3g}] (b = M_ii⁻¹ over sampled "
-                 f"poses; b = 1 nowhere) and {uncovered}.")
+        if not lo <= 1 <= hi:
+            text += (f" For this arm the proof does not cover b ∈ [{lo:.3g}, {hi:.3g}] (b = M_ii⁻¹ over sampled "
+                     f"poses; b ≠ 1 at every one) and {uncovered}.")
+        else:
+            text += (f" For this arm b = M_ii⁻¹ ranges over [{lo:.3g}, {hi:.3g}] (sampled poses): the proof covers "
+                     f"none of it but the poses where b = 1 exactly, and not {uncovered}.")
     if actual is not None and actual.verdict == "refuted":
         values = ", ".join(f"{k} = {v}" for k, v in list(actual.counterexample["values"].items())
                            if v != "0") if actual.counterexample else ""

@@ -96,3 +96,18 @@ def test_mutants_are_refuted_at_the_step_they_break():
     assert set(_refuted(r)) == {"step.59a", "step.59c", "step.62"}
     alpha_sqrt2 = base.replace(alpha=sp.Min(sp.sqrt(2) * sym.k_min, sym.r1))
     assert prove(general, constants=alpha_sqrt2, options=options, gaps=False).by_id("step.62").verdict == "proved"
+
+
+def test_verdict_names_the_input_gain_range_honestly():
+    """A range without 1: 'does not cover b ∈ [...]'; a range through 1 (the nine-joint arm): covered only where b = 1."""
+    from pptnc_proof.theory.proof.obligation import Obligation
+    from pptnc_proof.theory.proof.prover import _verdict_text
+
+    obs = [Obligation(i, "(62)", "s", "l", "chain", "proved") for i in ("step.62", "step.62.actual.repaired")]
+    obs.append(Obligation("gap.eta_invariance", "(34)", "s", "l", "smt", "proved", kind="repair"))
+    gaps = [{"extra_assumption": "b = 1"}, {"extra_assumption": "eta = 0"}]
+    sym = ProofSymbols.make()
+    low = _verdict_text(ProofSetting.scenario(sym, "x", PAPER, b_range=(0.0965, 0.18)), obs, gaps, "g")
+    assert "does not cover b ∈ [0.0965, 0.18]" in low and "b ≠ 1 at every one" in low
+    through = _verdict_text(ProofSetting.scenario(sym, "x", PAPER, b_range=(0.09, 1.9)), obs, gaps, "sat")
+    assert "ranges over [0.09, 1.9]" in through and "b = 1 exactly" in through and "saturated intervals" in through
