@@ -123,7 +123,7 @@ def _variant(label, scenario, out_dir, samples, seed):
     variant = VariantResult(label=label, scenario=scenario, provenance=Provenance(**data["provenance"]),
                             check=data["check"], certified=data["certified"], audit=data["audit"],
                             metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
-                            failure=data["failure"], reused=status == "reused")
+                            failure=data["failure"], reused=status == "reused", fidelity=data.get("fidelity"))
     return variant, status
 
 
@@ -151,7 +151,7 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
     variants, reused = [], []
     for label, item in pairs:
         if progress is not None:
-            progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples)")
+            progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples), fidelity study")
         variant, was_reused = _variant(label, item, out_dir, samples, seed)
         variants.append(variant)
         reused.append(was_reused)

@@ -8,7 +8,9 @@ and its metrics and figures (:mod:`pptnc_proof.dynamics.simulate`,
 (:func:`pptnc_proof.analysis.audit.audit`, the computation behind
 ``pptnc audit --json``, with the same samples and seed), and, when the
 checker finds a violation, the parameter set ``pptnc check --suggest``
-proposes. Nothing is re-implemented here.
+proposes, and the fidelity study of the law against its digital schemes
+(:func:`pptnc_proof.analysis.fidelity.fidelity_study`, the computation behind
+``pptnc fidelity --json``). Nothing is re-implemented here.
 """
 
 from dataclasses import dataclass, field
@@ -16,7 +18,7 @@ from dataclasses import dataclass, field
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
 __all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "run_audit",
-           "run_suggest", "compute_variant"]
+           "run_suggest", "run_fidelity", "fidelity_samples", "compute_variant"]
 
 
 @dataclass(frozen=True)
@@ -26,7 +28,7 @@ class VariantComputation:
     Attributes
     ----------
     results : dict
-        ``{"check", "certified", "metrics", "audit", "suggestion", "failure"}``.
+        ``{"check", "certified", "metrics", "audit", "suggestion", "failure", "fidelity"}``.
     figures : dict
         Figure kind -> matplotlib figure.
     """
@@ -148,6 +150,55 @@ def run_audit(scenario, samples, seed):
     return result.to_json(), all_figures(result), None
 
 
+def fidelity_samples(scenario, samples):
+    """Box draws of a report's fidelity study: at most 20 (two- and three-joint arms) or 4 (more joints).
+
+    The law's converged reference needs RK4 steps down to about T_s/32, so
+    each start costs hundreds of times a digital run; the nine-joint arm
+    (per-state dynamics) costs about nine times more per step again.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    samples : int
+        The report's Monte Carlo samples.
+
+    Returns
+    -------
+    int
+    """
+    from pptnc_proof.dynamics.plant import resolve
+
+    cap = 20 if resolve(scenario).n <= 3 else 4
+    return min(int(samples), cap)
+
+
+def run_fidelity(scenario, samples, seed):
+    """The fidelity study's JSON (the ``pptnc fidelity --json`` object), or None without samples.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    samples, seed : int
+        The report's Monte Carlo options (the box draws are capped by
+        :func:`fidelity_samples`; 0 runs no study).
+
+    Returns
+    -------
+    tuple (dict or None, str or None)
+        The JSON object and why it is missing (None when it ran or was not asked for).
+    """
+    from pptnc_proof.analysis.fidelity import fidelity_study
+
+    draws = fidelity_samples(scenario, samples)
+    if draws <= 0:
+        return None, None
+    try:
+        return fidelity_study(scenario, samples=draws, seed=seed).to_json(), None
+    except PPTNCError as error:
+        return None, f"The fidelity study could not run: {error.message}"
+
+
 def run_suggest(scenario, check_json):
     """What ``pptnc check --suggest`` proposes: its notes and the changed ``[controller]`` keys, as TOML.
 
@@ -197,7 +248,9 @@ def compute_variant(scenario, samples, seed):
     check_json, certified = run_check(scenario)
     metrics_, sim_figures, sim_failure = run_simulation(scenario)
     audit_json, audit_figs, audit_failure = run_audit(scenario, samples, seed)
-    failures = [text for text in (sim_failure, audit_failure) if text]
+    fidelity_json, fidelity_failure = run_fidelity(scenario, samples, seed)
+    failures = [text for text in (sim_failure, audit_failure, fidelity_failure) if text]
     results = {"check": check_json, "certified": certified, "metrics": metrics_, "audit": audit_json,
-               "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None}
+               "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None,
+               "fidelity": fidelity_json}
     return VariantComputation(results=results, figures={**sim_figures, **audit_figs})

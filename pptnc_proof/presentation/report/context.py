@@ -31,6 +31,8 @@ __all__ = [
     "worst_member_rows",
     "lemma_rows",
     "formula_rows",
+    "system_name",
+    "fidelity_block",
     "report_context",
 ]
 
@@ -408,6 +410,9 @@ def findings(variants):
             out.append(LatexSafe(escape_latex(v.failure)))
         elif v.audit is not None:
             out.append(audit_verdict(v))
+        block = fidelity_block(v)
+        if block is not None:
+            out.append(LatexSafe(block["verdict"]))
         if v.suggestion:
             out.append(LatexSafe(r"\texttt{" + escape_latex("pptnc check --suggest") + r"} proposes for \texttt{"
                                  + escape_latex(v.scenario.name)
@@ -720,11 +725,28 @@ def formula_rows(expressions):
     return [{"latex": LatexSafe(lhs + " = " + sympy.latex(expr)), "note": note} for lhs, note, expr in expressions]
 
 
+def system_name(simulation):
+    """Which system a run of these ``[simulation]`` settings is: the law at a fixed step, or an implementation.
+
+    Parameters
+    ----------
+    simulation : pptnc_proof.input.params.SimulationSpec
+
+    Returns
+    -------
+    str
+        ``"the 5 ms implementation, scheme implicit"`` or ``"the law (continuous, RK4 at h = 0.005 s)"``.
+    """
+    if simulation.mode == "digital":
+        return f"the {format_plain(simulation.dt * 1e3)} ms implementation, scheme {simulation.scheme}"
+    return f"the law (continuous, RK4 at h = {format_plain(simulation.dt)} s)"
+
+
 def _simulation_note(variant):
     """One sentence on the nominal run of a variant."""
     sim = variant.scenario.simulation
-    head = (f"{sim.mode} form, step {format_plain(sim.dt)} s"
-            + (f" ({sim.substeps} RK4 sub-steps)" if sim.mode == "digital" else " (RK4)")
+    head = (f"{system_name(sim)}"
+            + (f" ({sim.substeps} RK4 sub-steps of the arm per period)" if sim.mode == "digital" else "")
             + f", {format_plain(sim.duration)} s simulated")
     if variant.failure:
         return escape_latex(head + ". " + variant.failure)
@@ -741,7 +763,67 @@ def _settling_note(variant):
         return escape_latex(variant.failure or "no Monte Carlo run.")
     return escape_latex(f"{format_plain(settling.get('samples'))} initial states drawn (seed "
                         f"{variant.provenance.seed}) from the box of [initial] around the reference start, "
-                        "simulated as one batch.")
+                        f"simulated as one batch by {system_name(variant.scenario.simulation)}. A start that "
+                        "does not settle here is a finding about that system; whether the law itself settles "
+                        "from such starts is the subject of the section on the law and its implementations.")
+
+
+def _fidelity_count(entry):
+    """``"settling/samples"`` of a fidelity JSON entry."""
+    return f"{entry['settling']}/{entry['samples']}"
+
+
+def _fidelity_error(value):
+    """The worst error after T_c, or "a start diverged"."""
+    return "a start diverged" if value is None else format_plain(value) + " rad"
+
+
+def fidelity_block(variant):
+    """The section on the law and its implementations for one variant, or None without a study.
+
+    Parameters
+    ----------
+    variant : VariantResult
+
+    Returns
+    -------
+    dict or None
+        ``{"label", "name", "intro", "rows", "period_rows", "verdict"}``; rows
+        are ``{"system", "settling", "worst", "agrees"}`` (escaped text).
+    """
+    data = variant.fidelity
+    if not data:
+        return None
+    ref = data["reference"]
+    rows = [{"system": escape_latex(ref["system"]), "settling": escape_latex(_fidelity_count(ref["outcome"])),
+             "worst": escape_latex(_fidelity_error(ref["outcome"]["worst_error_after_Tc"])),
+             "agrees": escape_latex(f"{ref['converged']}/{ref['samples']} converged")}]
+    for run in data["schemes"]:
+        rows.append({"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
+                     "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                     "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")})
+    period_rows = [{"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
+                    "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                    "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")}
+                   for run in data["periods"]]
+    agreement = ref["agreement"]
+    intro = (f"{data['samples']} starts: the nominal one, then draws (seed {variant.provenance.seed}) from the box "
+             f"of [initial]. The law is the continuous closed loop integrated by classical RK4 (controller states "
+             f"in the ODE) at steps halved from T_s/4 until two resolutions agree on every start: settling within "
+             f"{format_plain(data['tol'])} rad by T_c, the worst error after T_c (within "
+             f"{format_plain(agreement['error_rtol'] * 100)} % + {format_plain(agreement['error_atol'])} rad), "
+             f"the settling time (within {format_plain(agreement['settling_atol_s'])} s) and the saturated "
+             f"fraction (within {format_plain(agreement['saturation_atol'])}); metrics on the control-period grid. "
+             f"Reference: {ref['reason']} after {format_plain(ref['seconds'])} s.")
+    failing = [run for run in data["schemes"] if run["discretization_failures"]]
+    verdict = (f"Schemes that agree with the law on every start at the scenario's period: "
+               f"{', '.join(data['agreeing_schemes']) or 'none'}; the scenario runs {data['default_scheme']}.")
+    if failing:
+        verdict += " " + "; ".join(f"{run['system']} fails on {len(run['discretization_failures'])} starts where "
+                                   "the law settles" for run in failing) + (
+            ": those are discretization failures, not counterexamples to Theorem 1.")
+    return {"label": variant.label, "name": variant.scenario.name, "intro": escape_latex(intro), "rows": rows,
+            "period_rows": period_rows, "verdict": escape_latex(verdict)}
 
 
 def report_context(title, intro, variants, obligations, expressions, recon, audit_intro):
@@ -791,4 +873,5 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
         "audit_figures": figure_rows(variants, AUDIT_FIGURES), "audit_intro": audit_intro,
         "settling_rows": settling_rows(variants), "settling_figures": figure_rows(variants, SETTLING_FIGURES),
         "recon": recon,
+        "fidelity": [block for block in (fidelity_block(v) for v in variants) if block is not None],
     }

@@ -42,6 +42,9 @@ class VariantResult:
     reused : bool
         The results were reused from the report's verified cache (computed
         earlier, at the revision and date of ``provenance``), not by this run.
+    fidelity : dict or None
+        ``pptnc fidelity --json`` object: the law's converged reference
+        against each digital scheme on the ``[initial]`` box (None: not run).
     """
 
     label: str
@@ -55,3 +58,4 @@ class VariantResult:
     suggestion: str | None = None
     failure: str | None = None
     reused: bool = False
+    fidelity: dict | None = None
