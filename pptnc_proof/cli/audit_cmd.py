@@ -11,7 +11,7 @@ from pathlib import Path
 
 import typer
 
-__all__ = ["register", "audit_command", "write_tables", "write_figures"]
+__all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution", "attribution_line"]
 
 
 def write_tables(result, run):
@@ -115,6 +115,11 @@ def audit_command(
                                    help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),
     sigma_update: str = typer.Option(None, "--sigma-update",
                                      help="Digital scheme of sigma_hat (default: the eta scheme)."),
+    attribute: bool = typer.Option(False, "--attribute",
+                                   help="Replay the starts that do not settle (nominal and Monte Carlo) on the "
+                                        "law's converged reference: discretization, law, or cannot tell."),
+    attribute_budget: float = typer.Option(300.0, "--attribute-budget",
+                                           help="Wall-time budget of the reference of --attribute in s."),
 ):
     """Audit Theorem 1: every proof step pointwise, the constants, the settling claims.
 
@@ -143,20 +148,79 @@ def audit_command(
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # solver accuracy is reported in the fit status
         result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress)
+        document = result.to_json()
+        if attribute:
+            progress("replaying the starts that do not settle on the law's converged reference")
+            document["attribution"] = attribution(resolved, result, tol, attribute_budget)
         progress("writing tables and figures")
         with RunOutputs(out_dir, "audit", "audit") as run:
             write_tables(result, run)
             write_figures(result, run)
             files = run.commit()
     if as_json:
-        typer.echo(json.dumps(dict(result.to_json(), files=files)))
+        typer.echo(json.dumps(dict(document, files=files)))
     else:
         typer.echo(_summary(result))
+        if attribute:
+            typer.echo(attribution_line(document["attribution"]))
         print_written(files)
     if not result.holds or result.vacuous:
         if not as_json:
             typer.echo(f"claim fails: {result.first_failure}", err=True)
         raise typer.Exit(1)
+
+
+def attribution(scenario, result, tol, budget):
+    """The nominal start and the Monte Carlo starts attributed to a system (:func:`pptnc_proof.analysis.fidelity.attribute`).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    result : pptnc_proof.analysis.audit.AuditResult
+    tol : float
+    budget : float
+        Wall seconds for the law's reference.
+
+    Returns
+    -------
+    dict
+        :meth:`pptnc_proof.analysis.fidelity.Attribution.to_json` with the
+        starts (index 0 is the nominal start, then the Monte Carlo members)
+        and a ``counts`` summary.
+    """
+    import numpy as np
+
+    from pptnc_proof.analysis.fidelity import attribute, fidelity_starts
+
+    q0, dq0 = fidelity_starts(scenario, 0)
+    mc = result.monte_carlo
+    if mc is not None:
+        q0, dq0 = np.vstack([q0, mc.q0]), np.vstack([dq0, mc.dq0])
+    found = attribute(scenario, (q0, dq0), tol=tol, max_seconds=budget)
+    data = found.to_json()
+    data["starts"] = {"q0": q0.tolist(), "dq0": dq0.tolist(), "order": "the nominal start, then the Monte Carlo members"}
+    data["counts"] = {verdict: found.verdicts.count(verdict)
+                      for verdict in ("settles", "discretization", "law", "cannot tell")}
+    return data
+
+
+def attribution_line(data):
+    """One line: how many starts settle and whose failures the others are.
+
+    Parameters
+    ----------
+    data : dict
+        :func:`attribution`.
+
+    Returns
+    -------
+    str
+    """
+    counts = data["counts"]
+    system = data["implementation"]["system"]
+    return (f"  attribution ({system}): {counts['settles']} settle; of the others, {counts['discretization']} are "
+            f"discretization failures (the law's converged reference settles), {counts['law']} fail under the law "
+            f"too, {counts['cannot tell']} cannot be told (reference not converged)")
 
 
 def register(app):

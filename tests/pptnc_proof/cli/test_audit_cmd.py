@@ -70,3 +70,20 @@ def test_bad_input_exit_2(capsys, tmp_path, monkeypatch):
     code, out, err = run(["audit", "paper-2dof-tuned", "--seed", "-1"], capsys)
     assert code == 2 and "--seed must be an integer >= 0, got -1" in err and "Traceback" not in err
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_attribute_replays_failures_on_the_law(short_tuned, tmp_path, capsys):
+    """--eta-update held --attribute: the audit names its system, and every start the held 5 ms scheme does
+    not settle from is replayed on the law's converged reference — here each is a discretization failure
+    (the law settles) with the finer period at which it disappears."""
+    code, out, _ = run(["audit", str(short_tuned), "--samples", "6", "--seed", "0", "--json", "--eta-update", "held",
+                        "--attribute", "--out", str(tmp_path)], capsys)
+    data = json.loads(out)
+    assert data["system"] == "the 5 ms implementation, scheme held"
+    found = data["attribution"]
+    assert found["implementation"]["system"] == "the 5 ms implementation, scheme held"
+    assert sum(found["counts"].values()) == 7 and found["counts"]["law"] == 0
+    assert found["counts"]["discretization"] >= 1
+    assert found["reference"]["all_converged"]
+    assert all(period is not None and period < 0.005 for period in found["fixed_at_period"].values())
