@@ -300,6 +300,10 @@ _IMPLICIT_ITERATIONS = 300
 _EPS = np.finfo(float).eps
 #: ``|G|`` below this many eps times the sum of the magnitudes of its terms is at rounding level.
 _ROUNDING = 8.0
+#: A cliff narrower than this fraction of the bracket is probed first (solve_eta_implicit).
+_CLIFF = 1e-6
+#: Probes at these multiples of the cliff's width l2/|κ_η(A)| from A (tanh of 1 and of 40).
+_CLIFF_PROBES = (1.0, 40.0)
 _TINY = np.finfo(float).tiny
 
 
@@ -395,7 +399,7 @@ def brent(G, a, fa, b, fb, c, fc, done=None, ftol=None, xrtol=2 * _EPS, xatol=4 
             d, e = np.where(flip, b - a, d), np.where(flip, b - a, e)
 
 
-def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, max_iterations=_IMPLICIT_ITERATIONS):
+def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iterations=_IMPLICIT_ITERATIONS):
     """Implicit backward-Euler update of the auxiliary system (34) [recon]: τ at the new state, solved exactly.
 
     Solves, per joint, ``x = η_k + h·η̇(x)`` where ``η̇(x) = −κ_η(x) + D(τ(x))``
@@ -410,10 +414,16 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, max_iterations=_I
     ``G(η_L) ≤ L(η_L) = 0``; if ``G(A) < 0`` the mirror image.
 
     The bracket is refined in ``v = sig^{1/2}(x)`` (where ``κ_η`` is smooth
-    at 0): ``guess`` (for example the held scheme's update) when it lies
-    inside, one chord step from it (Newton with the slope of ``L`` alone),
-    then :func:`brent` until the bracket is shorter than ``4 eps |v|`` (plus
-    an absolute ``8·tiny``): a root of the floating-point ``G`` to rounding. Vectorised;
+    at 0). Deep in saturation (given ``l2``), ``κ_η`` in ξ̄2 makes the torque
+    near ``s2 = 0`` a cliff ``τ ≈ −κ_η(A) tanh(s2 κ_η(A)/l2)`` of width
+    ``w = l2/|κ_η(A)|``, and the root lies on it: where ``w`` is below
+    ``1e-6`` of the bracket, two probes at ``s2 = w`` and ``40 w`` narrow the
+    bracket to the cliff first. Then ``guess`` (for example the held
+    scheme's update) when it lies inside, one chord step
+    from it (Newton with the slope of ``L`` alone), then :func:`brent` until
+    the bracket is shorter than ``4 eps |v|`` (plus an absolute ``8·tiny``)
+    or ``|G|`` is at the rounding level of its terms: a root of the
+    floating-point ``G`` to rounding. Vectorised;
     finished entries are frozen, so each entry's result depends on that entry
     only (Sai, Xu & Zhang 2023, eq. (34) [recon]; docs/reconstruction.md,
     "Digital form").
@@ -440,6 +450,8 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, max_iterations=_I
         ``(n,)`` gains (of ``κ_η``).
     guess : numpy.ndarray, optional
         ``(B, n)`` a first point to try (ignored where outside the bracket).
+    l2 : float, optional
+        The smoothing width of (36); enables the probes of the saturation cliff.
     max_iterations : int, optional
         Safety cap (not reached when ``rate`` is finite).
 
@@ -472,6 +484,16 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, max_iterations=_I
     end = np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)  # the root when the bracket has no sign change
     finite = np.isfinite(g_lo) & np.isfinite(g_hi)
     done = ~(np.sign(g_lo) * np.sign(g_hi) < 0) | ~finite  # rounding: G(η_L) may be off by a few ulp
+    if l2 is not None:  # deep in saturation: the root is on the cliff of τ next to s2 = 0
+        kappa_A = s * (np.asarray(k2) * _sig_half(A) + 0.5 * np.asarray(c2) * A * A * A)  # κ_η(A) of (34)
+        width = l2 / np.maximum(np.abs(kappa_A), _TINY)  # τ ≈ −κ_η(A) tanh(s2 κ_η(A)/l2) (36)-(37) there
+        cliff = ~done & (width < _CLIFF * np.abs(eta_L - A))
+        if cliff.any():
+            toward = np.sign(eta_L - A)
+            for factor in _CLIFF_PROBES:
+                probe = np.where(cliff, _sig_half(A + toward * factor * width), end)
+                value = np.where(cliff, G(np.where(cliff, probe, v_a)), g_lo)
+                lo, g_lo, hi, g_hi = _narrow(probe, value, lo, g_lo, hi, g_hi)
     lin, six = eta_constants(h, s, k2, c2)[:2]
     x0 = 0.5 * (lo + hi) if guess is None else _sig_half(np.asarray(guess, dtype=float))
     x0 = np.where((x0 > lo) & (x0 < hi) & ~done, x0, np.where(done, end, 0.5 * (lo + hi)))
