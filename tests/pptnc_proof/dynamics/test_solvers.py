@@ -24,21 +24,22 @@ H = 0.005
 TAU_MAX = np.array([300.0, 250.0])
 
 
-def _controller(eta_update="implicit", sigma_update=None, drive="g", s0=0.0):
+def _controller(eta_update="implicit", sigma_update=None, drive="g", s0=0.0, published=False):
     scenario = resolve_scenario("paper-2dof-tuned")
-    params = replace(scenario.controller, k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), c2=(0.2, 0.7), s0=s0,
-                     eta_drive=drive, l2=0.02)
+    gains = dict(k1=(20.0, 18.0), k2=(15.0, 12.0), c1=(1.7, 1.5), c2=(1.7, 1.9)) if published else \
+        dict(k1=(0.3, 0.5), k2=(5.0, 3.0), c1=(0.2, 0.4), c2=(0.2, 0.7))
+    params = replace(scenario.controller, **gains, s0=s0, eta_drive=drive, l2=0.02)
     return PPTNCController(params, scenario.network, TAU_MAX, 2, s=S, eta_update=eta_update,
                            sigma_update=sigma_update)
 
 
-def _states(seed, batch=40):
+def _states(seed, batch=40, eta_decades=(-10, 1)):
     """Random samples: errors and velocities from 1e-6 to a few rad, η of both signs, σ̂ >= 0."""
     rng = np.random.default_rng(seed)
     scale = 10.0 ** rng.uniform(-6, 0.5, size=(batch, 2))
     q = rng.choice([-1, 1], size=(batch, 2)) * scale
     dq = rng.normal(size=(batch, 2)) * 10.0 ** rng.uniform(-5, 0.5, size=(batch, 2))
-    eta = rng.choice([-1, 1], size=(batch, 2)) * 10.0 ** rng.uniform(-10, 1, size=(batch, 2))
+    eta = rng.choice([-1, 1], size=(batch, 2)) * 10.0 ** rng.uniform(*eta_decades, size=(batch, 2))
     sigma_hat = np.abs(rng.normal(size=(batch, 2)))
     ref = ReferenceSample(np.array([0.0, 0.0]), np.array([0.1, -0.2]), np.array([0.3, 0.0]))
     return q, dq, np.column_stack([sigma_hat, eta]), ref
@@ -68,11 +69,13 @@ def _scalar_eta_equation(ctrl, A, sigma_hat, psi2, eta_k, i):
     return G, L
 
 
-@pytest.mark.parametrize("drive, s0", [("g", 0.0), ("sat", 0.0), ("g", 0.05)])
-def test_implicit_eta_equals_an_independent_scalar_brentq(drive, s0):
-    """Each η_{k+1} of the vectorised implicit scheme is the root of the scalar equation, found by brentq."""
-    ctrl = _controller(drive=drive, s0=s0)
-    q, dq, state, ref = _states(5)
+@pytest.mark.parametrize("drive, s0, published", [("g", 0.0, False), ("sat", 0.0, False), ("g", 0.05, False),
+                                                  ("g", 0.0, True)])
+def test_implicit_eta_equals_an_independent_scalar_brentq(drive, s0, published):
+    """Each η_{k+1} of the vectorised implicit scheme is the root of the scalar equation, found by brentq;
+    with the published gains and |η| up to 1e3 (wound up) the root sits on the torque's cliff at s2 ≈ 0."""
+    ctrl = _controller(drive=drive, s0=s0, published=published)
+    q, dq, state, ref = _states(5, eta_decades=(-1, 3) if published else (-10, 1))
     tau, new_state, used = ctrl.digital_sample(0.0, q, dq, ref, state, H)
     diag = ctrl.diagnostics(q, dq, ref, state)
     A = diag["s2"] + state[:, 2:]
@@ -86,7 +89,9 @@ def test_implicit_eta_equals_an_independent_scalar_brentq(drive, s0):
             got = new_state[b, 2 + i]
             assert lo - 1e-15 * abs(lo) <= got <= hi + 1e-15 * abs(hi)
             scale = abs(got) + abs(state[b, 2 + i]) + H * (abs(tau[b, i]) + 1.0)
-            assert abs(G(got)) <= 1e-12 * scale, (b, i, G(got))
+            step = 8 * math.ulp(got)  # on the saturation cliff G jumps between adjacent floats: a sign change
+            straddles = G(got - step) * G(got + step) <= 0
+            assert abs(G(got)) <= 1e-12 * scale or straddles, (b, i, G(got))
             if G(lo) * G(hi) < 0:
                 want = brentq(G, lo, hi, xtol=1e-300, rtol=1e-15, maxiter=500)
                 grid = np.linspace(lo, hi, 201)
