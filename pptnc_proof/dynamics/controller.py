@@ -600,7 +600,7 @@ class PPTNCController:
             A = dq - ref.dq_d - core.virtual  # s2 = A − η (35)
             held = solve_eta(eta + h * (core.drive - core.tau), *eta_c)  # the held update: a first guess
             new_eta, _ = solve_eta_implicit(eta, A, self._eta_rate(dq, ref, core, sigma_hat), h, self.s,
-                                            self.k2, self.c2, guess=held, l2=self.params.l2)  # (34), τ(η_{k+1})
+                                            self.k2, self.c2, guess=held, l2=self.l2)  # (34), τ(η_{k+1})
             new_state[:, n:] = new_eta
             used = np.concatenate((sigma_hat, new_eta), axis=1)
             law_core = self._core(q, dq, ref, used)
