@@ -151,6 +151,17 @@ class Outcome:
             return math.inf
         return float(np.max(self.error_after_Tc))
 
+    def per_start(self):
+        """The per-start verdicts and errors as plain lists (for JSON; None where a start diverged).
+
+        Returns
+        -------
+        dict
+        """
+        return {"settles": [bool(v) for v in self.settles],
+                "error_after_Tc": [_finite_or_none(float(v)) for v in self.error_after_Tc],
+                "divergence_time": [_finite_or_none(float(v)) for v in self.divergence_time]}
+
     def summary(self):
         """Counts and extremes as a plain dict (for JSON).
 
@@ -636,7 +647,13 @@ class FidelityStudy:
     seconds: float = 0.0
 
     def agrees(self, run):
-        """``(B,)`` bool: the run and the reference agree on whether each start settles (unconverged: False).
+        """``(B,)`` bool: the run gives the reference's answer on each start (unconverged reference: False).
+
+        The same answer means: the same verdict on settling within ``tol``
+        by T_c, the same on divergence, and worst errors after T_c within
+        ``tol`` of each other (the resolution the user asked about) — so a
+        run that fails by 50 rad does not "agree" with a law that misses
+        ``tol`` by a hair.
 
         Parameters
         ----------
@@ -646,7 +663,32 @@ class FidelityStudy:
         -------
         numpy.ndarray
         """
-        return self.reference.converged & (run.outcome.settles == self.reference.outcome.settles)
+        ref, mine = self.reference.outcome, run.outcome
+        both = ~ref.diverged & ~mine.diverged
+        with np.errstate(invalid="ignore"):
+            close = np.abs(mine.error_after_Tc - ref.error_after_Tc) <= self.tol
+        errors = np.where(both, close, ref.diverged == mine.diverged)
+        return self.reference.converged & (mine.settles == ref.settles) & (mine.diverged == ref.diverged) & errors
+
+    def error_ratio(self, run):
+        """The largest ratio of the run's worst error after T_c to the reference's, over the starts (inf: diverged).
+
+        Parameters
+        ----------
+        run : SchemeRun
+
+        Returns
+        -------
+        float or None
+            None when the reference has no finite positive error.
+        """
+        ref, mine = self.reference.outcome, run.outcome
+        usable = ~ref.diverged & (ref.error_after_Tc > 0)
+        if not usable.any():
+            return None
+        if (mine.diverged & usable).any():
+            return math.inf
+        return float(np.max(mine.error_after_Tc[usable] / ref.error_after_Tc[usable]))
 
     def discretization_failures(self, run):
         """Starts that the reference (converged) settles from and the run does not.
@@ -664,7 +706,7 @@ class FidelityStudy:
         return np.flatnonzero(ref.converged & ref.outcome.settles & ~run.outcome.settles)
 
     def agreeing_schemes(self):
-        """The schemes at the scenario's period that agree with the reference on every start.
+        """The schemes at the scenario's period that agree with the reference on every start (:meth:`agrees`).
 
         Returns
         -------
@@ -682,6 +724,8 @@ class FidelityStudy:
         def scheme_entry(run):
             entry = run.to_json()
             entry["agrees_with_reference"] = int(self.agrees(run).sum())
+            entry["error_ratio_to_reference"] = _finite_or_none(self.error_ratio(run))
+            entry["per_start"] = run.outcome.per_start()
             failures = self.discretization_failures(run)
             entry["discretization_failures"] = [self._start(i) for i in failures]
             return entry
@@ -693,6 +737,7 @@ class FidelityStudy:
             "default_scheme": self.default_scheme,
             "reference": ref.to_json(),
             "reference_verdicts": ref.settles(),
+            "reference_per_start": ref.outcome.per_start(),
             "schemes": [scheme_entry(run) for run in self.schemes],
             "agreeing_schemes": self.agreeing_schemes(),
             "periods": [scheme_entry(run) for run in self.periods],

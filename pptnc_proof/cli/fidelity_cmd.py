@@ -77,9 +77,11 @@ def summary_lines(data):
              f"({ref['reason']}, {ref['seconds']:.0f} s)"]
     for run in data["schemes"]:
         failures = run["discretization_failures"]
+        ratio = run.get("error_ratio_to_reference")
         lines.append(f"  {run['system']}: {run['settling']}/{run['samples']} settle, worst "
                      f"{_error(run['worst_error_after_Tc'])}, {run['diverged']} diverged; agrees with the "
                      f"law on {run['agrees_with_reference']}/{run['samples']}"
+                     + (f" (error up to {ratio:.3g}x the law's)" if ratio is not None else "")
                      + (f"; fails on {len(failures)} starts where the law settles" if failures else ""))
     if data["periods"]:
         lines.append("  control-period study (starts settling / worst error after T_c):")
@@ -87,7 +89,8 @@ def summary_lines(data):
             lines.append(f"    {run['period'] * 1e3:g} ms, {run['scheme']}: {run['settling']}/{run['samples']}, "
                          f"{_error(run['worst_error_after_Tc'])}")
     agreeing = data["agreeing_schemes"]
-    lines.append("  schemes that agree with the law on every start at the scenario's period: "
+    lines.append("  schemes that agree with the law on every start at the scenario's period (same settling "
+                 "verdict, no divergence the law does not have, errors within tol): "
                  + (", ".join(agreeing) if agreeing else "none"))
     lines.append(f"  the scenario's scheme: {data['default_scheme']}")
     return lines

@@ -121,3 +121,25 @@ def test_fidelity_study_small_box_reference_and_default_scheme_agree():
     held = next(run for run in study.schemes if run.eta_update == "held")
     assert set(study.discretization_failures(held)) >= {0, 1}
     assert "implicit" in study.agreeing_schemes() and "held" not in study.agreeing_schemes()
+
+
+def test_a_scheme_agrees_with_the_law_only_when_its_answer_is_the_laws():
+    """Both miss tol by a hair: agree; a scheme failing by 50 rad where the law misses by 1.4e-3 rad does not;
+    a diverged start never agrees with a law that does not diverge; an unconverged reference agrees with nothing."""
+    from pptnc_proof.analysis.fidelity import ConvergedRun, FidelityStudy, SchemeRun
+
+    law = _outcome([False, False, True, True], [0.0114, 0.0114, 4e-4, 4e-4], [math.inf, math.inf, 1.0, 1.2],
+                   [0.0, 0.0, 0.1, 0.1])
+    reference = ConvergedRun(record=None, h=1.5625e-4, h_checked=3.125e-4, converged=np.array([True, True, True,
+                             False]), outcome=law, outcome_checked=law, agreement=Agreement(), differences={},
+                             ladder=[], grid_dt=0.005, reason="h_min", seconds=1.0)
+    scheme = _outcome([False, False, False, True], [0.0116, 50.2, np.nan, 4e-4], [math.inf, math.inf, np.nan, 1.2],
+                      [0.0, 1.0, np.nan, 0.1], diverged=[np.nan, np.nan, 0.03, np.nan])
+    run = SchemeRun("held", "held", 0.005, 1, scheme, 0.1)
+    study = FidelityStudy("s", np.zeros((4, 2)), np.zeros((4, 2)), 0.01, reference, [run])
+    np.testing.assert_array_equal(study.agrees(run), [True, False, False, False])
+    assert study.error_ratio(run) == math.inf and list(study.discretization_failures(run)) == [2]
+    assert study.agreeing_schemes() == []
+    data = study.to_json()
+    assert data["schemes"][0]["per_start"]["error_after_Tc"][2] is None
+    assert data["reference_verdicts"] == [False, False, True, None]
