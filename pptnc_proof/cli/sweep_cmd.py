@@ -22,10 +22,10 @@ tables of what finished and exits 130.
 ``--json`` prints::
 
     {"scenario", "out", "grid": [specs], "samples", "seed", "tol", "dt", "mode", "duration",
-     "points": {"total", "simulated", "invalid", "incomplete"},
+     "points": {"total", "simulated", "hypotheses_violated", "incomplete"},
      "tasks": {"total", "computed", "reused", "rejected": [{"fragment", "reason"}]}, "interrupted": bool,
      "files": [...], "plots_skipped": [...],
-     "table": [{"point_id", "grid": {name: value}, "status", "valid", "hypotheses_hold", "codes",
+     "table": [{"point_id", "grid": {name: value}, "status", "hypotheses", "coverage", "practical", "hypotheses_hold", "codes",
                 "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
                 "diverged", "never_settled", "observed_max_settling_time",
                 "fraction_meeting_Tc", "observed_max_abs_error_after_Tc", "settling_over_Tc",
@@ -54,7 +54,8 @@ _EXITS = {0: "done (fragments that failed verification were recomputed, and the 
           130: "interrupted (finished tasks are kept as fragments; the tables show what finished)"}
 
 #: Columns of the human table: points-table key -> header.
-_SHOWN = {"status": "status", "guaranteed_over_Tc": "guar./Tc", "settling_over_Tc": "settle/Tc",
+_SHOWN = {"status": "status", "hypotheses": "hyp.", "coverage": "proof covers", "practical": "pract.",
+          "guaranteed_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
           "fraction_meeting_Tc": "meet", "observed_max_abs_error_after_Tc": "max|e1| t≥Tc"}
 
 
@@ -245,7 +246,8 @@ def _summary(plan, store, outcome, files, skipped, points):
         "grid": [axis.spec for axis in plan.spec.axes], "samples": plan.spec.samples, "seed": plan.spec.seed,
         "tol": plan.spec.tol, "dt": simulation.dt, "mode": simulation.mode, "duration": simulation.duration,
         "points": {"total": len(status), "simulated": status.count("simulated"),
-                   "invalid": status.count("invalid"), "incomplete": status.count("incomplete")},
+                   "hypotheses_violated": status.count("not simulated (hypotheses violated)"),
+                   "incomplete": status.count("incomplete")},
         "tasks": {"total": outcome.total, "computed": outcome.computed, "reused": outcome.reused,
                   "rejected": [{"fragment": name, "reason": reason} for name, reason in sorted(store.rejected.items())]},
         "interrupted": outcome.interrupted, "files": files, "plots_skipped": skipped,
@@ -271,8 +273,13 @@ def _print_human(plan, store, outcome, files, points):
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
                       *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
     print_table(console, table)
-    console.print(escape("guar. = T_c·γ_required/γ (28), (62) [recon]; settle = max settling time over the "
+    console.print(escape("hyp., proof covers, pract. = the check's verdict ladder (without its empirical level: the "
+                         "sweep's simulations are the evidence); bound = Theorem 1's settling bound "
+                         "T_c·γ_required/γ (28), (62) [recon], unproved where the proof does not cover the plant; "
+                         "settle = max settling time over the "
                          "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
+    for message in dict.fromkeys(row.get("arm_warnings") for row in rows if row.get("arm_warnings")):
+        console.print(f"arm: {escape(message)}", highlight=False)
     for row in rows:
         if row["codes"]:
             console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
