@@ -58,7 +58,7 @@ from pptnc_proof.dynamics.network import RBFNetwork, diagonal_coefficients, diag
 from pptnc_proof.dynamics.protocol import ControlOutput, saturate
 from pptnc_proof.dynamics.solvers import (eta_constants, sigma_hat_constants, solve_eta, solve_eta_implicit,
                                           solve_sigma_hat)
-from pptnc_proof.input.params import UPDATE_SCHEMES, per_joint
+from pptnc_proof.input.params import DEFAULT_ETA_UPDATE, UPDATE_SCHEMES, per_joint
 
 __all__ = ["PPTNCController", "DIAGNOSTICS", "MEMBER_PARAMETERS"]
 
@@ -159,7 +159,8 @@ class PPTNCController:
         The loop-gain factor ``γ/T_c`` (γ of (28)); a resolved scenario
         carries it (:attr:`pptnc_proof.dynamics.plant.ResolvedScenario.s`).
     eta_update : {"held", "implicit", "explicit"}, optional
-        The digital scheme of η (34) (module docstring); default ``"held"``.
+        The digital scheme of η (34) (module docstring); default
+        :data:`pptnc_proof.input.params.DEFAULT_ETA_UPDATE` (``"implicit"``).
     sigma_update : {"held", "implicit", "explicit"}, optional
         The digital scheme of σ̂ (30); default ``eta_update``.
     members : dict, optional
@@ -174,8 +175,8 @@ class PPTNCController:
 
     name = "pptnc"
 
-    def __init__(self, controller_params, network_params, tau_max, n, s, eta_update="held", sigma_update=None,
-                 members=None):
+    def __init__(self, controller_params, network_params, tau_max, n, s, eta_update=DEFAULT_ETA_UPDATE,
+                 sigma_update=None, members=None):
         sigma_update = eta_update if sigma_update is None else sigma_update
         for key, value in (("eta_update", eta_update), ("sigma_update", sigma_update)):
             if value not in UPDATE_SCHEMES:

@@ -345,6 +345,8 @@ _IMPLICIT_ITERATIONS = 300
 _EPS = np.finfo(float).eps
 #: ``|G|`` below this many eps times the sum of the magnitudes of its terms is at rounding level.
 _ROUNDING = 8.0
+#: Secant steps after the chord step in the local phase of solve_eta_implicit.
+_LOCAL_STEPS = 5
 #: A cliff narrower than this fraction of the bracket is probed first (solve_eta_implicit).
 _CLIFF = 1e-6
 #: Probes at these multiples of the cliff's width l2/|κ_η(A)| from A (tanh of 1 and of 40).
@@ -458,17 +460,21 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
     root lies between ``A`` and ``η_L``: if ``G(A) > 0`` then ``η_L < A`` and
     ``G(η_L) ≤ L(η_L) = 0``; if ``G(A) < 0`` the mirror image.
 
-    The bracket is refined in ``v = sig^{1/2}(x)`` (where ``κ_η`` is smooth
-    at 0). Deep in saturation (given ``l2``), ``κ_η`` in ξ̄2 makes the torque
-    near ``s2 = 0`` a cliff ``τ ≈ −κ_η(A) tanh(s2 κ_η(A)/l2)`` of width
-    ``w = l2/|κ_η(A)|``, and the root lies on it: where ``w`` is below
-    ``1e-6`` of the bracket, two probes at ``s2 = w`` and ``40 w`` narrow the
-    bracket to the cliff first. Then ``guess`` (for example the held
-    scheme's update) when it lies inside, one chord step
-    from it (Newton with the slope of ``L`` alone), then :func:`brent` until
-    the bracket is shorter than ``4 eps |v|`` (plus an absolute ``8·tiny``)
-    or ``|G|`` is at the rounding level of its terms: a root of the
-    floating-point ``G`` to rounding. Vectorised;
+    The equation is solved in ``v = sig^{1/2}(x)`` (where ``κ_η`` is smooth
+    at 0), in two phases. Local: ``guess`` (for example the held scheme's
+    update) when it lies in the bracket, one chord step (Newton with the
+    slope of ``L`` alone), then up to two secant steps, each kept in the
+    bracket; an entry is done when ``|G| ≤ 8 eps (|x| + |η_k| + h·size)``,
+    the rounding level of its terms. Bracketing, for the entries still open:
+    the two ends are evaluated, the bracket narrowed by the local points,
+    and :func:`brent` run until the bracket is shorter than ``4 eps |v|``
+    (plus ``8·tiny``) or ``|G|`` is at rounding level. Deep in saturation
+    (given ``l2``), ``κ_η`` in ξ̄2 makes the torque near ``s2 = 0`` a cliff
+    ``τ ≈ −κ_η(A) tanh(s2 κ_η(A)/l2)`` of width ``w = l2/|κ_η(A)|`` with
+    the root on it: where ``w`` is below ``1e-6`` of the bracket the entry
+    skips the local phase, and two probes at ``s2 = w`` and ``40 w`` narrow
+    the bracket to the cliff before Brent. Either way the result is a root
+    of the floating-point ``G`` in the bracket, to rounding. Vectorised;
     finished entries are frozen, so each entry's result depends on that entry
     only (Sai, Xu & Zhang 2023, eq. (34) [recon]; docs/reconstruction.md,
     "Digital form").
@@ -507,11 +513,13 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
         bracket (the simulator then reports a divergence of the controller
         state, naming the joint and the member).
     iterations : int
-        Evaluations of ``rate`` besides the two bracket ends.
+        Evaluations of ``rate`` (over the whole batch: the largest count any entry needed).
     """
     eta = np.asarray(eta, dtype=float)
     A = np.broadcast_to(np.asarray(A, dtype=float), eta.shape)
-    eta_L = solve_eta(eta, *eta_constants(h, s, k2, c2))  # root of L: x + h κ_η(x) = η_k
+    constants = eta_constants(h, s, k2, c2)
+    lin, six = constants[:2]
+    eta_L = solve_eta(eta, *constants)  # root of L: x + h κ_η(x) = η_k
 
     def G_and_tol(v):
         x = _unsig_half(v)
@@ -522,42 +530,69 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
         return G_and_tol(v)[0]
 
     v_a, v_l = _sig_half(A), _sig_half(eta_L)
-    g_a, g_l = G(v_a), G(v_l)
-    left = v_a < v_l
-    lo, hi = np.where(left, v_a, v_l), np.where(left, v_l, v_a)
-    g_lo, g_hi = np.where(left, g_a, g_l), np.where(left, g_l, g_a)
-    end = np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)  # the root when the bracket has no sign change
-    finite = np.isfinite(g_lo) & np.isfinite(g_hi)
-    done = ~(np.sign(g_lo) * np.sign(g_hi) < 0) | ~finite  # rounding: G(η_L) may be off by a few ulp
+    lo, hi = np.minimum(v_a, v_l), np.maximum(v_a, v_l)  # the bracket (its end values are computed if needed)
+    cliff = np.zeros(eta.shape, dtype=bool)
     if l2 is not None:  # deep in saturation: the root is on the cliff of τ next to s2 = 0
         kappa_A = s * (np.asarray(k2) * _sig_half(A) + 0.5 * np.asarray(c2) * A * A * A)  # κ_η(A) of (34)
         width = l2 / np.maximum(np.abs(kappa_A), _TINY)  # τ ≈ −κ_η(A) tanh(s2 κ_η(A)/l2) (36)-(37) there
-        cliff = ~done & (width < _CLIFF * np.abs(eta_L - A))
-        if cliff.any():
-            toward = np.sign(eta_L - A)
-            for factor in _CLIFF_PROBES:
-                probe = np.where(cliff, _sig_half(A + toward * factor * width), end)
-                value = np.where(cliff, G(np.where(cliff, probe, v_a)), g_lo)
-                lo, g_lo, hi, g_hi = _narrow(probe, value, lo, g_lo, hi, g_hi)
-    lin, six = eta_constants(h, s, k2, c2)[:2]
-    x0 = 0.5 * (lo + hi) if guess is None else _sig_half(np.asarray(guess, dtype=float))
-    x0 = np.where((x0 > lo) & (x0 < hi) & ~done, x0, np.where(done, end, 0.5 * (lo + hi)))
-    f0 = np.where(done, 0.0, G(x0))
-    u = np.abs(x0)  # a chord step: Newton on G with dL/dv = 2|v| + lin + 6 six |v|⁵ (the slope of N left out)
-    x1 = x0 - f0 / (2.0 * u + lin + 6.0 * six * (u * u) * (u * u) * u)
-    lo, g_lo, hi, g_hi = _narrow(x0, f0, lo, g_lo, hi, g_hi)
-    x1 = np.where((x1 > lo) & (x1 < hi) & ~done, x1, np.where(done, end, 0.5 * (lo + hi)))
-    f1, tol1 = G_and_tol(x1)
-    f1 = np.where(done, 0.0, f1)
-    lo, g_lo, hi, g_hi = _narrow(x1, f1, lo, g_lo, hi, g_hi)
-    on_low = np.sign(f1) == np.sign(g_lo)
-    c, fc = np.where(on_low, hi, lo), np.where(on_low, g_hi, g_lo)  # the contrapoint of x1
-    b, fb = np.where(done, end, x1), np.where(done, 0.0, f1)
-    done = done | (f0 == 0) | (f1 == 0)
-    b = np.where(f0 == 0, x0, b)
-    v, iterations = brent(G_and_tol, x0, f0, b, fb, c, fc, done=done, ftol=tol1, max_iterations=max_iterations)
-    v = np.where(finite, v, np.nan)
-    return _unsig_half(v), iterations + 2
+        cliff = width < _CLIFF * np.abs(eta_L - A)
+    # local phase: the guess, a chord step (Newton with dL/dv = 2|v| + lin + 6 six |v|⁵, the slope of N left
+    # out), then secant steps, each kept inside the bracket; an entry is done when |G| is at rounding level
+    x = 0.5 * (lo + hi) if guess is None else _sig_half(np.asarray(guess, dtype=float))
+    x = np.where((x >= lo) & (x <= hi), x, 0.5 * (lo + hi))
+    f, tol = G_and_tol(x)
+    done = (np.abs(f) <= tol) & ~cliff
+    points = [(x, f)]
+    evaluations = 1
+    for step in range(_LOCAL_STEPS):
+        if (done | cliff).all():
+            break
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if step == 0:
+                u = np.abs(x)
+                new = x - f / (2.0 * u + lin + 6.0 * six * (u * u) * (u * u) * u)
+            else:
+                (x_prev, f_prev) = points[-2]
+                new = x - f * (x - x_prev) / (f - f_prev)
+        new = np.where(np.isfinite(new) & (new >= lo) & (new <= hi), new, 0.5 * (lo + hi))
+        new = np.where(done | cliff, x, new)
+        f_new, tol_new = G_and_tol(new)
+        evaluations += 1
+        x, f = new, np.where(done | cliff, f, f_new)
+        tol = np.where(done | cliff, tol, tol_new)
+        points.append((x, f))
+        done = done | ((np.abs(f) <= tol) & ~cliff)
+    if done.all():
+        return _unsig_half(np.where(np.isfinite(f), x, np.nan)), evaluations
+    # bracket phase for the rest: the ends, the local points, the cliff probes, then Brent
+    g_a, g_l = G(v_a), G(v_l)
+    evaluations += 2
+    left = v_a < v_l
+    g_lo, g_hi = np.where(left, g_a, g_l), np.where(left, g_l, g_a)
+    finite = np.isfinite(g_lo) & np.isfinite(g_hi)
+    end = np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)  # the root when the bracket has no sign change
+    open_ = ~done & finite & (np.sign(g_lo) * np.sign(g_hi) < 0)  # rounding: G(η_L) may be off by a few ulp
+    for px, pf in points:
+        lo, g_lo, hi, g_hi = _narrow(px, np.where(open_, pf, np.nan), lo, g_lo, hi, g_hi)
+    probing = cliff & open_
+    if probing.any():
+        toward = np.sign(eta_L - A)
+        for factor in _CLIFF_PROBES:
+            probe = np.where(probing, _sig_half(A + toward * factor * width), v_a)
+            lo, g_lo, hi, g_hi = _narrow(probe, np.where(probing, G(probe), np.nan), lo, g_lo, hi, g_hi)
+            evaluations += 1
+    # Brent from the best point inside the bracket: the last local point (or the bracket end nearer the root)
+    inside = (x > lo) & (x < hi) & np.isfinite(f) & ~cliff
+    b = np.where(inside, x, np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi))
+    fb = np.where(inside, f, np.where(np.abs(g_lo) <= np.abs(g_hi), g_lo, g_hi))
+    on_low = np.sign(fb) == np.sign(g_lo)
+    c, fc = np.where(on_low, hi, lo), np.where(on_low, g_hi, g_lo)  # the contrapoint of b
+    a, fa = np.where(on_low, lo, hi), np.where(on_low, g_lo, g_hi)
+    ftol = np.where(inside, tol, 0.0)
+    v, iterations = brent(G_and_tol, a, fa, b, fb, c, fc, done=~open_, ftol=ftol, max_iterations=max_iterations)
+    result = np.where(done, x, np.where(open_, v, end))
+    result = np.where(done | finite, result, np.nan)
+    return _unsig_half(result), evaluations + iterations
 
 
 def _narrow(x, fx, lo, g_lo, hi, g_hi):

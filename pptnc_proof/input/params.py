@@ -75,8 +75,10 @@ _MODES = ("continuous", "digital")
 _ETA_DRIVES = ("g", "sat")
 #: The digital update schemes of η (34) and σ̂ (30) (see :mod:`pptnc_proof.dynamics.controller`).
 UPDATE_SCHEMES = ("held", "implicit", "explicit")
-#: The digital scheme of a ``[simulation]`` table without ``eta_update``.
-DEFAULT_ETA_UPDATE = "held"
+#: The digital scheme of a ``[simulation]`` table without ``eta_update``: the one whose results agree
+#: with the law's converged reference at the paper's 5 ms (``pptnc fidelity``; README, "The law and its
+#: implementation").
+DEFAULT_ETA_UPDATE = "implicit"
 
 
 @dataclass(frozen=True)

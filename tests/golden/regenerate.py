@@ -41,10 +41,11 @@ COMMANDS = {
 
 
 #: ``variant -> (golden command, scenarios, extra arguments)``: a default changed on purpose still
-#: reproduces the golden numbers when the old behaviour is selected explicitly. The two-joint tuned
-#: scenarios moved to ``eta_update = "implicit"``; with ``--eta-update held`` they are as before.
+#: reproduces the golden numbers when the old behaviour is selected explicitly. The default digital
+#: scheme moved from ``eta_update = "held"`` to ``"implicit"`` (the two-joint tuned files state it);
+#: with ``--eta-update held`` every scenario's numbers are as before.
 PINNED = {
-    f"{command}-held": (command, ("paper-2dof-tuned", "paper-2dof-load"), ["--eta-update", "held"])
+    f"{command}-held": (command, SCENARIOS, ["--eta-update", "held"])
     for command in ("simulate", "audit", "compare")
 }
 

@@ -35,9 +35,9 @@ _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (n
 
 _HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
          "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
-_IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
-             "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
-             "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
+_IMPLICIT = ("the default digital scheme is the 'implicit' eta update: at 5 ms it agrees with the law's converged "
+             "reference on the [initial] boxes, the 'held' update does not (pptnc fidelity; README, 'The law and "
+             "its implementation'); the held numbers are pinned by the '-held' variants (PINNED)")
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
@@ -48,8 +48,7 @@ DELIBERATE = {
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
-    **{(command, scenario, ""): _IMPLICIT for command in ("simulate", "audit", "compare")
-       for scenario in ("paper-2dof-tuned", "paper-2dof-load")},
+    **{(command, "*", ""): _IMPLICIT for command in ("simulate", "audit", "compare")},
 }
 
 #: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden

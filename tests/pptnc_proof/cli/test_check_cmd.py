@@ -47,7 +47,7 @@ def test_empirical_counterexamples_written_and_exit_1(tmp_path, capsys):
     files that load, and the text names the failing levels and the simulated system."""
     args = ["check", "paper-2dof", "--falsify-samples", "2", "--out", str(tmp_path)]
     code, out, _ = run(args, capsys)
-    assert code == 1 and "fails at: practical, empirical" in out and "5 ms implementation, scheme held" in out
+    assert code == 1 and "fails at: practical, empirical" in out and "5 ms implementation, scheme implicit" in out
     files = sorted(tmp_path.glob("counterexample-*.toml"))
     assert files and f"wrote {len(files)} file(s) to {tmp_path}" in out and f"pptnc simulate {files[0]}" in out
     from pptnc_proof.input.params import load_scenario

@@ -62,9 +62,17 @@ def test_law_matches_scalar_transcription(s0, drive):
 
 
 def test_digital_step_holds_the_same_torque():
-    """digital_step commands the tau of derivative() at the same state (ZOH at the period start)."""
+    """digital_step of the held scheme commands the tau of derivative() at the same state (ZOH at the period
+    start); the implicit scheme holds the tau of derivative() at its law state [sigma_hat_k, eta_{k+1}]."""
     scenario = resolve_scenario("paper-2dof")
-    ctrl = PPTNCController(scenario.controller, scenario.network, [300.0, 300.0], 2, s=S)
+    implicit = PPTNCController(scenario.controller, scenario.network, [300.0, 300.0], 2, s=S, eta_update="implicit")
+    rng = np.random.default_rng(3)
+    q, dq = rng.normal(size=(4, 2)), rng.normal(size=(4, 2))
+    state = np.abs(rng.normal(size=(4, 4)))
+    ref = ReferenceSample(np.zeros(2), np.zeros(2), np.zeros(2))
+    tau, _, used = implicit.digital_sample(0.0, q, dq, ref, state, 0.005)
+    np.testing.assert_array_equal(tau, implicit.derivative(0.0, q, dq, ref, used).tau)
+    ctrl = PPTNCController(scenario.controller, scenario.network, [300.0, 300.0], 2, s=S, eta_update="held")
     rng = np.random.default_rng(3)
     q, dq = rng.normal(size=(4, 2)), rng.normal(size=(4, 2))
     state = np.abs(rng.normal(size=(4, 4)))

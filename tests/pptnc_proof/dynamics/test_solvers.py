@@ -147,8 +147,8 @@ def test_explicit_scheme_is_forward_euler_and_sigma_schemes_use_the_stated_s2():
     assert mixed.scheme == "eta=implicit,sigma=held" and _controller("held").scheme == "held"
 
 
-def test_implicit_solve_is_batch_independent_and_the_default_scheme_is_held():
-    """Solving a batch equals solving each member alone (bitwise); held is what a plain controller runs."""
+def test_implicit_solve_is_batch_independent_and_the_default_scheme_is_implicit():
+    """Solving a batch equals solving each member alone (bitwise); implicit is what a plain controller runs."""
     ctrl = _controller("implicit")
     q, dq, state, ref = _states(8, batch=12)
     _, together, _ = ctrl.digital_sample(0.0, q, dq, ref, state, H)
@@ -157,7 +157,7 @@ def test_implicit_solve_is_batch_independent_and_the_default_scheme_is_held():
         np.testing.assert_array_equal(alone[0], together[b])
     scenario = resolve_scenario("paper-2dof-tuned")
     plain = PPTNCController(scenario.controller, scenario.network, TAU_MAX, 2, s=S)
-    assert plain.eta_update == plain.sigma_update == "held"
+    assert plain.eta_update == plain.sigma_update == "implicit"
     with pytest.raises(InputError, match="eta_update.*held, implicit, explicit"):
         PPTNCController(scenario.controller, scenario.network, TAU_MAX, 2, s=S, eta_update="backward")
 

@@ -41,7 +41,7 @@ def test_published_gains_fail_at_the_nominal_start():
     level = empirical.empirical_level(result)
     assert level.status == "counterexample" and level.fails
     assert "proof" not in level.words.replace("not a proof", "")
-    assert "5 ms implementation, scheme held" in level.words and "replay" in level.words
+    assert "5 ms implementation, scheme implicit" in level.words and "replay" in level.words
 
 
 def test_counterexample_toml_replays():
