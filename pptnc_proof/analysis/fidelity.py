@@ -248,7 +248,7 @@ def outcome(record, tol, grid=1, divergence_time=None):
     -------
     Outcome
     """
-    from pptnc_proof.analysis.audit.settling import settling_times
+    from pptnc_proof.dynamics.metrics import settling_times
 
     t = record.t[::grid]
     e1 = record.e1[::grid]
@@ -604,8 +604,7 @@ def fidelity_starts(scenario, samples=20, seed=0):
     tuple of numpy.ndarray
         ``(q0, dq0)``, each ``(1 + samples, n)``.
     """
-    from pptnc_proof.analysis.audit.settling import box_initial_states
-    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.plant import box_initial_states, resolve
 
     plant = resolve(scenario)
     q0, dq0 = plant.initial()

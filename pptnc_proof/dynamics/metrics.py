@@ -17,7 +17,7 @@ Metrics after ``T_c`` are None when the run ends before ``T_c``.
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOL", "metrics", "settling_time", "rotation_to_rpy", "end_effector_errors"]
+__all__ = ["DEFAULT_TOL", "metrics", "settling_time", "settling_times", "rotation_to_rpy", "end_effector_errors"]
 
 #: Default settling tolerance on |e1| (rad).
 DEFAULT_TOL = 0.01
@@ -45,6 +45,32 @@ def settling_time(t, error, tol):
     if not outside.any():
         return float(t[0])
     return float(t[np.flatnonzero(outside)[-1] + 1])
+
+
+def settling_times(t, abs_e1, bound):
+    """First recorded time after which ``|e1| ≤ bound`` until the end of the run.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(T,)`` times.
+    abs_e1 : numpy.ndarray
+        ``(T, ...)`` absolute tracking errors.
+    bound : float or numpy.ndarray
+        Bound (broadcast against ``abs_e1[0]``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``abs_e1.shape[1:]``: the settling time; ``inf`` when the last sample
+        is outside the bound; ``t[0]`` when it never leaves it.
+    """
+    outside = np.asarray(abs_e1) > bound
+    T = outside.shape[0]
+    last_out = T - 1 - np.argmax(np.flip(outside, 0), axis=0)  # last sample outside the bound
+    index = np.where(outside.any(axis=0), last_out + 1, 0)
+    times = np.where(index < T, np.asarray(t)[np.minimum(index, T - 1)], np.inf)
+    return times
 
 
 def _after(values, mask, reduce):

@@ -45,6 +45,7 @@ __all__ = [
     "scenario_arm",
     "build_plant",
     "initial_conditions",
+    "box_initial_states",
     "scenario_reference",
     "event_steps",
     "arm_at_steps",
@@ -257,6 +258,39 @@ def initial_conditions(scenario, n, batch_initial=None):
 
 
 _REFERENCE_CACHE = {}
+
+
+def box_initial_states(scenario, n, samples, seed):
+    """Initial states drawn uniformly from the ``[initial]`` box around the reference start.
+
+    ``q0 ~ U(q_d(0) ± box_q)``, ``q̇0 ~ U(q̇_d(0) ± box_dq)`` per joint.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    n : int
+        Joints.
+    samples : int
+        Number of states (≥ 1).
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(q0, dq0)``, each ``(samples, n)``.
+    """
+    from pptnc_proof.input.reference import Reference
+
+    if isinstance(samples, bool) or int(samples) < 1:
+        raise InputError(f"--samples must be >= 1, got {samples}", code="out-of-range")
+    start = Reference.from_scenario(scenario, n).sample(np.zeros(1))
+    q_ref, dq_ref = np.asarray(start.q_d)[0], np.asarray(start.dq_d)[0]
+    rng = np.random.default_rng(int(seed))
+    box_q, box_dq = scenario.initial.box_q, scenario.initial.box_dq
+    q0 = q_ref + rng.uniform(-box_q, box_q, size=(int(samples), n))
+    dq0 = dq_ref + rng.uniform(-box_dq, box_dq, size=(int(samples), n))
+    return q0, dq0
 
 
 def scenario_reference(scenario, n):

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pptnc_proof.dynamics.metrics import settling_times  # noqa: F401  (part of this module's API)
+from pptnc_proof.dynamics.plant import box_initial_states  # noqa: F401  (part of this module's API)
 from pptnc_proof.errors import DivergenceError, InputError
 
 __all__ = [
@@ -93,65 +95,6 @@ class MonteCarloResult:
         """
         order = np.argsort(-np.nan_to_num(self.member_settling(), posinf=np.finfo(float).max), kind="stable")
         return order[:count]
-
-
-def settling_times(t, abs_e1, bound):
-    """First recorded time after which ``|e1| ≤ bound`` until the end of the run.
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    abs_e1 : numpy.ndarray
-        ``(T, ...)`` absolute tracking errors.
-    bound : float or numpy.ndarray
-        Bound (broadcast against ``abs_e1[0]``).
-
-    Returns
-    -------
-    numpy.ndarray
-        ``abs_e1.shape[1:]``: the settling time; ``inf`` when the last sample
-        is outside the bound; ``t[0]`` when it never leaves it.
-    """
-    outside = np.asarray(abs_e1) > bound
-    T = outside.shape[0]
-    last_out = T - 1 - np.argmax(np.flip(outside, 0), axis=0)  # last sample outside the bound
-    index = np.where(outside.any(axis=0), last_out + 1, 0)
-    times = np.where(index < T, np.asarray(t)[np.minimum(index, T - 1)], np.inf)
-    return times
-
-
-def box_initial_states(scenario, n, samples, seed):
-    """Initial states drawn uniformly from the ``[initial]`` box around the reference start.
-
-    ``q0 ~ U(q_d(0) ± box_q)``, ``q̇0 ~ U(q̇_d(0) ± box_dq)`` per joint.
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-    n : int
-        Joints.
-    samples : int
-        Number of states (≥ 1).
-    seed : int
-        Seed of ``numpy.random.default_rng``.
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        ``(q0, dq0)``, each ``(samples, n)``.
-    """
-    from pptnc_proof.input.reference import Reference
-
-    if isinstance(samples, bool) or int(samples) < 1:
-        raise InputError(f"--samples must be >= 1, got {samples}", code="out-of-range")
-    start = Reference.from_scenario(scenario, n).sample(np.zeros(1))
-    q_ref, dq_ref = np.asarray(start.q_d)[0], np.asarray(start.dq_d)[0]
-    rng = np.random.default_rng(int(seed))
-    box_q, box_dq = scenario.initial.box_q, scenario.initial.box_dq
-    q0 = q_ref + rng.uniform(-box_q, box_q, size=(int(samples), n))
-    dq0 = dq_ref + rng.uniform(-box_dq, box_dq, size=(int(samples), n))
-    return q0, dq0
 
 
 def simulate_batch_dropping_diverged(scenario, q0, dq0, keep=MC_SIGNALS):
