@@ -49,3 +49,14 @@ def test_summary_names_each_system():
     assert "the law (continuous, converged at h = 0.00015625 s" in text
     assert "the 5 ms implementation, scheme held: 1/2 settle" in text and "fails on 1 starts where the law" in text
     assert "2 ms, held: 2/2, a start diverged" in text and "worst 6.3 rad" in text
+
+
+@pytest.mark.slow
+def test_fidelity_end_to_end_writes_its_json(tmp_path, capsys):
+    """A one-draw study without the period study: the JSON names the law's step and each scheme, and is written."""
+    code, out = _run(["fidelity", "paper-2dof-tuned", "--samples", "1", "--duration", "4.2", "--periods", "none",
+                      "--schemes", "held,implicit", "--json", "--out", str(tmp_path)], capsys)
+    data = json.loads(out.out)
+    assert code == 0 and data["samples"] == 2 and [run["scheme"] for run in data["schemes"]] == ["held", "implicit"]
+    assert data["reference"]["all_converged"] and data["reference"]["system"].startswith("the law (continuous")
+    assert (tmp_path / "fidelity.json").exists() and data["periods"] == []

@@ -209,3 +209,18 @@ def test_unknown_scheme_exit_2_naming_the_option_and_choices(option, capsys):
     code, out = _run(["simulate", "paper-2dof-tuned", option, "backward", "--json"], capsys)
     message = json.loads(out.out)["error"]["message"]
     assert code == 2 and message == f"{option}: 'backward' is not one of held, implicit, explicit"
+
+
+@pytest.mark.slow
+def test_reference_says_a_held_failure_is_the_discretizations(tmp_path, capsys):
+    """--eta-update held from the first start of the law-vs-implementation finding fails; --reference replays the
+    start on the law's converged reference, which settles: the failure belongs to the implementation."""
+    scenario = tmp_path / "start.toml"
+    text = Path(__file__).resolve().parents[3].joinpath("pptnc_proof", "examples", "paper_2dof_tuned.toml")
+    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", "q = [1.0, -0.6]"))
+    code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json",
+                      "--eta-update", "held", "--reference"], capsys)
+    result = json.loads(out.out)
+    assert code == 0 and result["reference"]["verdict"] == "discretization"
+    assert result["reference"]["reference"]["all_converged"]
+    assert "not to the law" in result["reference"]["statement"]
