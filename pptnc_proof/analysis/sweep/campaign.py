@@ -420,7 +420,8 @@ def provenance(plan, outcome=None):
         ``version``, ``scenario``, ``file``, ``file_sha256``, ``fingerprint``,
         ``seed``, ``samples``, ``batch_size``, ``tol``, ``grid`` (the specs),
         ``grid_values``, ``include_invalid``, ``simulation`` (mode, dt,
-        duration, substeps), ``conventions``, ``created`` (UTC), and the
+        duration, substeps and, for the digital mode, the update scheme of η
+        and σ̂), ``conventions``, ``created`` (UTC), and the
         task counts of ``outcome``.
     """
     spec, scenario = plan.spec, plan.spec.scenario
@@ -432,7 +433,9 @@ def provenance(plan, outcome=None):
         "grid_values": {axis.name: list(axis.values) for axis in spec.axes},
         "include_invalid": spec.include_invalid, "audit": spec.audit,
         "simulation": {"mode": scenario.simulation.mode, "dt": scenario.simulation.dt,
-                       "duration": scenario.simulation.duration, "substeps": scenario.simulation.substeps},
+                       "duration": scenario.simulation.duration, "substeps": scenario.simulation.substeps,
+                       "eta_update": scenario.simulation.eta_update,
+                       "sigma_update": scenario.simulation.sigma_scheme},
         "conventions": CONVENTIONS,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
     }
