@@ -184,12 +184,15 @@ def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
 
 
 @pytest.mark.slow
-def test_scheme_named_in_the_output_and_overridable(tmp_path, capsys):
-    """The JSON names the system (control period and scheme); --eta-update selects another scheme; the held
-    scheme from the first start of the law-vs-implementation finding fails and says it is the implementation."""
+@pytest.mark.parametrize("q0, dq0", [("[1.0, -0.6]", "[0.0, 0.0]"), ("[-0.49, 0.29]", "[0.009, 0.107]")])
+def test_scheme_named_in_the_output_and_overridable(q0, dq0, tmp_path, capsys):
+    """From each start of the law-vs-implementation finding, the default settles within 0.01 rad by T_c and the
+    JSON names the system (control period and scheme); --eta-update held fails there and says it is the
+    implementation."""
     scenario = tmp_path / "start.toml"
     text = Path(__file__).resolve().parents[3].joinpath("pptnc_proof", "examples", "paper_2dof_tuned.toml")
-    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", "q = [1.0, -0.6]"))
+    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", f"q = {q0}").replace("dq = [0.0, 0.0]",
+                                                                                         f"dq = {dq0}"))
     code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json"], capsys)
     result = json.loads(out.out)
     assert code == 0 and result["eta_update"] == "implicit" and result["sigma_update"] == "implicit"
