@@ -33,8 +33,6 @@ ALLOWED = {
     # Under active rewrite; the owner lands the tests with the new code.
     "pptnc_proof/theory/lyapunov.py": "prover: the Lyapunov function, symbolic",
     "pptnc_proof/theory/proof/*": "prover: the step-by-step proof checker",
-    "pptnc_proof/cli/common.py": "robust: shared CLI plumbing",
-    "pptnc_proof/analysis/sweep/store.py": "robust: sweep fragments, store and resume",
 }
 
 

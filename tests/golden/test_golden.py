@@ -33,8 +33,9 @@ _LADDER = ("the check's verdict is a ladder of levels (hypotheses, coverage, pra
 _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (nominal and Monte Carlo members), "
               "so the audit's first failing claim and 'holds' change where members never settle")
 
-_HINT = ("the closing hint of a failing run now names the sampled loop whose gain is >= 2 at the run's dt (the "
-         "checker's loop analysis) instead of printing s*k1 as 'far beyond what dt allows' for every failing run")
+_HINT = ("the closing hint of a failing run now gives the checker's sampled-loop violations at the run's dt "
+         "(or nothing when the sampled loops pass) instead of printing s*k1 as 'far beyond what dt allows' for "
+         "every failing run")
 _IMPLICIT = ("the default digital scheme is the 'implicit' eta update: at 5 ms it agrees with the law's converged "
              "reference on the [initial] boxes, the 'held' update does not (pptnc fidelity; README, 'The law and "
              "its implementation'); the held numbers are pinned by the '-held' variants (PINNED)")

@@ -55,6 +55,7 @@ def test_sampling_floor_published_gain(tuned):
     assert codes(report) == {"sampling-floor"} and report.level("practical").fails
     assert "discrete-loop-gain" in codes(report, "warning")
     assert "sampling-floor" not in codes(quick(tuned))
+    assert "discrete-loop-gain" not in codes(quick(tuned), "warning")
 
 
 def test_sampling_floor_tolerance(nine):
@@ -91,7 +92,9 @@ def test_s2_loop_without_bounded_orbit_is_a_violation(tuned):
     assert found["sampling-floor-s2"].severity == "violation" and "no bounded orbit" in found["sampling-floor-s2"].message
     assert "inf" not in " ".join(f.message + f.suggestion for f in found.values()).replace("info", "")
     ok = {f.code for f in sampling_findings(tuned, loop_analysis(tuned, s, b_bar=[0.18, 0.18]), s, 0.01)}
-    assert "sampling-floor-s2" not in ok
+    assert "sampling-floor-s2" not in ok and "discrete-loop-gain-s2" in ok
+    calm = {f.code for f in sampling_findings(tuned, loop_analysis(tuned, s, b_bar=[0.01, 0.01]), s, 0.01)}
+    assert "discrete-loop-gain-s2" not in calm
 
 
 def test_s2_ripple_against_tol(tuned):
@@ -122,7 +125,7 @@ def test_reference_unholdable(tuned):
     assert "reference-unholdable" in codes(report) and "reference-torque-infeasible" not in codes(report)
     assert "reference-limits" in codes(report, "gap", "coverage")
     assert "gravity-workspace" in codes(report, "warning")
-    assert "reference-unholdable" not in codes(quick(tuned))
+    assert "reference-unholdable" not in codes(quick(tuned)) and "gravity-workspace" not in codes(quick(tuned), "warning")
 
 
 def test_bang_bang_time():
@@ -254,7 +257,7 @@ def test_overflowing_s_is_input_error(tuned, Tc):
 
 def test_huge_gain_is_input_error_naming_it(tuned):
     """k1 = 1e300 keeps γ finite (α = r1) but makes the law overflow: an input error naming k1."""
-    with pytest.raises(InputError, match=r"\[controller\] k1\[0\]"):
+    with pytest.raises(InputError, match=r"\[controller\] k1\b"):  # the file's range check, or the checker's
         quick(tuned.with_controller(k1=1e300))
 
 
@@ -285,7 +288,8 @@ def test_reference_pole_on_the_grid_is_input_error(tuned):
         quick(with_section(tuned, reference={"q_d": "1/(t-3)"}))
 
 
-def test_reference_pole_between_grid_points_is_infeasible(tuned):
-    """tan(t) has a pole at π/2 (not a grid time): the reference torque is far beyond τ_max — a violation."""
-    report = quick(with_section(tuned, reference={"q_d": "0.1*tan(t/2)"}))
-    assert "reference-torque-infeasible" in codes(report)
+def test_reference_pole_between_grid_points_is_an_input_error(tuned):
+    """tan(t/2) has a pole at π (not a grid time): the file is refused when read, naming the key, the
+    expression and where the pole is (the denominator cos(t/2) changes sign inside the run)."""
+    with pytest.raises(InputError, match=r"\[reference\] q_d\[0\]: '0.1\*tan\(t/2\)' has a pole .* t = 3.14"):
+        quick(with_section(tuned, reference={"q_d": "0.1*tan(t/2)"}))
