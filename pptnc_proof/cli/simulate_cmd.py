@@ -306,7 +306,7 @@ def run_name(scenario):
     Returns
     -------
     str
-        E.g. ``"paper-2dof-continuous"``, ``"paper-2dof-digital-held"``,
+        E.g. ``"paper-2dof-continuous"``, ``"paper-2dof-digital-implicit"``,
         ``"paper-2dof-digital-eta_implicit_sigma_held"``.
     """
     from pptnc_proof.output import safe_stem

@@ -147,12 +147,12 @@ def test_run_names_carry_the_mode():
 
     scenario = resolve_scenario("paper-2dof")
     hostile = replace(scenario, name="../x")
-    assert run_name(scenario.with_simulation(mode="digital")) == "paper-2dof-digital-held"
-    assert run_name(scenario.with_simulation(mode="digital", eta_update="implicit")) == "paper-2dof-digital-implicit"
+    assert run_name(scenario.with_simulation(mode="digital")) == "paper-2dof-digital-implicit"  # the default
+    assert run_name(scenario.with_simulation(mode="digital", eta_update="held")) == "paper-2dof-digital-held"
     assert run_name(scenario.with_simulation(mode="digital", eta_update="implicit", sigma_update="held")) == \
         "paper-2dof-digital-eta_implicit_sigma_held"
     assert run_name(scenario.with_simulation(mode="continuous")) == "paper-2dof-continuous"
-    assert run_name(hostile.with_simulation(mode="digital")) == "x-digital-held"
+    assert run_name(hostile.with_simulation(mode="digital")) == "x-digital-implicit"
 
 
 @pytest.mark.slow
@@ -161,7 +161,7 @@ def test_continuous_divergence_keeps_the_digital_record(tmp_path, capsys):
     code, _ = _run(["simulate", "paper-2dof", "--duration", "0.05", "--out", str(tmp_path), "--json"], capsys)
     assert code == 0
     digital = {p.name: p.read_bytes() for p in tmp_path.glob("paper-2dof-digital*")}
-    assert "paper-2dof-digital-held.npz" in digital
+    assert "paper-2dof-digital-implicit.npz" in digital
     code, _ = _run(["simulate", "paper-2dof", "--mode", "continuous", "--dt", "2e-5", "--duration", "0.001",
                     "--out", str(tmp_path), "--json"], capsys)
     assert code == 3
