@@ -185,7 +185,7 @@ def audit_command(
     out_dir = output_dir(out, "audit", stem)
     with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # solver accuracy is reported in the fit status
-        result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress)
+        result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress, proof=True)
         document = result.to_json()
         if attribute:
             progress("replaying the starts that do not settle on the law's converged reference")

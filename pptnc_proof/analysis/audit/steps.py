@@ -95,8 +95,10 @@ class StepResult:
     margins : numpy.ndarray
         ``(T, n)`` margins, for the figures (not serialised).
     proof : str
-        The step's verdict for *all* states from the proof checker (``pptnc prove``), shown beside the
-        sampled margin; ``"not checked"`` until that verdict is supplied.
+        The step's verdict for *all* states from the proof checker (``pptnc prove``), e.g.
+        ``"proved (lemma)"``, shown beside the sampled margin (from
+        :func:`pptnc_proof.analysis.proof_check.proof_verdicts`); ``"not checked"`` until that verdict is
+        supplied, ``"no step of the proof"`` for a check with no counterpart in the proof.
     """
 
     equation: str

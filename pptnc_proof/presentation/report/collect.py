@@ -6,11 +6,12 @@ computation behind ``pptnc check --json``), the certified enclosures
 and its metrics and figures (:mod:`pptnc_proof.dynamics.simulate`,
 :mod:`pptnc_proof.dynamics.metrics`, :mod:`pptnc_proof.presentation.figures`), the audit
 (:func:`pptnc_proof.analysis.audit.audit`, the computation behind
-``pptnc audit --json``, with the same samples and seed), and, when the
-checker finds a violation, the parameter set ``pptnc check --suggest``
-proposes, and the fidelity study of the law against its digital schemes
-(:func:`pptnc_proof.analysis.fidelity.fidelity_study`, the computation behind
-``pptnc fidelity --json``). Nothing is re-implemented here.
+``pptnc audit --json``, with the same samples and seed), the proof check
+(:func:`pptnc_proof.analysis.proof_check.prove_scenario`, behind ``pptnc prove
+--json``), and, when the checker finds a violation, the parameter set
+``pptnc check --suggest`` proposes, and the fidelity study of the law against
+its digital schemes (:func:`pptnc_proof.analysis.fidelity.fidelity_study`, the
+computation behind ``pptnc fidelity --json``). Nothing is re-implemented here.
 """
 
 from dataclasses import dataclass, field
@@ -18,7 +19,7 @@ from dataclasses import dataclass, field
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
 __all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "run_audit",
-           "run_suggest", "run_fidelity", "fidelity_samples", "compute_variant"]
+           "run_suggest", "run_proof", "run_fidelity", "fidelity_samples", "compute_variant"]
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class VariantComputation:
     Attributes
     ----------
     results : dict
-        ``{"check", "certified", "metrics", "audit", "suggestion", "failure", "fidelity"}``.
+        ``{"check", "certified", "metrics", "audit", "suggestion", "failure", "proof", "fidelity"}``.
     figures : dict
         Figure kind -> matplotlib figure.
     """
@@ -144,7 +145,7 @@ def run_audit(scenario, samples, seed):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # solver accuracy notes; the audit reports its own
-            result = audit(scenario, samples=samples, seed=seed)
+            result = audit(scenario, samples=samples, seed=seed, proof=True)
     except DivergenceError as error:
         return None, {}, "The audit's simulation diverged: " + _divergence_text(error)
     return result.to_json(), all_figures(result), None
@@ -232,6 +233,26 @@ def _toml_value(value):
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
+def run_proof(scenario):
+    """The proof check's JSON (the ``pptnc prove --json`` object) for the scenario's numbers.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    dict or None
+        None when the scenario's constants are undefined (the checker says why).
+    """
+    from pptnc_proof.analysis.proof_check import prove_scenario
+
+    try:
+        return prove_scenario(scenario).to_json()
+    except PPTNCError:
+        return None
+
+
 def compute_variant(scenario, samples, seed):
     """Every computation of one variant.
 
@@ -252,5 +273,5 @@ def compute_variant(scenario, samples, seed):
     failures = [text for text in (sim_failure, audit_failure, fidelity_failure) if text]
     results = {"check": check_json, "certified": certified, "metrics": metrics_, "audit": audit_json,
                "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None,
-               "fidelity": fidelity_json}
+               "proof": run_proof(scenario), "fidelity": fidelity_json}
     return VariantComputation(results=results, figures={**sim_figures, **audit_figs})

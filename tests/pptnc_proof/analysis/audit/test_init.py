@@ -99,3 +99,24 @@ def test_constants_are_theorem_1s_with_the_fitted_bounds(short_audit):
         assert per["Lambda1"][i] == pytest.approx(lam1, rel=1e-9)
         assert per["Lambda2"][i] == pytest.approx(lam2, rel=1e-9)
     assert data["Lambda2"] == pytest.approx(max(per["Lambda2"])) and data["Delta_bar"] == pytest.approx(300 * TANH_GAP)
+
+
+@pytest.mark.slow
+def test_each_step_shows_its_proof_verdict(short_audit):
+    """Next to each sampled margin: the verdict for all states — the steps proved, (62) of the actual loop
+    refuted although it holds on the samples; the secant and the settling claims have no proof counterpart."""
+    from pptnc_proof.analysis.audit import _with_proof
+    from pptnc_proof.analysis.proof_check import AUDIT_KEYS
+
+    scenario, r = short_audit
+    assert all(s.proof == "not checked" for s in r.step_results)  # the library default: no proof check
+    results = _with_proof(r.step_results, scenario.controller)
+    by_eq = {s.equation: s for s in results}
+    for label in ("(43)", "(44)", "(45)", "(49)", "(58)", "(60)", "(61)", "(62) proof model"):
+        assert by_eq[label].proof.startswith("proved ("), label
+    assert by_eq["(62)"].proof.startswith("refuted")
+    assert by_eq["(38)-(62) decomposition"].proof == "proved (identity, for all states)"
+    assert by_eq["(62) secant"].proof == "no step of the proof"
+    assert all(s.proof == "no step of the proof" for s in results if s.equation not in AUDIT_KEYS)
+    assert sum(1 for s in results if s.equation == "(52)-(57)" and s.proof.startswith("proved")) == 3
+    assert all("proof" in step for step in replace(r, step_results=tuple(results)).to_json()["steps"])
