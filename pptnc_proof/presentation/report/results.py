@@ -44,6 +44,9 @@ class VariantResult:
     reused : bool
         The results were reused from the report's verified cache (computed
         earlier, at the revision and date of ``provenance``), not by this run.
+    fidelity : dict or None
+        ``pptnc fidelity --json`` object: the law's converged reference
+        against each digital scheme on the ``[initial]`` box (None: not run).
     """
 
     label: str
@@ -58,3 +61,4 @@ class VariantResult:
     failure: str | None = None
     reused: bool = False
     proof: dict | None = None
+    fidelity: dict | None = None

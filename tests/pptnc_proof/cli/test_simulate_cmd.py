@@ -147,12 +147,12 @@ def test_run_names_carry_the_mode():
 
     scenario = resolve_scenario("paper-2dof")
     hostile = replace(scenario, name="../x")
-    assert run_name(scenario.with_simulation(mode="digital")) == "paper-2dof-digital-held"
-    assert run_name(scenario.with_simulation(mode="digital", eta_update="implicit")) == "paper-2dof-digital-implicit"
+    assert run_name(scenario.with_simulation(mode="digital")) == "paper-2dof-digital-implicit"  # the default
+    assert run_name(scenario.with_simulation(mode="digital", eta_update="held")) == "paper-2dof-digital-held"
     assert run_name(scenario.with_simulation(mode="digital", eta_update="implicit", sigma_update="held")) == \
         "paper-2dof-digital-eta_implicit_sigma_held"
     assert run_name(scenario.with_simulation(mode="continuous")) == "paper-2dof-continuous"
-    assert run_name(hostile.with_simulation(mode="digital")) == "x-digital-held"
+    assert run_name(hostile.with_simulation(mode="digital")) == "x-digital-implicit"
 
 
 @pytest.mark.slow
@@ -161,7 +161,7 @@ def test_continuous_divergence_keeps_the_digital_record(tmp_path, capsys):
     code, _ = _run(["simulate", "paper-2dof", "--duration", "0.05", "--out", str(tmp_path), "--json"], capsys)
     assert code == 0
     digital = {p.name: p.read_bytes() for p in tmp_path.glob("paper-2dof-digital*")}
-    assert "paper-2dof-digital-held.npz" in digital
+    assert "paper-2dof-digital-implicit.npz" in digital
     code, _ = _run(["simulate", "paper-2dof", "--mode", "continuous", "--dt", "2e-5", "--duration", "0.001",
                     "--out", str(tmp_path), "--json"], capsys)
     assert code == 3
@@ -187,12 +187,15 @@ def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
 
 
 @pytest.mark.slow
-def test_scheme_named_in_the_output_and_overridable(tmp_path, capsys):
-    """The JSON names the system (control period and scheme); --eta-update selects another scheme; the held
-    scheme from the first start of the law-vs-implementation finding fails and says it is the implementation."""
+@pytest.mark.parametrize("q0, dq0", [("[1.0, -0.6]", "[0.0, 0.0]"), ("[-0.49, 0.29]", "[0.009, 0.107]")])
+def test_scheme_named_in_the_output_and_overridable(q0, dq0, tmp_path, capsys):
+    """From each start of the law-vs-implementation finding, the default settles within 0.01 rad by T_c and the
+    JSON names the system (control period and scheme); --eta-update held fails there and says it is the
+    implementation."""
     scenario = tmp_path / "start.toml"
     text = Path(__file__).resolve().parents[3].joinpath("pptnc_proof", "examples", "paper_2dof_tuned.toml")
-    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", "q = [1.0, -0.6]"))
+    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", f"q = {q0}").replace("dq = [0.0, 0.0]",
+                                                                                         f"dq = {dq0}"))
     code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json"], capsys)
     result = json.loads(out.out)
     assert code == 0 and result["eta_update"] == "implicit" and result["sigma_update"] == "implicit"
@@ -212,3 +215,18 @@ def test_unknown_scheme_exit_2_naming_the_option_and_choices(option, capsys):
     code, out = _run(["simulate", "paper-2dof-tuned", option, "backward", "--json"], capsys)
     message = json.loads(out.out)["error"]["message"]
     assert code == 2 and message == f"{option}: 'backward' is not one of held, implicit, explicit"
+
+
+@pytest.mark.slow
+def test_reference_says_a_held_failure_is_the_discretizations(tmp_path, capsys):
+    """--eta-update held from the first start of the law-vs-implementation finding fails; --reference replays the
+    start on the law's converged reference, which settles: the failure belongs to the implementation."""
+    scenario = tmp_path / "start.toml"
+    text = Path(__file__).resolve().parents[3].joinpath("pptnc_proof", "examples", "paper_2dof_tuned.toml")
+    scenario.write_text(text.read_text().replace("q = [0.0, 0.4]", "q = [1.0, -0.6]"))
+    code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json",
+                      "--eta-update", "held", "--reference"], capsys)
+    result = json.loads(out.out)
+    assert code == 0 and result["reference"]["verdict"] == "discretization"
+    assert result["reference"]["reference"]["all_converged"]
+    assert "not to the law" in result["reference"]["statement"]
