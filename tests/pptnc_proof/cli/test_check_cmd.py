@@ -168,3 +168,36 @@ def test_suggest_that_still_fails_is_not_offered_as_valid(tmp_path, capsys):
         assert "passes every level that ran" in suggestion["notes"][-1]
     else:
         assert suggestion["notes"][-1].startswith("NOT offered as valid") and "empirical" in suggestion["notes"][-1]
+
+
+@pytest.mark.slow
+def test_check_path_imports_no_heavy_library():
+    """`pptnc check` of a two-joint scenario without the empirical level imports neither sympy nor Pinocchio
+    nor cvxpy (what made it take 1.5-4 s); `--suggest` does import cvxpy (teeth: the probe sees imports)."""
+    import subprocess
+    import sys
+
+    def imported(*args):
+        done = subprocess.run([sys.executable, "-X", "importtime", "-m", "pptnc_proof", *args],
+                              capture_output=True, text=True, timeout=300)
+        return {line.rsplit("|", 1)[1].strip().split(".")[0] for line in done.stderr.splitlines() if "|" in line}
+
+    heavy = {"sympy", "pinocchio", "cvxpy", "matplotlib"}
+    assert not imported("check", "paper-2dof-tuned", "--no-simulate") & heavy
+    assert "cvxpy" in imported("check", "paper-2dof-tuned", "--no-simulate", "--suggest")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tc", ["1e-6", "1e9"])
+def test_suggest_at_the_edges_of_the_tc_range(tc, tmp_path, capsys):
+    """`check --suggest` at the smallest and largest T_c a file may carry: a verdict (0 or 1), no traceback."""
+    from pptnc_proof.input.scenarios import EXAMPLES_DIR
+
+    text = (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text()
+    path = tmp_path / "edge.toml"
+    path.write_text("\n".join(f"Tc = {tc}" if line.startswith("Tc =") else line for line in text.splitlines()))
+    with pytest.raises(SystemExit) as done:
+        main(["check", str(path), "--suggest", "--no-simulate", "--out", str(tmp_path / "out")])
+    out = capsys.readouterr()
+    assert done.value.code in (0, 1) and "Traceback" not in out.err
+    assert "# Suggested parameters" in out.out
