@@ -144,7 +144,17 @@ def print_table(console, table):
     from rich.measure import Measurement
 
     measured = Measurement.get(console, console.options.update(width=100_000), table)
-    console.print(table, width=max(int(measured.maximum), 20))
+    width = max(int(measured.maximum), 20)
+    title = table.title
+    if isinstance(title, str) and len(title) > width:  # a long title would be wrapped to the table's width
+        console.print(title, soft_wrap=True)
+        table.title = None
+        try:
+            console.print(table, width=width)
+        finally:
+            table.title = title
+        return
+    console.print(table, width=width)
 
 
 def print_written(files, console=None):

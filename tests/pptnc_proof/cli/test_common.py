@@ -87,9 +87,14 @@ def test_print_table_measures_piped_tables(capsys):
     table.add_row("x" * 150, "0.000412345678")
     console = make_console()
     print_table(console, table)
+    narrow = Table(title="a long title " * 8)
+    narrow.add_column("k")
+    narrow.add_row("v")
+    print_table(console, narrow)
     print_written(["/d/a.csv", "/d/b.png"], console)
     out = capsys.readouterr().out
     assert "x" * 150 in out and "0.000412345678" in out
+    assert ("a long title " * 8).strip() in out  # on one line, not wrapped to the narrow table
     assert "wrote 2 file(s) to /d: a.csv, b.png" in out
 
 
