@@ -344,8 +344,39 @@ def _subset_sensitivity(Psi, F, sizes):
             for size in sizes}
 
 
+def _proof_label(step):
+    """The proof checker's label of an audit step (:data:`pptnc_proof.analysis.proof_check.AUDIT_KEYS`)."""
+    if step.equation == "(47)" and "varsigma" in step.description:
+        return "(47) saturation gap"
+    if step.equation == "(52)-(57)" and step.description.startswith("sigma_tilde*sigma^3"):
+        return "(52)-(57) AM-GM"
+    if step.equation == "(52)-(57)" and step.description.startswith("3*sigma_tilde^3"):
+        return "(52)-(57) Lemma 5"
+    return step.equation
+
+
+def _with_proof(step_results, controller):
+    """Each step with the proof checker's verdict for all states next to its sampled one (general mode, cached).
+
+    The verdict reads ``"proved (lemma)"``, ``"refuted (smt)"``, …; a check
+    with no counterpart among the proof's steps (the secant form of (62),
+    the settling claims) reads ``"no step of the proof"``.
+    """
+    from dataclasses import replace
+
+    from pptnc_proof.analysis.proof_check import proof_verdicts
+
+    verdicts = proof_verdicts(controller.eta_drive, controller.s0 > 0)
+    out = []
+    for step in step_results:
+        found = verdicts.get(_proof_label(step))
+        text = f"{found['verdict']} ({found['method']}, for all states)" if found else "no step of the proof"
+        out.append(replace(step, proof=text))
+    return out
+
+
 def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAULT_FIT_SAMPLES,
-          sigma_grid=None, subset_sizes=(), progress=None, settling_claims=True):
+          sigma_grid=None, subset_sizes=(), progress=None, settling_claims=True, proof=False):
     """Audit Theorem 1 for one scenario (see the module docstring).
 
     Parameters
@@ -371,6 +402,10 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
         Judge the settling claims (needs a run longer than T_c). False leaves
         them out (the sweep, whose own simulations measure settling, audits
         short runs for the proof steps and the residual bound only).
+    proof : bool, optional
+        Attach to each step the proof checker's verdict for all states
+        (``pptnc prove --general``, computed once per process, some 15 s the
+        first time); ``pptnc audit`` and the report ask for it, sweeps do not.
 
     Returns
     -------
@@ -433,6 +468,11 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
                                                                             samples, seed, notes)
     clock["monte_carlo"] = time.perf_counter() - mark
     step_results = tuple(step_results) + (claims if settling_claims else ())
+    if proof:
+        say("proof check")
+        mark = time.perf_counter()
+        step_results = tuple(_with_proof(step_results, scenario.controller))
+        clock["proof_check"] = time.perf_counter() - mark
     holds = all(step.holds for step in step_results)
     vacuous = is_vacuous(bound_e1)
     first = first_failure(step_results, bound_e1)

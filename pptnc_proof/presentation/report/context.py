@@ -26,11 +26,14 @@ __all__ = [
     "provenance_rows",
     "provenance_note",
     "audit_block",
+    "proof_block",
     "settling_rows",
     "figure_rows",
     "worst_member_rows",
     "lemma_rows",
     "formula_rows",
+    "system_name",
+    "fidelity_block",
     "report_context",
 ]
 
@@ -43,7 +46,7 @@ HYPOTHESES = (
     ("gain-nonpositive", "k1 k2 c1 c2 a l1 l2 r1 r2 lam Tc", "all gains > 0"),
     ("beta-nonpositive", "c1, c2, r2, rho", "β = min{2 c_min, 2 r2 − 4.5 ρ^(4/3) r2} > 0"),
     ("gamma-not-finite", "p, q, phi", "γ (28) and γ_required finite and > 0"),
-    ("settling-bound-exceeds-Tc", "p, q, Tc", "guaranteed settling time T_c·γ_required/γ ≤ T_c"),
+    ("settling-bound-exceeds-Tc", "p, q, Tc", "Theorem 1's own settling bound T_c·γ_required/γ ≤ T_c"),
 )
 
 #: Simulation figures: kind, caption.
@@ -66,7 +69,7 @@ AUDIT_FIGURES = (
 
 #: Monte Carlo figures: kind, caption.
 SETTLING_FIGURES = (
-    ("settling", "Monte Carlo settling times, with T_c, the guaranteed bound and the physical "
+    ("settling", "Monte Carlo settling times, with T_c, Theorem 1's settling bound and the physical "
                            "lower bound marked."),
 )
 
@@ -245,7 +248,7 @@ _CONSTANTS = (
     ("gamma", r"$\gamma$ (28) \recon"),
     ("s", r"$s = \gamma/T_c$ (loop-gain factor)"),
     ("gamma_required", r"$\gamma_{required} = \bar\gamma(\alpha, \beta/3, 3/4, 2, \varphi)$ for (62)"),
-    ("guaranteed_settling_time", r"guaranteed settling time $T_c\gamma_{required}/\gamma$ [s]"),
+    ("guaranteed_settling_time", r"Theorem 1's settling bound $T_c\gamma_{required}/\gamma$ [s]"),
     ("Tc", r"$T_c$ [s]"),
     ("m_p", r"$m_p$"),
     ("m_q", r"$m_q$"),
@@ -305,11 +308,11 @@ def gamma_finding(constants):
     if None in (g, g_req, t, tc):
         return LatexSafe("γ or γ_required is not computable for these parameters (see the hypotheses).")
     head = (rf"$\gamma = {format_plain(g)}$ is computed with the user's $p, q$, but (62) has the powers 3/4 and 2, "
-            rf"which need $\gamma_{{required}} = {format_plain(g_req)}$; the settling time actually guaranteed is "
+            rf"which need $\gamma_{{required}} = {format_plain(g_req)}$; the settling time the theorem's own argument gives is "
             rf"$T_c\gamma_{{required}}/\gamma = {format_plain(t)}$ s")
     if t > tc:
         return LatexSafe(head + rf", \textbf{{above}} $T_c = {format_plain(tc)}$ s: the claimed $T_c$ is not "
-                                "guaranteed (a violation).")
+                                "reached even by the theorem's own bound (a violation).")
     return LatexSafe(head + rf" $\le T_c = {format_plain(tc)}$ s (conservative by a factor "
                             rf"{format_plain(tc / t, 3)}).")
 
@@ -438,6 +441,9 @@ def findings(variants):
             out.append(LatexSafe(escape_latex(v.failure)))
         elif v.audit is not None:
             out.append(audit_verdict(v))
+        block = fidelity_block(v)
+        if block is not None:
+            out.append(LatexSafe(block["verdict"]))
         if v.suggestion:
             out.append(LatexSafe(r"\texttt{" + escape_latex("pptnc check --suggest") + r"} proposes for \texttt{"
                                  + escape_latex(v.scenario.name)
@@ -567,12 +573,54 @@ JOINTS_PER_TABLE = 5
 
 
 def _step_row(step):
-    """One row of the proof-step table (joints printed 1-based)."""
+    """One row of the proof-step table (joints printed 1-based), with the proof's verdict for all states."""
     joint = step.get("worst_joint")
+    proof = step.get("proof")
+    if isinstance(proof, dict):
+        proof = proof.get("verdict")
     return {"equation": step["equation"], "description": step["description"], "method": step["method"],
             **{key: format_number(step.get(key)) for key in _STEP_KEYS},
             "worst_joint": format_number(None if joint is None else joint + 1),
-            "verdict": step.get("verdict", "")}
+            "verdict": step.get("verdict", ""), "proof": (proof or "—").replace(", for all states", "")}
+
+
+def _counterexample_text(ob):
+    """``e1 = 1, eta = 1`` (zeros left out) for a refuted obligation, else an empty string."""
+    cex = ob.get("counterexample") or {}
+    if ob.get("verdict") != "refuted" or not cex.get("values"):
+        return ""
+    shown = [f"{k} = {v}" for k, v in cex["values"].items() if v != "0"]
+    return ", ".join(shown) or "every variable 0"
+
+
+def proof_block(variant):
+    """The proof-check subsection of one variant (None when the proof check was not run).
+
+    Parameters
+    ----------
+    variant : VariantResult
+
+    Returns
+    -------
+    dict or None
+        ``{"verdict", "rows", "gap_terms", "counts", "seconds", "proved_means"}``.
+    """
+    proof = getattr(variant, "proof", None)
+    if not proof:
+        return None
+    rows = []
+    first_group = proof["groups"][0]["joints"] if proof.get("groups") else []
+    for ob in proof["obligations"]:
+        if ob.get("joints") and list(ob["joints"]) != list(first_group):
+            continue  # the first joint group stands for the table; the verdict names every group
+        rows.append({"equation": ob["equation"], "id": ob["id"], "method": ob["method"], "verdict": ob["verdict"],
+                     "counterexample": _counterexample_text(ob), "seconds": format_number(ob.get("seconds"))})
+    counts = proof.get("counts", {})
+    return {"verdict": proof["verdict"], "rows": rows, "proved_means": proof.get("proved_means", ""),
+            "gap_terms": [{"name": g["name"], "assumption": g["extra_assumption"]}
+                          for g in proof.get("derivative", {}).get("gap_terms", [])],
+            "counts": ", ".join(f"{counts.get(k, 0)} {k}" for k in ("proved", "refuted", "unknown", "assumed")),
+            "seconds": format_number(proof.get("seconds"))}
 
 
 def _per_joint_tables(per_joint):
@@ -651,8 +699,15 @@ def settling_rows(variants):
             ("fraction_meeting_Tc", r"fraction settling within the tolerance by $T_c$"),
             ("never_settled", "starts that never settled (by the end of the run)"),
             ("diverged", "starts that diverged"), ("samples", "initial states"))
-    out = [_row(label, [format_number(_first(_audit_get(v, "settling", key))) for v in variants])
-           for key, label in rows]
+    def value(v, key):
+        """A settling number; the longest *finite* settling time for ``observed_max`` (never-settled runs are
+        counted in their own row)."""
+        if key == "observed_max":
+            finite = _audit_get(v, "settling", "settling_quantiles", "q100")
+            return finite if finite is not None else _audit_get(v, "settling", key)
+        return _first(_audit_get(v, "settling", key))
+
+    out = [_row(label, [format_number(value(v, key)) for v in variants]) for key, label in rows]
     out.append(_row("worst start (diverged or never settled first, else the slowest)",
                     [_worst_start(v) for v in variants]))
     out.append(_row("system simulated", [escape_latex(_audit_get(v, "settling", "system") or "--")
@@ -769,11 +824,28 @@ def formula_rows(expressions):
     return [{"latex": LatexSafe(lhs + " = " + sympy.latex(expr)), "note": note} for lhs, note, expr in expressions]
 
 
+def system_name(simulation):
+    """Which system a run of these ``[simulation]`` settings is: the law at a fixed step, or an implementation.
+
+    Parameters
+    ----------
+    simulation : pptnc_proof.input.params.SimulationSpec
+
+    Returns
+    -------
+    str
+        ``"the 5 ms implementation, scheme implicit"`` or ``"the law (continuous, RK4 at h = 0.005 s)"``.
+    """
+    if simulation.mode == "digital":
+        return f"the {format_plain(simulation.dt * 1e3)} ms implementation, scheme {simulation.scheme}"
+    return f"the law (continuous, RK4 at h = {format_plain(simulation.dt)} s)"
+
+
 def _simulation_note(variant):
     """One sentence on the nominal run of a variant."""
     sim = variant.scenario.simulation
-    head = (f"{sim.mode} form, step {format_plain(sim.dt)} s"
-            + (f" ({sim.substeps} RK4 sub-steps)" if sim.mode == "digital" else " (RK4)")
+    head = (f"{system_name(sim)}"
+            + (f" ({sim.substeps} RK4 sub-steps of the arm per period)" if sim.mode == "digital" else "")
             + f", {format_plain(sim.duration)} s simulated")
     if variant.failure:
         return escape_latex(head + ". " + variant.failure)
@@ -790,7 +862,67 @@ def _settling_note(variant):
         return escape_latex(variant.failure or "no Monte Carlo run.")
     return escape_latex(f"{format_plain(settling.get('samples'))} initial states drawn (seed "
                         f"{variant.provenance.seed}) from the box of [initial] around the reference start, "
-                        "simulated as one batch.")
+                        f"simulated as one batch by {system_name(variant.scenario.simulation)}. A start that "
+                        "does not settle here is a finding about that system; whether the law itself settles "
+                        "from such starts is the subject of the section on the law and its implementations.")
+
+
+def _fidelity_count(entry):
+    """``"settling/samples"`` of a fidelity JSON entry."""
+    return f"{entry['settling']}/{entry['samples']}"
+
+
+def _fidelity_error(value):
+    """The worst error after T_c, or "a start diverged"."""
+    return "a start diverged" if value is None else format_plain(value) + " rad"
+
+
+def fidelity_block(variant):
+    """The section on the law and its implementations for one variant, or None without a study.
+
+    Parameters
+    ----------
+    variant : VariantResult
+
+    Returns
+    -------
+    dict or None
+        ``{"label", "name", "intro", "rows", "period_rows", "verdict"}``; rows
+        are ``{"system", "settling", "worst", "agrees"}`` (escaped text).
+    """
+    data = variant.fidelity
+    if not data:
+        return None
+    ref = data["reference"]
+    rows = [{"system": escape_latex(ref["system"]), "settling": escape_latex(_fidelity_count(ref["outcome"])),
+             "worst": escape_latex(_fidelity_error(ref["outcome"]["worst_error_after_Tc"])),
+             "agrees": escape_latex(f"{ref['converged']}/{ref['samples']} converged")}]
+    for run in data["schemes"]:
+        rows.append({"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
+                     "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                     "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")})
+    period_rows = [{"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
+                    "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                    "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")}
+                   for run in data["periods"]]
+    agreement = ref["agreement"]
+    intro = (f"{data['samples']} starts: the nominal one, then draws (seed {variant.provenance.seed}) from the box "
+             f"of [initial]. The law is the continuous closed loop integrated by classical RK4 (controller states "
+             f"in the ODE) at steps halved from T_s/4 until two resolutions agree on every start: settling within "
+             f"{format_plain(data['tol'])} rad by T_c, the worst error after T_c (within "
+             f"{format_plain(agreement['error_rtol'] * 100)} % + {format_plain(agreement['error_atol'])} rad), "
+             f"the settling time (within {format_plain(agreement['settling_atol_s'])} s) and the saturated "
+             f"fraction (within {format_plain(agreement['saturation_atol'])}); metrics on the control-period grid. "
+             f"Reference: {ref['reason']} after {format_plain(ref['seconds'])} s.")
+    failing = [run for run in data["schemes"] if run["discretization_failures"]]
+    verdict = (f"Schemes that agree with the law on every start at the scenario's period: "
+               f"{', '.join(data['agreeing_schemes']) or 'none'}; the scenario runs {data['default_scheme']}.")
+    if failing:
+        verdict += " " + "; ".join(f"{run['system']} fails on {len(run['discretization_failures'])} starts where "
+                                   "the law settles" for run in failing) + (
+            ": those are discretization failures, not counterexamples to Theorem 1.")
+    return {"label": variant.label, "name": variant.scenario.name, "intro": escape_latex(intro), "rows": rows,
+            "period_rows": period_rows, "verdict": escape_latex(verdict)}
 
 
 def report_context(title, intro, variants, obligations, expressions, recon, audit_intro):
@@ -824,6 +956,7 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
     for v in variants:
         blocks.append({"label": v.label, "name": v.scenario.name, "hypotheses": hypothesis_rows(v.check, v.scenario.controller),
                        "gamma_finding": gamma_finding(v.check["constants"]), "audit": audit_block(v),
+                       "proof": proof_block(v),
                        "audit_missing": v.failure or "The audit was not run.",
                        "simulation_note": _simulation_note(v), "settling_note": _settling_note(v),
                        "worst_members": worst_member_rows(v)})
@@ -840,4 +973,5 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
         "audit_figures": figure_rows(variants, AUDIT_FIGURES), "audit_intro": audit_intro,
         "settling_rows": settling_rows(variants), "settling_figures": figure_rows(variants, SETTLING_FIGURES),
         "recon": recon,
+        "fidelity": [block for block in (fidelity_block(v) for v in variants) if block is not None],
     }

@@ -23,8 +23,10 @@ def tuned():
 
 
 def small_box(scenario, half=0.01):
-    """The scenario with a tiny [initial] box around the reference start, run for 6 s (T_c = 4 s)."""
-    return replace(scenario, initial=replace(scenario.initial, box_q=half, box_dq=half)).with_simulation(duration=6.0)
+    """The scenario with a tiny [initial] box around the reference start, run for 6 s (T_c = 4 s), held η update
+    (the cheapest scheme; it settles from this box)."""
+    return replace(scenario, initial=replace(scenario.initial, box_q=half, box_dq=half)).with_simulation(
+        duration=6.0, eta_update="held")
 
 
 def published():
@@ -41,7 +43,7 @@ def test_published_gains_fail_at_the_nominal_start():
     level = empirical.empirical_level(result)
     assert level.status == "counterexample" and level.fails
     assert "proof" not in level.words.replace("not a proof", "")
-    assert "5 ms implementation, scheme held" in level.words and "replay" in level.words
+    assert "5 ms implementation, scheme implicit" in level.words and "replay" in level.words
 
 
 def test_counterexample_toml_replays():
@@ -155,3 +157,56 @@ def test_time_budget_stops_the_refinement(tuned):
     result = falsify(small_box(tuned), 0.01, Budget(samples=4, population=5, generations=3, seconds=1e-9))
     assert not result.refined and "budget" in result.refinement
     assert "took more than" in empirical.empirical_level(result).evidence
+
+
+def test_replay_names_the_system_that_failed(monkeypatch):
+    """--replay: a counterexample the law's converged reference settles from is a discretization counterexample
+    of the named implementation (with the period where it disappears), not one of Theorem 1; one it does not
+    settle from is the law's; a reference that did not converge is 'cannot tell'."""
+    import types
+
+    import pptnc_proof.analysis.fidelity as fidelity
+
+    def fake_attribute(scenario, starts, tol, max_seconds):
+        reference = types.SimpleNamespace(system="the law (continuous, converged at h = 0.000156 s)")
+        return types.SimpleNamespace(verdicts=["discretization", "law", "cannot tell"], reference=reference,
+                                     fixed_at={0: 0.002})
+
+    monkeypatch.setattr(fidelity, "attribute", fake_attribute)
+    scenario = resolve_scenario("paper-2dof")
+    trials = [empirical.Trial(q0=np.zeros(2), dq0=np.zeros(2), stage="sobol", error_after_Tc=1.0, settling_time=np.inf,
+                              saturated_fraction=1.0) for _ in range(3)]
+    status = empirical.replay_status(scenario, trials, 0.01, run=True)
+    assert status["status"] == "replayed" and status["verdicts"] == ["discretization", "law", "cannot tell"]
+    message = status["message"]
+    assert "1 discretization counterexample(s): the 5 ms implementation, scheme implicit fails where the law" in message
+    assert "disappears at 2 ms" in message and "not counterexamples to Theorem 1" in message
+    assert "1 counterexample(s) of the law itself" in message and "1 cannot tell" in message
+    assert empirical.replay_status(scenario, trials, 0.01)["status"] == "not run"
+    assert empirical.replay_status(scenario, [], 0.01)["status"] == "not needed"
+
+
+def test_all_discretization_counterexamples_say_so_in_the_level(monkeypatch):
+    """When every replayed counterexample is the discretization's, the level's words say "not of the law"."""
+    result = falsify(published(), 0.01, replace(SMALL, samples=2, generations=0))
+    replay = {"status": "replayed", "message": "replayed: 1 discretization counterexample(s)",
+              "verdicts": ["discretization"]}
+    level = empirical.empirical_level(replace(result, replay=replay))
+    assert level.fails and "not of the law" in level.words
+
+
+def test_score_judges_every_sample_from_tc_and_every_joint():
+    """score(): an error spike just after T_c counts (just before it does not); the worst joint decides the
+    settling time; the saturated fraction counts samples with any joint at its limit."""
+    t = np.linspace(0.0, 6.0, 601)
+    e1 = np.zeros((601, 3, 2))
+    e1[:, :, 0] = 1e-3
+    e1[np.searchsorted(t, 4.3), 0, 1] = 0.05    # member 0: a spike 0.3 s after Tc on joint 2
+    e1[np.searchsorted(t, 3.7), 1, 1] = 0.05    # member 1: the same spike 0.3 s before Tc
+    e1[:200, 2, 0] = 0.5                        # member 2: joint 1 settles at t = 2
+    tau = np.zeros((601, 3, 2))
+    tau[:60, 2, 1] = 10.0
+    after, settle, saturated = empirical.score(t, e1, tau, [10.0, 10.0], 4.0, 0.01)
+    assert after[0] == 0.05 and after[1] == pytest.approx(1e-3) and after[2] == pytest.approx(1e-3)
+    assert settle[0] == pytest.approx(t[np.searchsorted(t, 4.3) + 1]) and settle[2] == pytest.approx(2.0)
+    assert saturated[2] == pytest.approx(60 / 601) and saturated[0] == 0.0

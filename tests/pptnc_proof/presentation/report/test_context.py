@@ -4,7 +4,9 @@ from pptnc_proof.presentation.report import context
 from pptnc_proof.presentation.report.latex import format_number
 from pptnc_proof.input.scenarios import resolve_scenario
 
-from .conftest import AUDIT_FIXTURE
+import pytest
+
+from .conftest import AUDIT_FIXTURE, needs_tex, pdf_text
 
 
 def test_hypotheses_show_holds_and_violations(variant_factory):
@@ -75,3 +77,136 @@ def test_missing_audit_is_stated(variant_factory):
     assert context.audit_block(variant) is None
     assert "diverged" in context.findings([variant])[1]
     assert AUDIT_FIXTURE["holds"] is False
+
+
+def test_fidelity_section_names_each_system(variant_factory, obligations):
+    """The section on the law and its implementations: one row per system with its counts, the verdict
+    naming the scheme that fails where the law settles; the rendered report carries it (and the Monte Carlo
+    note names the system the batch ran)."""
+    import json
+    from dataclasses import replace
+    from pathlib import Path
+
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.presentation.report import render_report
+    from pptnc_proof.presentation.report.context import fidelity_block, system_name
+
+    data = json.loads((Path(__file__).parent / "fidelity_fixture.json").read_text())
+    scenario = resolve_scenario("paper-2dof-tuned")
+    variant = replace(variant_factory(scenario, label="tuned gains"), fidelity=data)
+    block = fidelity_block(variant)
+
+    def plain(text):
+        return str(text).replace(r"\allowbreak{}", "")
+
+    assert [plain(row["settling"]) for row in block["rows"]] == ["21/21", "15/21", "21/21", "0/21"]
+    assert plain(block["rows"][0]["system"]).startswith("the law (continuous, converged at h = 0.00015625 s")
+    assert plain(block["rows"][3]["worst"]) == "a start diverged"
+    assert "the 5 ms implementation, scheme held fails on 2 starts where the law settles" in plain(block["verdict"])
+    assert "discretization failures, not counterexamples to Theorem 1" in plain(block["verdict"])
+    assert system_name(scenario.simulation) == "the 5 ms implementation, scheme implicit"
+    assert fidelity_block(variant_factory(scenario)) is None
+    tex = render_report([variant], obligations)
+    assert r"\section{The law and its implementations}" in tex
+    assert "simulated as one batch by the 5 ms implementation, scheme implicit" in plain(tex)
+
+
+def test_proof_block_rows_and_counterexamples(variant_factory):
+    """The proof-check subsection lists every obligation of the first joint group, with refuted ones' points
+    (zeros left out), the verdict and what "proved" means; without a proof check it is None."""
+    from dataclasses import replace
+
+    variant = variant_factory(resolve_scenario("paper-2dof"))
+    assert context.proof_block(variant) is None
+    proof = {"verdict": "Theorem 1 is proved for plants with unit input gain (b = 1) and η ≡ 0.",
+             "proved_means": "\"Proved\" means: for every state.", "seconds": 12.5,
+             "counts": {"proved": 1, "refuted": 1, "unknown": 0, "assumed": 0},
+             "groups": [{"joints": [1, 2]}],
+             "derivative": {"gap_terms": [{"name": "e1*eta", "extra_assumption": "eta = 0"}]},
+             "obligations": [
+                 {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                  "joints": [1, 2], "seconds": 0.3, "counterexample": None},
+                 {"id": "gap.e1*eta", "equation": "(38)-(42)", "method": "smt", "verdict": "refuted", "kind": "gap",
+                  "joints": [1, 2], "seconds": 0.1,
+                  "counterexample": {"values": {"e1": "1", "eta": "1", "s2": "0"}}},
+                 {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                  "joints": [3], "seconds": 0.3, "counterexample": None}]}
+    block = context.proof_block(replace(variant, proof=proof))
+    assert [r["id"] for r in block["rows"]] == ["step.43", "gap.e1*eta"]
+    assert block["rows"][1]["counterexample"] == "e1 = 1, eta = 1" and block["rows"][0]["counterexample"] == ""
+    assert block["counts"] == "1 proved, 1 refuted, 0 unknown, 0 assumed"
+    assert block["gap_terms"] == [{"name": "e1*eta", "assumption": "eta = 0"}] and "η ≡ 0" in block["verdict"]
+
+
+def _small_proof():
+    return {"verdict": "Theorem 1 is proved for plants with unit input gain (b = 1) and η ≡ 0; b ∈ [0.0965, 0.18].",
+            "proved_means": "\"Proved\" means: for every state.", "seconds": 1.0,
+            "counts": {"proved": 1, "refuted": 1, "unknown": 0, "assumed": 0}, "groups": [{"joints": [1, 2]}],
+            "derivative": {"gap_terms": [{"name": "s2*(b-1)*g(tau)", "extra_assumption": "b = 1"}]},
+            "obligations": [
+                {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
+                 "joints": [1, 2], "seconds": 0.3, "counterexample": None},
+                {"id": "gap.s2*(b-1)*g(tau)", "equation": "(38)-(42)", "method": "smt", "verdict": "refuted",
+                 "kind": "gap", "joints": [1, 2], "seconds": 0.1,
+                 "counterexample": {"values": {"s2": "1", "b": "1/2"}}}]}
+
+
+def test_the_report_has_a_proof_check_section(variant_factory, obligations):
+    """The rendered .tex carries the section, the escaped obligation ids and the verdict."""
+    from dataclasses import replace
+
+    from pptnc_proof.presentation.report import render_report
+
+    tex = render_report([replace(variant_factory(resolve_scenario("paper-2dof")), proof=_small_proof())], obligations)
+    assert r"\section{Proof check: Theorem 1 step by step, for all states}" in tex
+    assert r"step.43" in tex and r"s2*(b-1)*g(tau)" not in tex  # the underscore-free id is escaped as code
+    assert r"\(\equiv\)" in tex and "all states" in tex
+
+
+@pytest.mark.slow
+@needs_tex
+def test_proof_check_section_compiles(tmp_path, variant_factory, obligations):
+    """The PDF builds and prints the proof verdict and the replayed counterexample."""
+    from dataclasses import replace
+
+    from pptnc_proof.presentation.report import render_report
+    from pptnc_proof.presentation.report.build import build_pdf
+
+    tex = tmp_path / "r.tex"
+    tex.write_text(render_report([replace(variant_factory(resolve_scenario("paper-2dof")), proof=_small_proof())],
+                                 obligations), encoding="utf-8")
+    result = build_pdf(tex, timeout=180)
+    assert result.ok, result.log_tail
+    text = pdf_text(result.pdf)
+    assert "Theorem1isprovedforplantswithunitinputgain" in text and "s2=1,b=1/2" in text
+
+
+def test_summary_shows_the_ladder_and_never_guaranteed_when_not_covered(variant_factory):
+    """The summary rows carry each level of the check's ladder for every variant; with the proof not covering
+    the plant, the settling-time row says "bound", not "guaranteed"."""
+    variants = [variant_factory(resolve_scenario("paper-2dof")), variant_factory(resolve_scenario("paper-2dof-tuned"))]
+    rows = {str(row["label"]): row["cells"] for row in context.summary_rows(variants)}
+    assert "hold" in str(rows["hypotheses (Theorem 1 as stated; exact)"][1])
+    assert all("not covered" in str(cell) for cell in rows["proof covers this plant"])
+    practical = [str(c) for c in rows["practical checks (sampled loops at the control period, torque; sampled)"]]
+    assert "violated" in practical[0] and "hold" in practical[1]
+    assert all("not simulated" in str(c) for c in rows["empirical falsification of the file's implementation"])
+    assert not any("guaranteed" in label for label in rows)
+
+
+def test_monte_carlo_rows_count_never_settled_and_name_the_worst(variant_factory):
+    """The Monte Carlo table has a never-settled count, the finite longest settling time and the worst start."""
+    import copy
+
+    audit = copy.deepcopy(AUDIT_FIXTURE)
+    audit["settling"].update(never_settled=3, diverged=0, settling_quantiles={"q100": 2.5}, observed_max=None,
+                             system="the 5 ms implementation, scheme held",
+                             worst_members=[{"member": 7, "q0": [1.0, -0.6], "dq0": [0.0, 0.0], "diverged": False,
+                                             "settling_time": None, "max_abs_error_after_Tc": 6.3}])
+    variant = variant_factory(resolve_scenario("paper-2dof-tuned"), audit=audit)
+    rows = {str(row["label"]): [str(c) for c in row["cells"]] for row in context.settling_rows([variant])}
+    assert rows["starts that never settled (by the end of the run)"] == ["3"]
+    assert rows["longest observed settling time [s] (finite ones)"] == ["2.5"]
+    worst = rows["worst start (diverged or never settled first, else the slowest)"][0]
+    assert "(1, -0.6)" in worst.replace("-{}", "-") and "6.3" in worst
+    assert rows["system simulated"] == ["the 5 ms implementation, scheme held"]
