@@ -45,8 +45,13 @@ def chain_residual(model, steps):
 
 
 def _shown(expr, limit=400):
-    """A short plain-text form of a residual."""
-    text = plain(sp.expand(expr))
+    """A short plain-text form of a residual (``x·sign(x)`` written ``|x|``, so equal terms cancel)."""
+    from pptnc_proof.theory.proof.symbolic import sign_variables
+
+    expr = sp.expand(expr)
+    for x in sign_variables(expr):
+        expr = expr.subs(x * sp.sign(x), sp.Abs(x))
+    text = plain(sp.expand(sp.powsimp(expr)))
     return text if len(text) <= limit else text[:limit] + " …"
 
 

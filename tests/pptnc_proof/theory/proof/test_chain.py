@@ -33,3 +33,13 @@ def test_dropping_three_halves_s2_breaks_the_chain():
     ob = chain_obligation(model, steps, ProofSetting.general(sym), Options(5))
     assert ob.verdict == "refuted" and ob.counterexample["replayed"]
     assert ob.counterexample["values"]["s2"] != "0" and "broken chain" in ob.detail
+
+
+@pytest.mark.slow
+def test_the_nonsingular_variant_64_does_not_close_the_chain():
+    """(64)'s s2(s2² + s0²)^{−1/4} decays more weakly than sig^{1/2}(s2): the residual s·k2(|s2|^{3/2} −
+    s2²(s2² + s0²)^{−1/4}) is positive, so the reconstructed proof does not cover (64) as it stands."""
+    model = ClosedLoopModel(nonsingular=True)
+    ob = chain_obligation(model, proof_steps(model), ProofSetting.general(model.sym, nonsingular=True), Options(5))
+    assert ob.verdict == "refuted" and "(s0**2 + s2**2)**(1/4)" in ob.detail
+    assert ob.counterexample["values"]["s2"] != "0"
