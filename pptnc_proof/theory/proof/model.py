@@ -7,7 +7,7 @@ Variables per joint (Sai, Xu & Zhang 2023, eqs. (24) [text] and (25)–(38), see
   term ``w = W*ᵀΨ`` with ``w² ≤ σP`` (Cauchy–Schwarz), the approximation
   error ``Δ = F − w`` with ``|Δ| ≤ δ`` (assumed on Ω_Z), the disturbance
   ``d`` with ``|d| ≤ d̄`` (assumed), ``ς = sat(τ) − g(τ)`` with ``|ς| ≤ Δ̄``
-  ((31)–(33), Bound B5), the input gain ``b = M_ii⁻¹ > 0``;
+  ((31)–(33); listed as assumed: this checker does not prove it), the input gain ``b = M_ii⁻¹ > 0``;
 * parameters — the gains of the law, ``s = γ/T_c``, ``ρ``, ``τ_max``,
   ``k_min ≤ min{k1, k2}``, ``c_min ≤ min{c1, c2}`` (minima over every joint).
 
@@ -474,6 +474,6 @@ class ClosedLoopModel:
             (sp.Le(S.psi2, S.nodes), "theorem", "0 ≤ ‖Ψ‖² ≤ nodes (each Gaussian is in (0, 1])"),
         ]
         if self.eta_drive == "g":
-            out.append((sp.Le(S.varsigma ** 2, S.Delta_bar ** 2), "lemma",
-                        "|sat(τ) − g(τ)| ≤ Δ̄ = τ_max(1 − tanh 1), (31)–(33) (Bound B5)"))
+            out.append((sp.Le(S.varsigma ** 2, S.Delta_bar ** 2), "assumed",
+                        "|sat(τ) − g(τ)| ≤ Δ̄ = τ_max(1 − tanh 1), (31)–(33) (assumed here; the audit checks it)"))
         return out

@@ -94,6 +94,12 @@ def assumed_obligations(model, setting):
          "a property of the environment: the audit compares the recorded d = −M_ii⁻¹τ_d with d̄ "
          "(audit step (47), the note on d_bar)", "(47)"),
     ]
+    if model.eta_drive == "g":
+        rows.append(("assumed.saturation_gap", "(31)-(33)", "|sat(tau) - g(tau)| <= Delta_bar = tau_max(1 - tanh 1)",
+                     r"|\mathrm{sat}(\tau) - g(\tau)| \le \bar\Delta",
+                     "a property of the saturation model that this checker does not prove (it is true: x − tanh x "
+                     "increases on [0, 1], 1 − tanh x decreases on [1, ∞)); the audit checks it at every sample "
+                     "(audit step (47) saturation gap)", "(47) saturation gap"))
     return [Obligation(id=i, equation=eq, statement=st, latex=lx, method="assumed", verdict="assumed",
                        kind="assumed", assumptions=[], detail=dt, joints=list(setting.joints), audit_step=au)
             for i, eq, st, lx, dt, au in rows]
@@ -354,7 +360,8 @@ def prove(setting, law=None, constants=None, options=None, progress=None, gaps=T
                       "p = 3/4, q = 2, η = Λ2) the residual set (7) is reached within T_c·γ_required/γ"),
         "holds_for": "the proof's model of the loop; the actual loop under " + " and ".join(
             sorted({t['extra_assumption'] for t in gap_terms})),
-        "assumptions": ["|F − W*ᵀΨ| ≤ δ on Ω_Z (assumed)", "|d| ≤ d̄ (assumed)",
+        "assumptions": ["|F − W*ᵀΨ| ≤ δ on Ω_Z (assumed)", "|d| ≤ d̄ (assumed)"]
+        + (["|sat(τ) − g(τ)| ≤ Δ̄ (assumed)"] if model.eta_drive == "g" else []) + [
                         "the reconstructed law (25)–(37), V (38), plant (24)"],
         "numbers": {k: v for k, v in setting.numbers.items()
                     if k in ("Tc", "gamma", "gamma_required", "guaranteed_settling_time")},
