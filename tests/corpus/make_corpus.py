@@ -101,7 +101,7 @@ CASES = {
                            {"reference": {"q_d": "sin(8*t)"}}),
     "c12_reference_pole_on_grid": ("a reference with a pole at a grid time", "input",
                                    {"reference": {"q_d": "1/(t-3)"}}),
-    "c13_reference_pole_between": ("a reference with a pole between grid times (tan)", "practical, empirical",
+    "c13_reference_pole_between": ("a reference with a pole between grid times (tan): found and refused", "input",
                                    {"reference": {"q_d": "0.1*tan(t/2)"}}),
     "c14_tiny_a": ("a tiny a: the network term s2 ||Psi||^2 sigma_hat/(2a^2) is huge (the loops the practical level models leave it out)", "empirical",
                    {"controller": {"a": 1e-4, "sigma_hat0": 1.0}}),
