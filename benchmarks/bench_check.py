@@ -16,8 +16,10 @@ warm-up:
    file's 10 s, in the file's own digital scheme);
 
 and the empirical level's own seconds and trajectory count from the JSON.
-The machine's 1-minute load average is printed beside the numbers (the
-machine is shared; a loaded one is slower).
+Each line gives the child's CPU seconds too, and the machine's 1-minute
+load average is printed (the machine is shared: on a loaded one wall time
+exceeds CPU time, and the refinement, bounded by a wall-time budget, may
+not run).
 
 Target: item 3 under 3 s wall on this machine (2 cores) for the two-joint arm.
 """
@@ -38,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def timed(args):
-    """Wall seconds and stdout of ``python -m pptnc_proof ARGS`` in a scratch directory.
+    """Wall seconds, CPU seconds and stdout of ``python -m pptnc_proof ARGS`` in a scratch directory.
 
     Parameters
     ----------
@@ -47,21 +49,27 @@ def timed(args):
     Returns
     -------
     tuple
-        ``(seconds, stdout)``.
+        ``(wall seconds, CPU seconds of the child, stdout)``.
     """
+    import resource
+
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     with tempfile.TemporaryDirectory() as tmp:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], cwd=tmp, env=env,
                               capture_output=True, text=True)
-        return time.perf_counter() - start, done.stdout
+        wall = time.perf_counter() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return wall, cpu, done.stdout
 
 
 def _median(args, repeat):
-    """Median wall time of ``repeat`` runs (after one warm-up) and the last stdout."""
+    """Median wall and CPU time of ``repeat`` runs (after one warm-up) and the last stdout."""
     timed(args)
     runs = [timed(args) for _ in range(repeat)]
-    return statistics.median(r[0] for r in runs), runs[-1][1]
+    return statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs), runs[-1][2]
 
 
 def main(argv=None):
@@ -80,15 +88,15 @@ def main(argv=None):
     parser.add_argument("--scenario", default="paper-2dof-tuned", help="A two-joint scenario or file.")
     args = parser.parse_args(argv)
     print(f"load average (1 min) at start: {os.getloadavg()[0]:.2f}")
-    help_s, _ = _median(["--help"], args.repeat)
-    quick_s, _ = _median(["check", args.scenario, "--no-simulate", "--json"], args.repeat)
-    full_s, out = _median(["check", args.scenario, "--json"], args.repeat)
+    help_s, help_c, _ = _median(["--help"], args.repeat)
+    quick_s, quick_c, _ = _median(["check", args.scenario, "--no-simulate", "--json"], args.repeat)
+    full_s, full_c, out = _median(["check", args.scenario, "--json"], args.repeat)
     data = json.loads(out)
     empirical = data["ladder"]["empirical"]
     details = empirical["details"]
-    print(f"pptnc --help                          {help_s:6.2f} s wall")
-    print(f"pptnc check {args.scenario} --no-simulate   {quick_s:6.2f} s wall")
-    print(f"pptnc check {args.scenario} (full ladder)   {full_s:6.2f} s wall (target < 3 s)")
+    print(f"pptnc --help                          {help_s:6.2f} s wall, {help_c:5.2f} s CPU")
+    print(f"pptnc check {args.scenario} --no-simulate   {quick_s:6.2f} s wall, {quick_c:5.2f} s CPU")
+    print(f"pptnc check {args.scenario} (full ladder)   {full_s:6.2f} s wall, {full_c:5.2f} s CPU (target < 3 s wall)")
     print(f"  empirical level: {empirical['status']}, {details.get('trajectories')} trajectories of "
           f"{details.get('duration')} s in {details.get('seconds', float('nan')):.2f} s ({details.get('system')})")
     print(f"load average (1 min) at end: {os.getloadavg()[0]:.2f}")
