@@ -247,3 +247,27 @@ def test_per_joint_gains_keep_their_order():
     text = TUNED.replace("k2 = 5.0", "k2 = [6.0, 2.0]").replace("c1 = 0.2", "c1 = [0.3, 0.1]")
     c = parse_scenario(tomllib.loads(text)).controller
     assert c.k2 == (6.0, 2.0) and c.c1 == (0.3, 0.1) and c.k1 == (0.3,)
+
+
+@pytest.mark.parametrize("line, message", [
+    ('eta_update = "backward"', "[simulation] eta_update: 'backward' is not one of held, implicit, explicit"),
+    ('sigma_update = "Held"', "[simulation] sigma_update: 'Held' is not one of held, implicit, explicit"),
+    ("eta_update = 3", "[simulation] eta_update"),
+])
+def test_unknown_update_scheme_names_the_key_and_the_choices(tmp_path, line, message):
+    """An unknown digital scheme is an InputError on one line naming the key and the valid choices."""
+    text = TUNED.replace('eta_update = "implicit"', line)
+    error = error_of(write(tmp_path, text))
+    assert message in error.message and "\n" not in error.message
+
+
+def test_update_schemes_parse_and_sigma_follows_eta(tmp_path):
+    """sigma_update defaults to eta_update; both can be set; the default scheme is implicit."""
+    from pptnc_proof.input.params import DEFAULT_ETA_UPDATE
+
+    tuned = load_scenario(write(tmp_path, TUNED)).simulation
+    assert tuned.eta_update == tuned.sigma_scheme == tuned.scheme == "implicit"
+    mixed = load_scenario(write(tmp_path, TUNED + 'sigma_update = "held"\n', "mixed.toml")).simulation
+    assert mixed.sigma_update == "held" and mixed.scheme == "eta=implicit,sigma=held"
+    plain = load_scenario(write(tmp_path, TUNED.replace('eta_update = "implicit"\n', ""), "plain.toml")).simulation
+    assert plain.eta_update == DEFAULT_ETA_UPDATE == "implicit" and plain.sigma_update is None
