@@ -39,6 +39,10 @@ _HINT = ("the closing hint of a failing run now gives the checker's sampled-loop
 _IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
              "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
              "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
+_TUNED = ("paper-9dof-tuned and paper-experiment-tuned carry the gains `pptnc tune` found for the 5 ms loop, with "
+          "r2 lowered 2 -> 0.79 so that Theorem 1's own bound T_c*gamma_required/gamma is below T_c (their hypotheses "
+          "now hold; every level of `pptnc check` passes); the earlier per-joint suggestion gains left the nominal "
+          "error above tol after T_c and failed from the [initial] box")
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
@@ -51,6 +55,8 @@ DELIBERATE = {
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
     **{(command, scenario, ""): _IMPLICIT for command in ("simulate", "audit", "compare")
        for scenario in ("paper-2dof-tuned", "paper-2dof-load")},
+    **{(command, scenario, ""): _TUNED for command in ("check", "simulate", "audit", "compare")
+       for scenario in ("paper-9dof-tuned", "paper-experiment-tuned")},
 }
 
 #: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden

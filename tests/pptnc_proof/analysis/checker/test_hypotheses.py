@@ -138,11 +138,11 @@ def test_branch_info_other_branches(tuned):
 
 @pytest.mark.parametrize("name, status", [
     ("paper-2dof", "hold"), ("paper-2dof-load", "hold"), ("paper-2dof-tuned", "hold"),
-    ("paper-9dof", "violated"), ("paper-9dof-tuned", "violated"),
-    ("paper-experiment", "violated"), ("paper-experiment-tuned", "violated"),
+    ("paper-9dof", "violated"), ("paper-9dof-tuned", "hold"),
+    ("paper-experiment", "violated"), ("paper-experiment-tuned", "hold"),
 ])
 def test_paper_examples_hypotheses(name, status):
-    """4.1: the hypotheses hold; 4.2 and Sect. 5 put the theorem's own bound above T_c."""
+    """4.1: the hypotheses hold; 4.2 and Sect. 5 put the theorem's own bound above T_c (the tuned files lower r2)."""
     report = quick(resolve_scenario(name))
     assert report.level("hypotheses").status == status
     if status == "violated":

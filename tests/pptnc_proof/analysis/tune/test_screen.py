@@ -44,12 +44,15 @@ def test_kept_constants_are_enforced_and_fixed_violations_stand():
     s = _screener("paper-2dof-tuned")
     low = s.screen_design({"k1": 0.01})
     assert "keep-alpha" in low.rejected_by and not low.admissible
-    experiment = _screener("paper-experiment-tuned")
+    experiment = _screener("paper-experiment")  # r2 = 2: the kept constants put the bound above Tc
     assert experiment.standing == ("settling-bound-exceeds-Tc",)
-    verdict = experiment.screen(experiment.space.start)
+    tame = {"k1": 6.984, "k2": [4.52, 10.82, 3.033, 4.287, 1.768, 2.54, 0.8514, 0.9149, 0.8384], "c1": 1.7,
+            "c2": [1.7, 1.7, 0.369, 1.446, 0.2142, 0.571, 0.2142, 0.2142, 0.2142]}
+    verdict = experiment.screen_design(tame)
     assert verdict.admissible and verdict.codes == ("settling-bound-exceeds-Tc",)
-    free = _screener("paper-experiment-tuned", keep=())
-    assert free.standing == () and not free.screen(free.space.start).admissible
+    free = _screener("paper-experiment", keep=())
+    assert free.standing == () and not free.screen_design(tame).admissible
+    assert _screener("paper-experiment-tuned").standing == ()  # r2 = 0.79: the bound is below Tc
 
 
 def test_standing_codes_of_a_checker_report():
