@@ -13,6 +13,10 @@ method honestly:
 ``certified``
     a computer-assisted proof for specific numbers with ball arithmetic
     (python-flint / arb); the precision is stated in the detail;
+``smt``
+    z3 proves the statement (its polynomial encoding, at the instance the
+    proof uses) for every real assignment: the negation is unsat
+    (:mod:`lemmas.smt`);
 ``sampled``
     a seeded random counterexample search. It is *never* a proof: its detail
     reads "no counterexample in N samples". Each sampled search is paired with
@@ -29,6 +33,7 @@ from typing import Callable, Literal
 
 __all__ = [
     "METHODS",
+    "EXTRA_OBLIGATIONS",
     "Obligation",
     "Statement",
     "Lemma",
@@ -38,8 +43,12 @@ __all__ = [
     "arb_precision",
 ]
 
-#: The three admissible obligation methods.
-METHODS = ("symbolic", "certified", "sampled")
+#: The admissible obligation methods.
+METHODS = ("symbolic", "certified", "smt", "sampled")
+
+#: Functions ``lemma -> list of Obligation`` run by :meth:`Lemma.verify` after a lemma's own
+#: obligations (:mod:`lemmas.smt` registers its z3 checks here when the package is imported).
+EXTRA_OBLIGATIONS = []
 
 
 @dataclass(frozen=True)
@@ -50,7 +59,7 @@ class Obligation:
     ----------
     id : str
         Stable identifier, e.g. ``"lemma1.symbolic.beta_substitution"``.
-    method : {"symbolic", "certified", "sampled"}
+    method : {"symbolic", "certified", "smt", "sampled"}
         How the obligation was discharged.
     ok : bool
         Whether it holds.
@@ -59,7 +68,7 @@ class Obligation:
     """
 
     id: str
-    method: Literal["symbolic", "certified", "sampled"]
+    method: Literal["symbolic", "certified", "smt", "sampled"]
     ok: bool
     detail: str
 
@@ -283,9 +292,11 @@ class Lemma:
         Returns
         -------
         tuple of Obligation
-            The results, symbolic first, then certified, then sampled.
+            The results, symbolic first, then certified, then sampled, then the
+            z3 checks of :mod:`lemmas.smt` (for the lemmas with a polynomial statement).
         """
-        return tuple(self._obligations(int(samples), int(seed)))
+        extra = tuple(ob for hook in EXTRA_OBLIGATIONS for ob in hook(self))
+        return tuple(self._obligations(int(samples), int(seed))) + extra
 
     def __repr__(self):
         return f"<{type(self).__name__} {self.name!r}>"

@@ -36,9 +36,9 @@ _TOL_CLAIM = ("the settling claim is judged on the runs against T_c and --tol (n
 _HINT = ("the closing hint of a failing run now gives the checker's sampled-loop violations at the run's dt "
          "(or nothing when the sampled loops pass) instead of printing s*k1 as 'far beyond what dt allows' for "
          "every failing run")
-_IMPLICIT = ("paper-2dof-tuned and paper-2dof-load run the 'implicit' eta update by default: at 5 ms it agrees "
-             "with the law's converged reference on which starts of the [initial] box settle, the 'held' update "
-             "does not (pptnc fidelity); the held numbers are pinned by the '-held' variants (PINNED)")
+_IMPLICIT = ("the default digital scheme is the 'implicit' eta update: at 5 ms it agrees with the law's converged "
+             "reference on the [initial] boxes, the 'held' update does not (pptnc fidelity; README, 'The law and "
+             "its implementation'); the held numbers are pinned by the '-held' variants (PINNED)")
 _TUNED = ("paper-9dof-tuned and paper-experiment-tuned carry the gains `pptnc tune` found for the 5 ms loop, with "
           "r2 lowered 2 -> 0.79 so that Theorem 1's own bound T_c*gamma_required/gamma is below T_c (their hypotheses "
           "now hold; every level of `pptnc check` passes); the earlier per-joint suggestion gains left the nominal "
@@ -53,8 +53,7 @@ DELIBERATE = {
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
-    **{(command, scenario, ""): _IMPLICIT for command in ("simulate", "audit", "compare")
-       for scenario in ("paper-2dof-tuned", "paper-2dof-load")},
+    **{(command, "*", ""): _IMPLICIT for command in ("simulate", "audit", "compare")},
     **{(command, scenario, ""): _TUNED for command in ("check", "simulate", "audit", "compare")
        for scenario in ("paper-9dof-tuned", "paper-experiment-tuned")},
 }
