@@ -53,6 +53,11 @@ def tune_command(
     per_joint: bool = typer.Option(False, "--per-joint", help="One variable per joint for each free gain "
                                    "(k1, k2, c1, c2); otherwise one factor scales the file's per-joint profile."),
     dt: float = typer.Option(None, "--dt", help="Control period in s (replaces [simulation] dt)."),
+    eta_update: str = typer.Option(None, "--eta-update",
+                                   help="Digital scheme of eta the design is tuned for: held | implicit | explicit "
+                                        "(overrides the file; written into the tuned file)."),
+    sigma_update: str = typer.Option(None, "--sigma-update",
+                                     help="Digital scheme of sigma_hat (default: the eta scheme)."),
     budget: int = typer.Option(200, "--budget", help="Candidates to simulate (per round)."),
     rounds: int = typer.Option(2, "--rounds", help="Search rounds at most: when the chosen design fails from "
                                "held-out starts, they join the start set and the search goes on (counterexample "
@@ -80,6 +85,7 @@ def tune_command(
         Comma-separated names.
     per_joint : bool
     dt : float or None
+    eta_update, sigma_update : str or None
     budget, seed, starts : int
     rounds : int
     popsize : int or None
@@ -115,8 +121,13 @@ def tune_command(
     if not (math.isfinite(saturation_weight) and saturation_weight >= 0):
         raise InputError(f"--saturation-weight must be a finite number >= 0, got {saturation_weight!r}",
                          code="out-of-range")
+    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+
+    schemes = scheme_overrides(eta_update, sigma_update)
     goal = parse_target(target)
     loaded = resolve_scenario(scenario)
+    if schemes:
+        loaded = loaded.with_simulation(**schemes)
     if name is not None and not name.strip():
         raise InputError("--name must not be empty", code="out-of-range")
     setup = prepare(loaded, goal, free=parse_names(free, FREE_PARAMETERS, "--free"),

@@ -39,6 +39,10 @@ _HINT = ("the closing hint of a failing run now gives the checker's sampled-loop
 _IMPLICIT = ("the default digital scheme is the 'implicit' eta update: at 5 ms it agrees with the law's converged "
              "reference on the [initial] boxes, the 'held' update does not (pptnc fidelity; README, 'The law and "
              "its implementation'); the held numbers are pinned by the '-held' variants (PINNED)")
+_TUNED = ("paper-9dof-tuned and paper-experiment-tuned carry the gains `pptnc tune` found for the 5 ms loop, with "
+          "r2 lowered 2 -> 0.79 so that Theorem 1's own bound T_c*gamma_required/gamma is below T_c (their hypotheses "
+          "now hold; every level of `pptnc check` passes); the earlier per-joint suggestion gains left the nominal "
+          "error above tol after T_c and failed from the [initial] box")
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
@@ -50,6 +54,8 @@ DELIBERATE = {
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
     **{(command, "*", ""): _IMPLICIT for command in ("simulate", "audit", "compare")},
+    **{(command, scenario, ""): _TUNED for command in ("check", "simulate", "audit", "compare")
+       for scenario in ("paper-9dof-tuned", "paper-experiment-tuned")},
 }
 
 #: ``(command, scenario or "*", key path) -> reason`` for lists that grew at their end on purpose: the golden

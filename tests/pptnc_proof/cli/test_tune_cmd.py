@@ -83,6 +83,7 @@ def test_a_scheduler_address_gives_the_same_result(short_file, tmp_path, capsys)
     (["--target", "max-error-after-99s=0.1deg"], "run ends"),
     (["--target", "max-error-after-Tc=0.1deg", "--budget", "0"], "--budget"),
     (["--target", "max-error-after-Tc=0.1deg", "--saturation-weight", "-1"], "saturation-weight"),
+    (["--target", "max-error-after-Tc=0.1deg", "--eta-update", "exact"], "--eta-update"),
 ])
 def test_bad_input_is_one_line_and_exit_2(short_file, tmp_path, capsys, extra, message):
     """Every bad option is refused before any simulation, with one line naming it."""
