@@ -14,7 +14,6 @@ z3 (``z3-solver``) is imported only when a check runs; nothing here needs
 :mod:`pptnc_proof`.
 """
 
-import time
 from fractions import Fraction
 
 from lemmas.base import EXTRA_OBLIGATIONS, run_obligation
@@ -120,16 +119,14 @@ def z3_proves(conclusion, hypotheses=(), timeout=TIMEOUT):
     solver = z3.SolverFor("QF_NRA")
     solver.set("timeout", int(timeout * 1000))
     solver.add(*constraints, *hyps, z3.Not(goal))
-    start = time.perf_counter()
     answer = solver.check()
-    seconds = time.perf_counter() - start
     name = f"z3 {z3.get_version_string()}"
     if answer == z3.unsat:
         return True, (f"{name}: the negation of the statement is unsat over the reals ({len(variables)} variables, "
-                      f"{len(roots)} root auxiliaries, {seconds:.3f} s)")
+                      f"{len(roots)} root auxiliaries)")
     if answer == z3.sat:
         model = solver.model()
-        point = ", ".join(f"{k} = {model.eval(v, model_completion=True)}" for k, v in variables.items())
+        point = ", ".join(f"{k} = {model.eval(v, model_completion=True)}" for k, v in sorted(variables.items(), key=lambda kv: str(kv[0])))
         return False, f"{name} found a counterexample: {point}"
     return False, f"{name} gave up ({solver.reason_unknown()}; limit {timeout:g} s): not proved"
 

@@ -91,12 +91,19 @@ def solver_version(name):
     return f"cvc5 {getattr(cvc5, '__version__', '?')}"
 
 
+#: z3 resource units per second of the nominal time limit (measured: about 8 million per second here).
+RLIMIT_PER_SECOND = 8_000_000
+
+
 def _make_solver(encoder, timeout):
     """A fresh NRA solver of the encoder's backend with its time limit set."""
     b = encoder.b
     if encoder.solver == "z3":
         s = b.SolverFor("QF_NRA")
-        s.set("timeout", int(timeout * 1000))
+        # The limit is z3's resource count (deterministic: a loaded machine gets the same answers as an
+        # idle one, only later); the wall-clock timeout, four times longer, is only a safety net.
+        s.set("rlimit", int(timeout * RLIMIT_PER_SECOND))
+        s.set("timeout", int(4 * timeout * 1000))
         return s
     s = b.SolverFor("QF_NRA")
     s.set("tlimit-per", int(timeout * 1000))
@@ -406,6 +413,10 @@ def _attempt(goal, hypotheses, original_goal, original_hypotheses, pins, solver_
     """One solver run on ``goal`` (a slice of the original when ``pins`` is not empty)."""
     enc = Encoder(solver_name)
     try:
+        # Solver variables declared in name order (not in the hash-dependent order sympy's sets give):
+        # the same query, hence the same model, in every process.
+        for sym in sorted(goal.free_symbols.union(*[h.free_symbols for h in hypotheses]), key=str):
+            enc.var(sym)
         hyps = [enc.rel(h) for h in hypotheses]
         negated = enc.b.Not(enc.rel(goal))
     except EncodingError as error:
@@ -440,7 +451,7 @@ def _finish(s, enc, goal, hypotheses, solver_name, timeout, simplify, start, pin
     """Simplify the solver's model, replay it (with the slice's ``pins``), and say whether it refutes the goal."""
     aux = list(enc.encoding.auxiliaries)
     relaxed = enc.encoding.relaxed
-    symbols = [sym for sym in enc.encoding.variables]
+    symbols = sorted(enc.encoding.variables, key=str)  # a fixed order: same model, same text, every run
     kept = _simplify_model(s, enc, symbols, min(3.0, max(0.5, timeout / 4))) if simplify else 0
     try:
         model = s.model()
@@ -477,6 +488,10 @@ def _finish(s, enc, goal, hypotheses, solver_name, timeout, simplify, start, pin
             "relaxed": relaxed, "aux": aux}
 
 
+#: z3's resource limit for one pin query while simplifying a model (about 50 ms of solver work).
+PIN_RLIMIT = 400_000
+
+
 def _simplify_model(s, enc, symbols, budget):
     """Pin variables to small numbers while the solver still finds a model, within ``budget`` seconds.
 
@@ -484,10 +499,12 @@ def _simplify_model(s, enc, symbols, budget):
     satisfiable with its model current (the caller pops the scopes after reading it).
     """
     b = enc.b
-    deadline = time.perf_counter() + budget
+    # z3's pins are bounded by a resource limit (deterministic: the same model, hence the same printed
+    # counterexample, on a loaded machine and an idle one); the wall-clock deadline is only a safety net.
+    deadline = time.perf_counter() + (4 * budget if enc.solver == "z3" else budget)
     kept = 0
     if enc.solver == "z3":
-        s.set("timeout", max(50, int(budget * 250)))
+        s.set("rlimit", PIN_RLIMIT)
     for sym in symbols:
         var = enc.encoding.variables[sym]
         for nice in _NICE:
@@ -502,7 +519,8 @@ def _simplify_model(s, enc, symbols, budget):
                 break
             s.pop()
     if enc.solver == "z3":
-        s.set("timeout", max(1000, int(budget * 4000)))
+        s.set("rlimit", int(max(1.0, 4 * budget) * RLIMIT_PER_SECOND))
+        s.set("timeout", max(4000, int(budget * 16000)))
     while s.check() != b.sat and kept:  # never leave an unsat or unknown state behind: undo pins
         s.pop()
         kept -= 1
