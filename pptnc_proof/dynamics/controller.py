@@ -452,7 +452,7 @@ class PPTNCController:
         new_state : numpy.ndarray
             ``(B, 2n)`` ``[σ̂_{k+1}, η_{k+1}]``.
         """
-        if np.ndim(q) != 2 or np.ndim(dq) != 2:
+        if getattr(q, "ndim", 0) != 2 or getattr(dq, "ndim", 0) != 2:
             q, dq = np.atleast_2d(q), np.atleast_2d(dq)
         if self.members is not None:
             self._check_rows(q.shape[0])

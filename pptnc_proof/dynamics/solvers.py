@@ -35,6 +35,11 @@ _NEWTON_ITERATIONS = 100
 _ETA_EXTRA_ITERATIONS = 6
 
 
+def _ndim(x):
+    """``np.ndim`` for the hot path (a Python float has no ``ndim``: 0, without numpy's conversion)."""
+    return getattr(x, "ndim", 0)
+
+
 def _monotone_newton(phi, dphi, start):
     """Newton iterations from an upper bound of the root of a convex increasing function.
 
@@ -114,7 +119,7 @@ def sigma_hat_constants(h, s, r1, r2, lam):
     -------
     tuple of float (or of numpy.ndarray)
     """
-    if np.ndim(s) or np.ndim(r1) or np.ndim(r2) or np.ndim(lam):
+    if _ndim(s) or _ndim(r1) or _ndim(r2) or _ndim(lam):
         return _sigma_hat_constants_array(h, s, r1, r2, lam)
     A = h * s * r2 / lam
     B = 1.0 + h * s * r1
@@ -148,7 +153,7 @@ def solve_sigma_hat(C, A, B, scale, inner):
     -------
     numpy.ndarray
     """
-    if np.ndim(A) or np.ndim(B):
+    if _ndim(A) or _ndim(B):
         return _solve_sigma_hat_array(C, A, B, scale, inner)
     if not (A >= 0 and B > 0):  # gains outside the theorem: the cubic may not be monotone
         return _sigma_hat_monotone(C, A, B)
@@ -200,7 +205,7 @@ def _sigma_hat_monotone(C, A, B):
     """``A x³ + B x = C`` by monotone Newton on ``|x|`` from ``min(|C|/B, (|C|/A)^{1/3})`` (eq. (30) [recon])."""
     size = np.abs(C)
     start = size / B
-    if np.ndim(A):
+    if _ndim(A):
         start = np.where(A > 0, np.minimum(start, np.cbrt(size / np.where(A > 0, A, 1.0))), start)
     elif A > 0:
         start = np.minimum(start, np.cbrt(size / A))
@@ -357,6 +362,11 @@ _EPS = np.finfo(float).eps
 _ROUNDING = 8.0
 #: Secant steps after the chord step in the local phase of solve_eta_implicit.
 _LOCAL_STEPS = 5
+#: A secant step shorter than this fraction of ``|v|``, after a residual that fell by at least
+#: ``_SETTLED_DECREASE``, is accepted without evaluating G again: the secant's error is about the product
+#: of the last two errors, so the accepted point is within ~1e-15 of the root relative to ``|v|``.
+_SETTLED_STEP = 1e-10
+_SETTLED_DECREASE = 1e-3
 #: A cliff narrower than this fraction of the bracket is probed first (solve_eta_implicit).
 _CLIFF = 1e-6
 #: Probes at these multiples of the cliff's width l2/|κ_η(A)| from A (tanh of 1 and of 40).
@@ -475,7 +485,10 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
     update) when it lies in the bracket, one chord step (Newton with the
     slope of ``L`` alone), then up to two secant steps, each kept in the
     bracket; an entry is done when ``|G| ≤ 8 eps (|x| + |η_k| + h·size)``,
-    the rounding level of its terms. Bracketing, for the entries still open:
+    the rounding level of its terms, or when a secant step is shorter than
+    ``1e-10 |v|`` after ``|G|`` fell a thousandfold (that step is taken
+    unevaluated: the secant's error is about the product of the last two
+    errors, so it lands within about ``1e-15 |v|`` of the root). Bracketing, for the entries still open:
     the two ends are evaluated, the bracket narrowed by the local points,
     and :func:`brent` run until the bracket is shorter than ``4 eps |v|``
     (plus ``8·tiny``) or ``|G|`` is at rounding level. Deep in saturation
@@ -566,6 +579,14 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
                 new = x - f * (x - x_prev) / (f - f_prev)
         new = np.where(np.isfinite(new) & (new >= lo) & (new <= hi), new, 0.5 * (lo + hi))
         new = np.where(done | cliff, x, new)
+        if step > 0:  # a secant step this short on a residual falling this fast lands at rounding level
+            with np.errstate(invalid="ignore"):
+                settled = ((np.abs(new - x) <= _SETTLED_STEP * np.abs(new))
+                           & (np.abs(f) <= _SETTLED_DECREASE * np.abs(points[-2][1])) & ~(done | cliff))
+            x, done = np.where(settled, new, x), done | settled
+            if (done | cliff).all():
+                break
+            new = np.where(done, x, new)
         f_new, tol_new = G_and_tol(new)
         evaluations += 1
         x, f = new, np.where(done | cliff, f, f_new)
