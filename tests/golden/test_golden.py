@@ -68,11 +68,17 @@ APPENDED = {
 
 
 def _deliberate(command, scenario, path):
-    """The reason a key path may differ, or None."""
-    for (cmd, scen, prefix), reason in DELIBERATE.items():
-        if cmd == command and scen in ("*", scenario) and path.startswith(prefix):
-            return reason
+    """The reason a key path may differ, or None (an entry naming the scenario before a ``"*"`` entry)."""
+    for wanted in (scenario, "*"):
+        for (cmd, scen, prefix), reason in DELIBERATE.items():
+            if cmd == command and scen == wanted and path.startswith(prefix):
+                return reason
     return None
+
+
+def _replaced(command, scenario):
+    """True when every output of ``command`` on ``scenario`` changed on purpose (its file was replaced)."""
+    return (command, scenario, "") in DELIBERATE
 
 
 def _appended(command, scenario, path):
@@ -130,6 +136,14 @@ def compare(golden, fresh, path="", grown=lambda path: False):
     return [] if golden == fresh else [(path, golden, fresh)]
 
 
+def test_deliberate_prefers_the_scenario_entry_and_replaced_files_leave_the_pinned_set():
+    """A scenario-specific reason wins over a "*" one; only the replaced files drop out of the pinned runs."""
+    assert _deliberate("simulate", "paper-9dof-tuned", ".final_error") == _TUNED
+    assert _deliberate("simulate", "paper-2dof-tuned", ".final_error") == _IMPLICIT
+    assert _deliberate("check", "paper-2dof", ".gamma") is None
+    assert _replaced("audit", "paper-experiment-tuned") and not _replaced("audit", "paper-experiment")
+
+
 def test_compare_sees_a_change_in_the_last_digits():
     """The comparison itself has teeth: a 1e-10 relative change and a changed verdict are reported."""
     golden = {"a": [1.0, {"b": 2.0}], "verdict": "holds", "message": "free text"}
@@ -158,9 +172,11 @@ def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("variant, scenario", [(v, s) for v, (_, scenarios, _) in PINNED.items() for s in scenarios])
+@pytest.mark.parametrize("variant, scenario", [(v, s) for v, (command, scenarios, _) in PINNED.items()
+                                               for s in scenarios if not _replaced(command, s)])
 def test_pinned_old_behaviour_reproduces_the_golden_copy(variant, scenario):
-    """A default changed on purpose: selecting the old behaviour explicitly gives the golden numbers again."""
+    """A default changed on purpose: selecting the old behaviour explicitly gives the golden numbers again
+    (for every scenario whose parameter file was not itself replaced on purpose)."""
     command = PINNED[variant][0]
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
     code, data, err = run_command(variant, scenario)

@@ -69,15 +69,20 @@ def test_per_joint_gains_nine_link():
     assert g["k2"] == pytest.approx(spec, rel=0.03)
 
 
-def test_tuned_examples_match_per_joint_gains():
-    """The bundled *-tuned nine-joint files carry per_joint_gains' values (4 significant digits)."""
+def test_tuned_nine_joint_files_scale_the_per_joint_k2_profile():
+    """The bundled *-tuned nine-joint files (gains from ``pptnc tune``) keep per_joint_gains' k2 profile over
+    the joints, scaled by one factor (4 significant digits in the file), and a single k1."""
+    import numpy as np
+
     for name in ("paper_9dof", "paper_experiment"):
-        scenario = resolve_scenario(name.replace("_", "-"))
+        scenario = resolve_scenario(name.replace("_", "-") + "-tuned")
         g = per_joint_gains(scenario, build_scenario_arm(scenario)[0])
         with (EXAMPLES_DIR / f"{name}_tuned.toml").open("rb") as handle:
             ctrl = tomllib.load(handle)["controller"]
-        assert ctrl["k1"] == pytest.approx(g["k1"][0], rel=1e-3)
-        assert ctrl["k2"] == pytest.approx(g["k2"], rel=1e-3)
+        ratio = np.asarray(ctrl["k2"]) / np.asarray(g["k2"])
+        assert np.ptp(ratio) <= 2e-3 * ratio.mean() and ratio.mean() > 1.0
+        assert np.ptp(np.asarray(ctrl["k2"]) / np.asarray(g["k2"])[::-1]) > 0.1  # the joint order matters
+        assert np.isscalar(ctrl["k1"])
 
 
 def test_c2_cap_bounds_the_cubic_loop_gain_up_to_the_torque_limit():

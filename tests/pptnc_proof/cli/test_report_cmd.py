@@ -17,6 +17,9 @@ needs_tex = pytest.mark.skipif(shutil.which("latexmk") is None or shutil.which("
 
 SAMPLES = "2"
 
+#: One worker runs this module: its tests share the flagship report (minutes to compute).
+pytestmark = pytest.mark.xdist_group("report-flagship")
+
 
 def _pptnc(*args, env=None, cwd=None):
     """Run the CLI in a subprocess of the current interpreter."""
