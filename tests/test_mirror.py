@@ -30,9 +30,6 @@ ALLOWED = {
     "pptnc_proof/presentation/__init__.py": "docstring-only package",
     "pptnc_proof/theory/__init__.py": "docstring-only package",
     "pptnc_proof/analysis/sweep/__init__.py": "docstring-only package",
-    # Under active rewrite; the owner lands the tests with the new code.
-    "pptnc_proof/theory/lyapunov.py": "prover: the Lyapunov function, symbolic",
-    "pptnc_proof/theory/proof/*": "prover: the step-by-step proof checker",
 }
 
 
@@ -76,7 +73,7 @@ def test_mirror_paths():
 
 def test_missing_mirror_is_detected():
     """A new module without a test module is reported; an allow-listed or mirrored one is not."""
-    modules = ["pptnc_proof/dynamics/new_thing.py", "pptnc_proof/theory/proof/step.py",
+    modules = ["pptnc_proof/dynamics/new_thing.py", "pptnc_proof/analysis/sweep/__init__.py",
                "pptnc_proof/dynamics/law.py"]
     exists = {"tests/pptnc_proof/dynamics/test_law.py"}.__contains__
     assert missing_mirrors(modules, exists) == ["pptnc_proof/dynamics/new_thing.py"]

@@ -285,8 +285,12 @@ class PPTNCController:
         state[:, self.n:] = self.params.eta0
         return state
 
-    def _core(self, q, dq, ref, state):
+    def _core(self, q, dq, ref, state, same_sample=None):
         """(25)–(37) at one state, the quantities every caller needs (Sai, Xu & Zhang 2023 [recon]).
+
+        ``same_sample``, a :class:`_Core` of the same ``(q, q̇, reference)`` at another controller state,
+        supplies the parts that do not depend on ``[σ̂, η]`` (e1, ξ̄1, ξ1 (25)–(27) and ‖Ψ‖²): the
+        result is bitwise that of a fresh evaluation.
 
         The formulas of :func:`xi1_bar`, :func:`xi1`, :func:`s2_error`,
         :func:`kappa_eta`, :func:`xi2_bar`, :func:`tau_law`, :func:`g_smooth`
@@ -297,15 +301,19 @@ class PPTNCController:
         """
         k, n = self._coefficients, self.n
         sigma_hat, eta = state[:, :n], state[:, n:]
-        e1 = q - ref.q_d  # (25)
-        root1 = np.copysign(np.sqrt(np.abs(e1)), e1)  # sig^{1/2}(e1)
-        cube1 = e1 * e1 * e1
-        bar1 = k.s_k1 * root1 + k.s_c1_half * cube1  # (27)
-        u1 = e1 * bar1 * k.inv_l1
-        tanh1 = np.tanh(u1)
-        virtual = -bar1 * tanh1  # (26)
+        if same_sample is None:
+            e1 = q - ref.q_d  # (25)
+            root1 = np.copysign(np.sqrt(np.abs(e1)), e1)  # sig^{1/2}(e1)
+            cube1 = e1 * e1 * e1
+            bar1 = k.s_k1 * root1 + k.s_c1_half * cube1  # (27)
+            u1 = e1 * bar1 * k.inv_l1
+            tanh1 = np.tanh(u1)
+            virtual = -bar1 * tanh1  # (26)
+            psi2 = self._psi_norm2(q, dq, ref)
+        else:  # the same (q, q̇, reference): the η-free part is the one already computed, bit for bit
+            e1, root1, cube1, bar1, u1, tanh1, virtual = same_sample[:7]
+            psi2 = same_sample.psi2
         s2 = dq - ref.dq_d - virtual - eta  # (35)
-        psi2 = self._psi_norm2(q, dq, ref)
         kappa = k.s_k2 * np.copysign(np.sqrt(np.abs(eta)), eta) + k.s_c2_half * (eta * eta * eta)  # (34)
         if k.s0 == 0:
             root2 = np.copysign(np.sqrt(np.abs(s2)), s2)  # (37)
@@ -604,7 +612,7 @@ class PPTNCController:
                                             self.k2, self.c2, guess=held, l2=self.l2)  # (34), τ(η_{k+1})
             new_state[:, n:] = new_eta
             used = np.concatenate((sigma_hat, new_eta), axis=1)
-            law_core = self._core(q, dq, ref, used)
+            law_core = self._core(q, dq, ref, used, same_sample=core)
         if self.sigma_update == "explicit":
             new_state[:, :n] = sigma_hat + h * self._state_dot(state, core)[:, :n]  # (30), forward Euler
         else:
