@@ -362,10 +362,11 @@ _EPS = np.finfo(float).eps
 _ROUNDING = 8.0
 #: Secant steps after the chord step in the local phase of solve_eta_implicit.
 _LOCAL_STEPS = 5
-#: A secant step shorter than this fraction of ``|v|``, after a residual that fell by at least
-#: ``_SETTLED_DECREASE``, is accepted without evaluating G again: the secant's error is about the product
-#: of the last two errors, so the accepted point is within ~1e-15 of the root relative to ``|v|``.
-_SETTLED_STEP = 1e-10
+#: A secant step ``d_n`` is taken without evaluating G at its end when the secant's predicted error there,
+#: ``C e_n e_{n-1} ≈ d_n² / d_{n-2}`` (``e_{n+1} ≈ C e_n e_{n-1}``, step sizes for errors), is at most
+#: ``2 eps |v|`` — and only in the asymptotic regime: ``d_n ≤ 1e-6 |v|`` after a residual that fell by at
+#: least ``_SETTLED_DECREASE``.
+_SETTLED_STEP = 1e-6
 _SETTLED_DECREASE = 1e-3
 #: A cliff narrower than this fraction of the bracket is probed first (solve_eta_implicit).
 _CLIFF = 1e-6
@@ -485,10 +486,12 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
     update) when it lies in the bracket, one chord step (Newton with the
     slope of ``L`` alone), then up to two secant steps, each kept in the
     bracket; an entry is done when ``|G| ≤ 8 eps (|x| + |η_k| + h·size)``,
-    the rounding level of its terms, or when a secant step is shorter than
-    ``1e-10 |v|`` after ``|G|`` fell a thousandfold (that step is taken
-    unevaluated: the secant's error is about the product of the last two
-    errors, so it lands within about ``1e-15 |v|`` of the root). Bracketing, for the entries still open:
+    the rounding level of its terms, or when the secant's predicted error
+    at the end of its next step, ``d_n²/d_{n−2}`` (the error of a secant
+    iterate is about ``C e_n e_{n−1}``, with the step sizes ``d`` standing
+    for the errors ``e``), is at most ``2 eps |v|`` (that step is then taken
+    without evaluating it; only once ``d_n ≤ 1e-6 |v|`` and ``|G|`` fell a
+    thousandfold on the step before). Bracketing, for the entries still open:
     the two ends are evaluated, the bracket narrowed by the local points,
     and :func:`brent` run until the bracket is shorter than ``4 eps |v|``
     (plus ``8·tiny``) or ``|G|`` is at rounding level. Deep in saturation
@@ -579,9 +582,10 @@ def solve_eta_implicit(eta, A, rate, h, s, k2, c2, guess=None, l2=None, max_iter
                 new = x - f * (x - x_prev) / (f - f_prev)
         new = np.where(np.isfinite(new) & (new >= lo) & (new <= hi), new, 0.5 * (lo + hi))
         new = np.where(done | cliff, x, new)
-        if step > 0:  # a secant step this short on a residual falling this fast lands at rounding level
-            with np.errstate(invalid="ignore"):
-                settled = ((np.abs(new - x) <= _SETTLED_STEP * np.abs(new))
+        if step > 1:  # the secant's predicted error is below rounding: take the step without evaluating it
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                d_n, d_before = np.abs(new - x), np.abs(points[-2][0] - points[-3][0])
+                settled = ((d_n <= _SETTLED_STEP * np.abs(new)) & (d_n * d_n <= 2 * _EPS * np.abs(new) * d_before)
                            & (np.abs(f) <= _SETTLED_DECREASE * np.abs(points[-2][1])) & ~(done | cliff))
             x, done = np.where(settled, new, x), done | settled
             if (done | cliff).all():
