@@ -59,6 +59,10 @@ def report_command(
         else:
             state = f"computed ({status})"
         typer.echo(f"{variant.scenario.name}: {state} (sha256 {variant.provenance.sha256[:12]}…)")
+    if result.experiment_status is not None:
+        state = "reused cached results" if result.experiment_status == "reused" else \
+            f"computed ({result.experiment_status})"
+        typer.echo(f"the paper's experiment (Sect. 5): {state}")
     written = committed_files()[before:]
     if result.build is not None and result.build.ok:
         written.append(str(result.pdf))

@@ -12,17 +12,23 @@ Pipeline of :func:`build_report`:
    computation as ``pptnc audit --json`` with the same samples and seed) and,
    when the checker finds a violation, ``pptnc check --suggest``
    (:mod:`pptnc_proof.presentation.report.collect`, :mod:`pptnc_proof.presentation.report.cache`);
-3. discharge the lemma obligations and take the theorem's formulas from its
+3. for the nine-joint report (:data:`EXPERIMENT_REPORTS`), run — or reuse
+   from the same cache, keyed by both files' digests — the study of the
+   paper's experiment (Sect. 5) at 5, 2 and 1 ms
+   (:func:`pptnc_proof.presentation.report.collect.run_experiment_study`);
+4. discharge the lemma obligations and take the theorem's formulas from its
    sympy objects (:mod:`pptnc_proof.presentation.report.formulas`);
-4. render ``report.tex.j2`` with every user string escaped
+5. render ``report.tex.j2`` with every user string escaped
    (:mod:`pptnc_proof.presentation.report.context`, :mod:`pptnc_proof.presentation.report.render`,
    :mod:`pptnc_proof.presentation.report.latex`);
-5. compile with latexmk, safely, when TeX is installed
+6. compile with latexmk, safely, when TeX is installed
    (:mod:`pptnc_proof.presentation.report.build`).
 
 Files (default ``DIR = pptnc-runs/report/<stem>``): ``DIR/<stem>.tex``,
 ``DIR/<stem>.pdf``, the figures ``DIR/<stem>-<kind>.pdf`` and the cache
-``DIR/<stem>.results.json`` per variant, where ``<stem>`` is the scenario
+``DIR/<stem>.results.json`` per variant (and
+``DIR/experiment-study.results.json`` for the study of the paper's
+experiment), where ``<stem>`` is the scenario
 name reduced by :func:`pptnc_proof.output.safe_stem`. Every file is written
 atomically; the PDF is built in a scratch folder and renamed into place only
 when complete, with ``SOURCE_DATE_EPOCH`` set to the date of the newest
@@ -32,12 +38,18 @@ results, so an unchanged report is rebuilt byte for byte.
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["MAX_DESCRIPTION", "DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "ReportResult", "companions", "report_variants", "render_report", "build_report"]
+__all__ = ["MAX_DESCRIPTION", "DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "EXPERIMENT_REPORTS",
+           "EXPERIMENT_CACHE", "ReportResult", "companions", "has_experiment_section", "experiment_study",
+           "report_variants", "render_report", "build_report"]
 
 #: Default Monte Carlo initial states of a report's audits.
 DEFAULT_SAMPLES = 50
 #: Samples and seed of the lemmas' sampled counterexample searches in a report.
 LEMMA_SAMPLES, LEMMA_SEED = 200, 0
+#: The bundled scenarios whose report has the section on the paper's experiment (Sect. 5, nine joints).
+EXPERIMENT_REPORTS = ("paper-9dof",)
+#: The cache file of that study, in the report's directory.
+EXPERIMENT_CACHE = "experiment-study.results.json"
 
 
 @dataclass(frozen=True)
@@ -60,6 +72,9 @@ class ReportResult:
         Per variant, ``"reused"``, or why the results were computed
         (``"no cache"``, ``"other inputs"``, ``"results edited or corrupted"``,
         ``"figure missing or changed"``, ...).
+    experiment_status : str or None
+        The same for the study of the paper's experiment (None: the report
+        has no such section).
     """
 
     tex: Path
@@ -68,6 +83,7 @@ class ReportResult:
     variants: tuple
     reused: tuple
     cache_status: tuple = ()
+    experiment_status: str | None = None
 
 
 def companions(scenario):
@@ -91,6 +107,68 @@ def companions(scenario):
     if stem.endswith("_tuned") or not tuned.exists():
         return []
     return [("tuned gains", resolve_scenario(tuned.stem.replace("_", "-")))]
+
+
+def has_experiment_section(scenario):
+    """Whether the report on ``scenario`` has the section on the paper's experiment (Sect. 5).
+
+    Only the report of a bundled scenario named in :data:`EXPERIMENT_REPORTS`
+    (the nine-joint arm of Sect. 4.2, whose experiment Sect. 5 reports) has
+    it; a user's copy of that file elsewhere does not.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    bool
+    """
+    from pptnc_proof.input.scenarios import EXAMPLES_DIR
+
+    if not scenario.source or Path(scenario.source).resolve().parent != EXAMPLES_DIR:
+        return False
+    return Path(scenario.source).stem.replace("_", "-") in EXPERIMENT_REPORTS
+
+
+def experiment_study(scenario, out_dir, progress=None):
+    """The study of the paper's experiment for the report on ``scenario``: computed, or reused from the cache.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+        The report's main scenario.
+    out_dir : pathlib.Path
+        The report's directory (the cache :data:`EXPERIMENT_CACHE` is there).
+    progress : callable, optional
+        ``progress(message)`` before a computation.
+
+    Returns
+    -------
+    tuple (dict or None, str or None)
+        :func:`pptnc_proof.presentation.report.collect.run_experiment_study`'s
+        result and the cache status (``"reused"``, or why it was computed);
+        ``(None, None)`` when the report has no such section.
+    """
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.presentation.report import cache
+    from pptnc_proof.presentation.report import collect
+
+    if not has_experiment_section(scenario):
+        return None, None
+    files = [resolve_scenario(name) for name in collect.EXPERIMENT_SCENARIOS]
+    key = cache.study_cache_key("paper-experiment", files, periods=list(collect.EXPERIMENT_PERIODS),
+                                after=collect.EXPERIMENT_AFTER, target_deg=collect.EXPERIMENT_TARGET_DEG)
+    path = Path(out_dir) / EXPERIMENT_CACHE
+    data, status = cache.cache_status(path, key)
+    if data is None:
+        if progress is not None:
+            progress("the paper's experiment (Sect. 5): " + ", ".join(collect.EXPERIMENT_SCENARIOS) + " at "
+                     + ", ".join(f"{dt * 1e3:g}" for dt in collect.EXPERIMENT_PERIODS) + " ms")
+        computed = collect.run_experiment_study()
+        cache.store_cached(path, key, computed)
+        data = cache.load_cached(path, key) or computed
+    return data, status
 
 
 def _main_label(scenario, has_companion):
@@ -190,7 +268,7 @@ _AUDIT_INTRO = ("Every inequality of the proof of Theorem 1 is evaluated pointwi
                 "numbers are those of `pptnc audit --json` for the same file, samples and seed.")
 
 
-def render_report(variants, obligations, title=None):
+def render_report(variants, obligations, title=None, experiment=None):
     """The LaTeX source of a report.
 
     Parameters
@@ -200,6 +278,9 @@ def render_report(variants, obligations, title=None):
         From :func:`pptnc_proof.presentation.report.collect.lemma_obligations`.
     title : str, optional
         Default: the main scenario's name.
+    experiment : dict, optional
+        The study of the paper's experiment (:func:`experiment_study`); the
+        report has that section only when it is given.
 
     Returns
     -------
@@ -213,7 +294,7 @@ def render_report(variants, obligations, title=None):
     eta_drive = variants[0].scenario.controller.eta_drive
     context = report_context(title or variants[0].scenario.name, _intro(variants), variants, obligations,
                              theorem_formulas(eta_drive), recon_formulas_used([v.scenario for v in variants]),
-                             _AUDIT_INTRO)
+                             _AUDIT_INTRO, experiment=experiment)
     context["lemma_note"] = (f"Sampled searches: {LEMMA_SAMPLES} samples each, seed {LEMMA_SEED}; "
                              "certified obligations state their precision in the detail.")
     return render_template("report.tex.j2", context)
@@ -259,9 +340,11 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
     stem = safe_stem(scenario.name)
     out_dir = output_dir(out_dir, "report", stem)
     variants, reused = report_variants(scenario, out_dir, samples, seed, progress)
+    experiment, experiment_status = experiment_study(scenario, out_dir, progress)
     if progress is not None:
         progress("lemma obligations, formulas, LaTeX")
-    tex = write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED)))
+    tex = write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED),
+                                                            experiment=experiment))
     build = None
     if pdf:
         if progress is not None:
@@ -269,4 +352,4 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
         build = build_pdf(tex, timeout=timeout, epoch=source_date_epoch(v.provenance.date for v in variants))
     return ReportResult(tex=tex, pdf=build.pdf if build is not None and build.ok else None, build=build,
                         variants=tuple(variants), reused=tuple(status == "reused" for status in reused),
-                        cache_status=tuple(reused))
+                        cache_status=tuple(reused), experiment_status=experiment_status)

@@ -8,7 +8,10 @@ SHA-256 of the parameter file, of every other file it makes the toolkit read
 (:func:`pptnc_proof.output.source_fingerprint`),
 and the options (Monte Carlo samples, seed) and version. A second
 ``pptnc report`` with the same inputs reuses them instead of re-running the
-simulation and the audit; any change recomputes.
+simulation and the audit; any change recomputes. A study that spans
+several parameter files (the paper's experiment in the nine-joint report) is
+cached the same way under :func:`study_cache_key`, keyed by every file's
+digests.
 
 What is reused is verified, not trusted: the cache file stores the SHA-256
 of its results and of every figure file, and :func:`load_cached` recomputes
@@ -28,7 +31,7 @@ from pathlib import Path
 from pptnc_proof.output import (atomic_write, atomic_write_text, figure_writer, is_safe_name, safe_stem,
                                 source_fingerprint)
 
-__all__ = ["RASTER_ABOVE_BYTES", "RASTER_DPI", "cache_key", "input_digests", "source_fingerprint",
+__all__ = ["RASTER_ABOVE_BYTES", "RASTER_DPI", "cache_key", "study_cache_key", "input_digests", "source_fingerprint",
            "save_figures", "write_text", "load_cached", "cache_status", "store_cached", "results_digest"]
 
 
@@ -77,6 +80,31 @@ def cache_key(scenario, samples, seed):
 
     return {"sha256": scenario.sha256, "inputs": input_digests(scenario), "samples": int(samples),
             "seed": int(seed), "version": __version__, "code": source_fingerprint()}
+
+
+def study_cache_key(study, scenarios, **options):
+    """The key under which a study over several parameter files is cached.
+
+    Parameters
+    ----------
+    study : str
+        The study's name (results of another study are never reused).
+    scenarios : sequence of pptnc_proof.input.params.Scenario
+        The files the study reads.
+    **options
+        The study's settings (control periods, times, targets), JSON-ready.
+
+    Returns
+    -------
+    dict
+        ``{"study", "inputs", "options", "version", "code"}``; ``inputs``
+        maps each scenario's name to its :func:`input_digests`, ``code`` is
+        :func:`pptnc_proof.output.source_fingerprint`.
+    """
+    from pptnc_proof import __version__
+
+    return {"study": str(study), "inputs": {s.name: input_digests(s) for s in scenarios},
+            "options": json.loads(json.dumps(options)), "version": __version__, "code": source_fingerprint()}
 
 
 #: A figure PDF larger than this (bytes) is saved again with its data layers rasterised.

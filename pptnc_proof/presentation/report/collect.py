@@ -12,6 +12,13 @@ and its metrics and figures (:mod:`pptnc_proof.dynamics.simulate`,
 ``pptnc check --suggest`` proposes, and the fidelity study of the law against
 its digital schemes (:func:`pptnc_proof.analysis.fidelity.fidelity_study`, the
 computation behind ``pptnc fidelity --json``). Nothing is re-implemented here.
+
+For the nine-joint report, :func:`run_experiment_study` also simulates the
+paper's experiment (Sect. 5: a steady joint error below 0.2° within 6 s at
+a 5 ms control period) with the bundled ``paper-experiment`` and
+``paper-experiment-tuned`` files at several control periods, each file with
+its own digital scheme, next to the checker's Theorem 1 constants and
+sampled-loop numbers at each period.
 """
 
 from dataclasses import dataclass, field
@@ -19,7 +26,9 @@ from dataclasses import dataclass, field
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
 __all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "run_audit",
-           "run_suggest", "run_proof", "run_fidelity", "fidelity_samples", "compute_variant"]
+           "run_suggest", "run_proof", "run_fidelity", "fidelity_samples", "compute_variant",
+           "EXPERIMENT_SCENARIOS", "EXPERIMENT_PERIODS", "EXPERIMENT_TARGET_DEG", "EXPERIMENT_AFTER",
+           "EXPERIMENT_EVIDENCE", "run_experiment_study"]
 
 
 @dataclass(frozen=True)
@@ -275,3 +284,157 @@ def compute_variant(scenario, samples, seed):
                "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None,
                "proof": run_proof(scenario), "fidelity": fidelity_json}
     return VariantComputation(results=results, figures={**sim_figures, **audit_figs})
+
+
+#: The bundled files of the paper's experiment (Sect. 5): published gains, then the tuned ones.
+EXPERIMENT_SCENARIOS = ("paper-experiment", "paper-experiment-tuned")
+#: Control periods of the experiment study [s]: the paper's 5 ms, then two shorter ones.
+EXPERIMENT_PERIODS = (0.005, 0.002, 0.001)
+#: Sect. 5's claim: a steady joint error below this many degrees ...
+EXPERIMENT_TARGET_DEG = 0.2
+#: ... from this time on [s].
+EXPERIMENT_AFTER = 6.0
+#: What kind of evidence the study is.
+EXPERIMENT_EVIDENCE = "simulated, nominal start, not a proof"
+
+
+def _finite(value):
+    """Whether a JSON number is present and finite."""
+    import math
+
+    return value is not None and math.isfinite(float(value))
+
+
+def _max_or_none(values):
+    """The largest finite entry of a list (None and non-finite entries skipped), or None."""
+    present = [float(v) for v in values or () if _finite(v)]
+    return max(present) if present else None
+
+
+def _sampled_loop_numbers(check_json):
+    """The checker's s2-loop numbers at the run's period: largest gain, largest ripple h·A, the s2 findings."""
+    constants = check_json["constants"]
+    h = constants.get("control_period")
+    floors = constants.get("chattering_floor_s2") or []
+    codes = sorted({f["code"] for f in check_json["violations"] + check_json["warnings"]
+                    if f["code"] in ("sampling-floor-s2", "discrete-loop-gain-s2")})
+    practical = (check_json.get("ladder") or {}).get("practical") or {}
+    return {"practical": practical.get("status"), "s2_loop_gain": _max_or_none(constants.get("loop_gain_s2")),
+            "s2_ripple_rad": _max_or_none([h * a for a in floors if _finite(a)]) if h is not None else None,
+            "s2_orbit_bounded": all(_finite(a) for a in floors), "s2_findings": codes}
+
+
+def _experiment_run(scenario, after, target_deg, check_json=None):
+    """One (design, period) of the study: the nominal run's error after ``after`` and the checker's loop numbers
+    (``check_json``: the checker's report at this period when already computed)."""
+    import math
+
+    import numpy as np
+
+    from pptnc_proof.analysis.checker import check
+    from pptnc_proof.analysis.checker.empirical import system_description
+    from pptnc_proof.dynamics.metrics import metrics
+    from pptnc_proof.dynamics.simulate import simulate
+
+    run = {"dt": scenario.simulation.dt, "system": system_description(scenario), "max_abs_error_after_rad": None,
+           "max_abs_error_after_deg": None, "per_joint_deg": None, "worst_joint": None,
+           "saturated_fraction": None, "meets_target": False, "failure": None}
+    try:
+        record = simulate(scenario, keep=("e1", "tau", "tau_sat"))
+    except DivergenceError as error:
+        run["failure"] = _divergence_text(error)
+        if error.partial is not None:
+            run["system"] = error.partial.system
+        record = None
+    if record is not None:
+        run["system"] = record.system
+        mask = record.t >= after
+        if mask.any():
+            per_joint = np.max(np.abs(record.e1[mask, 0, :]), axis=0)
+            worst = int(np.argmax(per_joint))
+            error_rad = float(per_joint[worst])
+            run.update(max_abs_error_after_rad=error_rad, max_abs_error_after_deg=math.degrees(error_rad),
+                       per_joint_deg=[math.degrees(float(v)) for v in per_joint], worst_joint=worst + 1,
+                       saturated_fraction=metrics(record)[worst]["saturated_fraction"],
+                       meets_target=bool(math.degrees(error_rad) < target_deg))
+        else:
+            run["failure"] = f"The run ends before t = {after:g} s."
+    if check_json is None:
+        check_json = check(scenario, simulate=False).as_dict()
+    run.update(_sampled_loop_numbers(check_json))
+    return run
+
+
+def run_experiment_study(periods=EXPERIMENT_PERIODS, duration=None, scenarios=EXPERIMENT_SCENARIOS,
+                         after=EXPERIMENT_AFTER, target_deg=EXPERIMENT_TARGET_DEG):
+    """The paper's experiment (Sect. 5) simulated at several control periods, with Theorem 1's settling bound.
+
+    Each bundled file is simulated from its nominal start with its own
+    ``[simulation]`` settings (mode, update scheme ``eta_update``,
+    sub-steps) and only the control period ``dt`` changed (and the duration,
+    when given); the error is ``max |e1(t_k)|`` over the joints and the
+    recorded samples ``t_k >= after``. At each period the checker
+    (:func:`pptnc_proof.analysis.checker.check` without its empirical level)
+    gives the sampled s2 loop's gain and position ripple; at the file's own
+    period it gives Theorem 1's constants. Simulated evidence from one start,
+    never a proof.
+
+    Parameters
+    ----------
+    periods : sequence of float, optional
+        Control periods [s], default 5, 2 and 1 ms.
+    duration : float, optional
+        Simulated time [s]; default each file's own.
+    scenarios : sequence of str, optional
+        Bundled scenario names (default :data:`EXPERIMENT_SCENARIOS`).
+    after : float, optional
+        Time [s] from which the error counts (Sect. 5: 6 s).
+    target_deg : float, optional
+        The target on that error, degrees (Sect. 5: 0.2).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``{"target_deg", "after_s", "periods_s", "evidence",
+        "designs"}``; each design is ``{"scenario", "description",
+        "sha256", "scheme", "dt_file", "duration", "r1", "r2", "Tc",
+        "alpha", "alpha_branch", "beta", "beta_branch", "gamma",
+        "gamma_required", "guaranteed_settling_time", "bound_within_Tc",
+        "hypotheses", "reference_torque_ratio", "runs"}`` (the ratio: per
+        joint, the largest share of τ_max the reference needs, from the
+        checker) and each run ``{"dt", "system",
+        "max_abs_error_after_rad", "max_abs_error_after_deg",
+        "per_joint_deg", "worst_joint" (1-based, the joint of the largest
+        error), "saturated_fraction" (of that joint, over the whole run),
+        "meets_target" (error below ``target_deg``), "failure",
+        "practical" (the checker's practical level at that period),
+        "s2_loop_gain" (largest over the joints), "s2_ripple_rad" (largest
+        position ripple h·A of a bounded s2 orbit), "s2_orbit_bounded",
+        "s2_findings"}``.
+    """
+    from pptnc_proof.analysis.checker import check
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    designs = []
+    for name in scenarios:
+        scenario = resolve_scenario(name)
+        own = check(scenario, simulate=False).as_dict()
+        constants = own["constants"]
+        bound, Tc = constants.get("guaranteed_settling_time"), constants.get("Tc")
+        hypotheses = ((own.get("ladder") or {}).get("hypotheses") or {}).get("status")
+        runs = [_experiment_run(scenario.with_simulation(dt=float(dt), duration=duration), after, target_deg,
+                                own if duration is None and float(dt) == scenario.simulation.dt else None)
+                for dt in periods]
+        designs.append({
+            "scenario": scenario.name, "description": scenario.description, "sha256": scenario.sha256,
+            "scheme": scenario.simulation.scheme, "mode": scenario.simulation.mode,
+            "dt_file": scenario.simulation.dt,
+            "duration": scenario.simulation.duration if duration is None else float(duration),
+            "r1": scenario.controller.r1, "r2": scenario.controller.r2, "Tc": Tc,
+            **{key: constants.get(key) for key in ("alpha", "alpha_branch", "beta", "beta_branch", "gamma",
+                                                   "gamma_required", "guaranteed_settling_time")},
+            "bound_within_Tc": None if None in (bound, Tc) else bool(bound <= Tc),
+            "hypotheses": hypotheses, "reference_torque_ratio": constants.get("reference_torque_ratio"),
+            "runs": runs})
+    return {"target_deg": float(target_deg), "after_s": float(after), "periods_s": [float(dt) for dt in periods],
+            "evidence": EXPERIMENT_EVIDENCE, "designs": designs}

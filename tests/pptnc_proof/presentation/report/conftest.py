@@ -37,6 +37,44 @@ METRICS_FIXTURE = [{"max_abs_error_after_Tc": 0.0021468, "saturated_fraction": 0
                    {"max_abs_error_after_Tc": 0.0021978, "saturated_fraction": 0.0123}]
 
 
+def _experiment_run(dt, deg, joint, met, scheme, saturated=0.0125, gain=9.117, ripple=0.003219):
+    """A run of the experiment study's JSON (distinctive numbers)."""
+    per_joint = [deg / (j + 2) for j in range(9)]
+    per_joint[joint - 1] = deg
+    return {"dt": dt, "system": f"the {dt * 1e3:g} ms implementation, scheme {scheme}",
+            "max_abs_error_after_rad": deg * 3.141592653589793 / 180, "max_abs_error_after_deg": deg,
+            "per_joint_deg": per_joint, "worst_joint": joint, "saturated_fraction": saturated, "meets_target": met,
+            "failure": None, "practical": "hold", "s2_loop_gain": gain, "s2_ripple_rad": ripple,
+            "s2_orbit_bounded": True, "s2_findings": ["discrete-loop-gain-s2"]}
+
+
+def _experiment_design(name, r2, beta, gamma, gamma_required, bound, scheme, runs):
+    """A design of the experiment study's JSON."""
+    return {"scenario": name, "description": "x_y & z", "sha256": "0" * 64, "scheme": scheme, "mode": "digital",
+            "dt_file": 0.005, "duration": 12.0, "r1": 0.1, "r2": r2, "Tc": 10.0, "alpha": 0.1, "alpha_branch": "r1",
+            "beta": beta, "beta_branch": "r2", "gamma": gamma, "gamma_required": gamma_required,
+            "guaranteed_settling_time": bound, "bound_within_Tc": bound <= 10.0,
+            "hypotheses": "hold" if bound <= 10.0 else "violated",
+            "reference_torque_ratio": [0.01, 0.6871, 0.01, 0.1913, 0.01, 0.1079, 0.01, 0.0167, 0.0], "runs": runs}
+
+
+#: A study of the paper's experiment shaped like ``run_experiment_study``'s result (numbers of a real build).
+EXPERIMENT_FIXTURE = {
+    "target_deg": 0.2, "after_s": 6.0, "periods_s": [0.005, 0.002, 0.001],
+    "evidence": "simulated, nominal start, not a proof",
+    "designs": [
+        _experiment_design("paper-experiment", 2.0, 0.4283, 29.05, 41.91, 14.43, "implicit",
+                           [_experiment_run(0.005, 3.9427, 8, False, "implicit", saturated=0.9167),
+                            _experiment_run(0.002, 0.22875, 2, False, "implicit"),
+                            _experiment_run(0.001, 0.21864, 2, False, "implicit")]),
+        _experiment_design("paper-experiment-tuned", 0.79, 0.1692, 50.72, 50.47, 9.9501, "held",
+                           [_experiment_run(0.005, 0.12192, 4, True, "held"),
+                            _experiment_run(0.002, 0.11238, 4, True, "held", gain=3.646, ripple=1.818e-4),
+                            _experiment_run(0.001, 0.112379, 4, True, "held", gain=1.823, ripple=0.0)]),
+    ],
+}
+
+
 @pytest.fixture
 def obligations():
     """Two lemma obligations, one with LaTeX special characters in its detail."""

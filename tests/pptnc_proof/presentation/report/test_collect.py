@@ -82,3 +82,42 @@ def test_certificate_is_none_when_gamma_is_undefined(monkeypatch):
     assert cert["gamma"]["lower"] <= gamma * (1 + 1e-14) and gamma * (1 - 1e-14) <= cert["gamma"]["upper"]
     assert cert["gamma"]["upper"] - cert["gamma"]["lower"] < 1e-12 * gamma
     assert np.isfinite(cert["guaranteed_settling_time"]["mid"])
+
+
+@pytest.mark.slow
+def test_experiment_study_is_the_simulators_error_in_degrees():
+    """At 5 ms over 6.5 s: both designs, each file's own scheme; the error is max |e1| over t >= 6 s and the joints of
+    a direct pp.simulate of the same file at the same period, in degrees; the worst joint and its saturated fraction
+    are the record's; the target flag is "below 0.2 degrees" (the published gains miss it, the tuned ones meet it);
+    Theorem 1's bound is pp.theorem_constants' (above T_c with r2 = 2, below with r2 = 0.79); the dict is JSON."""
+    import json
+    import math
+
+    import pptnc_proof as pp
+    from pptnc_proof.presentation.report.collect import run_experiment_study
+
+    study = run_experiment_study(periods=(0.005,), duration=6.5)
+    assert json.loads(json.dumps(study, allow_nan=False)) == study
+    assert [d["scenario"] for d in study["designs"]] == ["paper-experiment", "paper-experiment-tuned"]
+    assert (study["target_deg"], study["after_s"], study["periods_s"]) == (0.2, 6.0, [0.005])
+    flags = []
+    for design in study["designs"]:
+        (run,) = design["runs"]
+        scenario = pp.load_scenario(design["scenario"])
+        assert design["scheme"] == scenario.simulation.scheme
+        record = pp.simulate(scenario, dt=0.005, duration=6.5)
+        per_joint = np.max(np.abs(record.e1[record.t >= 6.0, 0, :]), axis=0)
+        worst = int(np.argmax(per_joint))
+        assert run["max_abs_error_after_rad"] == float(per_joint[worst])
+        assert run["max_abs_error_after_deg"] == pytest.approx(float(per_joint[worst]) * 180.0 / math.pi, rel=1e-12)
+        assert run["per_joint_deg"] == pytest.approx(np.degrees(per_joint).tolist(), rel=1e-12)
+        assert run["worst_joint"] == worst + 1 and run["failure"] is None
+        assert run["saturated_fraction"] == metrics(record)[worst]["saturated_fraction"]
+        assert run["meets_target"] is (run["max_abs_error_after_deg"] < 0.2)
+        assert run["system"] == record.system == f"the 5 ms implementation, scheme {scenario.simulation.scheme}"
+        constants = pp.theorem_constants(scenario)
+        assert design["guaranteed_settling_time"] == pytest.approx(constants.guaranteed_settling_time, rel=1e-12)
+        assert design["bound_within_Tc"] is (constants.guaranteed_settling_time <= scenario.controller.Tc)
+        assert run["s2_loop_gain"] > 0 and run["practical"] in ("hold", "violated", "not covered")
+        flags.append((run["meets_target"], design["bound_within_Tc"]))
+    assert flags == [(False, False), (True, True)]

@@ -6,7 +6,7 @@ from pptnc_proof.input.scenarios import resolve_scenario
 
 import pytest
 
-from .conftest import AUDIT_FIXTURE, needs_tex, pdf_text
+from .conftest import AUDIT_FIXTURE, EXPERIMENT_FIXTURE, needs_tex, pdf_text
 
 
 def test_hypotheses_show_holds_and_violations(variant_factory):
@@ -210,3 +210,60 @@ def test_monte_carlo_rows_count_never_settled_and_name_the_worst(variant_factory
     worst = rows["worst start (diverged or never settled first, else the slowest)"][0]
     assert "(1, -0.6)" in worst.replace("-{}", "-") and "6.3" in worst
     assert rows["system simulated"] == ["the 5 ms implementation, scheme held"]
+
+
+def test_the_experiment_section_prints_the_studys_numbers(variant_factory, obligations):
+    """With a study the report has the section on the paper's experiment: one row per design and period with the
+    study's degrees (4 digits), met / not met as the study says, the system names, Theorem 1's bound against T_c
+    for both files, the worst joints and the evidence kind; without a study (every report but the nine-joint one,
+    see has_experiment_section) there is no such section."""
+    from pptnc_proof.presentation.report import render_report
+
+    variant = variant_factory(resolve_scenario("paper-2dof"))
+    heading = r"\section{The paper's experiment (Sect.~5) at 5 ms}"
+    assert "The paper's experiment" not in render_report([variant], obligations)
+    assert context.experiment_block(None) is None
+    tex = render_report([variant], obligations, experiment=EXPERIMENT_FIXTURE)
+    assert tex.count(heading) == 1
+    section = tex.split(heading, 1)[1].split(r"\section{", 1)[0]
+    block = context.experiment_block(EXPERIMENT_FIXTURE)
+    assert [str(g["design"]) for g in block["groups"]] == [r"\texttt{paper-{}experiment}",
+                                                          r"\texttt{paper-{}experiment-{}tuned}"]
+    assert r"\multicolumn{8}{l}{\texttt{paper-{}experiment-{}tuned}, scheme held (the file\textquotesingle{}s)}" \
+        in section
+    rows = [row for group in block["groups"] for row in group["rows"]]
+    assert len(rows) == 6
+    for row, (design, run) in zip(rows, [(d, r) for d in EXPERIMENT_FIXTURE["designs"] for r in d["runs"]]):
+        assert str(row["error"]) == str(format_number(run["max_abs_error_after_deg"]))
+        assert str(row["system"]) in section and run["system"] == str(row["system"])
+        assert str(row["target"]).endswith(" met" if run["meets_target"] else "not met")
+        line = f"{row['system']} & {row['error']} & {row['target']} & {run['worst_joint']}"
+        assert line in section, line
+    assert [str(r["error"]) for r in rows] == ["3.943", "0.2288", "0.2186", "0.1219", "0.1124", "0.1124"]
+    for design in EXPERIMENT_FIXTURE["designs"]:
+        assert f"& {format_number(design['guaranteed_settling_time'])} & 10 &" in section
+    assert r"\fail{} $> T_c$; hypotheses violated" in section and r"\ok{} $\le T_c$; hypotheses hold" in section
+    assert "14.43 s exceeds T" in section and "the bound is 9.95 s" in section
+    assert "joint 4: 0.1219" in section and "19.1 \\% of" in section
+    assert "from 0.1219\\(^{\\circ}\\) at 5 ms to 0.1124\\(^{\\circ}\\) at 1 ms" in section
+    assert "Evidence: simulated, nominal start, not a proof." in section
+    assert "x\\_" not in section  # descriptions are not printed; names are escaped
+    assert r"\texttt{paper-{}experiment-{}tuned}" in section
+
+
+@pytest.mark.slow
+@needs_tex
+def test_the_experiment_section_compiles(tmp_path, variant_factory, obligations):
+    """The PDF builds with the section and prints its degrees, its marks' words and Theorem 1's bounds."""
+    from pptnc_proof.presentation.report import render_report
+    from pptnc_proof.presentation.report.build import build_pdf
+
+    tex = tmp_path / "r.tex"
+    tex.write_text(render_report([variant_factory(resolve_scenario("paper-2dof"))], obligations,
+                                 experiment=EXPERIMENT_FIXTURE), encoding="utf-8")
+    result = build_pdf(tex, timeout=180)
+    assert result.ok, result.log_tail
+    text = pdf_text(result.pdf)
+    assert "Thepaper’sexperiment(Sect.5)at5ms" in text or "Thepaper'sexperiment(Sect.5)at5ms" in text
+    assert "3.943" in text and "0.1219" in text and "notmet" in text and "14.43sexceeds" in text
+    assert "Evidence:simulated,nominalstart,notaproof." in text
