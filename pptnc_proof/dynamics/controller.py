@@ -53,9 +53,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from pptnc_proof.dynamics import law
 from pptnc_proof.dynamics.network import RBFNetwork, diagonal_coefficients, diagonal_norm2_from
-from pptnc_proof.dynamics.protocol import ControlOutput, saturate
+from pptnc_proof.dynamics.protocol import ControlOutput
 from pptnc_proof.dynamics.solvers import (eta_constants, sigma_hat_constants, solve_eta, solve_eta_implicit,
                                           solve_sigma_hat)
 from pptnc_proof.input.params import DEFAULT_ETA_UPDATE, UPDATE_SCHEMES, per_joint
@@ -313,7 +312,20 @@ class PPTNCController:
         else:  # the same (q, q̇, reference): the η-free part is the one already computed, bit for bit
             e1, root1, cube1, bar1, u1, tanh1, virtual = same_sample[:7]
             psi2 = same_sample.psi2
-        s2 = dq - ref.dq_d - virtual - eta  # (35)
+        s2, kappa, network_term, bar2, tau, drive, g_tau = self._eta_part(dq - ref.dq_d - virtual, sigma_hat,
+                                                                          psi2, eta)
+        return _Core(e1, root1, cube1, bar1, u1, tanh1, virtual, s2, psi2, kappa, network_term, bar2, tau,
+                     drive, g_tau)
+
+    def _eta_part(self, A, sigma_hat, psi2, eta):
+        """(34)–(37) from ``A = x2 − ẏ_d − ξ1`` on: ``(s2, κ_η, network term, ξ̄2, τ, drive, g(τ))``.
+
+        The part of :meth:`_core` that depends on ``[σ̂, η]``; the implicit η update
+        (:meth:`_eta_rate`) evaluates the same arithmetic at trial values of η, so the η it solves for
+        and the torque then applied agree bitwise (Sai, Xu & Zhang 2023, eqs. (34)–(37), (64) [recon]).
+        """
+        k = self._coefficients
+        s2 = A - eta  # (35)
         kappa = k.s_k2 * np.copysign(np.sqrt(np.abs(eta)), eta) + k.s_c2_half * (eta * eta * eta)  # (34)
         if k.s0 == 0:
             root2 = np.copysign(np.sqrt(np.abs(s2)), s2)  # (37)
@@ -324,8 +336,7 @@ class PPTNCController:
         tau = -bar2 * np.tanh(s2 * bar2 * k.inv_l2)  # (36)
         g_tau = k.tau_max * np.tanh(tau * k.inv_tau_max)  # (32)
         drive = g_tau if k.drive_g else np.minimum(np.maximum(tau, self._tau_min), k.tau_max)  # (34): g or sat (20)
-        return _Core(e1, root1, cube1, bar1, u1, tanh1, virtual, s2, psi2, kappa, network_term, bar2, tau,
-                     drive, g_tau)
+        return s2, kappa, network_term, bar2, tau, drive, g_tau
 
     def _psi_norm2(self, q, dq, ref):
         """``‖Ψ(Z)‖²`` ``(B, 1)`` of ``Z = [q, q̇, y_d, ẏ_d, ÿ_d]`` from ``ΣZ_k`` and ``‖Z‖²`` (Sect. 2.3 [text]).
@@ -568,23 +579,17 @@ class PPTNCController:
         """``x ↦ (η̇(x), size)`` of (34) with the torque (36) at ``η = x`` and the sample's ξ1, σ̂, ‖Ψ‖².
 
         ``size = |κ_η| + |τ| + |drive|`` is the scale of the rounding error of η̇
-        (:func:`~pptnc_proof.dynamics.solvers.solve_eta_implicit`).
-
-        The formulas of :mod:`pptnc_proof.dynamics.law` (:func:`~pptnc_proof.dynamics.law.s2_error`,
-        :func:`~pptnc_proof.dynamics.law.kappa_eta`, :func:`~pptnc_proof.dynamics.law.xi2_bar`,
-        :func:`~pptnc_proof.dynamics.law.tau_law`, :func:`~pptnc_proof.dynamics.law.g_smooth`,
-        :func:`~pptnc_proof.dynamics.law.eta_dot`), Sai, Xu & Zhang 2023, eqs. (34)–(37) [recon].
+        (:func:`~pptnc_proof.dynamics.solvers.solve_eta_implicit`). The arithmetic is
+        :meth:`_eta_part`'s, the one :meth:`_core` applies (tested against the symbolic law,
+        :mod:`pptnc_proof.theory.law`); Sai, Xu & Zhang 2023, eqs. (34)–(37) [recon].
         """
-        k = self._coefficients
+        A = dq - ref.dq_d - core.virtual  # s2 = A − η (35)
+        psi2 = core.psi2
 
         def rate(x):
             """η̇ of (34) at η = x."""
-            s2 = law.s2_error(dq, ref.dq_d, core.virtual, x)  # (35)
-            kappa = law.kappa_eta(x, self.s, self.k2, self.c2)  # (34)
-            bar2 = law.xi2_bar(s2, sigma_hat, core.psi2, kappa, self.s, self.k2, self.c2, self.a, k.s0)  # (37)
-            tau = law.tau_law(s2, bar2, self.l2)  # (36)
-            drive = law.g_smooth(tau, self.tau_max) if k.drive_g else saturate(tau, self.tau_max)  # (32)/(20)
-            return law.eta_dot(kappa, tau, drive), np.abs(kappa) + np.abs(tau) + np.abs(drive)  # (34)
+            _, kappa, _, _, tau, drive, _ = self._eta_part(A, sigma_hat, psi2, x)
+            return -kappa + (drive - tau), np.abs(kappa) + np.abs(tau) + np.abs(drive)  # (34)
 
         return rate
 
