@@ -167,7 +167,7 @@ def print_written(files, console=None):
         Default: :func:`make_console` on stdout.
     """
     console = console or make_console()
-    paths = [Path(f) for f in files]
+    paths = list(dict.fromkeys(Path(f).absolute() for f in files))  # each file once, however it was named
     if not paths:
         console.print("wrote no files", markup=False)
         return

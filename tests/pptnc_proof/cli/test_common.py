@@ -98,6 +98,15 @@ def test_print_table_measures_piped_tables(capsys):
     assert "wrote 2 file(s) to /d: a.csv, b.png" in out
 
 
+def test_print_written_names_each_file_once(capsys, tmp_path, monkeypatch):
+    """A file written twice, or named once relative and once absolute, is listed once, in one folder."""
+    monkeypatch.chdir(tmp_path)
+    console = make_console()
+    print_written(["out/a.pdf", "out/a.pdf", str(tmp_path / "out" / "a.pdf"), "out/b.tex"], console)
+    out = capsys.readouterr().out
+    assert f"wrote 2 file(s) to {tmp_path / 'out'}: a.pdf, b.tex" in out
+
+
 def test_progress_only_on_a_terminal(capsys):
     """The stage progress is silent when stderr is not a terminal (as under pytest) or when disabled."""
     with StageProgress("audit x") as progress:
