@@ -26,6 +26,7 @@ The budget is a number of trajectories (deterministic for a seed), chosen so
 that the two-joint arm takes about 2 s: :data:`DEFAULT_BUDGET`.
 """
 
+import functools
 import math
 from dataclasses import dataclass, field, fields
 
@@ -50,6 +51,11 @@ __all__ = [
     "scenario_document",
     "to_toml",
     "counterexample_toml",
+    "SOBOL_TABLE",
+    "SOBOL_TABLE_JOINTS",
+    "sobol_unit_points",
+    "sobol_table",
+    "write_sobol_table",
 ]
 
 #: Signals the falsification runs keep.
@@ -376,13 +382,107 @@ def score(t, e1, tau, tau_max, Tc, tol):
     return after, settle, saturated
 
 
-def _sobol(lo, hi, samples, seed):
-    """``samples`` scrambled Sobol points of the box (a power of 2)."""
+#: Package data: the unit-cube points :func:`sobol_unit_points` gives for the default budget of an arm of
+#: 1 to 12 joints (scipy's scrambled Sobol sequence, stored so that ``pptnc check`` need not import
+#: ``scipy.stats``, about 0.4 s; ``tests/pptnc_proof/analysis/checker/test_empirical.py`` checks that every
+#: stored point equals scipy's bit for bit; :func:`write_sobol_table` regenerates the file).
+SOBOL_TABLE = "sobol_points.json"
+#: Joint counts whose default-budget points are stored.
+SOBOL_TABLE_JOINTS = tuple(range(1, 13))
+
+
+def _sobol_key(d, m, seed):
+    """The table key of ``2**m`` points in ``d`` dimensions scrambled with ``seed``."""
+    return f"d={d},m={m},seed={seed}"
+
+
+def _scipy_sobol(d, m, seed):
+    """``2**m`` scrambled Sobol points of the unit cube ``[0, 1)^d``, from ``scipy.stats.qmc.Sobol``."""
     from scipy.stats import qmc
 
-    m = max(0, int(math.ceil(math.log2(max(1, samples)))))
-    unit = qmc.Sobol(d=lo.size, scramble=True, rng=np.random.default_rng(seed)).random_base2(m)
-    return lo + (hi - lo) * unit
+    return qmc.Sobol(d=d, scramble=True, rng=np.random.default_rng(seed)).random_base2(m)
+
+
+@functools.lru_cache(maxsize=1)
+def _stored_sobol():
+    """The stored table (key → list of points), or an empty one when the file is absent."""
+    import json
+
+    from pptnc_proof.paths import DATA_DIR
+
+    path = DATA_DIR / SOBOL_TABLE
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+def sobol_unit_points(d, m, seed):
+    """``2**m`` points of scipy's scrambled Sobol sequence in ``[0, 1)^d`` with ``seed`` (stored or computed).
+
+    Parameters
+    ----------
+    d, m, seed : int
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(2**m, d)``; the stored table's values when it holds this key (equal to scipy's bit for bit,
+        tested), else ``scipy.stats.qmc.Sobol(d, scramble=True, rng=default_rng(seed)).random_base2(m)``.
+    """
+    stored = _stored_sobol().get(_sobol_key(d, m, seed))
+    return np.array(stored, dtype=float).reshape(-1, d) if stored is not None else _scipy_sobol(d, m, seed)
+
+
+def sobol_table(joints=SOBOL_TABLE_JOINTS, budget=None):
+    """The table of :data:`SOBOL_TABLE`: scipy's points for the default budget of each joint count.
+
+    Parameters
+    ----------
+    joints : iterable of int, optional
+    budget : Budget, optional
+        Default :data:`DEFAULT_BUDGET`.
+
+    Returns
+    -------
+    dict
+        Key ``"d=…,m=…,seed=…"`` → list of points (lists of floats, exact in JSON).
+    """
+    budget = budget or DEFAULT_BUDGET
+    table = {}
+    for n in joints:
+        b = budget.for_joints(n)
+        m = _sobol_exponent(b.samples)
+        table[_sobol_key(2 * n, m, b.seed)] = _scipy_sobol(2 * n, m, b.seed).tolist()
+    return table
+
+
+def write_sobol_table(path=None):
+    """Write :func:`sobol_table` to the package's :data:`SOBOL_TABLE` (atomically) and return the path.
+
+    Parameters
+    ----------
+    path : pathlib.Path, optional
+        Default: ``pptnc_proof/data/sobol_points.json``.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import json
+
+    from pptnc_proof.output import atomic_write_text
+    from pptnc_proof.paths import DATA_DIR
+
+    text = json.dumps(sobol_table(), separators=(",", ":"), sort_keys=True) + "\n"
+    return atomic_write_text(path or DATA_DIR / SOBOL_TABLE, text)
+
+
+def _sobol_exponent(samples):
+    """``m`` with ``2**m`` the smallest power of 2 ≥ ``samples``."""
+    return max(0, int(math.ceil(math.log2(max(1, samples)))))
+
+
+def _sobol(lo, hi, samples, seed):
+    """``samples`` scrambled Sobol points of the box (a power of 2)."""
+    return lo + (hi - lo) * sobol_unit_points(lo.size, _sobol_exponent(samples), seed)
 
 
 def _objective(trial):

@@ -418,7 +418,7 @@ def provenance(plan, outcome=None):
     -------
     dict
         ``version``, ``scenario``, ``file``, ``file_sha256``, ``fingerprint``,
-        ``seed``, ``samples``, ``batch_size``, ``tol``, ``grid`` (the specs),
+        ``seed``, ``samples``, ``batch_size``, ``tol``, ``grid`` (the grid options as given),
         ``grid_values``, ``include_invalid``, ``simulation`` (mode, dt,
         duration, substeps and, for the digital mode, the update scheme of η
         and σ̂), ``conventions``, ``created`` (UTC), and the

@@ -210,3 +210,32 @@ def test_score_judges_every_sample_from_tc_and_every_joint():
     assert after[0] == 0.05 and after[1] == pytest.approx(1e-3) and after[2] == pytest.approx(1e-3)
     assert settle[0] == pytest.approx(t[np.searchsorted(t, 4.3) + 1]) and settle[2] == pytest.approx(2.0)
     assert saturated[2] == pytest.approx(60 / 601) and saturated[0] == 0.0
+
+
+def test_stored_sobol_points_are_scipys_bit_for_bit():
+    """The package's Sobol table holds exactly scipy's scrambled points for the default budget of 1 to 12
+    joints (regenerate with ``write_sobol_table()`` if scipy's sequence ever changes)."""
+    import json
+
+    from pptnc_proof.paths import DATA_DIR
+
+    stored = json.loads((DATA_DIR / empirical.SOBOL_TABLE).read_text())
+    fresh = empirical.sobol_table()
+    assert stored.keys() == fresh.keys() and len(stored) == len(empirical.SOBOL_TABLE_JOINTS)
+    for key, points in fresh.items():
+        assert np.array_equal(np.array(stored[key]), np.array(points)), key
+    d2 = empirical.sobol_unit_points(4, 6, 0)
+    assert d2.shape == (64, 4) and np.array_equal(d2, empirical._scipy_sobol(4, 6, 0))
+    other = empirical.sobol_unit_points(4, 6, 7)  # not stored: computed by scipy, and not the seed-0 points
+    assert np.array_equal(other, empirical._scipy_sobol(4, 6, 7)) and not np.array_equal(other, d2)
+
+
+def test_the_default_sample_does_not_import_scipy_stats():
+    """The empirical level's default sample reads the stored points: scipy.stats (about 0.4 s) stays unimported."""
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np; from pptnc_proof.analysis.checker.empirical import _sobol; "
+            "p = _sobol(np.zeros(4), np.ones(4), 64, 0); print(p.shape, 'scipy.stats' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "(64, 4) False"
