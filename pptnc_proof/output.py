@@ -64,6 +64,7 @@ __all__ = [
     "parquet_writer",
     "RunOutputs",
     "holding_interrupts",
+    "commit_count",
     "committed_files",
     "source_fingerprint",
 ]
@@ -628,14 +629,30 @@ class RunOutputs:
         return False
 
 
-def committed_files():
-    """Every file this process has written through this module, in order.
+def commit_count():
+    """How many writes this process has committed through this module (a mark for :func:`committed_files`).
+
+    Returns
+    -------
+    int
+    """
+    return len(_COMMITTED)
+
+
+def committed_files(since=0):
+    """The files this process has written through this module, each once, in the order of their first write.
+
+    Parameters
+    ----------
+    since : int, optional
+        A :func:`commit_count` taken earlier: only the writes after it (a file rewritten after the mark,
+        e.g. a figure saved again rasterised, is listed once).
 
     Returns
     -------
     list of str
     """
-    return list(_COMMITTED)
+    return list(dict.fromkeys(_COMMITTED[since:]))
 
 
 @functools.lru_cache(maxsize=1)

@@ -95,7 +95,7 @@ def report_interrupt(since=0):
     """
     from pptnc_proof.output import committed_files
 
-    kept = committed_files()[since:]
+    kept = committed_files(since)
     if kept:
         typer.echo(f"interrupted: kept {len(kept)} complete file(s) written before Ctrl-C: " + ", ".join(kept),
                    err=True)
@@ -127,7 +127,7 @@ def main(argv=None):
     """
     import signal
 
-    from pptnc_proof.output import committed_files
+    from pptnc_proof.output import commit_count
 
     _register_all()
     args = list(sys.argv[1:] if argv is None else argv)
@@ -136,7 +136,7 @@ def main(argv=None):
     if previous is signal.default_int_handler:
         signal.signal(signal.SIGINT, _on_sigint)  # typer turns KeyboardInterrupt into a bare exit 130
     try:
-        _run(args, len(committed_files()))
+        _run(args, commit_count())
     finally:
         if previous is signal.default_int_handler:
             signal.signal(signal.SIGINT, previous)

@@ -47,9 +47,9 @@ def report_command(
         typer.echo(f"  {message}", err=True)
 
     from pptnc_proof.cli.common import print_written
-    from pptnc_proof.output import committed_files
+    from pptnc_proof.output import commit_count, committed_files
 
-    before = len(committed_files())
+    before = commit_count()
     result = build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
                           progress=progress)
     for variant, status in zip(result.variants, result.cache_status):
@@ -63,7 +63,7 @@ def report_command(
         state = "reused cached results" if result.experiment_status == "reused" else \
             f"computed ({result.experiment_status})"
         typer.echo(f"the paper's experiment (Sect. 5): {state}")
-    written = committed_files()[before:]
+    written = committed_files(before)
     if result.build is not None and result.build.ok:
         written.append(str(result.pdf))
     print_written(written)

@@ -221,3 +221,15 @@ def test_holding_interrupts_without_a_signal_changes_nothing():
     with holding_interrupts():
         value = 1 + 1
     assert value == 2 and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_committed_files_since_a_mark_lists_each_file_once(tmp_path):
+    """Writes after a commit_count() mark are listed in first-write order; a file rewritten is listed once,
+    and a file written only before the mark is not listed."""
+    atomic_write_text(tmp_path / "before.txt", "0")
+    mark = output.commit_count()
+    for name, text in (("a.pdf", "1"), ("b.tex", "2"), ("a.pdf", "3")):
+        atomic_write_text(tmp_path / name, text)
+    assert output.commit_count() == mark + 3
+    assert output.committed_files(mark) == [str(tmp_path / "a.pdf"), str(tmp_path / "b.tex")]
+    assert str(tmp_path / "before.txt") in output.committed_files()
