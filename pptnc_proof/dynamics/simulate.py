@@ -86,6 +86,123 @@ def _divergence(recorder, metadata, blowup, t, mode, dt):
     return error
 
 
+def _kernel_models(controller, arm, events):
+    """The kernel's arm arrays (the arm and each event's), or None when the loop is not the compiled one.
+
+    The compiled loop (:mod:`pptnc_proof.dynamics.kernel`) runs the PPTNC law
+    (:class:`~pptnc_proof.dynamics.controller.PPTNCController`, exactly that
+    class) on an arm with a rigid-body model (Pinocchio, or the two-link
+    arm's); any other controller (the comparators) runs in the stepped loop
+    of :mod:`pptnc_proof.dynamics.steppers`.
+    """
+    from pptnc_proof.dynamics.controller import PPTNCController
+
+    if type(controller) is not PPTNCController:
+        return None
+    arms = [arm] + [event[1] for event in events]
+    models = [rigid_body_arrays(a) for a in arms]
+    if any(model is None for model in models):
+        return None
+    return models
+
+
+def rigid_body_arrays(arm):
+    """The kernel's arrays of an arm's rigid-body model (cached on the arm), or None without one.
+
+    Parameters
+    ----------
+    arm : pptnc_proof.dynamics.arms.Arm
+
+    Returns
+    -------
+    tuple of numpy.ndarray or None
+    """
+    cached = getattr(arm, "_kernel_arrays", None)
+    if cached is not None:
+        return cached
+    model = getattr(arm, "model", None)
+    if model is None and hasattr(arm, "parameters"):
+        from pptnc_proof.dynamics.arms.pinocchio_arm import _two_link_model
+
+        model = _two_link_model(arm.parameters)
+    if model is None:
+        return None
+    from pptnc_proof.dynamics.kernel import rigid_body_model
+
+    arrays = rigid_body_model(model).arrays()
+    try:
+        arm._kernel_arrays = arrays
+    except AttributeError:
+        pass
+    return arrays
+
+
+def _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid, tau_d, control_grid, steps, h, m,
+                       every, keep, on_divergence, progress):
+    """:func:`simulate` through the compiled closed loop (same record, same divergence rules)."""
+    from pptnc_proof.dynamics import kernel
+
+    sim = scenario.simulation
+    n, batch = arm.n, q.shape[0]
+    digital = sim.mode == "digital"
+    switch = np.asarray(event_steps(events, h), dtype=np.int64)
+    P = np.ascontiguousarray(np.broadcast_to(controller.parameters_for(batch), (batch, n, len(kernel.PARAMETERS))))
+    if progress is not None:
+        progress(0, steps)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        grids = (grid.q_d, grid.dq_d, grid.ddq_d)
+        if digital:
+            outs, fail = kernel.run_digital(models, switch, q, dq, c, P, controller.variant, *controller.scheme_codes,
+                                            controller.rbf, grids, tau_d, h, m, steps, every, sim.dq_max)
+        else:
+            outs, fail = kernel.run_continuous(models, switch, q, dq, c, P, controller.variant, controller.rbf, grids,
+                                               tau_d, h, steps, every, sim.dq_max)
+    if progress is not None:
+        progress(steps, steps)
+    rows_total = steps // every + 1
+    failed = np.isfinite(fail[:, 0])
+    rows = rows_total
+    error_member = None
+    drop = on_divergence == "drop"
+    if failed.any() and (not drop or failed.all()):
+        times = np.where(failed, fail[:, 0], np.inf)
+        error_member = int(np.argmin(times) if not drop else np.argmax(np.where(failed, fail[:, 0], -np.inf)))
+        written = np.isfinite(outs[0][:, error_member, 0])
+        rows = int(written.sum())
+    recorder = Recorder(rows, batch, n, keep, rebuild=(controller, control_grid), n_states=controller.n_states)
+    recorder.t[:] = np.arange(rows) * (every * h)
+    values = dict(q=outs[0], dq=outs[1], ddq=outs[2], tau=outs[3], tau_sat=outs[4],
+                  q_d=control_grid.q_d[:rows, None, :], dq_d=control_grid.dq_d[:rows, None, :],
+                  ddq_d=control_grid.ddq_d[:rows, None, :], tau_d=tau_d[::2 * m * every][:rows, None, :])
+    for key, buffer in recorder.buffers.items():
+        if key in values:
+            buffer[:] = values[key][:rows]
+    if recorder.inputs is not None:
+        recorder.inputs = (outs[0][:rows], outs[1][:rows], outs[5][:rows])
+    recorder.rows = rows
+    metadata = dict(scenario=scenario.name, mode=sim.mode, controller=getattr(controller, "name", "controller"),
+                    dt=h, substeps=m, duration=float(sim.duration), Tc=float(scenario.controller.Tc),
+                    tau_max=np.asarray(arm.tau_max, dtype=float),
+                    eta_update=controller.eta_update if digital else None,
+                    sigma_update=controller.sigma_update if digital else None, record_every=every)
+    if drop:
+        metadata["divergence_time"] = np.where(failed, fail[:, 0], np.nan)
+    if error_member is not None:
+        when, joint, reason = fail[error_member]
+        blowup = Blowup(error_member, int(joint), _reason(int(reason), outs, error_member, int(joint), sim.dq_max))
+        raise _divergence(recorder, metadata, blowup, float(when), sim.mode, h) from None
+    return recorder.record(**metadata)
+
+
+def _reason(code, outs, member, joint, dq_max):
+    """The divergence message of a kernel reason code (:data:`pptnc_proof.dynamics.kernel.REASONS`)."""
+    from pptnc_proof.dynamics.kernel import REASONS
+
+    if code == 4:
+        return f"|dq| exceeds dq_max = {dq_max:g} rad/s"
+    return REASONS[code]
+
+
 def simulate(scenario, controller=None, batch_initial=None, progress=None, *, arm=None, keep=None,
              on_divergence="raise", record_every=1):
     """Simulate a scenario in its ``[simulation]`` mode (see the module docstring).
@@ -165,6 +282,10 @@ def simulate(scenario, controller=None, batch_initial=None, progress=None, *, ar
     c = controller.initial_state(batch)
     stride = 2 * m * every
     control_grid = ReferenceSample(grid.q_d[::stride], grid.dq_d[::stride], grid.ddq_d[::stride])
+    models = _kernel_models(controller, arm, events)
+    if models is not None:  # the PPTNC law on a rigid-body arm: the compiled closed loop
+        return _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid, tau_d, control_grid,
+                                  steps, h, m, every, keep, on_divergence, progress)
     recorder = Recorder(steps // every + 1, batch, n, keep,
                         rebuild=(controller, control_grid) if is_lean(controller) else None,
                         n_states=controller.n_states)

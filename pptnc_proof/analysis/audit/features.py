@@ -11,15 +11,14 @@ force at each step)::
 evaluated with the *true* arm and the *recorded* accelerations q̈. The virtual
 control ξ1 (26)–(27) [recon] depends on time only through e1, so
 ``ξ̇1 = (∂ξ1/∂e1) · ė1`` with ``ė1 = q̇ − ẏ_d``; the derivative is derived
-symbolically (sympy) and lambdified — not a finite difference.
-
-ξ1 is odd in e1, so ∂ξ1/∂e1 is even: it is derived on ``e1 > 0`` (where
-``sig^{1/2}(e1) = sqrt(e1)`` is smooth) and evaluated at ``|e1|``; its limit
-at ``e1 = 0`` is 0 (the ``1/sqrt|e1|`` of ∂ξ̄1/∂e1 is cancelled by
-``tanh(e1ξ̄1/l1) = O(|e1|^{3/2})``), checked symbolically in the tests.
+symbolically (sympy) and printed into the generated law
+(:mod:`pptnc_proof.dynamics.law_generated`) — not a finite difference. Its
+limit at ``e1 = 0`` is 0 (the ``1/sqrt|e1|`` of ∂ξ̄1/∂e1 is cancelled by
+``tanh(e1ξ̄1/l1) = O(|e1|^{3/2})``), taken by ``sympy.limit`` when the file is
+generated and checked symbolically in the tests. κ_η, η̇ and σ̂̇ along the run
+are the generated law's too.
 """
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,17 +59,12 @@ def xi1_symbolic():
     return (x, s, k1, c1, l1), xi1_bar, xi1
 
 
-@functools.lru_cache(maxsize=1)
-def _derivative_function():
-    """Lambdified ∂ξ1/∂e1 on e1 > 0 (numpy), derived once."""
-    import sympy as sp
-
-    symbols, _, xi1 = xi1_symbolic()
-    return sp.lambdify(symbols, sp.diff(xi1, symbols[0]), modules="numpy")
-
-
 def xi1_derivative(e1, s, k1, c1, l1):
-    """``∂ξ1/∂e1`` from the sympy derivative of (26)–(27) [recon], lambdified.
+    """``∂ξ1/∂e1`` of (26)–(27) [recon]: the law's generated derivative (``sympy.diff``), elementwise.
+
+    :func:`pptnc_proof.dynamics.law_generated.xi1_slope_array`, printed from
+    the sympy law by :mod:`pptnc_proof.dynamics.lawgen` — the one numeric
+    form of the derivative, the same the simulator's diagnostics use.
 
     Parameters
     ----------
@@ -86,16 +80,13 @@ def xi1_derivative(e1, s, k1, c1, l1):
     Returns
     -------
     numpy.ndarray
-        Same shape as ``e1``; exactly 0 at ``e1 = 0`` (the limit).
+        Same shape as ``e1``; exactly its limit 0 at ``e1 = 0``.
     """
-    x = np.abs(np.asarray(e1, dtype=float))  # ∂ξ1/∂e1 is even in e1
-    k1 = np.broadcast_to(np.asarray(k1, dtype=float), x.shape)
-    c1 = np.broadcast_to(np.asarray(c1, dtype=float), x.shape)
-    positive = x > 0
-    out = np.zeros_like(x)
-    with np.errstate(over="ignore", invalid="ignore"):
-        out[positive] = _derivative_function()(x[positive], s, k1[positive], c1[positive], l1)
-    return out
+    from pptnc_proof.dynamics.law_generated import xi1_slope_array
+
+    e1 = np.asarray(e1, dtype=float)
+    return np.broadcast_to(xi1_slope_array(e1, s, np.asarray(k1, dtype=float), np.asarray(c1, dtype=float), l1),
+                           e1.shape).copy()
 
 
 def xi1_dot(e1, de1, s, k1, c1, l1):
@@ -194,7 +185,7 @@ def closed_loop(record, scenario, s, arm, events, member=0):
     -------
     ClosedLoop
     """
-    from pptnc_proof.dynamics.law import eta_dot, kappa_eta, sigma_hat_dot
+    from pptnc_proof.dynamics import law_generated as law
     from pptnc_proof.dynamics.plant import unknown_function_along
     from pptnc_proof.input.params import per_joint
 
@@ -205,10 +196,12 @@ def closed_loop(record, scenario, s, arm, events, member=0):
         "s2", "xi1", "xi1_bar", "xi2_bar", "psi_norm2", "g_tau")}
     de1 = get["dq"] - get["dq_d"]  # ė1 = q̇ − ẏ_d
     dxi1 = xi1_dot(get["e1"], de1, s, k1, c1, c.l1)  # chain rule on (26)-(27)
-    kappa = kappa_eta(get["eta"], s, k2, c2)  # (34)
+    kappa = law.kappa_eta_array(get["eta"], s, k2, c2)  # (34)
     drive = get["g_tau"] if c.eta_drive == "g" else get["tau_sat"]
-    deta = eta_dot(kappa, get["tau"], drive)  # (34)
-    dsigma = sigma_hat_dot(get["sigma_hat"], get["s2"], get["psi_norm2"], s, c.a, c.lam, c.r1, c.r2)  # (30)
+    eta_dot = law.eta_dot_g_array if c.eta_drive == "g" else law.eta_dot_sat_array
+    deta = eta_dot(get["eta"], get["tau"], s, k2, c2, np.asarray(record.tau_max, dtype=float))  # (34)
+    dsigma = law.sigma_hat_dot_array(get["sigma_hat"], get["s2"], get["psi_norm2"], s, c.a, c.lam, c.r1,
+                                     c.r2)  # (30)
     F, f, b = unknown_function_along(record, arm, events, member, xi1_dot_values=dxi1)  # (24), (29)
     return ClosedLoop(
         t=np.asarray(record.t), e1=get["e1"], de1=de1, s2=get["s2"],

@@ -211,21 +211,24 @@ class LoopAnalysis:
     b_bar: tuple
 
 
-def _loop_u(x, s, k, c, l, linear=0.0):
-    """``u(x) = ξ̄ tanh(x ξ̄/l)``, ``ξ̄ = s(k sig^{1/2}(x) + (c/2) x³) + linear·x`` for x ≥ 0.
+def _loop_u(x, s, k, c, l, loop="e1"):
+    """``u(x)`` of the sampled e1 loop (``−ξ1``, (26)–(27)) or s2 loop (``−τ`` at σ̂ = η = 0, (36)–(37)), x > 0.
 
-    Sai, Xu & Zhang 2023, eqs. (26)-(27) (``linear = 0``) and (36)-(37)
-    (``linear = 3/2``, network and κ_η terms dropped) [recon].
+    Sai, Xu & Zhang 2023, eqs. (26)–(27) and (36)–(37) [recon]: the generated
+    law's :func:`~pptnc_proof.dynamics.law_generated.loop_u_e1_array` and
+    :func:`~pptnc_proof.dynamics.law_generated.loop_u_s2_array`, printed from
+    the sympy law (the network term and κ_η dropped: σ̂ = η = 0).
     """
-    xi_bar = s * (k * np.sqrt(x) + 0.5 * c * x ** 3) + linear * x  # (27) / (37)
-    return xi_bar * np.tanh(x * xi_bar / l)  # (26) / (36)
+    from pptnc_proof.dynamics import law_generated as law
+
+    return (law.loop_u_e1_array if loop == "e1" else law.loop_u_s2_array)(x, s, k, c, l)
 
 
-def _loop_scalar(h, s, k, c, l, b=1.0, linear=0.0):
+def _loop_scalar(h, s, k, c, l, b=1.0, loop="e1"):
     """Loop gain ``h·b·max u/x`` and the chattering floor of one sampled scalar loop."""
     x = np.logspace(-14, 3, 6000)
     with np.errstate(over="ignore", invalid="ignore"):
-        ratio = h * b * _loop_u(x, s, k, c, l, linear) / x
+        ratio = h * b * _loop_u(x, s, k, c, l, loop) / x
     i_peak = int(np.argmax(ratio[: _cubic_start(ratio)]))
     gain = float(ratio[i_peak])
     if gain < LOOP_GAIN_LIMIT:
@@ -234,7 +237,7 @@ def _loop_scalar(h, s, k, c, l, b=1.0, linear=0.0):
     if above.size == 0:
         return gain, math.inf
     j = i_peak + int(above[0])
-    return gain, float(_bisect_root(lambda z: h * b * _loop_u(z, s, k, c, l, linear) / z - LOOP_GAIN_LIMIT,
+    return gain, float(_bisect_root(lambda z: h * b * _loop_u(z, s, k, c, l, loop) / z - LOOP_GAIN_LIMIT,
                                     x[j - 1], x[j]))
 
 
@@ -282,7 +285,7 @@ def loop_analysis(scenario, s, b_bar=None):
     k1, k2, c1, c2 = (per_joint(v, n) for v in (c.k1, c.k2, c.c1, c.c2))
     b = list(b_bar) if b_bar is not None else [1.0] * n
     e1 = [_loop_scalar(h, s, k1[i], c1[i], c.l1) for i in range(n)]
-    s2 = [_loop_scalar(h, s, k2[i], c2[i], c.l2, b[i], 1.5) for i in range(n)]
+    s2 = [_loop_scalar(h, s, k2[i], c2[i], c.l2, b[i], "s2") for i in range(n)]
     return LoopAnalysis(
         h=h, gain_e1=tuple(g for g, _ in e1), gain_s2=tuple(g for g, _ in s2),
         floor_e1=tuple(f for _, f in e1), floor_s2=tuple(f for _, f in s2),

@@ -1,4 +1,4 @@
-"""The PPTNC law (25)-(37)/(64) [recon]: vectorised code against a direct scalar transcription."""
+"""The PPTNC controller (25)-(37)/(64) [recon]: the compiled law against a direct scalar transcription."""
 
 import math
 from dataclasses import replace
@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from pptnc_proof.dynamics.controller import PPTNCController
-from pptnc_proof.dynamics.law import xi1_derivative
-from pptnc_proof.dynamics.solvers import solve_eta_backward_euler, solve_sigma_hat_backward_euler
+from pptnc_proof.dynamics.law_generated import xi1_slope_array
 from pptnc_proof.input.reference import ReferenceSample
 from pptnc_proof.input.scenarios import resolve_scenario
 
@@ -87,22 +86,6 @@ def test_digital_step_holds_the_same_torque():
     assert new.shape == (4, 4) and np.isfinite(new).all()
 
 
-@pytest.mark.parametrize("scale", [1e-9, 1e-3, 1.0, 1e3, 1e8])
-def test_backward_euler_solves_their_equations(scale):
-    """sigma_hat and eta updates satisfy their backward-Euler equations to ~1e-12 (relative)."""
-    rng = np.random.default_rng(11)
-    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.07
-    sigma, drive = rng.normal(size=(40, 9)) * scale, np.abs(rng.normal(size=(40, 9))) * scale
-    x = solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, r2, lam)
-    residual = x - (sigma + h * (drive - S * (r1 * x + r2 / lam * x ** 3)))
-    assert np.max(np.abs(residual) / (1 + np.abs(sigma + h * drive))) < 1e-12
-    k2, c2 = np.linspace(0.5, 15, 9), np.linspace(1.9, 0.3, 9)
-    eta, forcing = rng.normal(size=(40, 9)) * scale, rng.normal(size=(40, 9)) * scale
-    y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2)
-    lhs = y + h * S * (k2 * np.sign(y) * np.sqrt(np.abs(y)) + c2 / 2 * y ** 3)
-    assert np.max(np.abs(lhs - (eta + h * forcing)) / (1 + np.abs(eta + h * forcing))) < 1e-12
-
-
 def test_xi1_derivative_matches_finite_difference():
     """d(xi1)/dt of (26)-(27) equals a central difference along e1(t) = e0 + v t, and is 0 at e1 = 0."""
     k1, c1, l1 = np.array([0.3]), np.array([0.2]), 0.01
@@ -115,35 +98,8 @@ def test_xi1_derivative_matches_finite_difference():
 
     step = 1e-7
     numeric = (xi1(e0 + v * step) - xi1(e0 - v * step)) / (2 * step)
-    np.testing.assert_allclose(xi1_derivative(e0, v, S, k1, c1, l1), numeric, rtol=1e-5)
-    assert xi1_derivative(np.zeros((1, 1)), np.ones((1, 1)), S, k1, c1, l1)[0, 0] == 0.0
-
-
-def test_backward_euler_fast_solves_equal_monotone_newton():
-    """The closed-form cubic (sigma_hat) and the certified Newton (eta) agree with the original monotone
-    Newton iteration to 4e-15 relative, including zero inputs, A = 0 (r2 = 0) and the forced fallback."""
-    from pptnc_proof.dynamics.solvers import _eta_monotone, _sigma_hat_monotone
-
-    rng = np.random.default_rng(12)
-    h, r1, r2, lam = 0.005, 0.1, 2.0, 0.1
-    k2, c2 = np.linspace(0.5, 15, 9), np.full(9, 1.7)
-    for scale in (1e-12, 1e-4, 1.0, 1e4):
-        sigma, drive = rng.normal(size=(30, 9)) * scale, np.abs(rng.normal(size=(30, 9))) * scale
-        sigma[0] = 0.0
-        drive[0] = 0.0
-        C = sigma + h * drive
-        A, B = h * S * r2 / lam, 1 + h * S * r1
-        x = solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, r2, lam)
-        np.testing.assert_allclose(x, _sigma_hat_monotone(C, A, B), rtol=4e-15, atol=0)
-        np.testing.assert_allclose(solve_sigma_hat_backward_euler(sigma, drive, h, S, r1, 0.0, lam), C / B,
-                                   rtol=1e-15, atol=0)
-        eta, forcing = rng.normal(size=(30, 9)) * scale, rng.normal(size=(30, 9)) * scale
-        eta[0], forcing[0] = 0.0, 0.0
-        R = eta + h * forcing
-        want = _eta_monotone(R, np.abs(R), h * S * k2, h * S * 0.5 * c2)
-        for iterations in (0, 1, 2):  # 0: every entry goes through the certificate loop or the fallback
-            y = solve_eta_backward_euler(eta, forcing, h, S, k2, c2, iterations=iterations)
-            np.testing.assert_allclose(y, want, rtol=4e-15, atol=0)
+    np.testing.assert_allclose(xi1_slope_array(e0, S, k1, c1, l1) * v, numeric, rtol=1e-5)
+    assert xi1_slope_array(np.zeros((1, 1)), S, k1, c1, l1)[0, 0] == 0.0
 
 
 # ---------------------------------------------------------------- per-member parameters

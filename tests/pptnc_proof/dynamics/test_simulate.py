@@ -97,7 +97,7 @@ def test_bad_keep_and_initial_state():
 #
 # The simulator's hot path folds constants, expands the RBF distances, solves the backward-Euler
 # equations in closed form / with certified Newton and skips per-stage input checks. The
-# transcription below does none of that: the public formula functions of pptnc_proof.dynamics.controller,
+# transcription below does none of that: the sympy law lambdified (numpy) as the oracle of each formula,
 # RBFNetwork.norm2 on the full Z, scipy's brentq for the backward-Euler equations, the arm's
 # checked forward_dynamics and RK4 written out. Both must agree to 1e-9 (relative to each signal's
 # range). Horizons: the digital two-joint and Sect. 5 loops are contracting, so rounding differences
@@ -107,7 +107,7 @@ def test_bad_keep_and_initial_state():
 
 from scipy.optimize import brentq  # noqa: E402
 
-from pptnc_proof.dynamics import law  # noqa: E402
+from pptnc_proof.theory.law import law as symbolic_law  # noqa: E402
 from pptnc_proof.input.params import per_joint  # noqa: E402
 from pptnc_proof.dynamics.network import RBFNetwork, network_input  # noqa: E402
 from pptnc_proof.input.reference import Reference, ReferenceSample  # noqa: E402
@@ -130,16 +130,20 @@ def _transcribed_controls(scenario, n):
     k1, k2, c1, c2 = (np.asarray(per_joint(getattr(p, key), n)) for key in ("k1", "k2", "c1", "c2"))
     network = RBFNetwork.from_params(scenario.network)
 
+    L = symbolic_law(p.eta_drive, p.s0 > 0)
+    term = {name: L.numeric(name) for name in ("s2", "kappa_eta", "tau", "g_tau", "sat_tau", "sigma_hat_dot",
+                                               "eta_dot")}
+    gains = dict(s=s, k1=k1, k2=k2, c1=c1, c2=c2, l1=p.l1, l2=p.l2, a=p.a, lam=p.lam, r1=p.r1, r2=p.r2, s0=p.s0)
+
     def evaluate(q, dq, ref, sigma_hat, eta, tau_max):
-        e1 = q - ref.q_d
-        bar1 = law.xi1_bar(e1, s, k1, c1)
-        s2 = law.s2_error(dq, ref.dq_d, law.xi1(e1, bar1, p.l1), eta)
         psi2 = network.norm2(network_input(q, dq, ref.q_d, ref.dq_d, ref.ddq_d))[:, None]
-        kappa = law.kappa_eta(eta, s, k2, c2)
-        tau = law.tau_law(s2, law.xi2_bar(s2, sigma_hat, psi2, kappa, s, k2, c2, p.a, p.s0), p.l2)
-        drive = law.g_smooth(tau, tau_max) if p.eta_drive == "g" else law.saturate(tau, tau_max)
-        sigma_dot = law.sigma_hat_dot(sigma_hat, s2, psi2, s, p.a, p.lam, p.r1, p.r2)
-        return tau, drive, kappa, psi2, s2, sigma_dot, law.eta_dot(kappa, tau, drive)
+        values = dict(gains, e1=q - ref.q_d, x2=dq, dy_d=ref.dq_d, eta=eta, sigma_hat=sigma_hat, psi2=psi2,
+                      tau_max=tau_max)
+        s2, kappa, tau = term["s2"](**values), term["kappa_eta"](**values), term["tau"](**values)
+        values["tau"] = tau
+        drive = term["g_tau"](**values) if p.eta_drive == "g" else term["sat_tau"](**values)
+        return (tau, drive, kappa, psi2, s2, term["sigma_hat_dot"](**values),
+                term["eta_dot"](**values))
 
     def implicit_eta(q, dq, ref, sigma_hat, eta, tau_max, h):
         """η_{k+1} of the implicit scheme, entry by entry: brentq on x − η_k − h η̇(x) over [A, η_L]."""
@@ -287,9 +291,10 @@ class _ProtocolOnly:
 @pytest.mark.parametrize("mode, scheme", [("digital", "held"), ("digital", "implicit"), ("digital", "explicit"),
                                           ("continuous", "held")])
 def test_rebuilt_diagnostics_equal_per_step_ones(mode, scheme):
-    """Diagnostics rebuilt for the whole record after the run (lean hot path) are bit for bit those a
-    controller with only the bare protocol reports at every step, for every signal, batch of 3, for each
-    digital scheme (the implicit one stores the state its torque comes from)."""
+    """The compiled loop's record (diagnostics rebuilt after the run) equals what the stepped loop of the bare
+    protocol reports at every step with the same law, for every signal, batch of 3, for each digital scheme (the
+    implicit one stores the state its torque comes from): to 1e-9 of each signal's range — the two loops
+    differ only in the arm's arithmetic (recursive Newton-Euler in the kernel, the closed form in numpy)."""
     from pptnc_proof.dynamics.controller import PPTNCController
 
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.5 if scheme != "explicit" else 0.02,
@@ -302,4 +307,7 @@ def test_rebuilt_diagnostics_equal_per_step_ones(mode, scheme):
         PPTNCController(scenario.controller, scenario.network, arm.tau_max, arm.n,
                         s=theorem_constants(scenario.controller).s, eta_update=scheme)))
     for key in SIGNALS:
-        np.testing.assert_array_equal(getattr(lean, key), getattr(bare, key), err_msg=key)
+        got, want = getattr(lean, key), getattr(bare, key)
+        assert got.shape == want.shape, key
+        scale = max(np.nanmax(np.abs(want)), 1e-300)
+        assert np.nanmax(np.abs(got - want)) <= 1e-9 * scale, (key, np.nanmax(np.abs(got - want)) / scale)

@@ -1,5 +1,5 @@
-"""The symbolic law (theory.law) is the single source: the controller's hot path and the numeric
-formula functions equal it on 10^4 random states, both signs of every signal, to 1e-12 relative."""
+"""The symbolic law (theory.law) is the single source: the compiled law the controller runs and the generated
+array functions equal it on 10^4 random states, both signs of every signal, to 1e-12 relative."""
 
 from dataclasses import replace
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from pptnc_proof.dynamics import law as numeric_law
+from pptnc_proof.dynamics import law_generated as numeric_law
 from pptnc_proof.dynamics.controller import PPTNCController
 from pptnc_proof.input.reference import ReferenceSample
 from pptnc_proof.input.scenarios import resolve_scenario
@@ -76,28 +76,27 @@ def test_controller_hot_path_equals_the_symbolic_law(s0, drive):
     _close(out.state_dot[:, 2:], sym["eta_dot"])
 
 
-def test_numeric_formula_functions_equal_the_symbolic_law():
-    """dynamics.law's public functions equal the symbolic terms (per-joint gains, both signs)."""
-    params, ctrl = _controller()
+@pytest.mark.parametrize("drive", ["g", "sat"])
+def test_generated_array_functions_equal_the_symbolic_law(drive):
+    """The generated array flavours (κ_η, η̇, σ̂̇, ∂ξ1/∂e1) the audit evaluates equal the symbolic terms."""
+    params, ctrl = _controller(drive=drive)
     q, dq, ref, state = _states(2000, seed=5)
-    sym = _symbolic(["xi1_bar", "xi1", "kappa_eta", "xi2_bar", "tau", "g_tau", "sat_tau"], params, ctrl,
-                    q, dq, ref, state, 0.0)
+    sym = _symbolic(["kappa_eta", "tau", "eta_dot", "sigma_hat_dot"], params, ctrl, q, dq, ref, state, 0.0)
     k1, k2, c1, c2 = (np.asarray(getattr(params, k)) for k in ("k1", "k2", "c1", "c2"))
-    e1, eta, sigma_hat = q - ref.q_d, state[:, 2:], state[:, :2]
-    psi2 = ctrl.diagnostics(q, dq, ref, state)["psi_norm2"][:, :1]
-    bar1 = numeric_law.xi1_bar(e1, S, k1, c1)
-    _close(bar1, sym["xi1_bar"])
-    xi1 = numeric_law.xi1(e1, bar1, params.l1)
-    _close(xi1, sym["xi1"])
-    kappa = numeric_law.kappa_eta(eta, S, k2, c2)
-    _close(kappa, sym["kappa_eta"])
-    s2 = numeric_law.s2_error(dq, ref.dq_d, xi1, eta)
-    bar2 = numeric_law.xi2_bar(s2, sigma_hat, psi2, kappa, S, k2, c2, params.a)
-    _close(bar2, sym["xi2_bar"])
-    tau = numeric_law.tau_law(s2, bar2, params.l2)
-    _close(tau, sym["tau"])
-    _close(numeric_law.g_smooth(tau, TAU_MAX), sym["g_tau"])
-    _close(numeric_law.saturate(tau, TAU_MAX), sym["sat_tau"])
+    eta, sigma_hat = state[:, 2:], state[:, :2]
+    diag = ctrl.diagnostics(q, dq, ref, state)
+    _close(numeric_law.kappa_eta_array(eta, S, k2, c2), sym["kappa_eta"])
+    eta_dot = numeric_law.eta_dot_g_array if drive == "g" else numeric_law.eta_dot_sat_array
+    _close(eta_dot(eta, sym["tau"], S, k2, c2, TAU_MAX), sym["eta_dot"])
+    _close(numeric_law.sigma_hat_dot_array(sigma_hat, diag["s2"], diag["psi_norm2"], S, params.a, params.lam,
+                                           params.r1, params.r2), sym["sigma_hat_dot"])
+    e1 = q - ref.q_d
+    x = sp.Symbol("x", real=True)
+    L = law()
+    slope = sp.lambdify(x, sp.diff(L.xi1(x), x).replace(sp.DiracDelta, lambda *a: 0).xreplace(
+        {L.symbols.s: S, L.symbols.k1: float(k1[0]), L.symbols.c1: float(c1[0]), L.symbols.l1: params.l1}), "numpy")
+    _close(numeric_law.xi1_slope_array(e1[:, 0], S, k1[0], c1[0], params.l1), slope(e1[:, 0]))
+    assert numeric_law.xi1_slope_array(np.array([0.0]), S, k1[0], c1[0], params.l1)[0] == 0.0
 
 
 def test_comparison_has_teeth_against_a_swapped_gain():
