@@ -4,18 +4,25 @@ Theorem 1 (Sai, Xu & Zhang 2023) is a statement about the continuous-time
 closed loop (20), (25)–(37). A simulation is a discretization of it, and a
 finding about settling must say which system it is about:
 
-- **the law** — the continuous closed loop, integrated by classical RK4 with
-  the controller states in the ODE (``[simulation] mode = "continuous"``) at a
-  step the toolkit chooses and certifies (:func:`converged_reference`);
+- **the law** — the continuous closed loop, integrated at a step the toolkit
+  chooses and certifies (:func:`converged_reference`) by an IMEX scheme that
+  treats the stiff adaptive states implicitly: η (34) and σ̂ (30) by backward
+  Euler with the torque of the new state (the ``implicit`` updates, each a
+  scalar equation solved to rounding), the arm by classical RK4 with τ held
+  over the step. It is a consistent first-order discretization of the
+  continuous law, so it converges to it as ``h → 0``; unlike RK4 with η in the
+  ODE it stays stable where η's cubic decay is stiff (the published gains:
+  linearised rate ``1.5 s c2 η²`` of 1e7 1/s, which fixed-step RK4 cannot
+  integrate above ``h ≈ 2e-7 s``);
 - **an implementation** — the digital controller at a control period ``T_s``
   with a named update scheme of η (34) and σ̂ (30) (``held``, ``implicit``,
   ``explicit``: :mod:`pptnc_proof.dynamics.controller`).
 
-:func:`converged_reference` halves the RK4 step, ``h_j = T_s/2^j``, until two
+:func:`converged_reference` halves the step, ``h_j = T_s/2^j``, until two
 successive resolutions agree, member by member, on the reported metrics
 (:class:`Agreement`): whether the start settles within ``tol`` by T_c, the
 worst error after T_c, the settling time and the saturated fraction — all
-evaluated on the control-period grid ``t_k = k·T_s`` (every ``2^j``-th RK4
+evaluated on the control-period grid ``t_k = k·T_s`` (every ``2^j``-th
 step), the grid the digital records are sampled on. The finer of the two is
 the reference; a member that never agrees down to ``h_min`` (or within the
 time budget) is reported as not converged — "cannot tell", never a verdict.
@@ -51,10 +58,14 @@ __all__ = [
     "attribute",
     "DEFAULT_PERIODS",
     "FIDELITY_SIGNALS",
+    "REFERENCE_INTEGRATOR",
 ]
 
 #: Control periods of the period study (s): the paper's 5 ms and three finer ones.
 DEFAULT_PERIODS = (0.005, 0.002, 0.001, 0.0005)
+#: How the law's reference is integrated, in words (the JSON's ``integrator``).
+REFERENCE_INTEGRATOR = ("IMEX: eta (34) and sigma_hat (30) by backward Euler with the torque of the new state "
+                        "(scalar equations solved to rounding), the arm by classical RK4 with tau held over the step")
 #: Signals a fidelity run keeps (memory: rows × B × n floats each).
 FIDELITY_SIGNALS = ("e1", "tau", "tau_sat")
 
@@ -269,12 +280,16 @@ def outcome(record, tol, grid=1, divergence_time=None):
                    divergence_time=np.asarray(divergence_time, dtype=float), tol=float(tol), Tc=float(record.Tc))
 
 
-def _run(plant, batch_initial, keep, record_every=1, mode=None, dt=None, eta_update=None, sigma_update=None):
+def _run(plant, batch_initial, keep, record_every=1, mode=None, dt=None, eta_update=None, sigma_update=None,
+         substeps=None):
     """One batch run that drops diverging members; ``(record or None, divergence_time (B,))``."""
     from pptnc_proof.dynamics.simulate import simulate
 
     B = batch_initial[0].shape[0]
-    sim = plant.with_simulation(mode=mode, dt=dt, eta_update=eta_update, sigma_update=sigma_update)
+    changes = dict(mode=mode, dt=dt, eta_update=eta_update, sigma_update=sigma_update)
+    if substeps is not None:
+        changes["substeps"] = substeps
+    sim = plant.with_simulation(**changes)
     try:
         record = simulate(sim, batch_initial=batch_initial, keep=keep, on_divergence="drop",
                           record_every=record_every)
@@ -300,10 +315,10 @@ class ConvergedRun:
     Attributes
     ----------
     record : pptnc_proof.dynamics.record.SimulationRecord or None
-        The continuous run at step ``h``, rows on the control-period grid
+        The run at step ``h``, rows on the control-period grid
         (every ``T_s/h``-th step); None when every start diverged.
     h : float
-        The RK4 step of ``record`` (the finest step tried).
+        The step of ``record`` (the finest step tried).
     h_checked : float or None
         The step it was compared with (``2h``; None when only one step ran).
     converged : numpy.ndarray
@@ -347,10 +362,10 @@ class ConvergedRun:
     def system(self):
         """Which system this reference is, in words (``"the law (continuous, converged at h = …)"``)."""
         if self.h_checked is None:
-            return f"the law (continuous, RK4 at h = {self.h:g} s, not checked)"
+            return f"the law (continuous, IMEX at h = {self.h:g} s, not checked)"
         if self.all_converged:
             return f"the law (continuous, converged at h = {self.h:g} s, checked against {self.h_checked:g} s)"
-        return (f"the law (continuous, RK4 at h = {self.h:g} s; {int((~self.converged).sum())} of "
+        return (f"the law (continuous, IMEX at h = {self.h:g} s; {int((~self.converged).sum())} of "
                 f"{self.converged.size} starts not converged against {self.h_checked:g} s)")
 
     def settles(self):
@@ -370,7 +385,7 @@ class ConvergedRun:
         dict
         """
         return {"system": self.system, "h": self.h, "h_checked": self.h_checked, "grid_dt": self.grid_dt,
-                "integrator": "classical RK4, controller states in the ODE",
+                "integrator": REFERENCE_INTEGRATOR,
                 "converged": int(np.sum(self.converged)), "samples": int(self.converged.size),
                 "all_converged": self.all_converged, "reason": self.reason,
                 "agreement": self.agreement.as_dict(), "differences": self.differences,
@@ -381,7 +396,9 @@ def converged_reference(scenario, batch_initial=None, tol=0.01, *, agreement=Non
                         max_seconds=None, keep=FIDELITY_SIGNALS, progress=None):
     """The continuous law, integrated at a step halved until two resolutions agree on the reported metrics.
 
-    Steps ``h_j = T_s/2^j`` (``T_s`` the scenario's ``[simulation] dt``),
+    The integrator is the IMEX scheme of the module docstring
+    (:data:`REFERENCE_INTEGRATOR`): implicit in the stiff states η and σ̂,
+    RK4 on the arm. Steps ``h_j = T_s/2^j`` (``T_s`` the scenario's ``[simulation] dt``),
     from ``h0`` down to at most ``h_min``; each level runs the whole batch
     (diverging starts are dropped and counted as diverged at that step). The
     ladder stops when every start agrees (:meth:`Outcome.agrees_with`) between
@@ -393,8 +410,8 @@ def converged_reference(scenario, batch_initial=None, tol=0.01, *, agreement=Non
     Parameters
     ----------
     scenario : pptnc_proof.input.params.Scenario or pptnc_proof.dynamics.plant.ResolvedScenario
-        Its ``[simulation]`` dt (the grid), duration and dq_max are used; the
-        mode is set to continuous.
+        Its ``[simulation]`` dt (the grid), duration and dq_max are used; its
+        mode and schemes are not (the reference is the law).
     batch_initial : tuple of numpy.ndarray, optional
         ``(q0, dq0)``, each ``(B, n)``; default the nominal start.
     tol : float, optional
@@ -448,7 +465,8 @@ def converged_reference(scenario, batch_initial=None, tol=0.01, *, agreement=Non
             reason = "budget"
             break
         level_start = time.monotonic()
-        record, when = _run(plant, starts, keep, record_every=2 ** j, mode="continuous", dt=h)
+        record, when = _run(plant, starts, keep, record_every=2 ** j, mode="digital", dt=h, eta_update="implicit",
+                            sigma_update="implicit", substeps=1)
         result = _all_diverged(when, tol, plant.controller.Tc) if record is None else outcome(record, tol)
         entry = {"h": h, "seconds": round(time.monotonic() - level_start, 3), "diverged": int(result.diverged.sum()),
                  "settling": int(result.settles.sum())}

@@ -157,9 +157,9 @@ def check_command(
                                             "generations refining the search (0: none)."),
     falsify_seconds: float = typer.Option(2.0, "--falsify-seconds", min=0.0, help="Wall-time budget of the "
                                           "refinement (0: no limit; the counts alone decide, reproducibly)."),
-    replay: bool = typer.Option(False, "--replay", help="Replay the worst counterexamples on the law's converged "
-                                "continuous reference (about a minute): a discretization counterexample or one of "
-                                "the law."),
+    replay: bool = typer.Option(True, "--replay/--no-replay", help="Replay the worst counterexamples on the law's "
+                                "converged continuous reference (default; a few seconds): a discretization "
+                                "counterexample or one of the law."),
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the sampled poses and of the falsification."),
     out: Path = typer.Option(None, "--out", help="Directory for counterexample TOML files "
                              "(default pptnc-runs/check/<scenario>)."),

@@ -109,7 +109,7 @@ def fidelity_command(
     duration: float = typer.Option(None, "--duration", help="Simulated time in s (at least T_c)."),
     h_min: float = typer.Option(None, "--h-min", help="Smallest RK4 step of the reference in s "
                                 "(default control period / 128)."),
-    max_seconds: float = typer.Option(None, "--max-seconds", help="Wall-time budget of the reference in s."),
+    max_seconds: float = typer.Option(600.0, "--max-seconds", help="Wall-time budget of the reference in s."),
     out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/fidelity/<scenario>)."),
     as_json: bool = typer.Option(False, "--json", help="Print the study as JSON."),
 ):

@@ -534,7 +534,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None):
     return trials, generations[0]
 
 
-def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_count=3):
+def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=True, replay_count=3):
     """Search the ``[initial]`` box for counterexamples of the file's implementation (module docstring).
 
     Parameters
@@ -546,7 +546,7 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
     n : int, optional
         Joints (default ``scenario.n_joints``).
     replay : bool, optional
-        Replay the worst counterexamples on the law's converged reference (:func:`replay_status`).
+        Replay the worst counterexamples on the law's converged reference (:func:`replay_status`; default yes).
     replay_count : int, optional
         How many of them.
 
@@ -607,18 +607,18 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
 REPLAY_SECONDS = 240.0
 
 
-def replay_status(scenario, counterexamples, tol=0.01, run=False, max_seconds=REPLAY_SECONDS):
+def replay_status(scenario, counterexamples, tol=0.01, run=True, max_seconds=REPLAY_SECONDS):
     """Which system a counterexample belongs to: its replay on the law's converged continuous reference.
 
     Theorem 1 is a statement about the continuous law; a counterexample of the
     empirical level is one of the *simulated implementation*. Replayed on the
     law's converged reference (:func:`pptnc_proof.analysis.fidelity.attribute`:
-    RK4 with its step halved until two resolutions agree), a counterexample is
+    the IMEX reference with its step halved until two resolutions agree), a counterexample is
     a **discretization** counterexample when the reference settles from the
     same start (with the control period at which the failure disappears), a
     **law** counterexample when it does not, and "cannot tell" when the
-    reference did not converge. The replay costs about a minute per batch, so
-    it runs only on request (``run=True``, ``pptnc check --replay``).
+    reference did not converge. It runs by default (``pptnc check``; ``--no-replay``
+    skips it, and the output then says the question is left open).
 
     Parameters
     ----------
@@ -641,8 +641,8 @@ def replay_status(scenario, counterexamples, tol=0.01, run=False, max_seconds=RE
         return {"status": "not needed", "message": "no counterexample to replay"}
     if not run:
         return {"status": "not run",
-                "message": "replay against the law's converged reference: not run (pptnc check --replay, about "
-                           "a minute), so whether the law itself fails from these starts is not established"}
+                "message": "replay against the law's converged reference: not run (--no-replay), so whether the "
+                           "law itself fails from these starts is not established"}
     q0 = np.array([t.q0 for t in counterexamples])
     dq0 = np.array([t.dq0 for t in counterexamples])
     if scenario.simulation.mode != "digital":

@@ -125,7 +125,7 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
 
 
 def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, simulate=True,
-          budget=DEFAULT_BUDGET, strict=False, replay=False):
+          budget=DEFAULT_BUDGET, strict=False, replay=True):
     """Run the verdict ladder on a scenario (see :mod:`pptnc_proof.analysis.checker`).
 
     Parameters
@@ -147,7 +147,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
         ``not covered`` fails the exit code too.
     replay : bool, optional
         Replay the empirical level's worst counterexamples on the law's converged continuous reference
-        (about a minute), to tell a discretization counterexample from one of the law.
+        (default), to tell a discretization counterexample from one of the law.
 
     Returns
     -------
