@@ -139,6 +139,10 @@ kappa_coefficients = _COMPILED["kappa_coefficients"]
 
 jit = njit(cache=_CACHE, error_model="numpy")
 
+from pptnc_proof.dynamics.arms.two_link import two_link_acceleration as _two_link_acceleration  # noqa: E402
+
+two_link_acceleration = jit(_two_link_acceleration)
+
 
 @jit
 def eta_part(variant, A, sigma_hat, psi2, eta, P, i):
@@ -424,12 +428,17 @@ class RigidBodyModel:
         ``(n,)``.
     gravity : numpy.ndarray
         ``(3,)`` gravity in the base frame.
+    closed_form : numpy.ndarray
+        ``(8,)``: ``[1, l1, l2, m1, m2, I1, I2, g]`` when the arm is the two-link arm of Sect. 4.1, whose
+        closed form (:func:`pptnc_proof.dynamics.arms.two_link.two_link_acceleration`) the kernel then
+        evaluates instead of the recursive algorithm (the same plant, fewer operations); zeros otherwise.
     """
 
     __slots__ = ("parent", "kind", "axis", "rotation", "translation", "mass", "com", "inertia", "armature",
-                 "gravity")
+                 "gravity", "closed_form")
 
-    def __init__(self, parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity):
+    def __init__(self, parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity,
+                 closed_form=None):
         self.parent = np.ascontiguousarray(parent, dtype=np.int64)
         self.kind = np.ascontiguousarray(kind, dtype=np.int64)
         self.axis = np.ascontiguousarray(axis, dtype=float)
@@ -440,6 +449,7 @@ class RigidBodyModel:
         self.inertia = np.ascontiguousarray(inertia, dtype=float)
         self.armature = np.ascontiguousarray(armature, dtype=float)
         self.gravity = np.ascontiguousarray(gravity, dtype=float)
+        self.closed_form = np.zeros(8) if closed_form is None else np.ascontiguousarray(closed_form, dtype=float)
 
     @property
     def n(self):
@@ -449,10 +459,25 @@ class RigidBodyModel:
     def arrays(self):
         """The arrays in the kernel's argument order."""
         return (self.parent, self.kind, self.axis, self.rotation, self.translation, self.mass, self.com,
-                self.inertia, self.armature, self.gravity)
+                self.inertia, self.armature, self.gravity, self.closed_form)
 
 
 _AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+
+
+def two_link_closed_form(parameters):
+    """The ``closed_form`` row of :class:`RigidBodyModel` for two-link parameters (Sect. 4.1).
+
+    Parameters
+    ----------
+    parameters : pptnc_proof.dynamics.arms.two_link.TwoLinkParameters
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    (l1, l2), (m1, m2), (i1, i2) = parameters.lengths, parameters.masses, parameters.inertias
+    return np.array([1.0, l1, l2, m1, m2, i1, i2, parameters.gravity])
 
 
 def rigid_body_model(model):
@@ -701,7 +726,11 @@ def _solve_spd(M, rhs, out, L):
 @jit
 def _accel(model, q, dq, torque, out, ws):
     """``q̈ = M(q)⁻¹ (torque − C q̇ − G)`` of the plant (20) for one member."""
-    parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity = model
+    parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed = model
+    if closed[0] > 0.0:  # the two-link arm in closed form
+        out[0], out[1] = two_link_acceleration(closed[1], closed[2], closed[3], closed[4], closed[5], closed[6],
+                                               closed[7], q[0], q[1], dq[0], dq[1], torque[0], torque[1])
+        return
     M, L, work, bias_v, unit, col, rhs = ws
     _mass_and_bias(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, M, bias_v,
                    work, unit, col)
@@ -724,7 +753,7 @@ def _dynamics_rows(model, q, dq, torque, what):
     out_m = np.empty((B, n, n)) if what == 0 else np.empty((0, n, n))
     out_v = np.empty((B, n))
     for b in range(B):
-        parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity = model
+        parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed = model
         M, L, work, bias_v, unit, col, rhs = ws
         if what == 2:
             _accel(model, q[b], dq[b], torque[b], out_v[b], ws)
@@ -802,7 +831,7 @@ def _bad(x, count):
 
 
 @jit
-def _member_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf_alpha, rbf_beta,
+def _member_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf_alpha, rbf_beta,
                     rbf_gamma, qd, dqd, ddqd, tau_d, h, m, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau,
                     out_tau_sat, out_state, b, fail):
     """One member of the digital loop (ZOH, ``m`` RK4 sub-steps); rows every ``every`` steps; ``fail`` gets the divergence."""
@@ -821,7 +850,7 @@ def _member_digital(parent, kind, axis, rotation, translation, mass, com, inerti
         while active < switch.shape[0] and k >= switch[active]:
             active += 1
         model = (parent[active], kind[active], axis[active], rotation[active], translation[active], mass[active],
-                 com[active], inertia[active], armature[active], gravity[active])
+                 com[active], inertia[active], armature[active], gravity[active], closed[active])
         j0 = 2 * m * k
         law_period(variant, eta_scheme, sigma_scheme, q, dq, qd[j0], dqd[j0], ddqd[j0], c, P, rbf_alpha, rbf_beta,
                    rbf_gamma, h, tau, new_c, law_c)
@@ -890,7 +919,7 @@ def _member_digital(parent, kind, axis, rotation, translation, mass, com, inerti
 
 
 @jit
-def _member_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0, dq0, c0, P, variant, rbf_alpha, rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d,
+def _member_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, rbf_alpha, rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d,
                        h, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat, out_state, b, fail):
     """One member of the continuous loop: classical RK4 with σ̂, η in the ODE and the law in every stage."""
     n = q0.shape[0]
@@ -908,7 +937,7 @@ def _member_continuous(parent, kind, axis, rotation, translation, mass, com, ine
         while active < switch.shape[0] and k >= switch[active]:
             active += 1
         model = (parent[active], kind[active], axis[active], rotation[active], translation[active], mass[active],
-                 com[active], inertia[active], armature[active], gravity[active])
+                 com[active], inertia[active], armature[active], gravity[active], closed[active])
         for stage in range(4):
             if stage == 0:
                 for i in range(N):
@@ -968,20 +997,22 @@ def _member_continuous(parent, kind, axis, rotation, translation, mass, com, ine
 
 
 @njit(cache=_CACHE, error_model="numpy", parallel=True)
-def _run_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf_alpha, rbf_beta, rbf_gamma,
+def _run_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf_alpha, rbf_beta, rbf_gamma,
                  qd, dqd, ddqd, tau_d, h, m, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat,
                  out_state, fail):
     for b in prange(q0.shape[0]):
-        _member_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0[b], dq0[b], c0[b], P[b], variant, eta_scheme, sigma_scheme, rbf_alpha,
+        _member_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed,
+                        switch, q0[b], dq0[b], c0[b], P[b], variant, eta_scheme, sigma_scheme, rbf_alpha,
                         rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d, h, m, steps, every, dq_max, out_q, out_dq, out_ddq,
                         out_tau, out_tau_sat, out_state, b, fail[b])
 
 
 @njit(cache=_CACHE, error_model="numpy", parallel=True)
-def _run_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0, dq0, c0, P, variant, rbf_alpha, rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d, h,
+def _run_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, rbf_alpha, rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d, h,
                     steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat, out_state, fail):
     for b in prange(q0.shape[0]):
-        _member_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, switch, q0[b], dq0[b], c0[b], P[b], variant, rbf_alpha, rbf_beta, rbf_gamma, qd,
+        _member_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed,
+                           switch, q0[b], dq0[b], c0[b], P[b], variant, rbf_alpha, rbf_beta, rbf_gamma, qd,
                            dqd, ddqd, tau_d, h, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat,
                            out_state, b, fail[b])
 
@@ -1068,7 +1099,7 @@ def _c(x):
 
 def _stack(models):
     """The arm arrays of every model stacked on a leading axis (one row per arm: the arm, then each event's)."""
-    return tuple(np.ascontiguousarray(np.stack([model[i] for model in models])) for i in range(10))
+    return tuple(np.ascontiguousarray(np.stack([model[i] for model in models])) for i in range(11))
 
 
 # ---------------------------------------------------------------- the law on rows (the controller's batch functions)

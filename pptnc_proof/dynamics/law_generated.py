@@ -13,16 +13,38 @@ import numpy
 #: SHA-256 of pptnc_proof/theory/law.py when this file was generated.
 LAW_SOURCE_SHA256 = "e88eba0ebabaa6c97ea86776bae786a9ca056b39527f571123357991a7905e3c"
 
+__all__ = ["virtual", "xi1_slope", "eta_part_g", "eta_part_sat", "eta_part_g_ns", "eta_part_sat_ns", "sigma_drive", "sigma_leak", "kappa_coefficients", "loop_u_e1", "loop_u_s2", "loop_u_e1_array", "loop_u_s2_array", "xi1_slope_array", "kappa_eta_array", "eta_dot_g_array", "eta_dot_sat_array", "sigma_hat_dot_array"]
+
 
 
 def virtual(e1, s, k1, c1, l1):
-    """(ξ̄1, ξ1) of (27), (26) [recon], printed from the sympy law."""
+    """(ξ̄1, ξ1) of (27), (26) [recon], printed from the sympy law.
+
+    Parameters
+    ----------
+    e1, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     x_0 = s*((0.5)*c1*e1**3 + k1*math.sqrt(abs(e1))*(0.0 if e1 == 0 else math.copysign(1, e1)))
     return x_0, -x_0*math.tanh(e1*x_0/l1)
 
 
 def _xi1_slope(e1, s, k1, c1, l1):
-    """dξ1/de1 of (26) for e1 != 0."""
+    """dξ1/de1 of (26) for e1 != 0.
+
+    Parameters
+    ----------
+    e1, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = math.sqrt(abs(e1))
     x_1 = 3*c1*e1**2 + k1/x_0
     x_2 = c1*e1**3
@@ -34,14 +56,34 @@ def _xi1_slope(e1, s, k1, c1, l1):
 
 
 def xi1_slope(e1, s, k1, c1, l1):
-    """dξ1/de1 of (26) [recon] (sympy.diff of the law; its limit at e1 = 0 by sympy.limit)."""
+    """dξ1/de1 of (26) [recon] (sympy.diff of the law; its limit at e1 = 0 by sympy.limit).
+
+    Parameters
+    ----------
+    e1, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     if e1 == 0.0:
         return 0
     return _xi1_slope(e1, s, k1, c1, l1)
 
 
 def _torque_g(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
-    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (36) [recon]."""
+    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (36) [recon].
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 5 float
+    """
     x_0 = A - eta
     x_1 = c2*eta**3
     x_2 = k2*math.sqrt(abs(eta))*(0.0 if eta == 0 else math.copysign(1, eta))
@@ -52,20 +94,50 @@ def _torque_g(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
 
 
 def _drive_g(tau, tau_max):
-    """(drive, g(τ)) of (34) (g) and (32) [recon]."""
+    """(drive, g(τ)) of (34) (g) and (32) [recon].
+
+    Parameters
+    ----------
+    tau, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     x_0 = tau_max*math.tanh(tau/tau_max)
     return x_0, x_0
 
 
 def eta_part_g(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0):
-    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'g'."""
+    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'g'.
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 7 float
+    """
     s2, kappa, network, bar2, tau = _torque_g(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0)
     drive, g_tau = _drive_g(tau, tau_max)
     return s2, kappa, network, bar2, tau, drive, g_tau
 
 
 def _torque_sat(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
-    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (36) [recon]."""
+    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (36) [recon].
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 5 float
+    """
     x_0 = A - eta
     x_1 = c2*eta**3
     x_2 = k2*math.sqrt(abs(eta))*(0.0 if eta == 0 else math.copysign(1, eta))
@@ -76,19 +148,49 @@ def _torque_sat(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
 
 
 def _drive_sat(tau, tau_max):
-    """(drive, g(τ)) of (34) (sat) and (32) [recon]."""
+    """(drive, g(τ)) of (34) (sat) and (32) [recon].
+
+    Parameters
+    ----------
+    tau, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     return min(tau_max, max(tau, -tau_max)), tau_max*math.tanh(tau/tau_max)
 
 
 def eta_part_sat(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0):
-    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'sat'."""
+    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'sat'.
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 7 float
+    """
     s2, kappa, network, bar2, tau = _torque_sat(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0)
     drive, g_tau = _drive_sat(tau, tau_max)
     return s2, kappa, network, bar2, tau, drive, g_tau
 
 
 def _torque_g_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
-    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (64), (36) [recon]."""
+    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (64), (36) [recon].
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 5 float
+    """
     x_0 = A - eta
     x_1 = c2*eta**3
     x_2 = k2*math.sqrt(abs(eta))*(0.0 if eta == 0 else math.copysign(1, eta))
@@ -100,20 +202,50 @@ def _torque_g_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
 
 
 def _drive_g_ns(tau, tau_max):
-    """(drive, g(τ)) of (34) (g) and (32) [recon]."""
+    """(drive, g(τ)) of (34) (g) and (32) [recon].
+
+    Parameters
+    ----------
+    tau, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     x_0 = tau_max*math.tanh(tau/tau_max)
     return x_0, x_0
 
 
 def eta_part_g_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0):
-    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'g', non-singular (64)."""
+    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'g', non-singular (64).
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 7 float
+    """
     s2, kappa, network, bar2, tau = _torque_g_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0)
     drive, g_tau = _drive_g_ns(tau, tau_max)
     return s2, kappa, network, bar2, tau, drive, g_tau
 
 
 def _torque_sat_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
-    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (64), (36) [recon]."""
+    """(s2, κ_η, network term, ξ̄2, τ) of (35), (34), (37), (64), (36) [recon].
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 5 float
+    """
     x_0 = A - eta
     x_1 = c2*eta**3
     x_2 = k2*math.sqrt(abs(eta))*(0.0 if eta == 0 else math.copysign(1, eta))
@@ -125,58 +257,158 @@ def _torque_sat_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0):
 
 
 def _drive_sat_ns(tau, tau_max):
-    """(drive, g(τ)) of (34) (sat) and (32) [recon]."""
+    """(drive, g(τ)) of (34) (sat) and (32) [recon].
+
+    Parameters
+    ----------
+    tau, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     return min(tau_max, max(tau, -tau_max)), tau_max*math.tanh(tau/tau_max)
 
 
 def eta_part_sat_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0):
-    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'sat', non-singular (64)."""
+    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], eta_drive 'sat', non-singular (64).
+
+    Parameters
+    ----------
+    A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 7 float
+    """
     s2, kappa, network, bar2, tau = _torque_sat_ns(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0)
     drive, g_tau = _drive_sat_ns(tau, tau_max)
     return s2, kappa, network, bar2, tau, drive, g_tau
 
 
 def sigma_drive(s2, psi2, a, lam):
-    """λ/(2a²) s2² ‖Ψ‖², the forcing of (30) [recon]."""
+    """λ/(2a²) s2² ‖Ψ‖², the forcing of (30) [recon].
+
+    Parameters
+    ----------
+    s2, psi2, a, lam : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     return (0.5)*lam*psi2*s2**2/a**2
 
 
 def sigma_leak(s, r1, r2, lam):
-    """(c1, c3) of the leakage of (30) [recon]: σ̂̇ = drive − (c1 σ̂ + c3 σ̂³)."""
+    """(c1, c3) of the leakage of (30) [recon]: σ̂̇ = drive − (c1 σ̂ + c3 σ̂³).
+
+    Parameters
+    ----------
+    s, r1, r2, lam : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     return r1*s, r2*s/lam
 
 
 def kappa_coefficients(s, k2, c2):
-    """(c_½, c3) of κ_η = c_½ sig^{1/2}(η) + c3 η³ (34) [recon]."""
+    """(c_½, c3) of κ_η = c_½ sig^{1/2}(η) + c3 η³ (34) [recon].
+
+    Parameters
+    ----------
+    s, k2, c2 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    tuple of 2 float
+    """
     return k2*s, (0.5)*c2*s
 
 
 def loop_u_e1(x, s, k1, c1, l1):
-    """u(x) = −ξ1(x), x > 0: the sampled e1 loop of (26)–(27) [recon]."""
+    """u(x) = −ξ1(x), x > 0: the sampled e1 loop of (26)–(27) [recon].
+
+    Parameters
+    ----------
+    x, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = s*((0.5)*c1*x**3 + k1*math.sqrt(x))
     return x_0*math.tanh(x*x_0/l1)
 
 
 def loop_u_s2(x, s, k2, c2, l2):
-    """u(x) = −τ(s2 = x) at σ̂ = η = 0, x > 0: the sampled s2 loop of (36)–(37) [recon]."""
+    """u(x) = −τ(s2 = x) at σ̂ = η = 0, x > 0: the sampled s2 loop of (36)–(37) [recon].
+
+    Parameters
+    ----------
+    x, s, k2, c2, l2 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = (0.5)*s*(c2*x**3 + 2*k2*math.sqrt(x)) + (1.5)*x
     return x_0*math.tanh(x*x_0/l2)
 
 
 def loop_u_e1_array(x, s, k1, c1, l1):
-    """loop_u_e1 elementwise on arrays (numpy)."""
+    """loop_u_e1 elementwise on arrays (numpy).
+
+    Parameters
+    ----------
+    x, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = s*((0.5)*c1*x**3 + k1*numpy.sqrt(x))
     return x_0*numpy.tanh(x*x_0/l1)
 
 
 def loop_u_s2_array(x, s, k2, c2, l2):
-    """loop_u_s2 elementwise on arrays (numpy)."""
+    """loop_u_s2 elementwise on arrays (numpy).
+
+    Parameters
+    ----------
+    x, s, k2, c2, l2 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = (0.5)*s*(c2*x**3 + 2*k2*numpy.sqrt(x)) + (1.5)*x
     return x_0*numpy.tanh(x*x_0/l2)
 
 
 def _xi1_slope_array(e1, s, k1, c1, l1):
-    """dξ1/de1 of (26) elementwise, for e1 != 0."""
+    """dξ1/de1 of (26) elementwise, for e1 != 0.
+
+    Parameters
+    ----------
+    e1, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     x_0 = numpy.sqrt(abs(e1))
     x_1 = 3*c1*e1**2 + k1/x_0
     x_2 = c1*e1**3
@@ -188,7 +420,17 @@ def _xi1_slope_array(e1, s, k1, c1, l1):
 
 
 def xi1_slope_array(e1, s, k1, c1, l1):
-    """dξ1/de1 of (26) [recon] elementwise (numpy); its limit at e1 = 0 where e1 == 0."""
+    """dξ1/de1 of (26) [recon] elementwise (numpy); its limit at e1 = 0 where e1 == 0.
+
+    Parameters
+    ----------
+    e1, s, k1, c1, l1 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     e1 = numpy.asarray(e1, dtype=float)
     with numpy.errstate(divide='ignore', invalid='ignore', over='ignore'):
         value = _xi1_slope_array(numpy.where(e1 == 0, 1.0, e1), s, k1, c1, l1)
@@ -196,20 +438,60 @@ def xi1_slope_array(e1, s, k1, c1, l1):
 
 
 def kappa_eta_array(eta, s, k2, c2):
-    """κ_η of (34) [recon] elementwise (numpy)."""
+    """κ_η of (34) [recon] elementwise (numpy).
+
+    Parameters
+    ----------
+    eta, s, k2, c2 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     return s*((0.5)*c2*eta**3 + k2*numpy.sqrt(abs(eta))*numpy.sign(eta))
 
 
 def eta_dot_g_array(eta, tau, s, k2, c2, tau_max):
-    """η̇ of (34) [recon], drive g, elementwise (numpy)."""
+    """η̇ of (34) [recon], drive g, elementwise (numpy).
+
+    Parameters
+    ----------
+    eta, tau, s, k2, c2, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     return -0.5*s*(c2*eta**3 + 2*k2*numpy.sqrt(abs(eta))*numpy.sign(eta)) - tau + tau_max*numpy.tanh(tau/tau_max)
 
 
 def eta_dot_sat_array(eta, tau, s, k2, c2, tau_max):
-    """η̇ of (34) [recon], drive sat, elementwise (numpy)."""
+    """η̇ of (34) [recon], drive sat, elementwise (numpy).
+
+    Parameters
+    ----------
+    eta, tau, s, k2, c2, tau_max : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     return -0.5*s*(c2*eta**3 + 2*k2*numpy.sqrt(abs(eta))*numpy.sign(eta)) - tau + functools.reduce(numpy.minimum, [tau_max, functools.reduce(numpy.maximum, [tau, -tau_max])])
 
 
 def sigma_hat_dot_array(sigma_hat, s2, psi2, s, a, lam, r1, r2):
-    """σ̂̇ of (30) [recon] elementwise (numpy)."""
+    """σ̂̇ of (30) [recon] elementwise (numpy).
+
+    Parameters
+    ----------
+    sigma_hat, s2, psi2, s, a, lam, r1, r2 : float
+        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.
+
+    Returns
+    -------
+    float
+    """
     return -s*sigma_hat*(r1 + r2*sigma_hat**2/lam) + (0.5)*lam*psi2*s2**2/a**2

@@ -1,6 +1,6 @@
 """Print the numeric forms of the PPTNC law from its sympy expressions (the one source of the law).
 
-Sai, Xu & Zhang 2023, eqs. (20), (25)–(37), (64) [recon]: the expressions of
+Sai, Xu & Zhang 2023, eqs. (20) [text], (25)–(37), (64) [recon]: the expressions of
 :mod:`pptnc_proof.theory.law` are printed, with common subexpressions
 eliminated (``sympy.cse``), as plain Python functions of scalars into
 :mod:`pptnc_proof.dynamics.law_generated`. That file is the only numeric form
@@ -94,12 +94,21 @@ def _plain(law):
     return {symbols[name]: plain[name] for name in _PLAIN}, plain
 
 
+def _doc(summary, args, returns):
+    """A numpydoc docstring (indented for a function body) of a generated function."""
+    lines = [f'    """{summary}', "", "    Parameters", "    ----------", f"    {', '.join(str(a) for a in args)} : float",
+             "        Scalars (or equal-shape arrays for the ``_array`` functions), in SI units.", "",
+             "    Returns", "    -------", f"    {returns}", '    """']
+    return lines
+
+
 def _function(name, args, outputs, doc, subs, printer=None):
     """The source of ``def name(args): ... return outputs`` with common subexpressions eliminated."""
     printer = printer or _Printer()
     exprs = [sp.sympify(e).xreplace(subs) for e in outputs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x_"), optimizations="basic")
-    lines = [f"def {name}({', '.join(str(a) for a in args)}):", f'    """{doc}"""']
+    returns = "float" if len(exprs) == 1 else f"tuple of {len(exprs)} float"
+    lines = [f"def {name}({', '.join(str(a) for a in args)}):", *_doc(doc, args, returns)]
     for symbol, expr in replacements:
         lines.append(f"    {symbol} = {printer.doprint(expr)}")
     body = ", ".join(printer.doprint(e) for e in reduced)
@@ -138,8 +147,9 @@ def _sources():
                      "dξ1/de1 of (26) for e1 != 0.", subs)
     out.append(body)
     out.append("\n".join([
-        f"def xi1_slope(e1, s, k1, c1, l1):",
-        '    """dξ1/de1 of (26) [recon] (sympy.diff of the law; its limit at e1 = 0 by sympy.limit)."""',
+        "def xi1_slope(e1, s, k1, c1, l1):",
+        *_doc("dξ1/de1 of (26) [recon] (sympy.diff of the law; its limit at e1 = 0 by sympy.limit).",
+              ("e1", "s", "k1", "c1", "l1"), "float"),
         "    if e1 == 0.0:",
         f"        return {zero}",
         "    return _xi1_slope(e1, s, k1, c1, l1)"]))
@@ -166,8 +176,9 @@ def _sources():
                              f"(drive, g(τ)) of (34) ({drive_name}) and (32) [recon].", subs))
         out.append("\n".join([
             f"def eta_part_{suffix}(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, tau_max, s0):",
-            f'    """(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], '
-            f'eta_drive {drive_name!r}{", non-singular (64)" if nonsingular else ""}."""',
+            *_doc(f"(s2, κ_η, network term, ξ̄2, τ, drive, g(τ)) with s2 = A − η: (34)–(37) [recon], "
+                  f"eta_drive {drive_name!r}{', non-singular (64)' if nonsingular else ''}.",
+                  ("A", "sigma_hat", "psi2", "eta", "s", "k2", "c2", "l2", "a", "tau_max", "s0"), "tuple of 7 float"),
             f"    s2, kappa, network, bar2, tau = _torque_{suffix}(A, sigma_hat, psi2, eta, s, k2, c2, l2, a, s0)",
             f"    drive, g_tau = _drive_{suffix}(tau, tau_max)",
             "    return s2, kappa, network, bar2, tau, drive, g_tau"]))
@@ -200,7 +211,8 @@ def _sources():
                          "dξ1/de1 of (26) elementwise, for e1 != 0.", subs, array))
     out.append("\n".join([
         "def xi1_slope_array(e1, s, k1, c1, l1):",
-        '    """dξ1/de1 of (26) [recon] elementwise (numpy); its limit at e1 = 0 where e1 == 0."""',
+        *_doc("dξ1/de1 of (26) [recon] elementwise (numpy); its limit at e1 = 0 where e1 == 0.",
+              ("e1", "s", "k1", "c1", "l1"), "numpy.ndarray"),
         "    e1 = numpy.asarray(e1, dtype=float)",
         "    with numpy.errstate(divide='ignore', invalid='ignore', over='ignore'):",
         "        value = _xi1_slope_array(numpy.where(e1 == 0, 1.0, e1), s, k1, c1, l1)",
@@ -244,8 +256,10 @@ def generate_source():
     -------
     str
     """
-    parts = [HEADER.format(digest=law_source_hash())] + _sources()
-    return "\n\n\n".join(parts) + "\n"
+    functions = _sources()
+    names = [f.split("(", 1)[0][4:] for f in functions if not f.startswith("def _")]
+    header = HEADER.format(digest=law_source_hash()) + "\n__all__ = [" + ", ".join(f'"{n}"' for n in names) + "]\n"
+    return "\n\n\n".join([header] + functions) + "\n"
 
 
 def write(path=None):

@@ -120,16 +120,19 @@ def rigid_body_arrays(arm):
     cached = getattr(arm, "_kernel_arrays", None)
     if cached is not None:
         return cached
-    model = getattr(arm, "model", None)
-    if model is None and hasattr(arm, "parameters"):
+    from pptnc_proof.dynamics import kernel
+    from pptnc_proof.dynamics.arms.two_link import TwoLinkArm
+
+    if isinstance(arm, TwoLinkArm):  # the closed form, with its Pinocchio model's arrays beside it
         from pptnc_proof.dynamics.arms.pinocchio_arm import _two_link_model
 
-        model = _two_link_model(arm.parameters)
-    if model is None:
+        rb = kernel.rigid_body_model(_two_link_model(arm.parameters))
+        rb.closed_form = kernel.two_link_closed_form(arm.parameters)
+    elif getattr(arm, "model", None) is not None:
+        rb = kernel.rigid_body_model(arm.model)
+    else:
         return None
-    from pptnc_proof.dynamics.kernel import rigid_body_model
-
-    arrays = rigid_body_model(model).arrays()
+    arrays = rb.arrays()
     try:
         arm._kernel_arrays = arrays
     except AttributeError:

@@ -39,6 +39,7 @@ __all__ = [
     "two_link_coriolis_times_dq",
     "two_link_gravity",
     "two_link_tip",
+    "two_link_acceleration",
 ]
 
 
@@ -210,6 +211,38 @@ def two_link_gravity(p: TwoLinkParameters, q: np.ndarray) -> np.ndarray:
     c12 = np.cos(q[:, 0] + q[:, 1])
     g2 = m2 * g * l2 * c12
     return np.stack(((m1 + m2) * g * l1 * np.cos(q[:, 0]) + g2, g2), axis=1)
+
+
+def two_link_acceleration(l1, l2, m1, m2, i1, i2, g, q1, q2, d1, d2, t1, t2):
+    """``q̈ = M⁻¹ (τ − C q̇ − G)`` of the two-link arm, elementwise (eq. (20); model of ref. [15]).
+
+    The closed-form ``C q̇``, ``G``, ``M`` of :func:`two_link_coriolis_times_dq`,
+    :func:`two_link_gravity` and :func:`two_link_mass_matrix` and the 2×2 solve,
+    written on scalars or equal-shape arrays alike (``np.sin``/``np.cos`` only):
+    the simulator's compiled loop (:mod:`pptnc_proof.dynamics.kernel`) compiles
+    this very function, and :meth:`TwoLinkArm.forward_dynamics` evaluates it on arrays.
+
+    Parameters
+    ----------
+    l1, l2, m1, m2, i1, i2, g : float
+        Lengths, point masses, joint inertias, gravity.
+    q1, q2, d1, d2, t1, t2 : float or numpy.ndarray
+        Angles, velocities and applied torques.
+
+    Returns
+    -------
+    a1, a2 : float or numpy.ndarray
+    """
+    h = m2 * l1 * l2 * np.sin(q2)
+    g2 = m2 * g * l2 * np.cos(q1 + q2)
+    rhs1 = (t1 - -h * (2 * d1 * d2 + d2 * d2)) - ((m1 + m2) * g * l1 * np.cos(q1) + g2)  # τ − C q̇ − G
+    rhs2 = (t2 - h * d1 * d1) - g2
+    c2 = np.cos(q2)
+    a = (m1 + m2) * l1 ** 2 + m2 * l2 ** 2 + 2 * m2 * l1 * l2 * c2 + i1  # M11
+    b = m2 * l2 ** 2 + m2 * l1 * l2 * c2  # M12
+    d = m2 * l2 ** 2 + i2  # M22
+    det = a * d - b * b
+    return (d * rhs1 - b * rhs2) / det, (a * rhs2 - b * rhs1) / det
 
 
 def two_link_tip(p: TwoLinkParameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -426,19 +459,10 @@ class TwoLinkArm:
         """
         p = self.parameters
         (l1, l2), (m1, m2), (i1, i2), g = p.lengths, p.masses, p.inertias, p.gravity
-        q1, q2, d1, d2 = q[:, 0], q[:, 1], dq[:, 0], dq[:, 1]
-        h = m2 * l1 * l2 * np.sin(q2)
-        g2 = m2 * g * l2 * np.cos(q1 + q2)
-        rhs1 = (tau[:, 0] - -h * (2 * d1 * d2 + d2 * d2)) - ((m1 + m2) * g * l1 * np.cos(q1) + g2)  # τ − C q̇ − G
-        rhs2 = (tau[:, 1] - h * d1 * d1) - g2
-        c2 = np.cos(q2)
-        a = (m1 + m2) * l1**2 + m2 * l2**2 + 2 * m2 * l1 * l2 * c2 + i1  # M11
-        b = m2 * l2**2 + m2 * l1 * l2 * c2  # M12
-        d = m2 * l2**2 + i2  # M22
-        det = a * d - b * b
-        out = np.empty_like(rhs1, shape=(rhs1.shape[0], 2))
-        out[:, 0] = (d * rhs1 - b * rhs2) / det
-        out[:, 1] = (a * rhs2 - b * rhs1) / det
+        a1, a2 = two_link_acceleration(l1, l2, m1, m2, i1, i2, g, q[:, 0], q[:, 1], dq[:, 0], dq[:, 1], tau[:, 0],
+                                       tau[:, 1])
+        out = np.empty_like(a1, shape=(a1.shape[0], 2))
+        out[:, 0], out[:, 1] = a1, a2
         return out
 
     def end_effector(self, q):

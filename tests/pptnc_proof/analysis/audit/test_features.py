@@ -6,15 +6,14 @@ import sympy as sp
 
 from pptnc_proof.analysis.audit.features import closed_loop, xi1_derivative, xi1_dot, xi1_symbolic
 from pptnc_proof.dynamics.plant import plant_terms
-from pptnc_proof.dynamics.law import xi1, xi1_bar
-from pptnc_proof.dynamics.law import xi1_derivative as controller_xi1_derivative
+from pptnc_proof.dynamics.law_generated import virtual
 
 S, K1, C1, L1 = 43.8258, 0.3, 0.2, 0.01  # paper-2dof-tuned: s = γ/T_c, k1, c1, l1
 
 
 def _xi1(e1):
-    """ξ1(e1) of (26)-(27) with the tuned gains."""
-    return xi1(e1, xi1_bar(e1, S, K1, C1), L1)
+    """ξ1(e1) of (26)-(27) with the tuned gains (the generated law, elementwise)."""
+    return np.array([virtual(float(e), S, K1, C1, L1)[1] for e in np.ravel(e1)]).reshape(np.shape(e1))
 
 
 def test_derivative_limit_at_zero_is_zero():
@@ -36,14 +35,13 @@ def test_chain_rule_matches_high_resolution_central_difference():
         np.testing.assert_allclose(chain, finite, rtol=1e-5, atol=1e-6 * np.max(np.abs(finite)))
 
 
-def test_sympy_derivative_agrees_with_the_controllers_hand_derivation():
-    """The lambdified sympy ∂ξ1/∂e1 equals the controller's closed form on random errors of both signs."""
+def test_derivative_is_the_sympy_derivative_of_the_law():
+    """The audit's ∂ξ1/∂e1 equals sympy's own derivative of the law's ξ1, lambdified here, on errors of both signs."""
+    (x, s, k1, c1, l1), _, expr = xi1_symbolic()
+    exact = sp.lambdify(x, sp.diff(expr, x).subs({s: S, k1: K1, c1: C1, l1: L1}), "numpy")
     rng = np.random.default_rng(1)
     e1 = np.concatenate([rng.normal(scale=0.01, size=200), rng.normal(scale=1.0, size=200)])
-    de1 = np.ones_like(e1)
-    ours = xi1_dot(e1, de1, S, K1, C1, L1)
-    theirs = controller_xi1_derivative(e1, de1, S, np.array(K1), np.array(C1), L1)
-    np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(xi1_derivative(e1, S, K1, C1, L1), exact(np.abs(e1)), rtol=1e-12, atol=1e-12)
 
 
 @pytest.fixture(scope="module")

@@ -182,7 +182,8 @@ def test_replay_names_the_system_that_failed(monkeypatch):
     assert "1 discretization counterexample(s): the 5 ms implementation, scheme implicit fails where the law" in message
     assert "disappears at 2 ms" in message and "not counterexamples to Theorem 1" in message
     assert "1 counterexample(s) of the law itself" in message and "1 cannot tell" in message
-    assert empirical.replay_status(scenario, trials, 0.01)["status"] == "not run"
+    assert empirical.replay_status(scenario, trials, 0.01, run=False)["status"] == "not run"
+    assert empirical.replay_status.__defaults__[1] is True  # the replay runs by default
     assert empirical.replay_status(scenario, [], 0.01)["status"] == "not needed"
 
 

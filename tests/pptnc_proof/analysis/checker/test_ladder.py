@@ -51,7 +51,8 @@ def test_bad_tolerance_is_input_error(tuned):
 
 
 def test_strict_and_replay_settings(tuned):
-    """--strict makes "not covered" fail; the replay setting is recorded."""
+    """--strict makes "not covered" fail; the replay setting (on by default) is recorded."""
     report = check(tuned, simulate=False, strict=True)
     assert report.failing_levels == ("coverage",) and report.settings["strict"] is True
-    assert report.settings["replay"] is False
+    assert report.settings["replay"] is True  # the default: counterexamples are replayed on the law
+    assert check(tuned, simulate=False, replay=False).settings["replay"] is False
