@@ -20,7 +20,7 @@ from pptnc_proof.cli import main
 from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
 BASE = tomllib.loads((EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text())
-HANG_GUARD = 30.0  # seconds per example; a check takes well under one
+HANG_GUARD = 60.0  # CPU seconds per example (not wall time: the machine may be shared); a check takes about one
 
 
 def _toml_string(text):
@@ -133,13 +133,13 @@ def documents(draw):
 
 def _check(path, capsys, simulate=True):
     """Run ``pptnc check PATH --samples 50`` (the empirical level with a 1 s budget, or --no-simulate);
-    return (exit code, stdout, stderr, seconds)."""
-    start = time.perf_counter()
+    return (exit code, stdout, stderr, CPU seconds)."""
+    start = time.process_time()
     extra = ["--falsify-seconds", "1"] if simulate else ["--no-simulate"]
     with pytest.raises(SystemExit) as done:  # anything else escaping main() is a traceback: the test fails
         main(["check", str(path), "--samples", "50", "--out", str(path.parent / "out"), *extra])
     out = capsys.readouterr()
-    return done.value.code, out.out, out.err, time.perf_counter() - start
+    return done.value.code, out.out, out.err, time.process_time() - start
 
 
 def _assert_contract(code, out, err, seconds):

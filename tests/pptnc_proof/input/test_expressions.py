@@ -76,10 +76,10 @@ WHERE = "[reference] q_d[0]"
 ])
 def test_hostile_expressions_fail_fast_with_the_key(text, message):
     """Each is an InputError naming the key, within a fraction of a second (no hang, no RecursionError)."""
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(InputError, match=message) as caught:
         check_over_run(parse_expression(text, WHERE), 10.0, 0.005)
-    assert time.perf_counter() - start < 2.0  # a hang guard; typically a few ms
+    assert time.process_time() - start < 2.0  # a hang guard in CPU seconds (load-independent); typically a few ms
     assert caught.value.message.startswith(WHERE) and len(caught.value.message) < 400
 
 
