@@ -62,9 +62,9 @@ __all__ = [
 def scenario_tau_max(scenario):
     """The torque limits ``τ_max`` of (20) a scenario's arm uses: the file's, or the model's defaults.
 
-    No arm is built: a URDF arm must state its limits in the file, and the
-    built-in models' defaults are the paper's (Sect. 4.1: 300 N·m per joint;
-    Sect. 4.2 for ``nine_link``).
+    No arm is built for the built-in models (their defaults are the paper's,
+    Sect. 4.1: 300 N·m per joint; Sect. 4.2 for ``nine_link``); a URDF arm
+    without ``tau_max`` is loaded for its effort limits.
 
     Parameters
     ----------
@@ -81,7 +81,7 @@ def scenario_tau_max(scenario):
     if spec.tau_max is not None:
         return tuple(float(v) for v in spec.tau_max)
     if spec.model is None:
-        return None
+        return tuple(float(v) for v in scenario_arm(scenario).tau_max) if spec.urdf else None
     from pptnc_proof.dynamics.arms import NINE_LINK_TAU_MAX, PAPER_TAU_MAX
 
     limits = NINE_LINK_TAU_MAX if spec.model == "nine_link" else PAPER_TAU_MAX
@@ -192,7 +192,8 @@ def scenario_arm(scenario):
     if spec is None:
         raise InputError("[arm] is required to simulate (model = \"two_link\"|\"nine_link\" or urdf)",
                          code="missing-key")
-    return build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters))
+    return build_arm(model=spec.model, urdf=spec.urdf, tau_max=spec.tau_max, parameters=dict(spec.parameters),
+                     joints=spec.joints, locked=dict(spec.locked) or None)
 
 
 def build_plant(scenario):

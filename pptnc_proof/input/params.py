@@ -22,8 +22,12 @@ Sections (see ``examples/paper_2dof.toml``)::
                   optional eta_drive = "g" (the paper's (34)) | "sat" (variant)
     [network]     nodes, center_range = [lo, hi], width
     [arm]         model = "two_link" | "two_link_pinocchio" | "nine_link"
-                  or urdf = "path"; tau_max; lengths, masses, inertias,
-                  gravity, armature; [[arm.events]] time + changed parameters
+                  or urdf = "path" or robot = "panda" (an arm of
+                  example-robot-data, see `pptnc robots`); tau_max (a URDF's
+                  effort limits by default); joints = [names] (the
+                  controlled chain) or locked = {name = value} (joints held);
+                  lengths, masses, inertias, gravity, armature;
+                  [[arm.events]] time + changed parameters
     [initial]     q, dq, box_q, box_dq (Monte Carlo box half-widths)
     [reference]   q_d: one expression in t for every joint, or a list
     [disturbance] tau_d: expression(s) in t; d_bar: bound(s) on |tau_d|
@@ -155,6 +159,9 @@ class ArmSpec:
     tau_max: tuple | None = None
     parameters: dict = field(default_factory=dict)
     events: tuple = ()
+    robot: str | None = None
+    joints: tuple | None = None
+    locked: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -471,21 +478,32 @@ def _parse_network(table):
 
 
 def _parse_arm(table, base_dir):
-    """Validate ``[arm]`` (paper eq. (20); Sect. 4.1, 4.2)."""
+    """Validate ``[arm]`` (paper eq. (20); Sect. 4.1, 4.2; published URDFs: :mod:`pptnc_proof.input.robots`)."""
     where = "[arm]"
-    _reject_unknown(table, ("model", "urdf", "tau_max", "events") + _ARM_PARAMETER_KEYS, where)
-    model, urdf = table.get("model"), table.get("urdf")
-    if (model is None) == (urdf is None):
-        raise InputError(f"{where}: give exactly one of model = \"two_link\"|\"nine_link\" or urdf = \"path\"",
-                         code="missing-key")
+    _reject_unknown(table, ("model", "urdf", "robot", "tau_max", "events", "joints", "locked")
+                    + _ARM_PARAMETER_KEYS, where)
+    model, urdf, robot = table.get("model"), table.get("urdf"), table.get("robot")
+    if sum(v is not None for v in (model, urdf, robot)) != 1:
+        raise InputError(f"{where}: give exactly one of model = \"two_link\"|\"nine_link\", urdf = \"path\" or "
+                         "robot = \"name\"", code="missing-key")
     if model is not None:
         model = _choice(model, tuple(MODEL_JOINTS), f"{where} model")
+        for key in ("joints", "locked"):
+            if key in table:
+                raise InputError(f"{where} {key}: only for a urdf or robot arm", code="unknown-key")
     if urdf is not None:
         urdf = _string(urdf, f"{where} urdf")
         path = Path(urdf)
         if not path.is_absolute() and base_dir is not None:
             path = Path(base_dir) / path
         urdf = str(path)
+    default_locked = ()
+    if robot is not None:
+        from pptnc_proof.input.robots import robot_entry, robot_urdf
+
+        robot = _string(robot, f"{where} robot")
+        default_locked = robot_entry(robot).locked
+        urdf = str(robot_urdf(robot))
     tau_max = None
     if "tau_max" in table:
         tau_max = _numbers(table["tau_max"], f"{where} tau_max")
@@ -495,12 +513,38 @@ def _parse_arm(table, base_dir):
         if any(v > TAU_MAX_LIMIT for v in tau_max):
             raise InputError(f"{where} tau_max: limits above {TAU_MAX_LIMIT:g} N m are not physical, got "
                              f"{max(tau_max):g}", code="out-of-range")
-    elif urdf is not None:
-        raise InputError(f"{where}: a urdf arm needs tau_max (one limit per joint)", code="missing-key")
+    joints, locked = None, {}
+    if urdf is not None and (robot is not None or tau_max is None or "joints" in table or "locked" in table):
+        joints, locked = _arm_chain(table, urdf, default_locked, where)
+        if tau_max is not None and len(tau_max) not in (1, len(joints)):
+            raise InputError(f"{where} tau_max: {len(tau_max)} limits for the {len(joints)} controlled joints "
+                             f"({', '.join(joints)})", code="length")
+        if tau_max is not None and len(tau_max) == 1:
+            tau_max = tau_max * len(joints)
     parameters = _arm_parameters(table, where)
     events = tuple(_parse_event(event, f"{where} events[{i}]")
                    for i, event in enumerate(_list(table.get("events", []), f"{where} events")))
-    return ArmSpec(model=model, urdf=urdf, tau_max=tau_max, parameters=parameters, events=events)
+    return ArmSpec(model=model, urdf=urdf, tau_max=tau_max, parameters=parameters, events=events,
+                   robot=robot, joints=joints, locked=locked)
+
+
+def _arm_chain(table, urdf, default_locked, where):
+    """``[arm] joints`` / ``locked`` applied to the URDF's moving joints: (controlled names, held values)."""
+    from pptnc_proof.input.robots import select_joints, urdf_joints
+
+    controlled = None
+    if "joints" in table:
+        controlled = _list(table["joints"], f"{where} joints")
+        if not controlled or not all(isinstance(name, str) for name in controlled):
+            raise InputError(f"{where} joints: expected a non-empty list of joint names", code="wrong-type")
+    locked = {}
+    if "locked" in table:
+        raw = table["locked"]
+        if not isinstance(raw, dict):
+            raise InputError(f"{where} locked: expected a table {{joint = position}}, got {type(raw).__name__}",
+                             code="wrong-type")
+        locked = {name: _number(value, f"{where} locked.{name}") for name, value in raw.items()}
+    return select_joints(urdf_joints(urdf), controlled, locked, default_locked)
 
 
 def _arm_parameters(table, where):
@@ -754,6 +798,8 @@ def _joint_count(data, arm):
             raise InputError(f"[arm] tau_max: model {arm.model} has {n} joints, got {len(arm.tau_max)} limits",
                              code="length")
         return n
+    if arm is not None and arm.joints is not None:
+        return len(arm.joints)
     if arm is not None and arm.tau_max is not None:
         return len(arm.tau_max)
     lengths = [len(v) for v in (_section(data, "initial").get("q"),) if isinstance(v, list)]

@@ -107,7 +107,7 @@ def _check_keys(parameters: dict, valid: tuple[str, ...], what: str) -> None:
 
 
 def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
-              parameters: dict | None = None) -> Arm:
+              parameters: dict | None = None, joints=None, locked=None) -> Arm:
     """Build an arm from a model name or a URDF path.
 
     Parameters
@@ -125,6 +125,9 @@ def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
         (:class:`TwoLinkParameters`, paper values by default). ``nine_link``:
         ``masses``, ``armature``, ``gravity`` (default 9.8). URDF: those plus
         ``end_effector_frame``.
+    joints, locked : optional
+        URDF only: the controlled joints and the held ones (name → position);
+        see :func:`pptnc_proof.input.robots.select_joints`.
 
     Returns
     -------
@@ -163,5 +166,5 @@ def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
 
     _check_keys(parameters, _URDF_KEYS, f"URDF {urdf}")
     arm = from_urdf(urdf, tau_max, parameters.pop("end_effector_frame", None),
-                    parameters.pop("armature", None), parameters.pop("gravity", None))
+                    parameters.pop("armature", None), parameters.pop("gravity", None), joints=joints, locked=locked)
     return arm.with_parameters(**parameters) if parameters else arm

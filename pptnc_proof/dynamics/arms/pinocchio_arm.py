@@ -97,6 +97,18 @@ class PinocchioArm:
                              code="unknown-frame")
         self.end_effector_frame = end_effector_frame
         self._frame_id = self.model.getFrameId(end_effector_frame)
+        # What a URDF states about the joints (set by the URDF loader; unknown otherwise).
+        self.joint_names = tuple(self.model.names[j] for j in range(1, self.model.njoints))
+        self.position_limits = (np.full(self.n, -np.inf), np.full(self.n, np.inf))
+        self.velocity_limits = np.full(self.n, np.inf)
+        self.effort_limits = np.full(self.n, np.nan)
+        self.tau_max_source = "given"
+        self.armature_source = "given" if (self.model.armature > 0).all() else "unknown (zero)"
+        self.locked = {}
+
+    #: Attributes a copy keeps (what the URDF states about the joints).
+    _INFO = ("joint_names", "position_limits", "velocity_limits", "effort_limits", "tau_max_source",
+             "armature_source", "locked")
 
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(name={self.name!r}, n={self.n}, "
@@ -302,8 +314,15 @@ class PinocchioArm:
         if "gravity" in changes:
             set_gravity(model, changes["gravity"])
         tau_max = changes.get("tau_max", self.tau_max)
-        return PinocchioArm(model, tau_max, self.end_effector_frame, self.name,
-                            refresh_warnings(self.warnings, model))
+        kept = self.warnings if "tau_max" not in changes else tuple(w for w in self.warnings if "placeholder" not in w)
+        arm = PinocchioArm(model, tau_max, self.end_effector_frame, self.name, refresh_warnings(kept, model))
+        for key in self._INFO:
+            setattr(arm, key, getattr(self, key))
+        if "tau_max" in changes:
+            arm.tau_max_source = "given"
+        if "armature" in changes:
+            arm.armature_source = "[arm] armature"
+        return arm
 
 
 class TwoLinkPinocchioArm(PinocchioArm):
