@@ -40,7 +40,7 @@ from pptnc_proof.analysis.checker.hypotheses import (HYPOTHESIS_CODES, POSITIVE_
                                                      constants_findings, hypothesis_findings, safe_constants)
 from pptnc_proof.analysis.checker.ladder import DEFAULT_TOL, check
 from pptnc_proof.analysis.checker.practical import (ARMATURE_COND_LIMIT, DEFAULT_SAMPLES, LOOP_GAIN_LIMIT,
-                                                    LoopAnalysis, arm_findings, armature_findings, bang_bang_time,
+                                                    LoopAnalysis, arm_findings, armature_findings, bang_bang_time, limit_findings,
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_samples, reference_torque, sampling_findings,
                                                     settling_lower_bound)
@@ -75,6 +75,7 @@ __all__ = [
     "sampling_findings",
     "arm_findings",
     "armature_findings",
+    "limit_findings",
     "bang_bang_time",
     "settling_lower_bound",
     "reference_samples",

@@ -14,7 +14,7 @@ from dataclasses import replace
 from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level
 from pptnc_proof.analysis.checker.empirical import DEFAULT_BUDGET, empirical_level, falsify
 from pptnc_proof.analysis.checker.hypotheses import HYPOTHESIS_CODES, constants_findings, hypothesis_findings
-from pptnc_proof.analysis.checker.practical import (DEFAULT_SAMPLES, arm_findings, armature_findings,
+from pptnc_proof.analysis.checker.practical import (DEFAULT_SAMPLES, arm_findings, armature_findings, limit_findings,
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_torque, reference_torque_findings, sampling_findings)
 from pptnc_proof.analysis.checker.report import CheckReport, Level, clean_text
@@ -116,6 +116,7 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
         later += reference_torque_findings(scenario, torque)
         extra["reference_torque_ratio"] = [float(v) for v in torque.ratio.max(axis=0)]
         later += armature_findings(arm, samples, seed)
+        later += limit_findings(scenario, arm)
         extra["arm_warnings"] = list(getattr(arm, "warnings", ()))
     loops = loop_analysis(scenario, consts.s, b_bar)
     extra.update({"control_period": loops.h, "loop_gain_e1": list(loops.gain_e1), "loop_gain_s2": list(loops.gain_s2),

@@ -24,6 +24,13 @@ code                           severity   condition
 ``gravity-workspace``          warning    some sampled pose needs more than τ_max to hold
 ``armature-missing``           violation  a joint without armature where cond(M) ≥
                                           :data:`ARMATURE_COND_LIMIT` (warning below)
+``tau-max-placeholder``        violation  τ_max taken from a URDF effort limit that looks like
+                                          a placeholder (:mod:`~pptnc_proof.dynamics.arms.urdf`)
+``reference-outside-limits``   violation  ``q_d(t)`` leaves a joint's URDF position limits
+``reference-velocity-limit``   violation  ``|q̇_d(t)|`` exceeds a joint's URDF velocity limit
+``initial-box-outside-limits`` violation  the ``[initial]`` box (start ± ``box_q``) leaves
+                                          a joint's position limits
+``joint-limits-ok``            info       the reference and the box are inside the limits
 =============================  =========  ==================================================
 
 Numerical range and usability are not findings but input errors (exit 2):
@@ -89,6 +96,7 @@ __all__ = [
     "settling_lower_bound",
     "arm_findings",
     "armature_findings",
+    "limit_findings",
 ]
 
 #: Default number of sampled poses for the arm checks.
@@ -689,6 +697,79 @@ def armature_findings(arm, samples=DEFAULT_SAMPLES, seed=0):
     return [_finding("armature-missing", "[arm] armature", text,
                      "give each joint's rotor inertia x gear ratio^2 as [arm] armature = [...] (kg m^2) or "
                      "<dynamics armature=\"...\"/> in the URDF", "violation" if bad else "warning")]
+
+
+def _outside(values, lower, upper):
+    """Boolean ``(T, n)``: values below ``lower`` or above ``upper`` (1e-12 rad of slack)."""
+    return (values < lower - 1e-12) | (values > upper + 1e-12)
+
+
+def limit_findings(scenario, arm):
+    """A published arm's stated limits against the scenario: position, velocity, placeholder effort limits.
+
+    The reference is sampled on 2001 instants of the run; the ``[initial]`` box
+    is ``q_d(0) ± box_q`` on every joint (the box the empirical level samples),
+    and ``[initial] q`` (the nominal start) must be inside the limits too.
+    An arm without stated limits (the built-in models) gives no finding.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    arm : pptnc_proof.dynamics.arms.Arm
+
+    Returns
+    -------
+    list of Finding
+    """
+    out = [_finding("tau-max-placeholder", "[arm] tau_max", w, "state each joint's real torque limit as "
+                    "[arm] tau_max = [...] (N m)") for w in getattr(arm, "warnings", ()) if "placeholder" in w]
+    limits = getattr(arm, "position_limits", None)
+    if limits is None:
+        return out
+    lower, upper = (np.asarray(v, dtype=float) for v in limits)
+    velocity = np.asarray(getattr(arm, "velocity_limits", np.full(arm.n, np.inf)), dtype=float)
+    if not (np.isfinite(lower).any() or np.isfinite(upper).any() or np.isfinite(velocity).any()):
+        return out
+    names = getattr(arm, "joint_names", tuple(f"joint {i + 1}" for i in range(arm.n)))
+    times = np.linspace(0.0, scenario.simulation.duration, 2001)
+    q_d, dq_d, _ = reference_samples(scenario, times, arm.n)
+    bad = _outside(q_d, lower, upper)
+    quiet = True
+    if bad.any():
+        k, i = np.argwhere(bad)[0]
+        quiet = False
+        out.append(_finding("reference-outside-limits", f"[reference] q_d[{i}]",
+                            f"the reference of joint {i + 1} ({names[i]}) is {q_d[k, i]:.4g} at t = {times[k]:.4g} s, "
+                            f"outside its position limits [{lower[i]:.4g}, {upper[i]:.4g}] (2001 sampled instants)",
+                            "keep q_d inside the joint limits"))
+    fast = np.abs(dq_d) > velocity + 1e-12
+    if fast.any():
+        k, i = np.argwhere(fast)[0]
+        quiet = False
+        out.append(_finding("reference-velocity-limit", f"[reference] q_d[{i}]",
+                            f"the reference of joint {i + 1} ({names[i]}) moves at {abs(dq_d[k, i]):.4g} /s at "
+                            f"t = {times[k]:.4g} s, above its velocity limit {velocity[i]:.4g} /s", "slow the reference down"))
+    box = float(scenario.initial.box_q)
+    starts = [("box", q_d[0] - box, q_d[0] + box)]
+    if scenario.initial.q is not None:
+        starts.append(("start", np.asarray(scenario.initial.q, dtype=float), np.asarray(scenario.initial.q, dtype=float)))
+    for kind, low, high in starts:
+        bad_start = (low < lower - 1e-12) | (high > upper + 1e-12)
+        if not bad_start.any():
+            continue
+        i = int(np.argmax(bad_start))
+        quiet = False
+        what = (f"the [initial] box of joint {i + 1} ({names[i]}), q_d(0) +- box_q = {low[i]:.4g} to {high[i]:.4g},"
+                if kind == "box" else f"the start [initial] q[{i}] = {low[i]:.4g} of joint {i + 1} ({names[i]})")
+        out.append(_finding("initial-box-outside-limits", f"[initial] {'box_q' if kind == 'box' else f'q[{i}]'}",
+                            f"{what} leaves its position limits [{lower[i]:.4g}, {upper[i]:.4g}]: the simulations "
+                            "would start the arm where it cannot be",
+                            "shrink [initial] box_q or move the start inside the limits"))
+    if quiet:
+        out.append(_finding("joint-limits-ok", "[reference], [initial]",
+                            "the reference (2001 sampled instants) and the [initial] box are inside the stated "
+                            "position and velocity limits", "", "info"))
+    return out
 
 
 def arm_findings(scenario, arm, tol, samples=DEFAULT_SAMPLES, seed=0):
