@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "pptnc_proof.cli.lemmas_cmd",
     "pptnc_proof.cli.check_cmd",
     "pptnc_proof.cli.scenarios_cmd",
+    "pptnc_proof.cli.robots_cmd",
     "pptnc_proof.cli.audit_cmd",
     "pptnc_proof.cli.simulate_cmd",
     "pptnc_proof.cli.compare_cmd",
