@@ -263,7 +263,7 @@ def _unknown(names, valid, where):
     """InputError for joint names not in ``valid``, with the nearest one."""
     for name in names:
         if name not in valid:
-            close = difflib.get_close_matches(str(name), valid, n=1)
+            close = difflib.get_close_matches(str(name), valid, n=1, cutoff=0.5)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise InputError(f"{where}: no moving joint {name!r} in the URDF{hint} (moving joints: "
                              f"{', '.join(valid)})", code="unknown-joint")

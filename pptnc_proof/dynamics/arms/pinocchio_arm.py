@@ -138,8 +138,8 @@ class PinocchioArm:
         qb, single = as_batch(q, self.n, "q")
         out = np.empty((qb.shape[0], self.n, self.n))
         for k, qk in enumerate(qb):
-            m = pin.crba(self.model, self.data, qk)
-            out[k] = np.triu(m) + np.triu(m, 1).T
+            out[k] = pin.crba(self.model, self.data, qk)
+        out = np.triu(out) + np.swapaxes(np.triu(out, 1), 1, 2)  # crba fills the upper triangle; once per batch
         return unbatch(out, single)
 
     def bias(self, q, dq):

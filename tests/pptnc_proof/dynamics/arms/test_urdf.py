@@ -27,24 +27,23 @@ def test_the_reference_file_loads(tmp_path):
     assert np.allclose(arm.masses, [1.5]) and np.allclose(arm.armature, [0.2])
 
 
-@pytest.mark.parametrize("mass", ["nan", "inf", "1e400", "-1", "0", "heavy", "1 2"])
+@pytest.mark.parametrize("mass", ["nan", "inf", "1e400", "-1", "heavy", "1 2"])
 def test_bad_mass_names_the_link(tmp_path, mass):
-    """NaN, inf, overflow, negative, zero or unreadable masses: exit-2 error naming link l1 (not a massless link)."""
+    """NaN, inf, overflow, negative or unreadable masses: exit-2 error naming link l1 (not a massless link)."""
     with pytest.raises(InputError, match=r"link 'l1' <mass> value") as exc:
         from_urdf(_write(tmp_path, mass=mass))
     assert exc.value.code == "bad-urdf" and exc.value.exit_code == 2
 
 
 @pytest.mark.parametrize("inertia, why", [
-    ('ixx="-0.01" iyy="0.02" izz="0.015" ixy="0" ixz="0" iyz="0"', "positive definite"),
-    ('ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"', "positive definite"),
-    ('ixx="0.01" iyy="0.01" izz="0.01" ixy="0.02" ixz="0" iyz="0"', "positive definite"),
+    ('ixx="-0.01" iyy="0.02" izz="0.015" ixy="0" ixz="0" iyz="0"', "positive semidefinite"),
+    ('ixx="0.01" iyy="0.01" izz="0.01" ixy="0.02" ixz="0" iyz="0"', "positive semidefinite"),
     ('ixx="0.01" iyy="0.01" izz="0.05" ixy="0" ixz="0" iyz="0"', "triangle inequality"),
     ('ixx="nan" iyy="0.02" izz="0.015" ixy="0" ixz="0" iyz="0"', "finite"),
     ('iyy="0.02" izz="0.015" ixy="0" ixz="0" iyz="0"', "missing ixx"),
 ])
 def test_bad_inertia_names_the_link(tmp_path, inertia, why):
-    """Non-PD, non-physical, non-finite or incomplete inertia tensors are rejected, naming link l1."""
+    """Indefinite, non-physical, non-finite or incomplete inertia tensors are rejected, naming link l1."""
     with pytest.raises(InputError, match=why) as exc:
         from_urdf(_write(tmp_path, inertia=inertia))
     assert "link 'l1'" in exc.value.message
@@ -89,3 +88,24 @@ def test_zero_joint_urdf_is_input_error(tmp_path):
                     '<joint name="f" type="fixed"><parent link="base"/><child link="l1"/></joint></robot>')
     with pytest.raises(InputError, match="no moving joints"):
         from_urdf(path, [1.0])
+
+
+def test_a_point_mass_off_the_axis_loads(tmp_path):
+    """Zero rotational inertia (a point mass, as published sensor frames have) at 0.1 m from the axis: M = m r^2."""
+    arm = from_urdf(_write(tmp_path, inertia='ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"'))
+    assert np.allclose(arm.mass_matrix(np.zeros(1)), [[1.5 * 0.1 ** 2 + 0.2]])
+
+
+def test_a_mass_of_zero_on_the_only_moving_joint_is_kinematic_only(tmp_path):
+    """Every link massless: refused as kinematic only (exit 2), not simulated as a zero-inertia arm."""
+    with pytest.raises(InputError, match="kinematic only") as exc:
+        from_urdf(_write(tmp_path, mass="0", inertia='ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"'))
+    assert exc.value.code == "massless"
+
+
+def test_a_point_mass_on_the_axis_is_a_massless_moving_body(tmp_path):
+    """Mass without inertia about the axis (a point on the y axis of a revolute-y joint): refused by joint name."""
+    path = _write(tmp_path, origin='xyz="0 0.1 0"', inertia='ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"')
+    with pytest.raises(InputError, match="joint 'j1' moves a massless body") as exc:
+        from_urdf(path, armature=[0.5])
+    assert "locked = {j1 = 0.0}" in exc.value.message

@@ -66,11 +66,17 @@ def test_joint_count_mismatch():
     assert exc.value.code == "joint-count"
 
 
-def test_prismatic_joint_rejected(tmp_path):
-    """A prismatic joint → InputError naming the joint and its type."""
-    path = _urdf(tmp_path, [("revolute", LIMIT), ("prismatic", LIMIT)])
-    with pytest.raises(InputError, match="joint 'j2' has type 'prismatic'"):
-        from_urdf(path, [1.0, 1.0])
+def test_prismatic_joint_loads_in_metres_with_a_note(tmp_path):
+    """A prismatic joint is a length in the chain (the law is joint-space): it loads, and the arm says m and N."""
+    arm = from_urdf(_urdf(tmp_path, [("revolute", LIMIT), ("prismatic", LIMIT)]), armature=[0.1, 0.1])
+    assert arm.n == 2 and any("joint(s) j2 are prismatic" in w and "tau in N" in w for w in arm.warnings)
+
+
+def test_floating_joint_rejected(tmp_path):
+    """A floating joint → InputError naming the joint and its type (only fixed-base arms)."""
+    path = _urdf(tmp_path, [("revolute", LIMIT), ("floating", "")])
+    with pytest.raises(InputError, match="joint 'j2' has type 'floating'"):
+        from_urdf(path, [10.0, 10.0])
 
 
 def test_no_armature_warns_and_override(tmp_path):
