@@ -12,7 +12,7 @@ from pptnc_proof.errors import InputError
 from pptnc_proof.input.params import load_scenario
 from pptnc_proof.paths import EXAMPLES_DIR as _EXAMPLES_DIR
 
-__all__ = ["EXAMPLES_DIR", "list_scenarios", "scenario_path", "resolve_scenario"]
+__all__ = ["EXAMPLES_DIR", "list_scenarios", "scenario_path", "resolve_scenario", "unavailable_reason"]
 
 #: Directory of the bundled example files (``examples/`` at the repository root links here).
 EXAMPLES_DIR = _EXAMPLES_DIR
@@ -35,6 +35,27 @@ def list_scenarios():
             description = tomllib.load(handle).get("description", "")
         rows.append((path.stem.replace("_", "-"), description))
     return rows
+
+
+def unavailable_reason(name_or_path):
+    """Why a scenario cannot load on this installation (its ``[arm] robot`` needs a missing package), or ``""``.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+
+    Returns
+    -------
+    str
+        The install hint, or ``""`` when nothing is missing.
+    """
+    from pptnc_proof.input.robots import INSTALL_HINT, robots_dir
+
+    with scenario_path(name_or_path).open("rb") as handle:
+        arm = tomllib.load(handle).get("arm", {})
+    if isinstance(arm, dict) and "robot" in arm and robots_dir() is None:
+        return f"[arm] robot = {arm['robot']!r}: {INSTALL_HINT}"
+    return ""
 
 
 def scenario_path(name_or_path):

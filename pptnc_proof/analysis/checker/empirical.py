@@ -785,6 +785,12 @@ def scenario_document(scenario):
     if scenario.arm is not None:
         arm = scenario.arm
         table = {k: v for k, v in (("model", arm.model), ("urdf", arm.urdf)) if v is not None}
+        if arm.robot is not None:
+            table = {"robot": arm.robot}
+        if arm.joints is not None:
+            table["joints"] = list(arm.joints)
+            if arm.locked:
+                table["locked"] = {name: float(v) for name, v in arm.locked.items()}
         if arm.tau_max is not None:
             table["tau_max"] = list(arm.tau_max)
         table.update({k: value(v) for k, v in arm.parameters.items()})
@@ -810,7 +816,7 @@ def scenario_document(scenario):
 
 
 def _toml_value(v):
-    """One TOML value (strings, booleans, numbers, lists)."""
+    """One TOML value (strings, booleans, numbers, lists, inline tables)."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
@@ -824,6 +830,8 @@ def _toml_value(v):
         return repr(v)
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):  # an inline table ([arm] locked), keys quoted
+        return "{" + ", ".join(f"{_toml_value(str(k))} = {_toml_value(x)}" for k, x in v.items()) + "}"
     raise TypeError(f"cannot write {type(v).__name__} as TOML")
 
 

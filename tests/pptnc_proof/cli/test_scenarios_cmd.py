@@ -5,7 +5,7 @@ import json
 import pytest
 
 from pptnc_proof.cli import main
-from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario, unavailable_reason
 
 
 def _run(args, capsys):
@@ -22,7 +22,8 @@ def test_json_lists_every_bundled_scenario_with_its_description(capsys):
     assert code == 0 and rows == [{"name": n, "description": d} for n, d in list_scenarios()]
     assert not any(row["name"].startswith("broken") for row in rows)
     for row in rows:
-        assert resolve_scenario(row["name"]).name == row["name"]
+        if not unavailable_reason(row["name"]):  # a robot scenario needs the optional extra [robots]
+            assert resolve_scenario(row["name"]).name == row["name"]
 
 
 def test_table_shows_each_name(capsys):

@@ -12,10 +12,11 @@ from pptnc_proof.dynamics.plant import (ResolvedScenario, arm_at_steps, build_pl
 from pptnc_proof.dynamics.simulate import simulate
 from pptnc_proof.errors import ConditionViolation, InputError
 from pptnc_proof.input.params import BoundsSpec, DisturbanceSpec
-from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario, unavailable_reason
 from pptnc_proof.theory.theorem import theorem_constants
 
-BUNDLED = [name for name, _ in list_scenarios()]
+BUNDLED = [pytest.param(name, marks=pytest.mark.skipif(bool(unavailable_reason(name)), reason="optional extra [robots] "
+                                                       "not installed")) for name, _ in list_scenarios()]
 
 
 @pytest.mark.parametrize("name", BUNDLED)

@@ -6,7 +6,7 @@ import pytest
 
 from pptnc_proof.errors import InputError
 from pptnc_proof.input.params import load_scenario, parse_scenario, per_joint
-from pptnc_proof.input.scenarios import EXAMPLES_DIR, list_scenarios, resolve_scenario
+from pptnc_proof.input.scenarios import EXAMPLES_DIR, list_scenarios, resolve_scenario, unavailable_reason
 
 TUNED = (EXAMPLES_DIR / "paper_2dof_tuned.toml").read_text()
 
@@ -29,7 +29,8 @@ def error_of(path):
     return info.value
 
 
-@pytest.mark.parametrize("name", [n for n, _ in list_scenarios()])
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.skipif(bool(unavailable_reason(n)), reason="optional "
+                                                 "extra [robots] not installed")) for n, _ in list_scenarios()])
 def test_bundled_examples_load(name):
     """Every bundled scenario loads and has a controller with 17 keys' worth of values."""
     scenario = resolve_scenario(name)

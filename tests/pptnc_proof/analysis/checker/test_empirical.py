@@ -12,7 +12,7 @@ from pptnc_proof.analysis.checker import (Budget, check, empirical, falsify, sce
 from pptnc_proof.dynamics.simulate import simulate
 from pptnc_proof.errors import InputError
 from pptnc_proof.input.params import parse_scenario
-from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario, unavailable_reason
 
 SMALL = Budget(samples=4, population=5, generations=1, seconds=None)
 
@@ -124,7 +124,8 @@ def test_system_description_names_the_scheme(tuned):
     assert "not checked for convergence" in system_description(tuned.with_simulation(mode="continuous"))
 
 
-@pytest.mark.parametrize("name", [n for n, _ in list_scenarios()])
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.skipif(bool(unavailable_reason(n)), reason="optional "
+                                                 "extra [robots] not installed")) for n, _ in list_scenarios()])
 def test_scenario_document_round_trips(name):
     """Every bundled scenario written as TOML reads back to the same validated scenario."""
     scenario = resolve_scenario(name)
