@@ -272,3 +272,81 @@ def test_update_schemes_parse_and_sigma_follows_eta(tmp_path):
     assert mixed.sigma_update == "held" and mixed.scheme == "eta=implicit,sigma=held"
     plain = load_scenario(write(tmp_path, TUNED.replace('eta_update = "implicit"\n', ""), "plain.toml")).simulation
     assert plain.eta_update == DEFAULT_ETA_UPDATE == "implicit" and plain.sigma_update is None
+
+
+# ---------------------------------------------------------------- published URDFs: [arm] robot, joints, locked
+
+CORPUS = __import__("pathlib").Path(__file__).resolve().parents[2] / "corpus"
+
+
+def _urdf_case(tmp_path, arm, initial="q = [0.0, 0.0]"):
+    """paper-2dof-tuned on the corpus gripper URDF with the given [arm] lines."""
+    text = TUNED.split("[arm]")[0] + f'[arm]\nurdf = "{CORPUS / "quirk_gripper.urdf"}"\n{arm}\n'
+    text += f"\n[initial]\n{initial}\n\n[simulation]\nmode = \"digital\"\ndt = 0.005\n"
+    return write(tmp_path, text)
+
+
+def test_urdf_without_tau_max_takes_the_joint_count_from_the_file(tmp_path):
+    """No tau_max: the moving joints of the URDF (4 here) set the joint count; limits come at build time."""
+    scenario = load_scenario(_urdf_case(tmp_path, "", initial="q = [0.0, 0.0, 0.0, 0.0]"))
+    assert scenario.n_joints == 4 and scenario.arm.tau_max is None
+    assert scenario.arm.joints == ("joint1", "joint2", "finger_joint1", "finger_joint2") and scenario.arm.locked == {}
+
+
+def test_locked_joints_set_the_chain(tmp_path):
+    """locked = {fingers}: two controlled joints, the held values kept; [initial] q must have two entries."""
+    scenario = load_scenario(_urdf_case(tmp_path, "locked = {finger_joint1 = 0.01, finger_joint2 = 0.0}"))
+    assert scenario.n_joints == 2 and scenario.arm.joints == ("joint1", "joint2")
+    assert scenario.arm.locked == {"finger_joint1": 0.01, "finger_joint2": 0.0}
+    error = error_of(_urdf_case(tmp_path, "locked = {finger_joint1 = 0.01, finger_joint2 = 0.0}",
+                                initial="q = [0.0, 0.0, 0.0]"))
+    assert "[initial] q" in error.message and "expected 2 values" in error.message
+
+
+def test_joints_with_a_scalar_tau_max_broadcast(tmp_path):
+    scenario = load_scenario(_urdf_case(tmp_path, 'joints = ["joint2", "joint1"]\ntau_max = [25.0]'))
+    assert scenario.arm.joints == ("joint1", "joint2") and scenario.arm.tau_max == (25.0, 25.0)
+    assert scenario.arm.locked == {"finger_joint1": 0.0, "finger_joint2": 0.0}
+
+
+@pytest.mark.parametrize("arm, match", [
+    ('joints = ["joint1"]\ntau_max = [25.0, 25.0]', "2 limits for the 1 controlled joints"),
+    ('joints = "joint1"', r"\[arm\] joints: expected a list"),
+    ("joints = []", "expected a non-empty list of joint names"),
+    ("joints = [1, 2]", "expected a non-empty list of joint names"),
+    ('locked = "fingers"', r"\[arm\] locked: expected a table"),
+    ('locked = {finger_joint1 = "open"}', r"\[arm\] locked.finger_joint1: expected a number"),
+    ('joints = ["elbow"]', "no moving joint 'elbow'"),
+])
+def test_bad_chain_choices_name_the_key(tmp_path, arm, match):
+    error = error_of(_urdf_case(tmp_path, arm))
+    assert error.exit_code == 2 and __import__("re").search(match, error.message), error.message
+
+
+@pytest.mark.parametrize("arm, match", [
+    ('model = "two_link"\nrobot = "panda"', "exactly one of"),
+    ('model = "two_link"\nlocked = {j = 0.0}', r"\[arm\] locked: only for a urdf or robot arm"),
+    ('robot = "pandas"', "did you mean 'panda'"),
+])
+def test_robot_key_errors(tmp_path, arm, match):
+    text = TUNED.split("[arm]")[0] + f"[arm]\n{arm}\n"
+    error = error_of(write(tmp_path, text))
+    assert __import__("re").search(match, error.message), error.message
+
+
+def test_robot_without_the_package_says_how_to_install(tmp_path, monkeypatch):
+    from pptnc_proof.input import robots
+
+    monkeypatch.setattr(robots, "robots_dir", lambda: None)
+    error = error_of(write(tmp_path, TUNED.split("[arm]")[0] + '[arm]\nrobot = "panda"\n'))
+    assert error.code == "robots-missing" and 'pip install -e ".[robots]"' in error.message
+
+
+def test_robot_resolves_to_the_published_urdf_with_its_default_chain(tmp_path):
+    from pptnc_proof.input import robots
+
+    if robots.robots_dir() is None:
+        pytest.skip("example-robot-data is not installed (optional extra [robots])")
+    scenario = load_scenario(write(tmp_path, TUNED.split("[arm]")[0] + '[arm]\nrobot = "panda"\n'))
+    assert scenario.arm.robot == "panda" and scenario.arm.urdf.endswith("panda_description/urdf/panda.urdf")
+    assert scenario.n_joints == 7 and set(scenario.arm.locked) == {"panda_finger_joint1", "panda_finger_joint2"}

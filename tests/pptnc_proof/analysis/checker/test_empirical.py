@@ -240,3 +240,22 @@ def test_the_default_sample_does_not_import_scipy_stats():
             "p = _sobol(np.zeros(4), np.ones(4), 64, 0); print(p.shape, 'scipy.stats' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "(64, 4) False"
+
+
+def test_a_chosen_chain_round_trips_as_toml(tmp_path):
+    """[arm] joints and locked (an inline table) are written back, so a counterexample replays on the same chain."""
+    from pathlib import Path
+
+    from pptnc_proof.input.params import load_scenario
+
+    urdf = Path(__file__).resolve().parents[3] / "corpus" / "quirk_gripper.urdf"
+    text = (resolve_scenario("paper-2dof-tuned").source and
+            Path(resolve_scenario("paper-2dof-tuned").source).read_text().split("[arm]")[0])
+    path = tmp_path / "chain.toml"
+    path.write_text(text + f'[arm]\nurdf = "{urdf}"\nlocked = {{finger_joint1 = 0.02, finger_joint2 = 0.0}}\n'
+                    '\n[initial]\nq = [0.0, 0.1]\n')
+    scenario = load_scenario(path)
+    document = to_toml(scenario_document(scenario))
+    assert 'locked = {"finger_joint1" = 0.02, "finger_joint2" = 0.0}' in document
+    back = parse_scenario(tomllib.loads(document), name=scenario.name)
+    assert back.arm == scenario.arm and back.n_joints == 2
