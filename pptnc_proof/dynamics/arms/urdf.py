@@ -58,8 +58,12 @@ its ``warnings`` attribute; every command reports it.
 
 Other URDF rules: fixed joints are merged (Pinocchio's usual behaviour),
 ``continuous`` joints are loaded as unbounded revolute joints (so ``q`` has
-one angle per joint), every other moving joint type is an :class:`InputError`,
-and so is a URDF without moving joints.
+one angle per joint where Pinocchio's own loader would give ``cos, sin``:
+``nq ≠ nv``), floating and planar joints are an :class:`InputError`, and so is
+a URDF without moving joints. Only the ``<joint>`` and ``<link>`` children of
+``<robot>`` are read (``<transmission>`` blocks name joints too). A joint
+that shares its name with a link is renamed while the model is reduced
+(Pinocchio looks joint frames up by name) and keeps its name in the arm.
 """
 
 from __future__ import annotations
