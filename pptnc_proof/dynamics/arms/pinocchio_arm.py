@@ -38,9 +38,10 @@ __all__ = [
 
 #: Message attached to an arm loaded without joint armature.
 NO_ARMATURE_WARNING = (
-    "joint(s) {joints} have no armature (rotor inertia x gear ratio^2); "
-    "with almost none cond(M) reaches ~5e4 and no gains work. Give armature "
-    "via <dynamics armature=\"...\"/> or the armature= argument."
+    "joint(s) {joints} have no armature (rotor inertia x gear ratio^2): it is unknown and taken as zero, "
+    "which makes the input gain b = 1/M_ii largest (on the nine-joint arm cond(M) reaches ~5e4 and no gains "
+    "work). Give it as [arm] armature = [...] (kg m^2), <dynamics armature=\"...\"/> in the URDF, or the "
+    "armature= argument."
 )
 
 
