@@ -184,8 +184,16 @@ def _parameter_table(scenario):
             rows.append((section, f.name, getattr(part, f.name)))
     arm = scenario.arm
     if arm is not None:
-        rows.append(("arm", "model", arm.model if arm.model else "urdf: " + _base_name(arm.urdf)))
-        rows.append(("arm", "tau_max", arm.tau_max))
+        source = arm.model if arm.model else "urdf: " + _base_name(arm.urdf)
+        if arm.robot:
+            source = f"robot: {arm.robot} (example-robot-data, {_base_name(arm.urdf)})"
+        rows.append(("arm", "model", source))
+        no_limits = arm.tau_max is None and arm.urdf is not None
+        rows.append(("arm", "tau_max", "the URDF effort limits" if no_limits else arm.tau_max))
+        if arm.joints is not None:
+            rows.append(("arm", "joints", arm.joints))
+        if arm.locked:
+            rows.append(("arm", "locked", "; ".join(f"{k} = {format_plain(v)}" for k, v in arm.locked.items())))
         for key, value in arm.parameters.items():
             rows.append(("arm", key, value))
         for i, event in enumerate(arm.events):

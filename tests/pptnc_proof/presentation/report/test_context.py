@@ -267,3 +267,22 @@ def test_the_experiment_section_compiles(tmp_path, variant_factory, obligations)
     assert "Thepaper’sexperiment(Sect.5)at5ms" in text or "Thepaper'sexperiment(Sect.5)at5ms" in text
     assert "3.943" in text and "0.1219" in text and "notmet" in text and "14.43sexceeds" in text
     assert "Evidence:simulated,nominalstart,notaproof." in text
+
+
+def test_parameter_table_names_a_published_arms_chain(tmp_path):
+    """A URDF arm without tau_max says the limits are the URDF's, and lists the controlled and the locked joints."""
+    from pathlib import Path
+
+    from pptnc_proof.input.params import load_scenario
+
+    urdf = Path(__file__).resolve().parents[3] / "corpus" / "quirk_gripper.urdf"
+    base = Path(resolve_scenario("paper-2dof-tuned").source).read_text().split("[arm]")[0]
+    path = tmp_path / "g.toml"
+    path.write_text(base + f'[arm]\nurdf = "{urdf}"\nlocked = {{finger_joint1 = 0.02, finger_joint2 = 0.0}}\n'
+                    "armature = [0.5, 0.3]\n\n[initial]\nq = [0.0, 0.1]\n")
+    rows = {key: value for section, key, value in context._parameter_table(load_scenario(path)) if section == "arm"}
+    assert rows["model"] == "urdf: quirk_gripper.urdf" and rows["tau_max"] == "the URDF effort limits"
+    assert rows["joints"] == ("joint1", "joint2") and rows["locked"] == "finger_joint1 = 0.02; finger_joint2 = 0"
+    built_in = {key: value for section, key, value in context._parameter_table(resolve_scenario("paper-2dof"))
+                if section == "arm"}
+    assert built_in["tau_max"] == (300.0, 300.0) and "joints" not in built_in
