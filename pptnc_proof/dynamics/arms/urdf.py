@@ -94,8 +94,8 @@ __all__ = [
 MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
 
 #: An effort limit above this many times the arm's gravity scale (the largest m g r of its joints) is flagged
-#: as a placeholder: the published arms' real limits are 0.3-6 x it (``pptnc robots``), the known
-#: placeholders 37-1000 x.
+#: as a placeholder: the limits of the example-robot-data arms are 0.05-13 x it, the placeholders among them
+#: (finger_edu's 1000 N m, the SO-100's 35 N m) 32-930 x, Baxter's 50000 N m head joint about 200 x.
 PLACEHOLDER_RATIO = 20.0
 
 #: Message of an effort limit that is likely a placeholder (the marker ``placeholder`` is matched by the checker).
