@@ -99,12 +99,14 @@ def _controller(scenario, consts, arm):
 
 
 def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
-    """Sampling, torque and arm findings; fills ``extra`` with their numbers; returns (findings, torque).
+    """Sampling, torque and arm findings; fills ``extra`` with their numbers; returns (findings, torque, limits).
 
     Order: the arm findings and the sampled loops first (the codes of earlier versions, in their order),
-    then the reference torque and the armature.
+    then the reference torque and the armature; ``limits`` (a published arm's joint and effort limits,
+    :func:`~pptnc_proof.analysis.checker.practical.limit_findings`) belong to this level too but are listed
+    after every other finding, so the earlier findings keep their places.
     """
-    out, later, b_bar, torque = [], [], None, None
+    out, later, b_bar, torque, limits = [], [], None, None, []
     if arm is not None:
         from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
 
@@ -116,13 +118,13 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
         later += reference_torque_findings(scenario, torque)
         extra["reference_torque_ratio"] = [float(v) for v in torque.ratio.max(axis=0)]
         later += armature_findings(arm, samples, seed)
-        later += limit_findings(scenario, arm)
+        limits = limit_findings(scenario, arm)
         extra["arm_warnings"] = list(getattr(arm, "warnings", ()))
     loops = loop_analysis(scenario, consts.s, b_bar)
     extra.update({"control_period": loops.h, "loop_gain_e1": list(loops.gain_e1), "loop_gain_s2": list(loops.gain_s2),
                   "chattering_floor_e1": list(loops.floor_e1), "chattering_floor_s2": list(loops.floor_s2),
                   "chattering_floor_e1_crude": list(loops.crude_e1), "b_bar": list(loops.b_bar)})
-    return out + sampling_findings(scenario, loops, consts.s, tol) + later, torque
+    return out + sampling_findings(scenario, loops, consts.s, tol) + later, torque, limits
 
 
 def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, simulate=True,
@@ -177,11 +179,11 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     if usable:
         check_numerical_range(scenario, consts)
     why = "a hypothesis of Theorem 1 fails, so s = gamma/Tc and the law are not defined" if not usable else ""
-    torque = None
+    torque, limits = None, []
     if usable:
-        practical, torque = _practical(scenario, consts, arm, events, tol, samples, seed, extra)
+        practical, torque, limits = _practical(scenario, consts, arm, events, tol, samples, seed, extra)
         findings += practical
-        levels["practical"] = practical_level(practical, h=scenario.simulation.dt, samples=samples)
+        levels["practical"] = practical_level(practical + limits, h=scenario.simulation.dt, samples=samples)
     else:
         levels["practical"] = practical_level([], ran=False, why_not=why)
     if usable and arm is not None:
@@ -190,6 +192,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
         levels["coverage"] = coverage_level(cover)
     else:
         levels["coverage"] = coverage_level([], ran=False, why_not=why or "no [arm]: the input gain is unknown")
+    findings += limits
     if not simulate:
         levels["empirical"] = empirical_level(ran=False, why_not="--no-simulate")
     elif not usable or arm is None:
