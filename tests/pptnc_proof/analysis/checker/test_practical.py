@@ -293,3 +293,26 @@ def test_reference_pole_between_grid_points_is_an_input_error(tuned):
     expression and where the pole is (the denominator cos(t/2) changes sign inside the run)."""
     with pytest.raises(InputError, match=r"\[reference\] q_d\[0\]: '0.1\*tan\(t/2\)' has a pole .* t = 3.14"):
         quick(with_section(tuned, reference={"q_d": "0.1*tan(t/2)"}))
+
+
+def test_limit_findings_need_stated_limits(tuned):
+    """The closed-form two-link arm states no limits: no finding at all (not even the 'ok' note)."""
+    from pptnc_proof.analysis.checker import limit_findings
+    from pptnc_proof.dynamics.arms import build_arm
+
+    assert limit_findings(tuned, build_arm(model="two_link")) == []
+    assert limit_findings(tuned, build_arm(model="two_link_pinocchio")) == []
+
+
+def test_limit_findings_on_a_pinocchio_arm_with_limits(tuned):
+    """The same arm given position limits: +-5 rad contain the reference and the box (the 'ok' note); a lower
+    limit of 0.5 rad on joint 1 is above the reference's start, a violation naming joint 1."""
+    from pptnc_proof.analysis.checker import limit_findings
+    from pptnc_proof.dynamics.arms import build_arm
+
+    arm = build_arm(model="two_link_pinocchio")
+    arm.position_limits = (np.array([-5.0, -5.0]), np.array([5.0, 5.0]))
+    assert [f.code for f in limit_findings(tuned, arm)] == ["joint-limits-ok"]
+    arm.position_limits = (np.array([0.5, -5.0]), np.array([5.0, 5.0]))
+    (finding,) = [f for f in limit_findings(tuned, arm) if f.code == "reference-outside-limits"]
+    assert finding.severity == "violation" and "joint 1" in finding.message and finding.level == "practical"
