@@ -65,7 +65,7 @@ def render_table(report, console):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import print_table
+    from pptnc_proof.cli.common import print_paragraph, print_table
 
     ladder = Table(title="Verdict ladder (each level with the evidence behind it)", show_lines=True, expand=True)
     ladder.add_column("level", ratio=1)
@@ -101,9 +101,9 @@ def render_table(report, console):
     print_table(console, table)
     verdict = ("[green]every level that ran holds[/green]" if report.passed else
                f"[red]fails at: {', '.join(report.failing_levels)}[/red]")
-    console.print(f"{verdict} — {escape(report.summary)}", soft_wrap=True)
-    console.print(f"(tol {report.settings['tol']:g} rad, control period {report.settings['dt']:g} s, "
-                  f"{report.settings['samples']} sampled poses)")
+    print_paragraph(console, f"{verdict} — {escape(report.summary)}", markup=True)
+    print_paragraph(console, f"(tol {report.settings['tol']:g} rad, control period {report.settings['dt']:g} s, "
+                    f"{report.settings['samples']} sampled poses)")
 
 
 def write_counterexamples(report, out, stem):
@@ -194,25 +194,32 @@ def check_command(
             data["suggest"] = proposal.as_dict()
         typer.echo(json.dumps(data, ensure_ascii=False))
     else:
-        _print_human(report, proposal, written)
-        for note in notes:
-            typer.echo(f"note: {note}")
+        _print_human(report, proposal, written, notes)
     if not report.passed:
         raise typer.Exit(1)
 
 
-def _print_human(report, proposal, written):
-    """Ladder and tables, the counterexample files, then the suggestion as TOML printed plain (never wrapped)."""
-    from pptnc_proof.cli.common import make_console, print_written
+def _print_human(report, proposal, written, notes=()):
+    """Ladder and tables, the counterexample files, the input notes, then the suggestion as TOML (values never
+    wrapped; its comments wrapped as comment lines)."""
+    from pptnc_proof.cli.common import make_console, print_command, print_paragraph, print_written, shown_path
 
     console = make_console()
     render_table(report, console)
     if written:
         print_written(written, console)
-        console.print(f"replay a counterexample: pptnc simulate {written[0]}", markup=False, soft_wrap=True)
+        print_command(console, "replay a counterexample:", f"pptnc simulate {shown_path(written[0])}")
+    for note in notes:
+        print_paragraph(console, f"note: {note}", hanging=2)
     if proposal is not None:
+        from rich.text import Text
+
+        from pptnc_proof.cli.common import wrap_lines
+
         lines = ["", "# Suggested parameters (`pptnc check --suggest`):", proposal.toml.rstrip("\n")]
-        lines += [f"# {line}" for note in proposal.notes for line in str(note).splitlines()]
+        for note in proposal.notes:
+            for line in str(note).splitlines():
+                lines += ["# " + piece.plain for piece in wrap_lines(Text(line), console.width - 2)]
         typer.echo("\n".join(lines))
 
 

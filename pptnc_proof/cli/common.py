@@ -3,9 +3,12 @@
 - :func:`register_command` adds a command whose ``--help`` is its
   docstring's prose (the numpydoc sections dropped, double backticks made
   single) followed by the command's exit codes, so every command lists them.
-- :func:`make_console` gives a rich console that never truncates piped
-  output: on a terminal it uses the terminal's width; otherwise lines are
-  never wrapped and :func:`print_table` prints tables at their natural width.
+- The one rendering policy of the terminal: :func:`make_console` renders
+  at :func:`terminal_width` (``COLUMNS``, else the terminal's width, else
+  80 when piped); :func:`print_table` sizes columns so that no word, number,
+  code or path is cut, and switches to a list layout when even that is too
+  wide; :func:`print_paragraph` wraps prose at spaces only;
+  :func:`print_command` prints a command to copy whole on its own line.
 - :func:`print_written` prints the files a command wrote (every command that
   writes files says what it wrote).
 - :class:`StageProgress` shows which stage a long command is in, on stderr,
@@ -27,8 +30,15 @@ __all__ = [
     "command_help",
     "check_seed",
     "register_command",
+    "DEFAULT_WIDTH",
+    "terminal_width",
     "make_console",
+    "wrap_lines",
+    "print_paragraph",
+    "print_command",
+    "fit_table",
     "print_table",
+    "shown_path",
     "print_written",
     "StageProgress",
 ]
@@ -41,6 +51,11 @@ EXIT_TEXT = {
     3: "the simulation diverged",
     130: "interrupted (Ctrl-C); what was kept is printed",
 }
+
+#: Width of piped output when ``COLUMNS`` is not set.
+DEFAULT_WIDTH = 80
+MIN_WIDTH = 40
+SHORT_CELL = 24  # cells up to this many characters are kept on one line when the width allows
 
 _SECTION = re.compile(r"^\s*[A-Z][A-Za-z ]+\n\s*-{3,}\s*$", re.MULTILINE)
 
@@ -108,8 +123,23 @@ def check_seed(seed, option="--seed"):
     return seed
 
 
+def terminal_width():
+    """The width every command renders to: ``COLUMNS``, else the terminal's, else 80.
+
+    Returns
+    -------
+    int
+        ``COLUMNS`` when set to an integer (on a terminal or not), else the
+        terminal's width when stdout is a terminal, else 80; never below 40.
+    """
+    import shutil
+
+    width = shutil.get_terminal_size(fallback=(DEFAULT_WIDTH, 24)).columns
+    return max(int(width or DEFAULT_WIDTH), MIN_WIDTH)
+
+
 def make_console(stderr=False):
-    """A rich console that never truncates or wraps piped output.
+    """A rich console at :func:`terminal_width` (also when piped), highlighting off.
 
     Parameters
     ----------
@@ -119,46 +149,240 @@ def make_console(stderr=False):
     Returns
     -------
     rich.console.Console
-        Highlighting off; when the stream is not a terminal, a width no line
-        reaches (so nothing is wrapped).
     """
     from rich.console import Console
 
-    probe = Console(stderr=stderr)
-    if probe.is_terminal:
-        return Console(stderr=stderr, highlight=False)
-    return Console(stderr=stderr, highlight=False, width=100_000)
+    return Console(stderr=stderr, highlight=False, width=terminal_width())
 
 
-def print_table(console, table):
-    """Print a rich table, at its natural width when the console is not a terminal.
+def _as_text(console, value):
+    """A cell or paragraph as :class:`rich.text.Text` (strings are rich markup)."""
+    from rich.text import Text
+
+    if isinstance(value, Text):
+        return value.copy()
+    return console.render_str(str(value), markup=True, highlight=False) if isinstance(value, str) else \
+        Text(str(value))
+
+
+def wrap_lines(text, width, indent=0, hanging=None):
+    """Word-wrap ``text`` to ``width`` cells, never breaking a word.
+
+    Breaks only at spaces (never at hyphens, slashes or inside a number); a
+    word longer than the line (a long path, a command) is kept whole on its
+    own line, even if that line is longer than ``width``.
+
+    Parameters
+    ----------
+    text : rich.text.Text
+    width : int
+    indent : int, optional
+        Spaces before the first line.
+    hanging : int, optional
+        Spaces before the following lines (default ``indent``).
+
+    Returns
+    -------
+    list of rich.text.Text
+    """
+    from rich.text import Text
+
+    hanging = indent if hanging is None else hanging
+    lines = []
+    for part in text.split("\n", allow_blank=True):
+        plain = part.plain
+        if not plain.strip():
+            lines.append(Text(""))
+            continue
+        breaks, start, end = [], None, None
+        for word in re.finditer(r"\S+", plain):
+            pad = indent if not lines and not breaks else hanging
+            if start is None:
+                start, end = word.start(), word.end()
+            elif word.end() - start > width - pad:
+                breaks.append((start, end))
+                start, end = word.start(), word.end()
+            else:
+                end = word.end()
+        breaks.append((start, end))
+        for lo, hi in breaks:
+            pad = indent if not lines else hanging
+            piece = part[lo:hi]
+            lines.append(Text(" " * pad) + piece if pad else piece)
+    return lines
+
+
+def print_paragraph(console, text, indent=0, hanging=None, markup=False):
+    """Print a paragraph word-wrapped to the console's width, no word broken.
+
+    Parameters
+    ----------
+    console : rich.console.Console
+    text : str or rich.text.Text
+        Plain text (``markup=False``, the default: brackets are printed as
+        they are) or rich markup.
+    indent, hanging : int, optional
+        See :func:`wrap_lines`.
+    markup : bool, optional
+        Interpret ``text`` as rich markup.
+    """
+    from rich.text import Text
+
+    value = text if isinstance(text, Text) else (_as_text(console, text) if markup else Text(str(text)))
+    for line in wrap_lines(value, console.width, indent, hanging):
+        console.print(line, soft_wrap=True)
+
+
+def print_command(console, label, command):
+    """Print a command a user may copy: ``label`` on its own line, the command whole on the next.
+
+    Parameters
+    ----------
+    console : rich.console.Console
+    label : str
+        E.g. ``"replay a counterexample:"``.
+    command : str
+        Printed indented by two spaces and never wrapped.
+    """
+    print_paragraph(console, label)
+    console.print("  " + command, markup=False, soft_wrap=True, highlight=False)
+
+
+def _fit_widths(minima, maxima, room):
+    """Column widths: each at least its minimum; short columns whole; the rest grow in proportion to what they lack."""
+    widths = list(minima)
+    for k in sorted(range(len(widths)), key=lambda j: maxima[j]):  # short cells (a status, a number) on one line
+        if maxima[k] <= SHORT_CELL and sum(widths) - widths[k] + maxima[k] <= room:
+            widths[k] = max(widths[k], maxima[k])
+    spare = room - sum(widths)
+    need = [max(hi - w, 0) for w, hi in zip(widths, maxima)]
+    while spare > 0 and any(need):
+        total = sum(need)
+        step = [min(n, max(1, spare * n // total)) if n else 0 for n in need]
+        while sum(step) > spare:
+            k = max(range(len(step)), key=lambda j: step[j])
+            step[k] -= 1
+        if not any(step):
+            break
+        for k, s in enumerate(step):
+            widths[k] += s
+            need[k] -= s
+        spare -= sum(step)
+    return widths
+
+
+def fit_table(console, table, width=None):
+    """Size a rich table's columns so that no word of any cell is broken, or say it cannot be done.
 
     Parameters
     ----------
     console : rich.console.Console
     table : rich.table.Table
+        Modified in place: every column gets a fixed width of at least its
+        longest word (header included), folding off, ratios off.
+    width : int, optional
+        Default: the console's width.
+
+    Returns
+    -------
+    bool
+        False when even the longest words of the columns do not fit side by
+        side (then the table is left unchanged: print it as a list).
     """
-    if console.is_terminal:
-        console.print(table)
-        return
     from rich.measure import Measurement
 
-    measured = Measurement.get(console, console.options.update(width=100_000), table)
-    width = max(int(measured.maximum), 20)
+    width = console.width if width is None else width
+    options = console.options.update(width=10_000)
+    minima, maxima = [], []
+    for column in table.columns:
+        cells = [column.header, *column._cells]
+        measured = [Measurement.get(console, options, _as_text(console, c) if isinstance(c, str) else c)
+                    for c in cells]
+        minima.append(max(m.minimum for m in measured))
+        maxima.append(max(m.maximum for m in measured))
+    padding = [table._get_padding_width(k) for k in range(len(table.columns))]
+    room = width - table._extra_width - sum(padding)
+    if sum(minima) > room:
+        return False
+    for column, size in zip(table.columns, _fit_widths(minima, maxima, room)):
+        column.width, column.min_width, column.max_width = size, None, None
+        column.ratio, column.overflow, column.no_wrap = None, "fold", False
+    table.expand = False
+    return True
+
+
+def _print_rows_as_list(console, table, heading):
+    """The list layout of a table too wide for the console: per row a heading line, then ``header: value``."""
+    from rich.text import Text
+
+    columns = table.columns
+    heading = max(1, min(heading, len(columns)))
+    for index in range(table.row_count):
+        cells = [_as_text(console, column._cells[index]) for column in columns]
+        head = Text("  ").join([cell for cell in cells[:heading] if cell.plain.strip()])
+        head.stylize("bold", 0, len(cells[0].plain))
+        for line in wrap_lines(head, console.width, 0, 4):
+            console.print(line, soft_wrap=True)
+        for column, cell in zip(columns[heading:], cells[heading:]):
+            if not cell.plain.strip():
+                continue
+            label = column.header if isinstance(column.header, str) else str(column.header)
+            item = Text(f"{label}: ", style="dim") + cell
+            for line in wrap_lines(item, console.width, 2, 4):
+                console.print(line, soft_wrap=True)
+        if index + 1 < table.row_count:
+            console.print("")
+
+
+def print_table(console, table, heading=1):
+    """Print a table under the one rendering policy: fitted to the width, or as a list when too narrow.
+
+    The title is printed first as a wrapped paragraph. Columns are sized so
+    that no word is cut (never an ellipsis, never a number, code or path
+    split); when that does not fit, the frame is dropped (columns two spaces
+    apart); when even the longest words cannot stand side by side, every
+    row is printed as a heading line (its first ``heading`` cells) followed
+    by one wrapped ``header: value`` line per other cell.
+
+    Parameters
+    ----------
+    console : rich.console.Console
+    table : rich.table.Table
+    heading : int, optional
+        Cells of each row on the heading line of the list layout.
+    """
     title = table.title
-    if isinstance(title, str) and len(title) > width:  # a long title would be wrapped to the table's width
-        console.print(title, soft_wrap=True)
-        table.title = None
-        try:
-            console.print(table, width=width)
-        finally:
-            table.title = title
-        return
-    console.print(table, width=width)
+    if title:
+        print_paragraph(console, _as_text(console, title) if isinstance(title, str) else title)
+    table.title = None
+    try:
+        if fit_table(console, table):
+            console.print(table, soft_wrap=False)
+            return
+        from rich import box
+
+        saved = (table.box, table.show_edge, table.padding, table.pad_edge, table.show_lines)
+        table.box, table.show_edge, table.padding, table.pad_edge = box.SIMPLE_HEAD, False, (0, 1, 0, 0), False
+        if fit_table(console, table):  # compact: no frame, columns two spaces apart
+            console.print(table, soft_wrap=False)
+            return
+        table.box, table.show_edge, table.padding, table.pad_edge, table.show_lines = saved
+        _print_rows_as_list(console, table, heading)
+    finally:
+        table.title = title
+
+
+def shown_path(path):
+    """A path relative to the working directory when it lies below it, else absolute."""
+    path = Path(path).absolute()
+    try:
+        return str(path.relative_to(Path.cwd().absolute())) or "."
+    except ValueError:
+        return str(path)
 
 
 def print_written(files, console=None):
-    """Print what a command wrote: the directory and every file name.
+    """Print what a command wrote: the directory and every file name (wrapped, no name broken).
 
     Parameters
     ----------
@@ -171,13 +395,12 @@ def print_written(files, console=None):
     if not paths:
         console.print("wrote no files", markup=False)
         return
-    folders = sorted({str(p.parent) for p in paths})
+    folders = sorted({p.parent for p in paths})
     if len(folders) == 1:
-        console.print(f"wrote {len(paths)} file(s) to {folders[0]}: " + ", ".join(p.name for p in paths),
-                      markup=False, soft_wrap=True)
+        text = f"wrote {len(paths)} file(s) to {shown_path(folders[0])}: " + ", ".join(p.name for p in paths)
     else:
-        console.print(f"wrote {len(paths)} file(s): " + ", ".join(str(p) for p in paths),
-                      markup=False, soft_wrap=True)
+        text = f"wrote {len(paths)} file(s): " + ", ".join(shown_path(p) for p in paths)
+    print_paragraph(console, text, hanging=2)
 
 
 class StageProgress:

@@ -11,7 +11,9 @@ tau, tau_sat, sigma_hat, eta), the figures of
 previous run's files as they were. Prints a table of per-joint
 metrics (:mod:`pptnc_proof.dynamics.metrics`), or the JSON contract with ``--json``.
 A diverging run writes its partial record and exits 3 with one line naming
-the time and the joint.
+the time and the joint; a run that completes but FAILS (a joint saturated
+half the run or more, or not tracking after T_c) exits 1, so a script
+checking ``$?`` does not take a failed design as fine.
 """
 
 import json
@@ -369,7 +371,7 @@ def _print_table(result):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_paragraph, print_table, print_written
 
     console = make_console()
     table = Table(title=escape(f"{result['scenario']}: {result['system']}, "
@@ -389,20 +391,20 @@ def _print_table(result):
     print_table(console, table)
     ee = result.get("end_effector")
     if ee is not None and ee["max_position_error"] is not None:
-        console.print(f"end effector, t >= {ee['after']:g} s: max |position error| (x, y, z) = "
-                      + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
-                      "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
-                      + " deg", markup=False)
+        print_paragraph(console, f"end effector, t >= {ee['after']:g} s: max |position error| (x, y, z) = "
+                        + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
+                        "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
+                        + " deg", hanging=2)
     for message in result.get("arm_warnings", ()):
-        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
+        print_paragraph(console, f"[bold yellow]arm:[/bold yellow] {escape(message)}", hanging=2, markup=True)
     for message in result["warnings"]:
-        console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
+        print_paragraph(console, f"[bold red]FAILS:[/bold red] {escape(message)}", hanging=2, markup=True)
     for note in result.get("notes", []):
-        console.print(f"note: {note}", markup=False)
-    console.print(result["attribution"], markup=False)
+        print_paragraph(console, f"note: {note}", hanging=2)
+    print_paragraph(console, result["attribution"])
     reference = result.get("reference")
     if reference is not None:
-        console.print(reference["statement"], markup=False)
+        print_paragraph(console, reference["statement"])
     print_written(result["files"], console)
 
 
@@ -477,6 +479,8 @@ def simulate_command(
         typer.echo(json.dumps(result))
     else:
         _print_table(result)
+    if result["warnings"]:
+        raise typer.Exit(1)
 
 
 def register(app):
@@ -490,7 +494,8 @@ def register(app):
     from pptnc_proof.cli.common import register_command
 
     register_command(app, "simulate", simulate_command, {
-        0: "the run completed (its warnings say what fails)",
+        0: "the run completed and nothing fails",
+        1: "the run completed and its own verdict FAILS (saturation or no tracking after T_c, as printed)",
         2: "bad input or an output directory that cannot be written",
         3: "the simulation diverged (the partial record is written)",
         130: "interrupted (the previous run's files are kept)"})

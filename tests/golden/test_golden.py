@@ -53,6 +53,9 @@ DELIBERATE = {
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,
+    ("simulate", "*", ".exit_code"): "`pptnc simulate` exits 1 when its own verdict FAILS (saturation, no "
+                                     "tracking after T_c), so a script checking $? does not take a failed run "
+                                     "as fine; it exited 0 before",
     **{(command, "*", ""): _IMPLICIT for command in ("simulate", "audit", "compare")},
     **{(command, scenario, ""): _TUNED for command in ("check", "simulate", "audit", "compare")
        for scenario in ("paper-9dof-tuned", "paper-experiment-tuned")},
