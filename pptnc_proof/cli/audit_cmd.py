@@ -89,54 +89,79 @@ def _number(value, spec=".4g"):
         return str(value)
 
 
-def _step_line(step):
-    """One proof step or claim: what was tested, over how many samples or runs, and the proof's verdict."""
-    from pptnc_proof.analysis.checker.report import number_text
-
-    if step.equation in ("settling within tol by Tc", "residual bound by Tc"):
-        runs = step.samples // max(1, step.margins.shape[-1]) if step.margins.ndim > 1 else step.samples
-        count = step.margins.shape[0] if step.margins.ndim > 1 else runs
-        return (f"  {step.equation:<26} {step.verdict:<12} met by {step.holds_fraction:.1%} of {count} run(s) "
-                f"(simulated): {step.description}")
-    return (f"  {step.equation:<26} {step.verdict:<12} at {step.holds_fraction:7.2%} of {step.samples} sampled "
-            f"(t, joint) pairs, worst margin {number_text(step.worst_margin, '.3g')} at t={step.worst_time:g}s "
-            f"joint {step.worst_joint + 1}" + (f", tightness {step.tightness:.3g}" if step.tightness else "")
-            + f"; proof: {step.proof}")
+_CLAIMS = ("settling within tol by Tc", "residual bound by Tc")
 
 
-def _summary(result):
-    """A few human-readable lines: what was tested, on which system, with which evidence."""
+def _print_summary(result, console):
+    """What was tested, on which system, with which evidence: a table of the proof steps, then the claims.
+
+    Parameters
+    ----------
+    result : pptnc_proof.analysis.audit.AuditResult
+    console : rich.console.Console
+    """
+    from rich.markup import escape
+    from rich.table import Table
+
     from pptnc_proof.analysis.checker.report import clean_text, number_text
+    from pptnc_proof.cli.common import print_paragraph, print_table
 
     c, s = result.constants, result.settling
     ok = result.holds and not result.vacuous
     head = ("every claim tested holds on these runs (sampled and simulated evidence, not a proof)" if ok else
             "a claim fails on these runs")
-    lines = [f"audit of {result.scenario}: {head}", f"  system simulated: {s.get('system', 'n/a')}"]
-    lines += [_step_line(step) for step in result.step_results]
-    lines.append(f"  sigma={c['sigma']:.4g} delta={c['delta']:.4g} cond(Psi)={c['basis_condition_number']:.3g} "
-                 f"Lambda1={c['Lambda1']:.4g} Lambda2={c['Lambda2']:.4g}")
-    lines.append(f"  residual bound |e1| <= {number_text(c['residual_bound_e1'])} rad (empirical Lambda: "
-                 f"{number_text(c['empirical_residual_bound_e1'])}); observed after Tc "
-                 f"{number_text(result.observed_max_abs_error_after_Tc)}")
-    lines.append("  gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items()))
+    print_paragraph(console, f"audit of {result.scenario}: {head}")
+    print_paragraph(console, f"system simulated: {s.get('system', 'n/a')}", indent=2, hanging=4)
+    steps = [step for step in result.step_results if step.equation not in _CLAIMS]
+    if steps:
+        samples = sorted({step.samples for step in steps})
+        table = Table(title=escape("each proof step checked pointwise along the nominal run, over "
+                                   + " or ".join(str(n) for n in samples) + " sampled (t, joint) pairs; "
+                                   "tightness = rhs/lhs at the worst point; proof: the step's verdict for all "
+                                   "states (`pptnc prove`)"))
+        for col, kw in (("step", {}), ("verdict", {}), ("holds at", {"justify": "right"}),
+                        ("worst margin", {"justify": "right"}), ("where", {}), ("tightness", {"justify": "right"}),
+                        ("proof", {})):
+            table.add_column(col, **kw)
+        for step in steps:
+            style = "red" if not step.holds else ("yellow" if step.verdict != "holds" else "green")
+            table.add_row(escape(step.equation), f"[{style}]{escape(step.verdict)}[/{style}]",
+                          f"{step.holds_fraction:.2%}", number_text(step.worst_margin, ".3g"),
+                          f"t={step.worst_time:g}s j{step.worst_joint + 1}",
+                          f"{step.tightness:.3g}" if step.tightness else "—",
+                          escape(clean_text(str(step.proof)).replace(", for all states)", ")")))
+        print_table(console, table, heading=2)
+    for step in result.step_results:
+        if step.equation not in _CLAIMS:
+            continue
+        runs = step.margins.shape[0] if step.margins.ndim > 1 else step.samples
+        style = "green" if step.holds else "red"
+        print_paragraph(console, f"[bold]{escape(step.equation)}[/bold] [{style}]{escape(step.verdict)}[/{style}]: "
+                        f"met by {step.holds_fraction:.1%} of {runs} run(s) (simulated); "
+                        + escape(clean_text(step.description)), hanging=2, markup=True)
+    lines = [f"sigma={c['sigma']:.4g} delta={c['delta']:.4g} cond(Psi)={c['basis_condition_number']:.3g} "
+             f"Lambda1={c['Lambda1']:.4g} Lambda2={c['Lambda2']:.4g}",
+             f"residual bound |e1| <= {number_text(c['residual_bound_e1'])} rad (empirical Lambda: "
+             f"{number_text(c['empirical_residual_bound_e1'])}); observed after Tc "
+             f"{number_text(result.observed_max_abs_error_after_Tc)}",
+             "gaps: " + ", ".join(f"max|{k}|={v:.4g}" for k, v in result.gaps.items())]
     status = result.fit_status
     if status:
-        lines.append("  fits (CLARABEL): " + ("every fit optimal" if status["all_optimal"] else
+        lines.append("fits (CLARABEL): " + ("every fit optimal" if status["all_optimal"] else
                      "; ".join(f"joint {i + 1}: minimax {m}, chosen point {b}, {bad}/{n} trade-off fits inaccurate"
                                for i, (m, b, bad, n) in enumerate(zip(status["minimax"], status["best"],
                                                                       status["tradeoff_inaccurate"],
                                                                       status["tradeoff_fits"])))))
-    lines.append(f"  settling: Tc={s['Tc']:g}, Theorem 1's bound={s['guaranteed']:.4g} s, physical lower bound="
+    lines.append(f"settling: Tc={s['Tc']:g}, Theorem 1's bound={s['guaranteed']:.4g} s, physical lower bound="
                  f"{_number(s['physical_lower_bound'], '.3g')} s, fraction of runs settling within "
                  f"tol by Tc={s['fraction_meeting_Tc']:.3g} ({s['samples']} Monte Carlo samples"
                  + (f", {s['never_settled']} never settled, {s['diverged']} diverged" if "never_settled" in s else "")
                  + ")")
-    for warning in result.arm_warnings:
-        lines.append(f"  arm: {warning}")
+    lines += [f"arm: {warning}" for warning in result.arm_warnings]
     if result.first_failure:
-        lines.append(f"  first failing claim: {result.first_failure}")
-    return clean_text("\n".join(lines))
+        lines.append(f"first failing claim: {result.first_failure}")
+    for line in lines:
+        print_paragraph(console, clean_text(line), indent=2, hanging=4)
 
 
 def audit_command(
@@ -166,7 +191,7 @@ def audit_command(
     import warnings
 
     from pptnc_proof.analysis.audit import audit
-    from pptnc_proof.cli.common import StageProgress, check_seed, print_written
+    from pptnc_proof.cli.common import StageProgress, check_seed, make_console, print_paragraph, print_written
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.params import check_resources
     from pptnc_proof.input.scenarios import resolve_scenario
@@ -198,13 +223,14 @@ def audit_command(
     if as_json:
         typer.echo(json.dumps(dict(document, files=files)))
     else:
-        typer.echo(_summary(result))
+        console = make_console()
+        _print_summary(result, console)
         if attribute:
-            typer.echo(attribution_line(document["attribution"]))
-        print_written(files)
+            print_paragraph(console, attribution_line(document["attribution"]).strip(), indent=2, hanging=4)
+        print_written(files, console)
     if not result.holds or result.vacuous:
         if not as_json:
-            typer.echo(f"claim fails: {result.first_failure}", err=True)
+            print_paragraph(make_console(stderr=True), f"claim fails: {result.first_failure}", hanging=2)
         raise typer.Exit(1)
 
 

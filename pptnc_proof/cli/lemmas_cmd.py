@@ -49,12 +49,12 @@ def _print_table(entries):
     table = Table(title="Lemmas of Sai, Xu & Zhang 2023 (Sect. 2.1) and elementary bounds",
                   show_lines=False)
     for col in ("lemma", "obligation", "method", "ok", "detail"):
-        table.add_column(col, overflow="fold")
+        table.add_column(col)
     for entry in entries:
         for ob in entry["obligations"]:
             table.add_row(escape(entry["name"]), escape(ob["id"]), escape(ob["method"]),
                           "[green]✓[/green]" if ob["ok"] else "[red]✗[/red]", escape(ob["detail"]))
-    print_table(make_console(), table)
+    print_table(make_console(), table, heading=4)
 
 
 def lemmas_command(

@@ -27,40 +27,77 @@ __all__ = ["register", "prove_command", "render_text"]
 _STYLE = {"proved": "green", "refuted": "red", "unknown": "yellow", "assumed": "cyan"}
 
 
-def render_text(proof, console):
-    """Print a :class:`~pptnc_proof.analysis.proof_check.ScenarioProof` as a table and a verdict.
+def _counterexample_text(ob):
+    """``"counterexample: k=v, ..."`` of a refuted obligation (each pair one word, never split), else ``""``."""
+    if ob.counterexample and ob.verdict == "refuted":
+        return "counterexample: " + ", ".join(f"{k}={v}" for k, v in ob.counterexample["values"].items())
+    return ""
+
+
+def render_text(proof, console, details=False):
+    """Print a :class:`~pptnc_proof.analysis.proof_check.ScenarioProof`: a summary table per group, then the verdict.
+
+    The summary has one line per obligation (equation, obligation, method,
+    verdict, seconds); the refuted and unknown ones follow with their
+    counterexample or reason; ``details`` adds every obligation's statement,
+    assumptions and detail.
 
     Parameters
     ----------
     proof : pptnc_proof.analysis.proof_check.ScenarioProof
     console : rich.console.Console
+    details : bool, optional
+        Print every obligation in full after the summary (``--details``).
     """
     from rich.markup import escape
     from rich.table import Table
 
+    from pptnc_proof.cli.common import print_paragraph, print_table
     from pptnc_proof.theory.proof import PROVED_MEANS
 
     first = proof.reports[0]
-    console.print(escape(f"Gap terms found by sympy in V̇ − V̇_proof: "
-                         + ", ".join(f"{t['name']} (vanishes if {t['extra_assumption']})" for t in first.gap_terms)))
+    print_paragraph(console, "Gap terms found by sympy in V̇ − V̇_proof: "
+                    + ", ".join(f"{t['name']} (vanishes if {t['extra_assumption']})" for t in first.gap_terms))
     for report in proof.reports:
         table = Table(title=escape(f"Proof of Theorem 1 — {report.setting.label}"), show_lines=False)
         for col, kw in (("equation", {}), ("obligation", {}), ("method", {}), ("verdict", {}),
-                        ("s", {"justify": "right"}), ("detail", {"overflow": "fold", "ratio": 1})):
+                        ("s", {"justify": "right"})):
             table.add_column(col, **kw)
         for ob in report.obligations:
-            cex = ""
-            if ob.counterexample and ob.verdict == "refuted":
-                cex = " counterexample: " + ", ".join(f"{k} = {v}" for k, v in ob.counterexample["values"].items())
             style = _STYLE.get(ob.verdict, "")
             table.add_row(escape(ob.equation), escape(ob.id), ob.method, f"[{style}]{ob.verdict}[/{style}]",
-                          f"{ob.seconds:.2f}", escape(ob.detail + cex))
-        console.print(table)
+                          f"{ob.seconds:.2f}")
+        print_table(console, table, heading=2)
+        for ob in report.obligations:
+            if ob.verdict in ("refuted", "unknown") and not details:
+                style = _STYLE.get(ob.verdict, "")
+                why = _counterexample_text(ob) or ob.detail
+                print_paragraph(console, f"[{style}]{ob.verdict}[/{style}] {escape(ob.id)} {escape(ob.equation)}: "
+                                + escape(why), hanging=2, markup=True)
+        if details:
+            for ob in report.obligations:
+                console.print("")
+                style = _STYLE.get(ob.verdict, "")
+                print_paragraph(console, f"[bold]{escape(ob.id)}[/bold]  {escape(ob.equation)}  "
+                                f"[{style}]{ob.verdict}[/{style}]  ({ob.method}"
+                                + (f", {escape(ob.solver)}" if ob.solver else "") + f", {ob.seconds:.2f} s)",
+                                hanging=4, markup=True)
+                print_paragraph(console, "statement: " + ob.statement, indent=2, hanging=4)
+                if ob.assumptions:
+                    print_paragraph(console, "assumptions: " + "; ".join(map(str, ob.assumptions)), indent=2,
+                                    hanging=4)
+                if ob.detail:
+                    print_paragraph(console, "detail: " + ob.detail, indent=2, hanging=4)
+                if _counterexample_text(ob):
+                    print_paragraph(console, _counterexample_text(ob), indent=2, hanging=4)
     counts = proof.counts()
-    console.print(escape(f"{counts['proved']} proved, {counts['refuted']} refuted, {counts['unknown']} unknown, "
-                         f"{counts['assumed']} assumed; {proof.seconds:.1f} s"))
-    console.print(escape("Verdict: " + proof.verdict))
-    console.print(escape(PROVED_MEANS))
+    console.print("")
+    print_paragraph(console, f"{counts['proved']} proved, {counts['refuted']} refuted, {counts['unknown']} unknown, "
+                    f"{counts['assumed']} assumed; {proof.seconds:.1f} s")
+    print_paragraph(console, "Verdict: " + proof.verdict)
+    print_paragraph(console, PROVED_MEANS)
+    if not details:
+        print_paragraph(console, "Every obligation's statement, assumptions and detail: --details (or --json).")
 
 
 def prove_command(
@@ -72,6 +109,8 @@ def prove_command(
     as_json: bool = typer.Option(False, "--json", help="Print the JSON object."),
     cross_check: bool = typer.Option(False, "--cross-check", help="Re-check every solver verdict with cvc5."),
     timeout: float = typer.Option(10.0, "--timeout", help="Seconds allowed to each solver query."),
+    details: bool = typer.Option(False, "--details", help="After the summary, print every obligation in full "
+                                 "(statement, assumptions, detail, counterexample)."),
 ):
     """Check Theorem 1's proof step by step, for every state.
 
@@ -103,9 +142,9 @@ def prove_command(
     if as_json:
         typer.echo(json.dumps(proof.to_json(), ensure_ascii=False))
     else:
-        from rich.console import Console
+        from pptnc_proof.cli.common import make_console
 
-        render_text(proof, Console())
+        render_text(proof, make_console(), details=details)
     if proof.exit_code:
         raise typer.Exit(proof.exit_code)
 

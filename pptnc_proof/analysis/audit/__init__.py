@@ -565,11 +565,17 @@ def _settling_stage(scenario, loop, arm, bound_e1, tol, samples, seed, notes):
         worst = int(np.argmax(np.nan_to_num(member_settle, posinf=np.finfo(float).max)))
         label = "nominal run" if worst == 0 else f"Monte Carlo member {worst - 1}"
         failing = int(np.sum(~(member_settle <= Tc)))
-        tol_claim = replace(tol_claim, description=tol_claim.description
-                            + f"; {failing} of {count} runs do not; worst: {label}, {_member_text(*runs[worst])}")
+        tol_claim = replace(tol_claim, description=(
+            f"observed: {failing} of {count} runs do not settle within tol = {tol:g} rad by Tc = {Tc:g} s "
+            f"({what}; {system}); worst: {label}, {_member_text(*runs[worst])}"))
     res_claim = _settling_claim(
         res_times, Tc, "residual bound by Tc",
         f"|e1| enters Theorem 1's residual bound ({float(np.max(bound_e1)):.3g} rad) by Tc ({what})")
+    if not res_claim.holds:
+        entered = np.all(np.where(np.isnan(res_times), np.inf, res_times) <= Tc, axis=1)
+        res_claim = replace(res_claim, description=(
+            f"observed: {int(np.sum(~entered))} of {count} runs do not bring |e1| within Theorem 1's residual "
+            f"bound ({float(np.max(bound_e1)):.3g} rad) by Tc = {Tc:g} s ({what})"))
     return nominal_res, nominal_tol, physical, mc, (res_claim, tol_claim), system
 
 
