@@ -35,6 +35,7 @@ __all__ = [
     "make_console",
     "wrap_lines",
     "print_paragraph",
+    "print_lines",
     "print_command",
     "fit_table",
     "print_table",
@@ -233,6 +234,21 @@ def print_paragraph(console, text, indent=0, hanging=None, markup=False):
         console.print(line, soft_wrap=True)
 
 
+def print_lines(console, lines):
+    """Print text lines as wrapped paragraphs, each keeping its leading spaces (continuations two further in).
+
+    Parameters
+    ----------
+    console : rich.console.Console
+    lines : iterable of str
+        Plain text (printed without markup).
+    """
+    for line in lines:
+        for part in str(line).split("\n"):
+            indent = len(part) - len(part.lstrip(" "))
+            print_paragraph(console, part.strip(), indent=indent, hanging=indent + 2)
+
+
 def print_command(console, label, command):
     """Print a command a user may copy: ``label`` on its own line, the command whole on the next.
 
@@ -412,6 +428,9 @@ class StageProgress:
         E.g. ``"audit paper-2dof"`` (user text: printed without markup).
     enabled : bool, optional
         False turns it off (``--json``, ``--quiet``).
+    estimate : str, optional
+        What the work is expected to take (e.g. ``"about 40 s"``, ``"the
+        reference stops after 600 s"``), shown beside the elapsed time.
 
     Notes
     -----
@@ -421,8 +440,9 @@ class StageProgress:
     :meth:`close` or use it as a context manager.
     """
 
-    def __init__(self, label, enabled=True):
+    def __init__(self, label, enabled=True, estimate=None):
         self.label = label
+        self.estimate = estimate
         self.start = time.monotonic()
         self.count = 0
         self.status = None
@@ -440,7 +460,9 @@ class StageProgress:
         from rich.markup import escape
 
         self.count += 1
-        message = escape(f"{self.label}: {stage} (stage {self.count}, {time.monotonic() - self.start:.0f} s)")
+        elapsed = time.monotonic() - self.start
+        limit = f"; {self.estimate}" if self.estimate else ""
+        message = escape(f"{self.label}: {stage} (stage {self.count}, {elapsed:.0f} s{limit})")
         if self.status is None:
             from rich.console import Console
 

@@ -75,7 +75,7 @@ def _print_table(comparison, document):
     from rich.table import Table
 
     from pptnc_proof.analysis.compare import comparison_rows
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_paragraph, print_table, print_written
 
     console = make_console()
     event = comparison.event_time
@@ -99,17 +99,21 @@ def _print_table(comparison, document):
         table.add_row(*(escape(cell) for cell in cells))
     print_table(console, table)
     for message in document.get("arm_warnings", ()):
-        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
+        print_paragraph(console, f"[bold yellow]arm:[/bold yellow] {escape(message)}", hanging=2, markup=True)
     for entry in document["controllers"]:
         if entry["diverged"] is not None:
-            console.print(f"[bold red]{entry['name']} diverged:[/bold red] {escape(entry['diverged']['message'])}")
+            print_paragraph(console, f"[bold red]{escape(entry['name'])} diverged:[/bold red] "
+                            f"{escape(entry['diverged']['message'])}", hanging=2, markup=True)
         tuning = entry["info"].get("pid_tuning")
         if tuning is not None:
-            console.print(f"pid tuned on the scenario (ISE over {tuning['horizon']:g} s, dt = {tuning['dt']:g} s, "
-                          f"{tuning['evaluations']} candidate runs): Kp = {_gains(tuning['kp'])}, "
-                          f"Ki = {_gains(tuning['ki'])}, Kd = {_gains(tuning['kd'])}")
-    console.print(escape("SOPSMC, SFSMC, ARBFNN, AFBTC, DAFC laws and gains are reconstructions [recon] "
-                         "(see each module's docstring); bounds hold only under their papers' conditions."))
+            print_paragraph(console, f"pid tuned on the scenario (ISE over {tuning['horizon']:g} s, dt = "
+                            f"{tuning['dt']:g} s, {tuning['evaluations']} candidate runs): Kp = "
+                            f"{_gains(tuning['kp'])}, Ki = {_gains(tuning['ki'])}, Kd = {_gains(tuning['kd'])}",
+                            hanging=2)
+    print_paragraph(console, "SOPSMC, SFSMC, ARBFNN, AFBTC, DAFC laws and gains are reconstructions [recon] "
+                    "(see each module's docstring); bounds hold only under their papers' conditions; the "
+                    "'bound' column is each law's own settling bound, unproved where its hypotheses do not "
+                    "cover the plant.")
     print_written(document.get("files", []), console)
 
 

@@ -15,7 +15,10 @@ from pathlib import Path
 
 import typer
 
-__all__ = ["register", "fidelity_command", "parse_periods", "summary_lines"]
+__all__ = ["register", "fidelity_command", "parse_periods", "summary_lines", "DEFAULT_MAX_SECONDS"]
+
+#: Default wall-time budget of the law's converged reference (s); ``--max-seconds 0`` lifts it.
+DEFAULT_MAX_SECONDS = 600.0
 
 
 def parse_periods(text):
@@ -109,7 +112,10 @@ def fidelity_command(
     duration: float = typer.Option(None, "--duration", help="Simulated time in s (at least T_c)."),
     h_min: float = typer.Option(None, "--h-min", help="Smallest RK4 step of the reference in s "
                                 "(default control period / 128)."),
-    max_seconds: float = typer.Option(None, "--max-seconds", help="Wall-time budget of the reference in s."),
+    max_seconds: float = typer.Option(DEFAULT_MAX_SECONDS, "--max-seconds",
+                                      help="Wall-time budget of the reference in s (0: no limit); starts whose "
+                                           "reference has not converged within it are reported as not "
+                                           "converged."),
     out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/fidelity/<scenario>)."),
     as_json: bool = typer.Option(False, "--json", help="Print the study as JSON."),
 ):
@@ -129,7 +135,7 @@ def fidelity_command(
         The command-line arguments and options (see ``pptnc fidelity --help``).
     """
     from pptnc_proof.analysis.fidelity import fidelity_study
-    from pptnc_proof.cli.common import StageProgress, check_seed, print_written
+    from pptnc_proof.cli.common import StageProgress, check_seed, make_console, print_lines, print_written
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.params import UPDATE_SCHEMES
     from pptnc_proof.input.scenarios import resolve_scenario
@@ -147,9 +153,13 @@ def fidelity_command(
                          f"{', '.join(UPDATE_SCHEMES)}", code="out-of-range")
     scenario = resolve_scenario(scenario_name).with_simulation(duration=duration)
     out_dir = output_dir(out, "fidelity", safe_stem(scenario.name))
-    with StageProgress(f"fidelity {scenario.name}", enabled=not as_json) as progress:
+    if not (math.isfinite(max_seconds) and max_seconds >= 0):
+        raise InputError(f"--max-seconds must be a finite number >= 0, got {max_seconds!r}", code="out-of-range")
+    budget = max_seconds or None
+    estimate = f"the reference stops after {budget:g} s" if budget else "the reference has no time limit"
+    with StageProgress(f"fidelity {scenario.name}", enabled=not as_json, estimate=estimate) as progress:
         study = fidelity_study(scenario, samples=samples, seed=seed, tol=tol, schemes=names,
-                               periods=parse_periods(periods), h_min=h_min, max_seconds=max_seconds,
+                               periods=parse_periods(periods), h_min=h_min, max_seconds=budget,
                                progress=progress)
         data = study.to_json()
         with RunOutputs(out_dir, "fidelity", "fidelity") as run:
@@ -158,9 +168,9 @@ def fidelity_command(
     if as_json:
         typer.echo(json.dumps(dict(data, files=files)))
         return
-    for line in summary_lines(data):
-        typer.echo(line)
-    print_written(files)
+    console = make_console()
+    print_lines(console, summary_lines(data))
+    print_written(files, console)
 
 
 def register(app):

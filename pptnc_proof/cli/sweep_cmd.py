@@ -1,7 +1,7 @@
 """``pptnc sweep FILE --grid NAME=SPEC ...``: parameter grids × initial-state Monte Carlo on Dask.
 
 Every grid point gets the checker's verdict and constants (γ (28), the
-guaranteed bound ``T_c·γ_required/γ`` of (62) [recon], the sampling floor)
+Theorem 1's bound ``T_c·γ_required/γ`` of (62) [recon], the sampling floor)
 and, when Theorem 1's hypotheses hold (or with ``--include-invalid``), a batch
 simulation of ``--samples`` initial states from the ``[initial]`` box, in
 tasks of ``--batch-size`` states run on a dask.distributed LocalCluster
@@ -27,10 +27,10 @@ tables of what finished and exits 130.
      "interrupted": bool,
      "files": [...], "plots_skipped": [...],
      "table": [{"point_id", "grid": {name: value}, "status", "hypotheses", "coverage", "practical", "hypotheses_hold", "codes",
-                "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
+                "messages", "gamma", "theorem1_settling_bound", "sampling_floor_e1", "samples",
                 "diverged", "never_settled", "observed_max_settling_time",
                 "fraction_meeting_Tc", "observed_max_abs_error_after_Tc", "settling_over_Tc",
-                "guaranteed_over_Tc", "residual_over_observed", "residual_bound_source",
+                "theorem1_bound_over_Tc", "residual_over_observed", "residual_bound_source",
                 "audit_holds", "audit_vacuous", "audit_residual_bound_e1",
                 "audit_empirical_residual_bound_e1", "empirical_residual_over_observed", ...}]}
 
@@ -56,7 +56,7 @@ _EXITS = {0: "done (fragments that failed verification were recomputed, and the 
 
 #: Columns of the human table: points-table key -> header.
 _SHOWN = {"status": "status", "hypotheses": "hyp.", "coverage": "proof covers", "practical": "pract.",
-          "guaranteed_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
+          "theorem1_bound_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
           "fraction_meeting_Tc": "meet", "observed_max_abs_error_after_Tc": "max|e1| t≥Tc"}
 
 
@@ -265,7 +265,7 @@ def _print_human(plan, store, outcome, files, points):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_paragraph, print_table, print_written
 
     console = make_console()
     names = [axis.name for axis in plan.spec.axes]
@@ -278,21 +278,22 @@ def _print_human(plan, store, outcome, files, points):
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
                       *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
     print_table(console, table)
-    console.print(escape("hyp., proof covers, pract. = the check's verdict ladder (without its empirical level: the "
-                         "sweep's simulations are the evidence); bound = Theorem 1's settling bound "
-                         "T_c·γ_required/γ (28), (62) [recon], unproved where the proof does not cover the plant; "
-                         "settle = max settling time over the "
-                         "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
+    print_paragraph(console, "hyp., proof covers, pract. = the check's verdict ladder (without its empirical "
+                    "level: the sweep's simulations are the evidence); bound = Theorem 1's settling bound "
+                    "T_c·γ_required/γ (28), (62) [recon], unproved where the proof does not cover the plant; "
+                    "settle = max settling time over the finite trajectories; meet = fraction of states settled "
+                    "by T_c")
     for message in dict.fromkeys(row.get("arm_warnings") for row in rows if row.get("arm_warnings")):
-        console.print(f"arm: {escape(message)}", highlight=False)
+        print_paragraph(console, f"arm: {message}", hanging=2)
     for row in rows:
         if row["codes"]:
-            console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
+            print_paragraph(console, f"#{row['point_id']} violations: {row['codes']}", hanging=2)
     for name, reason in sorted(store.rejected.items()):
         again = "its task was computed again" if name in store.recomputed else "its task is still to be computed"
-        console.print(f"fragment {name} not reused: {reason}; {again}", markup=False)
+        print_paragraph(console, f"fragment {name} not reused: {reason}; {again}", hanging=2)
     state = "[red]interrupted[/red]" if outcome.interrupted else "done"
-    console.print(f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of {outcome.total}")
+    print_paragraph(console, f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of "
+                    f"{outcome.total}", markup=True)
     print_written(files, console)
 
 

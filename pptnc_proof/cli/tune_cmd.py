@@ -14,7 +14,7 @@ while it runs (the fragment store's ``sweep.lock``): ``<name>.toml`` (the chosen
 other sections as they were), ``history.parquet``/``.csv`` (every asked
 candidate: screen verdict, scores, theorem constants, variables),
 ``front.parquet``/``.csv`` and ``front.png`` (error vs saturated fraction vs
-guaranteed settling time), ``tune.json`` (the summary), and ``fragments/``
+Theorem 1's settling bound), ``tune.json`` (the summary), and ``fragments/``
 (one verified file per generation: a rerun with the same options replays
 them and continues, to the same numbers). Ctrl-C keeps the finished
 generations and exits 130.
@@ -220,7 +220,7 @@ def _provenance(result):
                             "some joint's commanded |tau| >= tau_max; diverged: starts that diverged; settled: "
                             "fraction of starts with error_Tc <= tol; objective = log10(error) + "
                             "saturation_weight*saturated (10 + diverged fraction if a start diverged; 20 + "
-                            "violation measure if rejected before simulation); guaranteed_settling_time = "
+                            "violation measure if rejected before simulation); theorem1_settling_bound = "
                             "Tc*gamma_required/gamma, eqs. (28), (62) [recon]; x_<name> = log10 of the variable "
                             "(of the factor of the file's profile for a shared per-joint gain); simulated evidence "
                             "of the named implementation, not a proof")}
@@ -275,7 +275,7 @@ def _summary(result, store, files, workers, scheduler):
     simulated = sum(bool(v) for v in h.get("simulated", ()))
     rejected = sum(not bool(v) for v in h.get("admissible", ()))
     front = [{"row": i, "error": h["error"][i], "saturated": h["saturated"][i],
-              "guaranteed_settling_time": h["guaranteed_settling_time"][i],
+              "theorem1_settling_bound": h["theorem1_settling_bound"][i],
               "design": spec.space.design([h[f"x_{n}"][i] for n in spec.space.names])} for i in result.front]
     return {
         "scenario": spec.scenario.name, "system": _system(spec.scenario), "dt": spec.scenario.simulation.dt,
@@ -327,13 +327,13 @@ def _print_human(result, summary, files):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_lines, print_table, print_written
 
     console = make_console()
     setup, run = result.setup, result.run
     spec = setup.spec
     s = summary["search"]
-    say = lambda text: console.print(text, markup=False, soft_wrap=True)  # noqa: E731
+    say = lambda text: print_lines(console, [text])  # noqa: E731
     say(f"pptnc tune {spec.scenario.name}: {summary['system']}; target {spec.target.label} <= "
         f"{spec.target.value:.4g} rad ({math.degrees(spec.target.value):.4g} deg)")
     say(f"space: {', '.join(spec.space.names)} (log10, x{1 / 100:g}..x100 of the file); kept: "
@@ -388,10 +388,10 @@ def _print_human(result, summary, files):
     if result.front:
         front = Table(title=escape(f"trade-off front ({len(result.front)} designs)"))
         label = spec.target.label
-        for column in (label, "saturated", "guaranteed settling (s)"):
+        for column in (label, "saturated", "Theorem 1's bound (s)"):
             front.add_column(escape(column))
         for row in summary["front"][:12]:
-            front.add_row(_fmt(row["error"]), _fmt(row["saturated"]), _fmt(row["guaranteed_settling_time"], ".4g"))
+            front.add_row(_fmt(row["error"]), _fmt(row["saturated"]), _fmt(row["theorem1_settling_bound"], ".4g"))
         print_table(console, front)
     if run.interrupted:
         say("interrupted: the finished generations are stored; rerun with the same options to resume")

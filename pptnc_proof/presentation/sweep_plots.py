@@ -3,7 +3,7 @@
 Quantities (:data:`QUANTITIES`), one per grid point, from the points table:
 
 - ``settling_over_Tc`` — observed max settling time over the initial states / T_c;
-- ``guaranteed_over_Tc`` — ``T_c·γ_required/γ`` / T_c, eqs. (28), (62) [recon];
+- ``theorem1_bound_over_Tc`` — ``T_c·γ_required/γ`` / T_c, eqs. (28), (62) [recon];
 - ``fraction_meeting_Tc`` — fraction of initial states settled by T_c;
 - ``residual_over_observed`` — residual bound on |e1| (Lemma 2 (7) with (62)
   [recon]) / observed max |e1| after T_c: the certificate's tightness.
@@ -28,7 +28,7 @@ __all__ = ["QUANTITIES", "WORST_IS_LOW", "axis_matrix", "axis_line", "heatmap_fi
 #: Plotted quantities and their labels.
 QUANTITIES = {
     "settling_over_Tc": "observed max settling time / T_c",
-    "guaranteed_over_Tc": "Theorem 1's bound T_c·γ_req/γ / T_c  [recon]",
+    "theorem1_bound_over_Tc": "Theorem 1's bound T_c·γ_req/γ / T_c  [recon]",
     "fraction_meeting_Tc": "fraction of initial states meeting T_c",
     "residual_over_observed": "residual bound / observed max |e1| after T_c  [recon]",
 }
@@ -146,7 +146,7 @@ def line_figure(points, name, quantities=tuple(QUANTITIES), reduced=()):
         values, y = axis_line(points, name, quantity)
         positions = _positions(values)
         ax.plot(positions, np.where(np.isposinf(y), np.nan, y), marker="o")
-        if quantity in ("settling_over_Tc", "guaranteed_over_Tc"):
+        if quantity in ("settling_over_Tc", "theorem1_bound_over_Tc"):
             ax.axhline(1.0, color="k", linestyle="--", linewidth=0.8)
         for x, value in zip(positions, y):
             if np.isposinf(value):

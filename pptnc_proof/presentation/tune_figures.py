@@ -2,7 +2,7 @@
 
 Each simulated admissible candidate is a point (worst ``max |e1|`` after the
 target's time over the start set, log scale; worst saturated fraction),
-coloured by the theorem's guaranteed settling time ``T_c·γ_required/γ``
+coloured by Theorem 1's settling bound ``T_c·γ_required/γ``
 (eqs. (28), (62) [recon]; one colour when α, β, γ are kept). The front
 (:mod:`pptnc_proof.analysis.tune.front`) is joined by a line, the target is
 a vertical line, the file's own design and the chosen design are marked.
@@ -39,7 +39,7 @@ def front_figure(history, front, target, chosen=None, title=""):
             if history["admissible"][i] and history["simulated"][i]]
     error = np.array([history["error"][i] for i in rows], dtype=float)
     saturated = np.array([history["saturated"][i] for i in rows], dtype=float)
-    settling = np.array([history["guaranteed_settling_time"][i] for i in rows], dtype=float)
+    settling = np.array([history["theorem1_settling_bound"][i] for i in rows], dtype=float)
     finite = np.isfinite(error)
     fig = Figure(figsize=(6.4, 4.6), layout="constrained")
     ax = fig.subplots()
@@ -47,7 +47,7 @@ def front_figure(history, front, target, chosen=None, title=""):
         points = ax.scatter(error[finite], saturated[finite], c=settling[finite], s=14, cmap="viridis",
                             alpha=0.75, label="simulated candidates")
         if np.nanmax(settling[finite]) > np.nanmin(settling[finite]):
-            fig.colorbar(points, ax=ax, label="guaranteed settling T_c·γ_req/γ (s)  [recon]")
+            fig.colorbar(points, ax=ax, label="Theorem 1's bound T_c·γ_req/γ (s)  [recon]")
     if front:
         ax.plot([history["error"][i] for i in front], [history["saturated"][i] for i in front], "-o",
                 color="tab:red", ms=4, lw=1.2, label="trade-off front")

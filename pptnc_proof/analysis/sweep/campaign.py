@@ -66,7 +66,7 @@ CONVENTIONS = (
     "never settled within the run); meets_Tc: settling_time <= Tc; diverged trajectories (NaN/inf or "
     "|dq| > dq_max, reported by the simulator) count as not meeting Tc and are excluded from the error, "
     "settling and saturation statistics; max_abs_error_after_Tc: max |e1| over joints and samples with "
-    "t >= Tc (NaN if the run ends before Tc); guaranteed_settling_time = Tc*gamma_required/gamma, "
+    "t >= Tc (NaN if the run ends before Tc); theorem1_settling_bound = Tc*gamma_required/gamma, "
     "eqs. (28), (62) [recon]; sampling floors and physical lower bound from pptnc_proof.analysis.checker at the "
     "control period dt; residual_bound_e1 of the checker from [bounds] sigma, delta when given; audit_* "
     "columns from pptnc_proof.analysis.audit.audit(samples=0) on each point's nominal run (sigma-delta fit, "
@@ -487,7 +487,7 @@ def _point_row(plan, point_id, fragments, planned, audit=None):
     source = "[bounds]" if residual is not None else ""
     if residual is None and _finite_or_none(audit_row["audit_residual_bound_e1"]) is not None:
         residual, source = audit_row["audit_residual_bound_e1"], "audit"
-    summary = point_summary(samples, verdict["Tc"], _finite_or_none(verdict["guaranteed_settling_time"]), residual)
+    summary = point_summary(samples, verdict["Tc"], _finite_or_none(verdict["theorem1_settling_bound"]), residual)
     if planned == 0:
         status = "not simulated (hypotheses violated)"
     else:

@@ -10,7 +10,7 @@ whether (and when) the trajectory diverged.
 
 Per grid point (one row of the *points* table): the theorem's constants next
 to the distribution of those numbers — observed max settling time / T_c,
-guaranteed bound / T_c (``T_c·γ_required/γ``, Sai, Xu & Zhang 2023, (28) and
+Theorem 1's bound / T_c (``T_c·γ_required/γ``, Sai, Xu & Zhang 2023, (28) and
 (62) [recon]), the fraction of initial states meeting T_c, and the tightness
 ratio residual bound / observed error when the residual bound is known.
 
@@ -66,7 +66,7 @@ def sample_columns(result, residual_known):
     }
 
 
-def point_summary(samples, Tc, guaranteed_settling_time, residual_bound_e1=None):
+def point_summary(samples, Tc, theorem1_settling_bound, residual_bound_e1=None):
     """The per-grid-point numbers from its samples' rows.
 
     Parameters
@@ -75,7 +75,7 @@ def point_summary(samples, Tc, guaranteed_settling_time, residual_bound_e1=None)
         Columns of :func:`sample_columns` over every initial state of the point.
     Tc : float
         The predefined time.
-    guaranteed_settling_time : float or None
+    theorem1_settling_bound : float or None
         ``T_c·γ_required/γ`` from the theorem (None for an invalid point).
     residual_bound_e1 : float, optional
         The residual bound on ``|e1|`` (Lemma 2 (7) with (62) [recon]) when known.
@@ -88,7 +88,7 @@ def point_summary(samples, Tc, guaranteed_settling_time, residual_bound_e1=None)
         outside the tolerance at the end of the run), ``observed_max_settling_time``,
         ``observed_median_settling_time``, ``fraction_meeting_Tc``,
         ``observed_max_abs_error_after_Tc``, ``mean_saturated_fraction``,
-        ``settling_over_Tc``, ``guaranteed_over_Tc``, ``residual_over_observed``.
+        ``settling_over_Tc``, ``theorem1_bound_over_Tc``, ``residual_over_observed``.
     """
     settling = np.asarray(samples.get("settling_time", []), dtype=float)
     diverged = np.asarray(samples.get("diverged", []), dtype=bool)
@@ -112,7 +112,7 @@ def point_summary(samples, Tc, guaranteed_settling_time, residual_bound_e1=None)
         "observed_max_abs_error_after_Tc": observed_error,
         "mean_saturated_fraction": _nanmean(saturated),
         "settling_over_Tc": observed_max / Tc,
-        "guaranteed_over_Tc": (guaranteed_settling_time / Tc) if guaranteed_settling_time is not None
+        "theorem1_bound_over_Tc": (theorem1_settling_bound / Tc) if theorem1_settling_bound is not None
         else math.nan,
         "residual_over_observed": _ratio(residual_bound_e1, observed_error),
     }

@@ -4,7 +4,7 @@ Two kinds of task, both pure (inputs in, plain columns out, no files):
 
 - :func:`check_point` — one per grid point: the checker's verdict (codes and
   messages of the violated hypotheses) and the theorem's constants (γ (28),
-  the guaranteed bound ``T_c·γ_required/γ`` of (62) [recon], the sampling
+  the Theorem 1's bound ``T_c·γ_required/γ`` of (62) [recon], the sampling
   floor, the residual bound when ``[bounds]`` gives σ and δ);
 - :func:`simulate_task` — one per (grid point, batch of initial states): the
   audit's Monte Carlo batch (:func:`pptnc_proof.analysis.audit.settling.monte_carlo`:

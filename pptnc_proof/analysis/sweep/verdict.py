@@ -44,7 +44,7 @@ def checker_verdict(scenario, tol):
         violations (``"; "``-joined, empty when none), ``arm_warnings`` (the arm's own
         findings, e.g. missing armature), ``Tc``, ``alpha``,
         ``beta``, ``gamma`` (28), ``s = γ/T_c``, ``gamma_required``,
-        ``guaranteed_settling_time`` (``T_c·γ_required/γ``, (62) [recon]),
+        ``theorem1_settling_bound`` (``T_c·γ_required/γ``, (62) [recon]),
         ``sampling_floor_e1``, ``sampling_floor_s2`` (largest over joints, rad,
         at the control period ``dt``), ``physical_lower_bound`` (s, largest
         over joints), ``residual_bound_e1`` (with ``[bounds]`` σ, δ); NaN where
@@ -64,9 +64,10 @@ def checker_verdict(scenario, tol):
         "messages": "; ".join(f"[{f.code}] {f.message}" for f in report.violations),
         "arm_warnings": "; ".join(report.constants.get("arm_warnings") or []),
     }
-    for key in ("Tc", "alpha", "beta", "gamma", "s", "gamma_required", "guaranteed_settling_time",
+    for key in ("Tc", "alpha", "beta", "gamma", "s", "gamma_required",
                 "residual_bound_e1"):
         row[key] = _number(constants.get(key))
+    row["theorem1_settling_bound"] = _number(constants.get("guaranteed_settling_time"))  # unproved if not covered
     row["Tc"] = float(scenario.controller.Tc)
     row["sampling_floor_e1"] = _largest(constants.get("chattering_floor_e1"))
     row["sampling_floor_s2"] = _largest(constants.get("chattering_floor_s2"))

@@ -1,9 +1,9 @@
-"""The trade-off front of a tuning run: error after the target's time vs saturated fraction vs guaranteed settling.
+"""The trade-off front of a tuning run: error after the target's time vs saturated fraction vs Theorem 1's settling bound.
 
 Among the simulated admissible candidates of the history, the front is the
 set that no other candidate dominates — as small or smaller in all three of
 ``error`` (worst ``max |e1|`` after the target's time over the start set),
-``saturated`` (worst saturated fraction) and the theorem's guaranteed
+``saturated`` (worst saturated fraction) and Theorem 1's
 settling time ``T_c·γ_required/γ`` (eqs. (28), (62) [recon]), and smaller
 in one. With ``--keep alpha,beta,gamma`` the third is the same for every
 candidate and the front is two-dimensional. Diverged candidates (infinite
@@ -15,7 +15,7 @@ import numpy as np
 __all__ = ["FRONT_OBJECTIVES", "pareto_front", "front_rows"]
 
 #: The objectives of the front (history columns), all minimised.
-FRONT_OBJECTIVES = ("error", "saturated", "guaranteed_settling_time")
+FRONT_OBJECTIVES = ("error", "saturated", "theorem1_settling_bound")
 
 
 def pareto_front(points):

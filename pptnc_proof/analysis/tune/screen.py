@@ -14,7 +14,7 @@ reference, gravity, armature, the torque-limit bound on settling) are run
 once on the file (:meth:`Screener.standing`): a violation there is reported
 as *standing* — no design of the space can remove it — and does not reject
 candidates. Likewise a hypothesis finding fixed by the kept constants
-(``settling-bound-exceeds-Tc`` when α, β, γ are kept: the guaranteed time
+(``settling-bound-exceeds-Tc`` when α, β, γ are kept: Theorem 1's bound on the time
 ``T_c·γ_required/γ`` depends on nothing else).
 
 A rejected candidate gets a finite *violation measure* (how far it is from

@@ -52,7 +52,7 @@ __all__ = ["TuneSpec", "TuneProgress", "TuneRun", "run_search", "merge_runs", "d
 
 #: Columns of the history besides the design variables (``x_<name>`` log10, ``<name>`` value).
 HISTORY_COLUMNS = ("round", "generation", "member", "restart", "admissible", "rejected_by", "codes", "measure", "objective",
-                   "simulated") + SCORE_COLUMNS + ("s", "alpha", "beta", "gamma", "guaranteed_settling_time")
+                   "simulated") + SCORE_COLUMNS + ("s", "alpha", "beta", "gamma", "theorem1_settling_bound")
 #: Extra generations allowed, beyond ``budget/popsize``, for populations that are all rejected.
 _SPARE_GENERATIONS = 40
 
@@ -399,8 +399,10 @@ def _evaluate_generation(X, space, screener, evaluator, starts, after, spec, rem
                "rejected_by": np.array([",".join(s.rejected_by) for s in screens], dtype=object),
                "codes": np.array([",".join(s.codes) for s in screens], dtype=object)}
     columns.update(scores)
-    for name in ("s", "alpha", "beta", "gamma", "guaranteed_settling_time"):
+    for name in ("s", "alpha", "beta", "gamma"):
         columns[name] = np.array([getattr(s, name) for s in screens], dtype=float)
+    # Theorem 1's bound T_c*gamma_required/gamma: unproved wherever the proof does not cover the plant
+    columns["theorem1_settling_bound"] = np.array([s.guaranteed_settling_time for s in screens], dtype=float)
     return columns, seconds
 
 

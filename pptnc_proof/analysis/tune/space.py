@@ -8,7 +8,7 @@ as ``k_min ≥ r1/2^{3/4}`` and ``c_min ≥ (2r2 − (9/2)ρ^{4/3}r2)/2``
 :func:`~pptnc_proof.theory.theorem.beta_keeping_c_min`); ``--keep
 alpha,beta,gamma`` (the default) turns these floors into lower bounds of
 every k and every c, so that every candidate has the file's α, β, γ, the same
-``s = γ/T_c`` and the same certificate (guaranteed settling time, residual
+``s = γ/T_c`` and the same certificate (Theorem 1's settling bound, residual
 set).
 
 The searched variables are base-10 logarithms (every parameter is positive

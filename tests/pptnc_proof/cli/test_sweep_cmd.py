@@ -55,7 +55,7 @@ def test_json_contract_then_resume(tiny_file, tmp_path, scheduler, capsys):
     rows = {(row["grid"]["Tc"], row["grid"]["rho"]): row for row in data["table"]}
     assert "rho-range" in rows[(4.0, 0.7)]["codes"] and rows[(4.0, 0.7)]["samples"] == 0
     assert rows[(4.0, 0.7)]["gamma"] is None                     # NaN becomes null
-    assert rows[(6.0, 0.5)]["samples"] == 2 and isinstance(rows[(6.0, 0.5)]["guaranteed_over_Tc"], float)
+    assert rows[(6.0, 0.5)]["samples"] == 2 and isinstance(rows[(6.0, 0.5)]["theorem1_bound_over_Tc"], float)
     assert isinstance(rows[(6.0, 0.5)]["audit_residual_bound_e1"], float)
     assert "residual_over_observed" in data["plots_skipped"]     # 0.5 s runs: no error after T_c to compare
     assert (out / "points.parquet").exists() and (out / "samples.csv").exists()

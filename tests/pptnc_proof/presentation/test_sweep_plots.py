@@ -15,7 +15,7 @@ def _points():
     return {
         "grid_k1": k1, "grid_Tc": Tc, "grid_mode": mode,
         "settling_over_Tc": np.array([0.1, 0.2, 0.3, np.inf, 0.5, 0.6, np.nan, np.nan]),
-        "guaranteed_over_Tc": np.full(8, 0.435),
+        "theorem1_bound_over_Tc": np.full(8, 0.435),
         "fraction_meeting_Tc": np.array([1.0, 0.5, 1.0, 0.0, 1.0, 1.0, np.nan, np.nan]),
         "residual_over_observed": np.full(8, np.nan),
         "diverged_fraction": np.array([0.0, 0.5, 0.0, 1.0, 0.0, 0.0, np.nan, np.nan]),
@@ -41,6 +41,6 @@ def test_figures_made_and_unknown_quantities_skipped():
     """Heatmaps over the first two axes and one line plot per axis; an all-NaN quantity is skipped."""
     figures, skipped = sweep_figures(_points(), ["k1", "Tc", "mode"])
     assert skipped == ["residual_over_observed"]
-    assert {"heatmap_settling_over_Tc", "heatmap_guaranteed_over_Tc", "heatmap_fraction_meeting_Tc",
+    assert {"heatmap_settling_over_Tc", "heatmap_theorem1_bound_over_Tc", "heatmap_fraction_meeting_Tc",
             "line_k1", "line_Tc", "line_mode"} == set(figures)
     assert "worst over mode" in figures["heatmap_settling_over_Tc"].axes[0].get_title()

@@ -10,7 +10,7 @@ def test_front_figure_shows_what_it_says():
     """Finite candidates are points, diverged ones are counted in the title; front, target and choice are drawn."""
     history = {"generation": [0, 0, 1, 1, 1], "admissible": [True, True, True, False, True],
                "simulated": [True, True, True, False, True], "error": [1e-2, 1e-3, math.inf, math.nan, 5e-4],
-               "saturated": [0.2, 0.05, 1.0, math.nan, 0.1], "guaranteed_settling_time": [1.7, 1.7, 1.7, 1.7, 1.7]}
+               "saturated": [0.2, 0.05, 1.0, math.nan, 0.1], "theorem1_settling_bound": [1.7, 1.7, 1.7, 1.7, 1.7]}
     fig = front_figure(history, [4, 1], parse_target("max-error-after-Tc=2e-3"), chosen=1, title="t")
     ax = fig.axes[0]
     labels = [line.get_label() for line in ax.get_lines()]

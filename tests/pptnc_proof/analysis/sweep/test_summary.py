@@ -36,11 +36,11 @@ def test_unknown_residual_bound_gives_nan_column():
 
 def test_point_summary_counts_and_ratios():
     """Max settling over finite members, fraction over all, ratios against T_c and the observed error."""
-    summary = point_summary(sample_columns(_result(), True), Tc=4.0, guaranteed_settling_time=2.0,
+    summary = point_summary(sample_columns(_result(), True), Tc=4.0, theorem1_settling_bound=2.0,
                             residual_bound_e1=0.1)
     assert summary["samples"] == 3 and summary["diverged"] == 1 and summary["failed"] == 0
     assert summary["observed_max_settling_time"] == 3.0 and summary["settling_over_Tc"] == 0.75
-    assert summary["fraction_meeting_Tc"] == 2 / 3 and summary["guaranteed_over_Tc"] == 0.5
+    assert summary["fraction_meeting_Tc"] == 2 / 3 and summary["theorem1_bound_over_Tc"] == 0.5
     assert summary["residual_over_observed"] == 0.1 / 0.002
     assert summary["diverged_fraction"] == 1 / 3
 
@@ -51,12 +51,12 @@ def test_never_settled_is_counted():
     cols = sample_columns(result, True)
     cols["settling_time"][1] = np.inf
     cols["meets_Tc"][1] = False
-    summary = point_summary(cols, Tc=4.0, guaranteed_settling_time=2.0)
+    summary = point_summary(cols, Tc=4.0, theorem1_settling_bound=2.0)
     assert summary["never_settled"] == 1 and math.isinf(summary["observed_max_settling_time"])
 
 
 def test_point_summary_of_an_unsimulated_point():
     """An invalid point (no samples) has NaN numbers and zero counts."""
-    summary = point_summary({}, Tc=4.0, guaranteed_settling_time=None)
+    summary = point_summary({}, Tc=4.0, theorem1_settling_bound=None)
     assert summary["samples"] == 0 and math.isnan(summary["fraction_meeting_Tc"])
-    assert math.isnan(summary["guaranteed_over_Tc"]) and math.isnan(summary["residual_over_observed"])
+    assert math.isnan(summary["theorem1_bound_over_Tc"]) and math.isnan(summary["residual_over_observed"])

@@ -17,5 +17,5 @@ def test_front_rows_use_simulated_admissible_history_rows():
     """Rejected or unsimulated rows are never on the front, whatever their numbers."""
     history = {"generation": [0, 0, 0, 1], "admissible": [True, False, True, True],
                "simulated": [True, False, True, False], "error": [1e-3, 1e-9, 2e-3, 1e-9],
-               "saturated": [0.1, 0.0, 0.05, 0.0], "guaranteed_settling_time": [1.7, 1.7, 1.7, 1.7]}
+               "saturated": [0.1, 0.0, 0.05, 0.0], "theorem1_settling_bound": [1.7, 1.7, 1.7, 1.7]}
     assert front_rows(history) == [0, 2]
