@@ -24,12 +24,16 @@ def report_command(
     seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw (an integer >= 0)."),
     no_pdf: bool = typer.Option(False, "--no-pdf", help="Write the .tex and figures only."),
     timeout: float = typer.Option(300.0, "--timeout", help="Seconds allowed for latexmk."),
+    recompute: bool = typer.Option(False, "--recompute", help="Compute every result again even when the verified "
+                                   "cache in the output directory could be reused."),
 ):
     """Write the LaTeX/PDF report: provenance, parameters, hypotheses, constants, lemmas, simulation, audit.
 
     Results are cached beside the report, keyed by the content of every input
     (the parameter file, a URDF it names, the toolkit's sources, the options)
     and verified before reuse; an unchanged report is rebuilt byte for byte.
+    The command says when it reused a cache, how long the results took when
+    they were computed, and that ``--recompute`` computes them again.
     """
     from pptnc_proof.errors import InputError
     from pptnc_proof.presentation.report import build_report
@@ -43,34 +47,53 @@ def report_command(
     if not timeout > 0:
         raise InputError(f"--timeout must be > 0, got {timeout}", code="out-of-range")
 
-    def progress(message):
-        typer.echo(f"  {message}", err=True)
+    import time
 
-    from pptnc_proof.cli.common import print_written
+    from pptnc_proof.cli.common import make_console, print_command, print_paragraph, print_written
     from pptnc_proof.output import commit_count, committed_files
+
+    started = time.monotonic()
+    err = make_console(stderr=True)
+
+    def progress(message):
+        print_paragraph(err, f"[{time.monotonic() - started:.0f} s] {message}", indent=2, hanging=4)
 
     before = commit_count()
     result = build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
-                          progress=progress)
+                          progress=progress, recompute=recompute)
+    console = make_console()
+    reused_seconds = []
     for variant, status in zip(result.variants, result.cache_status):
         if status == "reused":
+            took = variant.compute_seconds
+            reused_seconds.append(took)
             state = (f"reused cached results (computed at revision {variant.provenance.git_revision or 'unknown'} "
-                     f"on {variant.provenance.date})")
+                     f"on {variant.provenance.date}" + (f", in {took:.0f} s wall" if took else "") + ")")
         else:
             state = f"computed ({status})"
-        typer.echo(f"{variant.scenario.name}: {state} (sha256 {variant.provenance.sha256[:12]}…)")
+        print_paragraph(console, f"{variant.scenario.name}: {state} (sha256 {variant.provenance.sha256[:12]})",
+                        hanging=2)
     if result.experiment_status is not None:
         state = "reused cached results" if result.experiment_status == "reused" else \
             f"computed ({result.experiment_status})"
-        typer.echo(f"the paper's experiment (Sect. 5): {state}")
+        print_paragraph(console, f"the paper's experiment (Sect. 5): {state}", hanging=2)
+        if result.experiment_status == "reused":
+            reused_seconds.append((result.experiment or {}).get("compute_seconds"))
+    if reused_seconds:
+        known = [t for t in reused_seconds if t]
+        expected = (f"about {sum(known) / 60:.0f} min wall when they were computed" if known and
+                    len(known) == len(reused_seconds) else "several minutes; the time was not recorded")
+        command = "pptnc report " + " ".join(arg for arg in ([scenario] + (["--out", str(out)] if out else [])))
+        print_command(console, f"these results were not recomputed by this run; to recompute them ({expected}):",
+                      command + " --recompute")
     written = committed_files(before)
     if result.build is not None and result.build.ok:
         written.append(str(result.pdf))
-    print_written(written)
+    print_written(written, console)
     if no_pdf:
         return
     if result.build.tex_missing:
-        typer.echo(INSTALL_HINT)
+        print_paragraph(console, INSTALL_HINT)
         return
     if not result.build.ok:
         typer.echo(f"error: the PDF build failed; see {result.tex.with_suffix('.log')}\n{result.build.log_tail}",

@@ -375,7 +375,10 @@ def _print_human(result, summary, files):
         table.add_row("chosen", *cells(sc), _fmt(sc["saturated"]), _fmt(sc["settled"]), _fmt(sc["diverged"], "g"),
                       _fmt(ho["error"]))
     print_table(console, table)
-    if chosen is None:
+    if chosen is None and run.interrupted:
+        say("interrupted before a design was chosen and checked: nothing to write (the progress bar's best is "
+            "a candidate's score, not a checked design); rerun with the same options to resume")
+    elif chosen is None:
         say("no candidate passed the hard constraints: nothing to write")
     else:
         say("design: " + ", ".join(f"{k} = {v}" for k, v in chosen.design.items()))

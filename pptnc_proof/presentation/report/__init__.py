@@ -75,6 +75,9 @@ class ReportResult:
     experiment_status : str or None
         The same for the study of the paper's experiment (None: the report
         has no such section).
+    experiment : dict or None
+        That study's results (``compute_seconds``: its wall time when it was
+        computed).
     """
 
     tex: Path
@@ -84,6 +87,7 @@ class ReportResult:
     reused: tuple
     cache_status: tuple = ()
     experiment_status: str | None = None
+    experiment: dict | None = None
 
 
 def companions(scenario):
@@ -131,7 +135,7 @@ def has_experiment_section(scenario):
     return Path(scenario.source).stem.replace("_", "-") in EXPERIMENT_REPORTS
 
 
-def experiment_study(scenario, out_dir, progress=None):
+def experiment_study(scenario, out_dir, progress=None, recompute=False):
     """The study of the paper's experiment for the report on ``scenario``: computed, or reused from the cache.
 
     Parameters
@@ -142,6 +146,8 @@ def experiment_study(scenario, out_dir, progress=None):
         The report's directory (the cache :data:`EXPERIMENT_CACHE` is there).
     progress : callable, optional
         ``progress(message)`` before a computation.
+    recompute : bool, optional
+        Compute again even when a verified cache is there.
 
     Returns
     -------
@@ -160,12 +166,16 @@ def experiment_study(scenario, out_dir, progress=None):
     key = cache.study_cache_key("paper-experiment", files, periods=list(collect.EXPERIMENT_PERIODS),
                                 after=collect.EXPERIMENT_AFTER, target_deg=collect.EXPERIMENT_TARGET_DEG)
     path = Path(out_dir) / EXPERIMENT_CACHE
-    data, status = cache.cache_status(path, key)
+    data, status = (None, "recompute requested") if recompute else cache.cache_status(path, key)
     if data is None:
+        import time
+
+        start = time.monotonic()
         if progress is not None:
             progress("the paper's experiment (Sect. 5): " + ", ".join(collect.EXPERIMENT_SCENARIOS) + " at "
                      + ", ".join(f"{dt * 1e3:g}" for dt in collect.EXPERIMENT_PERIODS) + " ms")
         computed = collect.run_experiment_study()
+        computed["compute_seconds"] = round(time.monotonic() - start, 1)
         cache.store_cached(path, key, computed)
         data = cache.load_cached(path, key) or computed
     return data, status
@@ -176,7 +186,7 @@ def _main_label(scenario, has_companion):
     return "published gains" if has_companion else "this parameter file"
 
 
-def _variant(label, scenario, out_dir, samples, seed):
+def _variant(label, scenario, out_dir, samples, seed, recompute=False):
     """Compute (or reuse) one variant and save its figures; returns (VariantResult, reuse status).
 
     The status is :func:`pptnc_proof.presentation.report.cache.cache_status`'s
@@ -192,21 +202,27 @@ def _variant(label, scenario, out_dir, samples, seed):
     path = out_dir / f"{stem}.results.json"
     key = cache.cache_key(scenario, samples, seed)
     data, status = cache.cache_status(path, key) if scenario.sha256 else (None, "not read from a file")
+    if recompute and data is not None:
+        data, status = None, "recompute requested"
     if data is None:
+        import time
+
+        start = time.monotonic()
         computed = compute_variant(scenario, samples, seed)
         figures = cache.save_figures(computed.figures, out_dir, stem)
         provenance = collect_provenance(scenario, seed, samples)
-        data = {**computed.results, "figures": figures, "provenance": provenance.as_dict()}
+        data = {**computed.results, "figures": figures, "provenance": provenance.as_dict(),
+                "compute_seconds": round(time.monotonic() - start, 1)}
         cache.store_cached(path, key, data)
     variant = VariantResult(label=label, scenario=scenario, provenance=Provenance(**data["provenance"]),
                             check=data["check"], certified=data["certified"], audit=data["audit"],
                             metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
                             failure=data["failure"], reused=status == "reused", proof=data.get("proof"),
-                            fidelity=data.get("fidelity"))
+                            fidelity=data.get("fidelity"), compute_seconds=data.get("compute_seconds"))
     return variant, status
 
 
-def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress=None):
+def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress=None, recompute=False):
     """Every variant of the report on ``scenario`` (computed or reused).
 
     Parameters
@@ -218,6 +234,8 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
         Monte Carlo options of the audits.
     progress : callable, optional
         ``progress(message)`` before each variant.
+    recompute : bool, optional
+        Compute every variant again, even when a verified cache is there.
 
     Returns
     -------
@@ -231,7 +249,7 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
     for label, item in pairs:
         if progress is not None:
             progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples), fidelity study")
-        variant, was_reused = _variant(label, item, out_dir, samples, seed)
+        variant, was_reused = _variant(label, item, out_dir, samples, seed, recompute)
         variants.append(variant)
         reused.append(was_reused)
     return variants, reused
@@ -300,7 +318,8 @@ def render_report(variants, obligations, title=None, experiment=None):
     return render_template("report.tex.j2", context)
 
 
-def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True, timeout=300.0, progress=None):
+def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True, timeout=300.0, progress=None,
+                 recompute=False):
     """Run the whole pipeline (see the module docstring).
 
     Parameters
@@ -319,6 +338,8 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
         Seconds allowed for latexmk.
     progress : callable, optional
         ``progress(message)`` at each stage.
+    recompute : bool, optional
+        Compute every result again even when a verified cache could be reused.
 
     Returns
     -------
@@ -339,8 +360,8 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
     scenario = target if isinstance(target, Scenario) else resolve_scenario(target)
     stem = safe_stem(scenario.name)
     out_dir = output_dir(out_dir, "report", stem)
-    variants, reused = report_variants(scenario, out_dir, samples, seed, progress)
-    experiment, experiment_status = experiment_study(scenario, out_dir, progress)
+    variants, reused = report_variants(scenario, out_dir, samples, seed, progress, recompute)
+    experiment, experiment_status = experiment_study(scenario, out_dir, progress, recompute)
     if progress is not None:
         progress("lemma obligations, formulas, LaTeX")
     tex = write_text(out_dir / f"{stem}.tex", render_report(variants, lemma_obligations(LEMMA_SAMPLES, LEMMA_SEED),
@@ -352,4 +373,4 @@ def build_report(target, out_dir=None, samples=DEFAULT_SAMPLES, seed=0, pdf=True
         build = build_pdf(tex, timeout=timeout, epoch=source_date_epoch(v.provenance.date for v in variants))
     return ReportResult(tex=tex, pdf=build.pdf if build is not None and build.ok else None, build=build,
                         variants=tuple(variants), reused=tuple(status == "reused" for status in reused),
-                        cache_status=tuple(reused), experiment_status=experiment_status)
+                        cache_status=tuple(reused), experiment_status=experiment_status, experiment=experiment)

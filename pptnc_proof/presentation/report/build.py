@@ -22,7 +22,7 @@ __all__ = ["INSTALL_HINT", "LATEXMK_ARGS", "BuildResult", "tex_available", "late
 
 #: How to get TeX on Debian/Ubuntu (the packages the report template needs).
 INSTALL_HINT = ("TeX is not installed, so only the .tex was written. To build the PDF, install "
-                "TeX (Debian/Ubuntu: `apt-get install latexmk texlive-latex-base "
+                "TeX (Debian/Ubuntu: `apt-get update && apt-get install -y latexmk texlive-latex-base "
                 "texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended lmodern "
                 "poppler-utils`) and run the same command again.")
 

@@ -47,6 +47,9 @@ class VariantResult:
     fidelity : dict or None
         ``pptnc fidelity --json`` object: the law's converged reference
         against each digital scheme on the ``[initial]`` box (None: not run).
+    compute_seconds : float or None
+        Wall seconds the results took when they were computed (None: not
+        recorded, as in caches written before it was).
     """
 
     label: str
@@ -62,3 +65,4 @@ class VariantResult:
     reused: bool = False
     proof: dict | None = None
     fidelity: dict | None = None
+    compute_seconds: float | None = None

@@ -91,7 +91,7 @@ def test_second_run_reuses_and_no_tex_writes_tex(flagship, tmp_path):
     env = dict(os.environ, PATH=str(bare))
     no_tex = _pptnc("report", "paper-2dof", "--out", str(out), "--samples", SAMPLES, "--seed", "0", env=env)
     assert no_tex.returncode == 0, no_tex.stderr
-    assert "apt-get install latexmk" in no_tex.stdout
+    assert "apt-get update && apt-get install -y latexmk" in no_tex.stdout
     assert (out / "paper-2dof.tex").exists()
 
 

@@ -21,7 +21,7 @@ def test_missing_tex_is_not_an_error(tmp_path, monkeypatch):
     monkeypatch.setattr(build.shutil, "which", lambda name: None)
     result = build_pdf(tex)
     assert result.tex_missing and not result.ok and result.pdf is None
-    assert "apt-get install latexmk" in result.log_tail
+    assert "apt-get update && apt-get install -y latexmk" in result.log_tail
     assert not (tmp_path / "r.pdf").exists()
 
 
