@@ -49,7 +49,8 @@ def test_empirical_counterexamples_written_and_exit_1(tmp_path, capsys):
     code, out, _ = run(args, capsys)
     assert code == 1 and "fails at: practical, empirical" in out and "5 ms implementation, scheme implicit" in out
     files = sorted(tmp_path.glob("counterexample-*.toml"))
-    assert files and f"wrote {len(files)} file(s) to {tmp_path}" in out and f"pptnc simulate {files[0]}" in out
+    flat = " ".join(out.split())  # paragraphs are wrapped at spaces; the command is on a line of its own
+    assert files and f"wrote {len(files)} file(s) to {tmp_path}" in flat and f"  pptnc simulate {files[0]}\n" in out
     from pptnc_proof.input.params import load_scenario
 
     assert load_scenario(files[0]).initial.q is not None
@@ -59,7 +60,7 @@ def test_text_never_says_guaranteed_when_not_covered(capsys):
     """The proof does not cover the two-link arm: the text output does not contain "guarantee"."""
     code, out, _ = run(["check", "paper-2dof-tuned", "--no-simulate"], capsys)
     assert code == 0 and "guarantee" not in out.lower() and "proof does not cover this plant" in out
-    assert "levels run: hypotheses, coverage, practical" in out
+    assert "levels run: hypotheses, coverage, practical" in " ".join(out.split())  # a wrapped paragraph
 
 
 def test_strict_fails_on_coverage(capsys):

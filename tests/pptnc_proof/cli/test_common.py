@@ -61,50 +61,61 @@ def test_lemmas_table_keeps_bracketed_data(capsys):
     _print_table([{"name": "Lemma [9]", "source": "s", "obligations": [
         {"id": "a[b]", "method": "sampled", "ok": True, "detail": "[ok] all 200 samples; [bold]not bold[/bold]"}]}])
     out = capsys.readouterr().out
-    assert "[ok] all 200 samples" in out and "[bold]not bold[/bold]" in out and "Lemma [9]" in out
+    tokens = out.split()
+    for word in ("[ok]", "[bold]not", "bold[/bold]", "a[b]", "[9]"):  # cells wrap at spaces, never inside a word
+        assert word in tokens, word
 
 
 def test_piped_tables_are_not_truncated():
-    """`pptnc scenarios | cat` at COLUMNS=40 prints every description in full (no ellipsis, no folding)."""
+    """`pptnc scenarios | cat` at COLUMNS=40: every word of every description whole, no ellipsis, and no line
+    over 40 characters but those holding one path or command that cannot be broken."""
     from pptnc_proof.input.scenarios import list_scenarios
 
     env = dict(os.environ, COLUMNS="40")
     done = subprocess.run([sys.executable, "-m", "pptnc_proof", "scenarios"], capture_output=True, text=True,
                           env=env, timeout=120)
     assert done.returncode == 0
+    tokens = set(re.split(r"[\s│┃]+", done.stdout))
     for name, description in list_scenarios():
-        assert description in done.stdout, name
+        assert name in tokens and set(description.split()) <= tokens, name
     assert "…" not in done.stdout
+    for line in done.stdout.splitlines():
+        assert len(line) <= 40 or len(line.split()) == 1, line  # a path alone on its line may be longer
 
 
-def test_print_table_measures_piped_tables(capsys):
-    """A wide table printed to a pipe keeps every cell whole; print_written lists every file."""
+def test_print_table_fits_the_width_and_never_cuts_a_word(capsys, monkeypatch):
+    """At COLUMNS=60 a table with a long number is sized so that the number stays whole; a long title is a
+    wrapped paragraph; a word longer than the line is kept whole on its own line; the written files are listed."""
     from rich.table import Table
 
+    monkeypatch.setenv("COLUMNS", "60")
     table = Table(title="t", expand=True)
     table.add_column("a")
     table.add_column("b")
-    table.add_row("x" * 150, "0.000412345678")
+    table.add_row("word " * 30, "0.000412345678")
     console = make_console()
+    assert console.width == 60
     print_table(console, table)
     narrow = Table(title="a long title " * 8)
     narrow.add_column("k")
-    narrow.add_row("v")
+    narrow.add_row("x" * 70)
     print_table(console, narrow)
     print_written(["/d/a.csv", "/d/b.png"], console)
     out = capsys.readouterr().out
-    assert "x" * 150 in out and "0.000412345678" in out
-    assert ("a long title " * 8).strip() in out  # on one line, not wrapped to the narrow table
+    assert "0.000412345678" in out and "x" * 70 in out
+    assert max(len(line) for line in out.splitlines() if "x" * 70 not in line) <= 60
+    assert "a long title a long title" in out and "…" not in out
     assert "wrote 2 file(s) to /d: a.csv, b.png" in out
 
 
 def test_print_written_names_each_file_once(capsys, tmp_path, monkeypatch):
-    """A file written twice, or named once relative and once absolute, is listed once, in one folder."""
+    """A file written twice, or named once relative and once absolute, is listed once, in one folder (shown
+    relative to the working directory)."""
     monkeypatch.chdir(tmp_path)
     console = make_console()
     print_written(["out/a.pdf", "out/a.pdf", str(tmp_path / "out" / "a.pdf"), "out/b.tex"], console)
     out = capsys.readouterr().out
-    assert f"wrote 2 file(s) to {tmp_path / 'out'}: a.pdf, b.tex" in out
+    assert "wrote 2 file(s) to out: a.pdf, b.tex" in out
 
 
 def test_progress_only_on_a_terminal(capsys):

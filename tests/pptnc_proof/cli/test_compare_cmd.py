@@ -56,7 +56,7 @@ def test_table_output_without_figures(tmp_path, capsys):
     assert "sfsmc" in out.out and "pptnc" in out.out and "[recon]" in out.out
     run = "paper-2dof-tuned-digital-implicit"
     assert sorted(p.name for p in tmp_path.iterdir()) == [f"{run}.csv", f"{run}.json", f"{run}.manifest.json"]
-    assert f"wrote 3 file(s) to {tmp_path}" in out.out
+    assert f"wrote 3 file(s) to {tmp_path}" in " ".join(out.out.split())  # a wrapped paragraph
 
 
 @pytest.mark.parametrize("bad, nearest", [("sopsmx", "sopsmc"), ("pid,arbfn", "arbfnn")])

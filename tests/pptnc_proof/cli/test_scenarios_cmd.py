@@ -16,10 +16,17 @@ def _run(args, capsys):
 
 
 def test_json_lists_every_bundled_scenario_with_its_description(capsys):
-    """--json: a list of {name, description} equal to list_scenarios(), exit 0, each name resolvable."""
+    """--json: a list of {name, description, path} matching list_scenarios(), exit 0, each name resolvable and
+    each path the file behind the name."""
+    from pathlib import Path
+
+    from pptnc_proof.input.params import load_scenario
+
     code, out, _ = _run(["scenarios", "--json"], capsys)
     rows = json.loads(out)
-    assert code == 0 and rows == [{"name": n, "description": d} for n, d in list_scenarios()]
+    assert code == 0 and [(r["name"], r["description"]) for r in rows] == list_scenarios()
+    for row in rows:
+        assert Path(row["path"]).is_file() and load_scenario(row["path"]).name == row["name"]
     assert not any(row["name"].startswith("broken") for row in rows)
     for row in rows:
         assert resolve_scenario(row["name"]).name == row["name"]
