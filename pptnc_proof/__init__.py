@@ -12,19 +12,32 @@ that ``import pptnc_proof`` and ``pptnc --help`` stay fast::
     record = pp.simulate("paper-2dof-tuned", duration=5.0)
 """
 
-__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit"]
+__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit",
+           "scenario_bounds", "certified_constants", "theorem_formulas", "metrics", "end_effector_errors", "suggest",
+           "prove", "error_figure", "end_effector_figure", "simulation_figures", "audit_figures", "lemmas", "theory"]
 
 __version__ = "0.1.0"
 
-_API = frozenset(__all__) - {"__version__"}
+#: Packages reachable as ``pp.lemmas`` (the verified lemmas) and ``pp.theory`` (the formulas and the proof
+#: checker, for the derivation notebooks), imported when first used.
+_MODULES = {"lemmas": "lemmas", "theory": "pptnc_proof.theory"}
+_API = frozenset(__all__) - {"__version__"} - set(_MODULES)
 
 
 def __getattr__(name):
-    """The public functions of :mod:`pptnc_proof.api`, imported when first used."""
+    """The public functions of :mod:`pptnc_proof.api` and the two packages, imported when first used."""
     if name in _API:
         from pptnc_proof import api
 
         return getattr(api, name)
+    if name in _MODULES:
+        import importlib
+
+        module = importlib.import_module(_MODULES[name])
+        if name == "theory":  # the subpackages the derivation notebooks use
+            for sub in ("theorem", "law", "proof", "proof.steps", "proof.chain", "proof.symbolic"):
+                importlib.import_module(f"pptnc_proof.theory.{sub}")
+        return module
     raise AttributeError(f"module 'pptnc_proof' has no attribute {name!r}")
 
 

@@ -61,8 +61,32 @@ def _root(
     """pptnc: audit the PPTNC controller's Theorem 1 on simulated arms."""
 
 
+def _keep_words_whole():
+    """Help texts are wrapped at spaces only: a path such as ``pptnc-runs/check/<scenario>`` is never split at
+    its hyphen, a long word never cut (click's wrapper breaks at hyphens and inside long words by default)."""
+    import importlib
+
+    for name in ("click._textwrap", "typer._click._textwrap"):  # typer may carry its own copy of click
+        try:
+            wrapper = importlib.import_module(name).TextWrapper
+        except (ImportError, AttributeError):
+            continue
+        original = wrapper.__init__
+        if getattr(original, "keeps_words_whole", False):
+            continue
+
+        def __init__(self, *args, _original=original, **kwargs):
+            kwargs.setdefault("break_on_hyphens", False)
+            kwargs.setdefault("break_long_words", False)
+            _original(self, *args, **kwargs)
+
+        __init__.keeps_words_whole = True
+        wrapper.__init__ = __init__
+
+
 def _register_all():
     """Import every command module and let it add its commands to ``app`` (once per process)."""
+    _keep_words_whole()
     if app.registered_commands:
         return
     for name in COMMAND_MODULES:

@@ -16,9 +16,9 @@ __all__ = ["lyapunov_figure", "margins_figure", "tradeoff_figure", "residual_fig
 
 def _figure(rows=1, cols=1, size=(7.0, 4.0)):
     """A non-interactive figure (Agg canvas, no pyplot state)."""
-    from matplotlib.figure import Figure
+    from pptnc_proof.presentation.figures import new_figure
 
-    figure = Figure(figsize=size, layout="constrained")
+    figure = new_figure(figsize=size, layout="constrained")
     return figure, figure.subplots(rows, cols, squeeze=False)
 
 

@@ -1,7 +1,9 @@
 """Figures of a simulated run in the style of the paper's Sects. 4–5 (matplotlib objects, no files).
 
 Every function returns a :class:`matplotlib.figure.Figure` built without
-pyplot (no global state); the CLI saves them as PDF and PNG. Each figure
+pyplot (no global state) by :func:`new_figure`, whose figures display
+themselves in Jupyter (``_repr_png_``: a bare Figure is otherwise shown
+as text); the CLI saves them as PDF and PNG. Each figure
 shows trajectory ``b`` (default 0) of the record.
 
 - joint tracking ``q`` vs ``q_d``; tracking errors ``e1`` with a dashed line
@@ -18,6 +20,7 @@ shows trajectory ``b`` (default 0) of the record.
 import numpy as np
 
 __all__ = [
+    "new_figure",
     "true_F",
     "tracking_figure",
     "error_figure",
@@ -28,6 +31,44 @@ __all__ = [
     "end_effector_figure",
     "simulation_figures",
 ]
+
+
+_FIGURE_CLASS = []
+
+
+def new_figure(**kwargs):
+    """A :class:`matplotlib.figure.Figure` (no pyplot) that displays itself as a PNG in Jupyter.
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to :class:`matplotlib.figure.Figure` (``figsize``, ``layout``, ...).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Of a subclass with ``_repr_png_`` (IPython's ``display`` and a cell's
+        last value render it, whatever the backend).
+    """
+    if not _FIGURE_CLASS:
+        from matplotlib.figure import Figure
+
+        class DisplayedFigure(Figure):
+            """A Figure rendered as a PNG by IPython's display system."""
+
+            def _repr_png_(self):
+                """The figure as PNG bytes (100 dpi, tight bounding box)."""
+                import io
+
+                buffer = io.BytesIO()
+                self.savefig(buffer, format="png", dpi=100, bbox_inches="tight")
+                return buffer.getvalue()
+
+        DisplayedFigure.__module__ = __name__
+        DisplayedFigure.__qualname__ = "DisplayedFigure"
+        globals()["DisplayedFigure"] = DisplayedFigure  # found by pickle under its module's name
+        _FIGURE_CLASS.append(DisplayedFigure)
+    return _FIGURE_CLASS[0](**kwargs)
 
 
 def true_F(record, arm, events=(), b=0):
@@ -59,11 +100,9 @@ def true_F(record, arm, events=(), b=0):
 
 def _grid(n, title, sharex=True):
     """A figure with one axes per joint (1 column up to 3 joints, else 3 columns)."""
-    from matplotlib.figure import Figure
-
     cols = 1 if n <= 3 else 3
     rows = int(np.ceil(n / cols))
-    fig = Figure(figsize=(4.2 * cols, 2.2 * rows + 0.6), layout="constrained")
+    fig = new_figure(figsize=(4.2 * cols, 2.2 * rows + 0.6), layout="constrained")
     axes = fig.subplots(rows, cols, sharex=sharex, squeeze=False).ravel()
     for ax in axes[n:]:
         ax.set_visible(False)
@@ -179,9 +218,7 @@ def psi_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(5.0, 2.6), layout="constrained")
+    fig = new_figure(figsize=(5.0, 2.6), layout="constrained")
     ax = fig.subplots()
     ax.plot(record.t, np.sqrt(record.psi_norm2[:, b, 0]), "C1", lw=1.0)
     ax.set_xlabel("t (s)", fontsize=8)
@@ -228,9 +265,7 @@ def end_effector_figure(record, errors):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6.0, 4.2), layout="constrained")
+    fig = new_figure(figsize=(6.0, 4.2), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     for k, axis in enumerate("xyz"):
         top.plot(record.t, errors["position_error"][:, k], lw=0.9, label=axis)

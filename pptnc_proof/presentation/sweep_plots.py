@@ -100,13 +100,13 @@ def heatmap_figure(points, x_name, y_name, quantity, reduced=()):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
+    from pptnc_proof.presentation.figures import new_figure
 
     xs, ys, Z = axis_matrix(points, x_name, y_name, quantity)
     finite = Z[np.isfinite(Z)]
     top = float(finite.max()) if finite.size else 1.0
     shown = np.where(np.isposinf(Z), top, Z)
-    fig = Figure(figsize=(6.4, 4.8), layout="constrained")
+    fig = new_figure(figsize=(6.4, 4.8), layout="constrained")
     ax = fig.add_subplot()
     image = ax.imshow(np.ma.masked_invalid(shown), origin="lower", aspect="auto", cmap="viridis")
     fig.colorbar(image, ax=ax, label=QUANTITIES[quantity])
@@ -138,9 +138,9 @@ def line_figure(points, name, quantities=tuple(QUANTITIES), reduced=()):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
+    from pptnc_proof.presentation.figures import new_figure
 
-    fig = Figure(figsize=(6.4, 2.2 * len(quantities)), layout="constrained")
+    fig = new_figure(figsize=(6.4, 2.2 * len(quantities)), layout="constrained")
     axes = fig.subplots(len(quantities), 1, sharex=True, squeeze=False)[:, 0]
     for ax, quantity in zip(axes, quantities):
         values, y = axis_line(points, name, quantity)

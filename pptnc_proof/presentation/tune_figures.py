@@ -33,7 +33,7 @@ def front_figure(history, front, target, chosen=None, title=""):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
+    from pptnc_proof.presentation.figures import new_figure
 
     rows = [i for i in range(len(history.get("generation", ())))
             if history["admissible"][i] and history["simulated"][i]]
@@ -41,7 +41,7 @@ def front_figure(history, front, target, chosen=None, title=""):
     saturated = np.array([history["saturated"][i] for i in rows], dtype=float)
     settling = np.array([history["theorem1_settling_bound"][i] for i in rows], dtype=float)
     finite = np.isfinite(error)
-    fig = Figure(figsize=(6.4, 4.6), layout="constrained")
+    fig = new_figure(figsize=(6.4, 4.6), layout="constrained")
     ax = fig.subplots()
     if finite.any():
         points = ax.scatter(error[finite], saturated[finite], c=settling[finite], s=14, cmap="viridis",

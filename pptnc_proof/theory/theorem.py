@@ -154,6 +154,19 @@ class TheoremConstants:
     delta: float | None = None
     sigma: float | None = None
 
+    @property
+    def settling_bound(self):
+        """Theorem 1's bound on the settling time, ``T_c·γ_required/γ`` (62) [recon], by its plain name.
+
+        The same number as ``guaranteed_settling_time`` (the historical field
+        name): a bound only where the proof covers the plant.
+
+        Returns
+        -------
+        float
+        """
+        return self.guaranteed_settling_time
+
     def as_dict(self):
         """The constants as a plain dict (tuples become lists), for JSON.
 

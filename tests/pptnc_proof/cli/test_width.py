@@ -76,6 +76,17 @@ def _capture(monkeypatch, module, name):
     return kept
 
 
+@pytest.mark.parametrize("command", [name.rsplit(".", 1)[1].removesuffix("_cmd") for name in
+                                     __import__("pptnc_proof.cli", fromlist=["COMMAND_MODULES"]).COMMAND_MODULES])
+def test_help_fits_and_keeps_paths_whole(command, width80, capsys):
+    """`pptnc COMMAND --help` at 80 columns: no line longer, and the default output folder never split."""
+    code, out = _run([command, "--help"], capsys)
+    assert code == 0
+    _assert_fits(out, [f"pptnc-runs/{command}/<scenario>"] if f"pptnc-runs/{command}/" in " ".join(out.split())
+                 else [])
+    assert "pptnc-\n" not in out
+
+
 def test_scenarios_fit_and_show_their_files(width80, capsys):
     """`pptnc scenarios`: every name, file name and the folder, whole; the copy command on its own line."""
     from pptnc_proof.input.scenarios import list_scenarios, scenario_path
@@ -151,8 +162,11 @@ def test_prove_summary_fits(width80, capsys, monkeypatch):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("example", ["paper_2dof.toml", "paper_9dof.toml"])
-def test_simulate_fits_and_exits_1_when_it_fails(example, width80, capsys):
-    """`pptnc simulate` on short two- and nine-joint copies: the FAILS lines wrapped, every file name whole."""
+def test_simulate_fits_and_exits_1_when_it_fails(example, width80, capsys, monkeypatch):
+    """`pptnc simulate` on short two- and nine-joint copies: the FAILS lines wrapped, every file name whole
+    (the figures are left out: their rendering is not what is tested here)."""
+    monkeypatch.setattr("pptnc_proof.cli.simulate_cmd._stage_figures", lambda run, figures, name: None)
+    monkeypatch.setattr("pptnc_proof.presentation.figures.simulation_figures", lambda *args, **kwargs: {})
     path = _short_copy(width80, example, "short-" + example.split("_")[1].split(".")[0])
     code, out = _run(["simulate", str(path), "--out", "sim", "--quiet"], capsys)
     assert code in (0, 1) and (code == 1) == ("FAILS:" in out)
@@ -170,7 +184,14 @@ def test_compare_fits(width80, capsys):
 
 @pytest.mark.slow
 def test_audit_fits_and_states_failed_claims_as_observed(width80, capsys, monkeypatch):
-    """`pptnc audit --samples 0` on the short two-joint copy: each step and verdict whole."""
+    """`pptnc audit --samples 0` on the short two-joint copy: each step and verdict whole (the proof's verdicts
+    and the figures stubbed: they are tested with the prover and the figures)."""
+    from pptnc_proof.analysis.proof_check import AUDIT_KEYS
+
+    # the proof's verdicts as the prover gives them (the longest method name included), without the prover's run
+    fake = {label: {"verdict": "proved", "method": "identity+lemma"} for label in AUDIT_KEYS}
+    monkeypatch.setattr("pptnc_proof.analysis.proof_check.proof_verdicts", lambda *args: fake)
+    monkeypatch.setattr("pptnc_proof.cli.audit_cmd.write_figures", lambda result, run: None)
     kept = _capture(monkeypatch, "pptnc_proof.analysis.audit", "audit")
     path = _short_copy(width80, "paper_2dof.toml", "short-2dof")
     code, out = _run(["audit", str(path), "--samples", "0", "--out", "aud"], capsys)
@@ -184,10 +205,11 @@ def test_audit_fits_and_states_failed_claims_as_observed(width80, capsys, monkey
 
 @pytest.mark.slow
 def test_fidelity_fits(width80, capsys):
-    """`pptnc fidelity` (nominal start, implicit scheme, no period study) on the short two-joint copy."""
+    """`pptnc fidelity` (nominal start, implicit scheme, no period study, a 3 s reference budget) on the short
+    two-joint copy."""
     path = _short_copy(width80, "paper_2dof_tuned.toml", "short-tuned")
     code, out = _run(["fidelity", str(path), "--samples", "0", "--periods", "none", "--schemes", "implicit",
-                      "--out", "fid"], capsys)
+                      "--max-seconds", "3", "--out", "fid"], capsys)
     assert code == 0
     _assert_fits(out, ["fidelity.json"])
 
@@ -207,7 +229,7 @@ def test_tune_fits(width80, capsys):
     """`pptnc tune` with a tiny budget on the short two-joint copy: the front's column says Theorem 1's bound."""
     path = _short_copy(width80, "paper_2dof_tuned.toml", "short-tuned")
     code, out = _run(["tune", str(path), "--target", "max-error-after-Tc=0.01", "--budget", "4", "--popsize", "4",
-                      "--starts", "1", "--rounds", "1", "--workers", "1", "--out", "tun"], capsys)
+                      "--starts", "1", "--rounds", "1", "--out", "tun"], capsys)
     assert code in (0, 1)
     _assert_fits(out, [])
     assert "guaranteed" not in out.lower()
