@@ -21,6 +21,9 @@ import numpy as np
 
 __all__ = [
     "new_figure",
+    "print_ready",
+    "ripple_amplitude",
+    "robust_limits",
     "true_F",
     "tracking_figure",
     "error_figure",
@@ -69,6 +72,109 @@ def new_figure(**kwargs):
         globals()["DisplayedFigure"] = DisplayedFigure  # found by pickle under its module's name
         _FIGURE_CLASS.append(DisplayedFigure)
     return _FIGURE_CLASS[0](**kwargs)
+
+
+def print_ready(figure, width_in, min_points=7.5):
+    """Resize a figure to its printed width and raise every text to at least ``min_points``.
+
+    A figure drawn at 7 in and printed in a 3.2 in column shrinks its text by
+    half; here the figure is drawn at the printed width itself (height
+    scaled alike, never below 0.6 of the width), so its text sizes are the
+    printed sizes, and none is below ``min_points``.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    width_in : float
+        Printed width in inches.
+    min_points : float, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The same figure, modified in place.
+    """
+    from matplotlib.text import Text
+
+    width, height = figure.get_size_inches()
+    figure.set_size_inches(width_in, max(height * width_in / width, 0.6 * width_in))
+    for ax in figure.get_axes():
+        for axis in (ax.xaxis, ax.yaxis):
+            for label in axis.get_ticklabels(which="both"):
+                label.set_fontsize(max(label.get_fontsize(), min_points))
+        ax.tick_params(labelsize=max(min_points, 7.5))
+    for text in figure.findobj(Text):
+        if text.get_fontsize() < min_points:
+            text.set_fontsize(min_points)
+    return figure
+
+
+def ripple_amplitude(t, signal, start, window=0.1):
+    """Half the 5–95 % range of a signal minus its moving average, over ``t >= start``.
+
+    The amplitude of the chattering of a sampled loop's torque: a band that
+    looks solid in a plot is given a number.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(T,)`` times, uniformly spaced.
+    signal : numpy.ndarray
+        ``(T,)`` values.
+    start : float
+        Only samples at ``t >= start`` (e.g. T_c).
+    window : float, optional
+        Width of the centred moving average in s.
+
+    Returns
+    -------
+    float or None
+        None when fewer than 3 samples lie after ``start``.
+    """
+    t, signal = np.asarray(t, float), np.asarray(signal, float)
+    late = t >= start
+    if late.sum() < 3:
+        return None
+    step = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    k = max(1, int(round(window / step)) | 1)
+    smooth = np.convolve(signal, np.ones(k) / k, mode="same")
+    residual = (signal - smooth)[late]
+    residual = residual[np.isfinite(residual)]
+    if residual.size < 3:
+        return None
+    low, high = np.percentile(residual, [5, 95])
+    return float(0.5 * (high - low))
+
+
+def robust_limits(*series, low=0.5, high=99.5, pad=0.1):
+    """Axis limits that a single spike does not stretch: the ``low``–``high`` percentiles of every series, padded.
+
+    Parameters
+    ----------
+    *series : numpy.ndarray
+    low, high : float, optional
+        Percentiles.
+    pad : float, optional
+        Fraction of the range added on both sides.
+
+    Returns
+    -------
+    tuple (float, float, bool) or None
+        ``(bottom, top, clipped)`` — ``clipped`` is True when some value lies
+        outside — or None without finite values.
+    """
+    values = np.concatenate([np.ravel(np.asarray(s, float)) for s in series])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return None
+    lo, hi = np.percentile(values, [low, high])
+    if hi <= lo:
+        lo, hi = float(values.min()), float(values.max())
+        if hi <= lo:
+            lo, hi = lo - 1.0, hi + 1.0
+    span = hi - lo
+    bottom, top = lo - pad * span, hi + pad * span
+    return float(bottom), float(top), bool(values.min() < bottom or values.max() > top)
 
 
 def true_F(record, arm, events=(), b=0):
@@ -180,9 +286,13 @@ def torque_figure(record, b=0):
     """
     fig, axes = _grid(record.n, f"Applied torques sat(τ) and limits\n{_subtitle(record)}")
     for i, ax in enumerate(axes):
-        ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8)
+        ripple = ripple_amplitude(record.t, record.tau_sat[:, b, i], record.Tc)
+        label = "sat(τ)" + ("" if ripple is None else f", ripple after $T_c$ ±{ripple:.3g} N·m")
+        ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8, label=label)
         for sign in (1, -1):
-            ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8)
+            ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8,
+                       label="±τ_max" if sign == 1 else None)
+        ax.legend(fontsize=7, loc="upper right")
     _finish(axes, "τ (N·m), joint")
     return fig
 
@@ -247,6 +357,12 @@ def network_figure(record, F, b=0):
     for i, ax in enumerate(axes):
         ax.plot(record.t, F[:, i], "k", lw=0.8, label="F (model)")
         ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label="σ̂ s2‖Ψ‖²/(2a²)")
+        limits = robust_limits(F[:, i], record.network_term[:, b, i])
+        if limits is not None:
+            ax.set_ylim(limits[0], limits[1])
+            if limits[2]:
+                ax.text(0.99, 0.02, "axis clipped at the 0.5–99.5 % range", transform=ax.transAxes,
+                        ha="right", va="bottom", fontsize=7, color="0.35")
     axes[0].legend(fontsize=7)
     _finish(axes, "joint")
     return fig

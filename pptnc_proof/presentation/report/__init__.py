@@ -40,7 +40,7 @@ from pathlib import Path
 
 __all__ = ["MAX_DESCRIPTION", "DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "EXPERIMENT_REPORTS",
            "EXPERIMENT_CACHE", "ReportResult", "companions", "has_experiment_section", "experiment_study",
-           "report_variants", "render_report", "build_report"]
+           "report_variants", "render_report", "build_report", "TEXT_WIDTH_IN", "figure_print_width"]
 
 #: Default Monte Carlo initial states of a report's audits.
 DEFAULT_SAMPLES = 50
@@ -48,6 +48,8 @@ DEFAULT_SAMPLES = 50
 LEMMA_SAMPLES, LEMMA_SEED = 200, 0
 #: The bundled scenarios whose report has the section on the paper's experiment (Sect. 5, nine joints).
 EXPERIMENT_REPORTS = ("paper-9dof",)
+#: The text width of the report's page in inches (A4, 2 cm margins): figures are drawn at the width they print at.
+TEXT_WIDTH_IN = (210.0 - 40.0) / 25.4
 #: The cache file of that study, in the report's directory.
 EXPERIMENT_CACHE = "experiment-study.results.json"
 
@@ -186,7 +188,22 @@ def _main_label(scenario, has_companion):
     return "published gains" if has_companion else "this parameter file"
 
 
-def _variant(label, scenario, out_dir, samples, seed, recompute=False):
+def figure_print_width(columns):
+    """The printed width (inches) of a figure in a report with ``columns`` variants side by side.
+
+    Parameters
+    ----------
+    columns : int
+
+    Returns
+    -------
+    float
+        The template's minipage, ``0.96 / columns`` of the text width.
+    """
+    return round(0.96 / max(int(columns), 1), 3) * TEXT_WIDTH_IN
+
+
+def _variant(label, scenario, out_dir, samples, seed, recompute=False, columns=1):
     """Compute (or reuse) one variant and save its figures; returns (VariantResult, reuse status).
 
     The status is :func:`pptnc_proof.presentation.report.cache.cache_status`'s
@@ -209,7 +226,7 @@ def _variant(label, scenario, out_dir, samples, seed, recompute=False):
 
         start = time.monotonic()
         computed = compute_variant(scenario, samples, seed)
-        figures = cache.save_figures(computed.figures, out_dir, stem)
+        figures = cache.save_figures(computed.figures, out_dir, stem, width_in=figure_print_width(columns))
         provenance = collect_provenance(scenario, seed, samples)
         data = {**computed.results, "figures": figures, "provenance": provenance.as_dict(),
                 "compute_seconds": round(time.monotonic() - start, 1)}
@@ -249,7 +266,7 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
     for label, item in pairs:
         if progress is not None:
             progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples), fidelity study")
-        variant, was_reused = _variant(label, item, out_dir, samples, seed, recompute)
+        variant, was_reused = _variant(label, item, out_dir, samples, seed, recompute, columns=len(pairs))
         variants.append(variant)
         reused.append(was_reused)
     return variants, reused

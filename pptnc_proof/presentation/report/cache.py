@@ -126,8 +126,8 @@ def _save_pdf(figure, path):
                                      metadata={"CreationDate": None, "ModDate": None}))
 
 
-def save_figures(figures, directory, stem):
-    """Save matplotlib figures as PDF files ``<stem>-<kind>.pdf`` (each atomically).
+def save_figures(figures, directory, stem, width_in=None):
+    """Save matplotlib figures as PDF files ``<stem>-<kind>.pdf`` (each atomically), drawn at their printed width.
 
     A figure whose vector PDF exceeds :data:`RASTER_ABOVE_BYTES` (dense,
     chattering signals) is saved again with its data layers rasterised at
@@ -141,14 +141,22 @@ def save_figures(figures, directory, stem):
         Where to write.
     stem : str
         A :func:`pptnc_proof.output.safe_stem`.
+    width_in : float, optional
+        The width the report prints each figure at (inches): the figure is
+        drawn at that width with no text under 7.5 pt
+        (:func:`pptnc_proof.presentation.figures.print_ready`).
 
     Returns
     -------
     dict of str to str
         Figure kind -> file name (relative to ``directory``).
     """
+    from pptnc_proof.presentation.figures import print_ready
+
     names = {}
     for kind, figure in figures.items():
+        if width_in is not None:
+            print_ready(figure, width_in)
         name = f"{stem}-{safe_stem(kind)}.pdf"
         path = Path(directory) / name
         _save_pdf(figure, path)

@@ -45,13 +45,23 @@ def test_lyapunov_figure_pairs_v_with_the_rhs_of_62_per_joint():
     np.testing.assert_array_equal(ys[2], r.series["V"][:, 1])
 
 
-def test_margins_figure_has_one_panel_per_time_resolved_step():
-    """The settling claim (one row, not a time series) gets no panel; each other step one panel, its margins."""
+def test_margins_figure_is_one_heat_map_of_step_by_time():
+    """One panel (and its colour bar): a row per time-resolved step (the settling claim has none), each the
+    worst joint's margin scaled by the step's largest |margin|; the failing samples are marked; labels say the
+    step and its verdict."""
     r = _result()
     fig = audit_figures.margins_figure(r)
-    assert len(fig.axes) == 2
-    np.testing.assert_array_equal(fig.axes[1].get_lines()[1].get_ydata(), r.step_results[1].margins[:, 1])
-    assert "(62)" in fig.axes[1].get_title()
+    ax = fig.axes[0]
+    image = ax.get_images()[0].get_array()
+    assert image.shape == (2, T)
+    t = r.series["t"]
+    np.testing.assert_allclose(image[0], t / t.max())  # (43): min(t, 2t) = t, scaled by max |t|
+    np.testing.assert_allclose(image[1], -t / t.max())  # (62): min(-t, t) = -t
+    labels = [label.get_text() for label in ax.get_yticklabels()]
+    assert labels == ["(43) (holds)", "(62) (holds)"]
+    marks = [line for line in ax.get_lines() if line.get_marker() == "|"]
+    assert marks and set(np.asarray(marks[0].get_ydata(), dtype=float)) == {1.0}  # only (62) fails, where t > 0
+    assert ax.get_xlabel() == "t (s)" and ax.get_legend() is not None
 
 
 def test_tradeoff_figure_marks_each_joints_best_point():
@@ -76,6 +86,9 @@ def test_residual_figure_draws_only_finite_positive_bounds():
     assert levels == [5.0, 12.0, 17.0, 40.0]
     assert any(len(line.get_xdata()) == 2 and np.allclose(line.get_xdata(), [4.0, 4.0])
                for line in ax.get_lines())
+    legend = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert "residual bound, best trade-off point" in legend and "$T_c$" in legend
+    assert "--" not in ax.get_title() and "Lambda" not in ax.get_title()  # the legend, not an ASCII title
 
 
 def test_settling_figure_only_with_monte_carlo():

@@ -119,3 +119,51 @@ def test_true_f_is_29_for_the_chosen_member():
     want = f - rec.ddq_d[:, b] - rec.xi1_dot[:, b] + rec.e1[:, b]
     np.testing.assert_allclose(figures.true_F(rec, arm, b=b), want, rtol=1e-9, atol=1e-9)
     assert not np.allclose(figures.true_F(rec, arm, b=0), want)
+
+
+def test_ripple_amplitude_measures_the_chattering_after_the_start():
+    """A 2 N·m square-wave chatter on a slow ramp after t = 1 s gives ±2 N·m; before the start it does not count;
+    a smooth signal gives about 0."""
+    t = np.arange(0.0, 3.0, 0.005)
+    chatter = np.where(np.arange(t.size) % 2 == 0, 2.0, -2.0) * (t >= 1.0)
+    ramp = 5.0 * t
+    assert figures.ripple_amplitude(t, ramp + chatter, 1.2) == pytest.approx(2.0, rel=0.05)
+    assert figures.ripple_amplitude(t, ramp + chatter, 1.2) > 10 * figures.ripple_amplitude(t, ramp, 1.2)
+    assert figures.ripple_amplitude(t, ramp + 3.0 * chatter * (t < 1.0), 1.2) == pytest.approx(0.0, abs=1e-9)
+    assert figures.ripple_amplitude(t, ramp, 10.0) is None
+
+
+def test_robust_limits_ignore_a_single_spike():
+    """One sample at 6e5 among values in [-3, 3] leaves the limits near [-3, 3] and says the axis is clipped."""
+    values = np.sin(np.linspace(0, 20, 2001)) * 3.0
+    spiked = values.copy()
+    spiked[700] = 6e5
+    bottom, top, clipped = figures.robust_limits(spiked, values)
+    assert -4.0 < bottom < -2.9 and 2.9 < top < 4.0 and clipped
+    assert figures.robust_limits(values)[2] is False and figures.robust_limits(np.array([np.nan])) is None
+
+
+def test_print_ready_draws_at_the_printed_width_with_legible_text():
+    """A 9 in figure printed 3.2 in wide is drawn 3.2 in wide; no text (titles, labels, ticks, legend) below 7.5 pt."""
+    from matplotlib.text import Text
+
+    fig = figures.torque_figure(_record())
+    figures.print_ready(fig, 3.2)
+    fig.canvas.draw() if hasattr(fig.canvas, "draw") else None
+    assert fig.get_size_inches()[0] == pytest.approx(3.2)
+    sizes = [text.get_fontsize() for text in fig.findobj(Text) if text.get_text()]
+    assert sizes and min(sizes) >= 7.5
+
+
+def test_torque_figure_states_the_ripple_after_tc():
+    """The legend of each panel gives the torque ripple after T_c in N·m."""
+    rec = _record()
+    ax = _visible(figures.torque_figure(rec))[0]
+    assert any("ripple after $T_c$" in text.get_text() for text in ax.get_legend().get_texts())
+
+
+def test_new_figure_displays_as_png():
+    """The package's figures carry _repr_png_ (Jupyter shows them without pyplot)."""
+    fig = figures.new_figure(figsize=(2, 1))
+    fig.subplots().plot([0, 1])
+    assert fig._repr_png_().startswith(b"\x89PNG")
