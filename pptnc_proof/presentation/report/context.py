@@ -9,7 +9,8 @@ it, and LaTeX made here is marked :class:`~pptnc_proof.presentation.report.latex
 
 import re
 
-from pptnc_proof.presentation.report.latex import LatexSafe, escape_latex, format_interval, format_number, format_plain
+from pptnc_proof.presentation.report.latex import (LatexSafe, escape_latex, format_interval, format_number, format_plain,
+                                                   prose_latex)
 
 __all__ = [
     "HYPOTHESES",
@@ -170,7 +171,9 @@ def _value_text(value):
         return LatexSafe(", ".join(_value_text(v) for v in value))
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return format_number(value, digits=6)
-    return escape_latex(value)
+    if isinstance(value, str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", value):  # a name such as two_link
+        return LatexSafe(r"\texttt{" + escape_latex(value) + "}")
+    return prose_latex(value)
 
 
 def _parameter_table(scenario):
@@ -191,7 +194,7 @@ def _parameter_table(scenario):
         for i, event in enumerate(arm.events):
             changes = "; ".join(f"{k} = {_value_text(v)}" for k, v in event.parameters.items())
             rows.append(("arm", f"event {i + 1}", LatexSafe(f"t > {format_plain(event.time)} s: ")
-                         + escape_latex(changes)))
+                         + prose_latex(changes)))
     rows.append(("reference", "q_d", scenario.reference.q_d))
     rows.append(("disturbance", "tau_d", scenario.disturbance.tau_d))
     rows.append(("disturbance", "d_bar", scenario.disturbance.d_bar))
@@ -353,14 +356,14 @@ def _ladder_cell(check, name):
         return LatexSafe("--")
     status = level["status"]
     if not level["ran"]:
-        return escape_latex(status)
+        return prose_latex(status)
     head = mark(False) if level["fails"] else (mark("warning") if status == "not covered" else mark(True))
     text = status
     if name == "empirical":
         details = level.get("details") or {}
         text = (f"{details.get('counterexample_count', 0)} counterexample(s) in {details.get('trajectories')} "
                 "trajectories (simulated, not a proof)")
-    return LatexSafe(head + " " + escape_latex(text))
+    return LatexSafe(head + " " + prose_latex(text))
 
 
 def _covered(variant):
@@ -383,7 +386,7 @@ def summary_rows(variants):
     row = _row
     return [
         row("scenario", [LatexSafe(r"\texttt{" + escape_latex(v.scenario.name) + "}") for v in variants]),
-        row("mode, step", [escape_latex(f"{v.scenario.simulation.mode}, ") + format_number(v.scenario.simulation.dt)
+        row("mode, step", [prose_latex(f"{v.scenario.simulation.mode}, ") + format_number(v.scenario.simulation.dt)
                            + LatexSafe(" s") for v in variants]),
         row("hypotheses (Theorem 1 as stated; exact)", [_ladder_cell(v.check, "hypotheses") for v in variants]),
         row("proof covers this plant", [_ladder_cell(v.check, "coverage") for v in variants]),
@@ -430,16 +433,16 @@ def findings(variants):
     """
     out = []
     for v in variants:
-        head = LatexSafe(r"\textbf{" + escape_latex(v.label) + ".} ")
-        ladder = escape_latex("Verdict ladder: " + v.check.get("summary", "") + ".")
+        head = LatexSafe(r"\textbf{" + prose_latex(v.label) + ".} ")
+        ladder = prose_latex("Verdict ladder: " + v.check.get("summary", "") + ".")
         if v.check["violations"]:
             listed = "; ".join(f"{f['code']}: {f['message']}" for f in v.check["violations"])
             out.append(LatexSafe(head + ladder + " The checker finds " + format_number(len(v.check["violations"]))
-                                 + " violation(s): " + escape_latex(listed) + "."))
+                                 + " violation(s): " + prose_latex(listed) + "."))
         else:
             out.append(LatexSafe(head + ladder))
         if v.failure:
-            out.append(LatexSafe(escape_latex(v.failure)))
+            out.append(LatexSafe(prose_latex(v.failure)))
         elif v.audit is not None:
             out.append(audit_verdict(v))
         block = fidelity_block(v)
@@ -480,7 +483,7 @@ def audit_verdict(variant):
         parts.append(f"the residual bound is vacuous (|e1| <= {format_plain(bound)} rad is not below pi rad)")
     if audit.get("first_failure"):
         parts.append(f"first failing claim: {audit['first_failure']}")
-    return LatexSafe("The audit does not certify this design: " + escape_latex("; ".join(parts)) + ".")
+    return LatexSafe("The audit does not certify this design: " + prose_latex("; ".join(parts)) + ".")
 
 
 def provenance_rows(variants):
@@ -535,7 +538,7 @@ def provenance_note(variants):
                          "sources and of the cached results were checked)")
         else:
             parts.append(f"{v.label}: computed by this run (revision {revision}, {v.provenance.date})")
-    return LatexSafe("Where the numbers come from --- " + escape_latex("; ".join(parts)) + ". They are computed "
+    return LatexSafe("Where the numbers come from --- " + prose_latex("; ".join(parts)) + ". They are computed "
                      "from the parameter files named above (their SHA-256 identifies the exact bytes); the step "
                      "size, integration mode and seeds are those listed. Numbers are printed with four "
                      "significant digits unless stated.")
@@ -711,7 +714,7 @@ def settling_rows(variants):
     out = [_row(label, [format_number(value(v, key)) for v in variants]) for key, label in rows]
     out.append(_row("worst start (diverged or never settled first, else the slowest)",
                     [_worst_start(v) for v in variants]))
-    out.append(_row("system simulated", [escape_latex(_audit_get(v, "settling", "system") or "--")
+    out.append(_row("system simulated", [prose_latex(_audit_get(v, "settling", "system") or "--")
                                          for v in variants]))
     return out
 
@@ -725,7 +728,7 @@ def _worst_start(variant):
     what = ("diverged" if m.get("diverged") else
             "max |e1| after Tc " + format_plain(m.get("max_abs_error_after_Tc")) + " rad")
     return LatexSafe(r"$q(0)$ = " + _vector_text(m.get("q0")) + r", $\dot q(0)$ = " + _vector_text(m.get("dq0"))
-                     + ": " + escape_latex(what))
+                     + ": " + prose_latex(what))
 
 
 def _figure_file(name):
@@ -849,10 +852,10 @@ def _simulation_note(variant):
             + (f" ({sim.substeps} RK4 sub-steps of the arm per period)" if sim.mode == "digital" else "")
             + f", {format_plain(sim.duration)} s simulated")
     if variant.failure:
-        return escape_latex(head + ". " + variant.failure)
+        return prose_latex(head + ". " + variant.failure)
     worst = _max_metric(variant, "max_abs_error_after_Tc")
     saturated = _max_metric(variant, "saturated_fraction")
-    return escape_latex(head + f"; max |e1| after T_c over the joints: {format_plain(worst)} rad; "
+    return prose_latex(head + f"; max |e1| after T_c over the joints: {format_plain(worst)} rad; "
                         f"saturated {format_plain(saturated)} of the time (worst joint).")
 
 
@@ -860,8 +863,8 @@ def _settling_note(variant):
     """One sentence on the Monte Carlo run of a variant."""
     settling = _audit_get(variant, "settling")
     if not settling:
-        return escape_latex(variant.failure or "no Monte Carlo run.")
-    return escape_latex(f"{format_plain(settling.get('samples'))} initial states drawn (seed "
+        return prose_latex(variant.failure or "no Monte Carlo run.")
+    return prose_latex(f"{format_plain(settling.get('samples'))} initial states drawn (seed "
                         f"{variant.provenance.seed}) from the box of [initial] around the reference start, "
                         f"simulated as one batch by {system_name(variant.scenario.simulation)}. A start that "
                         "does not settle here is a finding about that system; whether the law itself settles "
@@ -895,16 +898,16 @@ def fidelity_block(variant):
     if not data:
         return None
     ref = data["reference"]
-    rows = [{"system": escape_latex(ref["system"]), "settling": escape_latex(_fidelity_count(ref["outcome"])),
-             "worst": escape_latex(_fidelity_error(ref["outcome"]["worst_error_after_Tc"])),
-             "agrees": escape_latex(f"{ref['converged']}/{ref['samples']} converged")}]
+    rows = [{"system": prose_latex(ref["system"]), "settling": prose_latex(_fidelity_count(ref["outcome"])),
+             "worst": prose_latex(_fidelity_error(ref["outcome"]["worst_error_after_Tc"])),
+             "agrees": prose_latex(f"{ref['converged']}/{ref['samples']} converged")}]
     for run in data["schemes"]:
-        rows.append({"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
-                     "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
-                     "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")})
-    period_rows = [{"system": escape_latex(run["system"]), "settling": escape_latex(_fidelity_count(run)),
-                    "worst": escape_latex(_fidelity_error(run["worst_error_after_Tc"])),
-                    "agrees": escape_latex(f"{run['agrees_with_reference']}/{run['samples']}")}
+        rows.append({"system": prose_latex(run["system"]), "settling": prose_latex(_fidelity_count(run)),
+                     "worst": prose_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                     "agrees": prose_latex(f"{run['agrees_with_reference']}/{run['samples']}")})
+    period_rows = [{"system": prose_latex(run["system"]), "settling": prose_latex(_fidelity_count(run)),
+                    "worst": prose_latex(_fidelity_error(run["worst_error_after_Tc"])),
+                    "agrees": prose_latex(f"{run['agrees_with_reference']}/{run['samples']}")}
                    for run in data["periods"]]
     agreement = ref["agreement"]
     intro = (f"{data['samples']} starts: the nominal one, then draws (seed {variant.provenance.seed}) from the box "
@@ -922,8 +925,8 @@ def fidelity_block(variant):
         verdict += " " + "; ".join(f"{run['system']} fails on {len(run['discretization_failures'])} starts where "
                                    "the law settles" for run in failing) + (
             ": those are discretization failures, not counterexamples to Theorem 1.")
-    return {"label": variant.label, "name": variant.scenario.name, "intro": escape_latex(intro), "rows": rows,
-            "period_rows": period_rows, "verdict": escape_latex(verdict)}
+    return {"label": variant.label, "name": variant.scenario.name, "intro": prose_latex(intro), "rows": rows,
+            "period_rows": period_rows, "verdict": prose_latex(verdict)}
 
 
 def _degrees(value):
@@ -945,29 +948,29 @@ def _experiment_run_row(run):
     if run["s2_orbit_bounded"]:
         ripple = format_number(run["s2_ripple_rad"])
     else:
-        ripple = escape_latex("no bounded orbit")
-    return {"system": escape_latex(run["system"]),
+        ripple = prose_latex("no bounded orbit")
+    return {"system": prose_latex(run["system"]),
             "error": format_number(run["max_abs_error_after_deg"]) if run["failure"] is None
-            else escape_latex(run["failure"]),
+            else prose_latex(run["failure"]),
             "target": target, "joint": format_number(run["worst_joint"]),
             "saturated": format_number(run["saturated_fraction"]),
-            "practical": escape_latex(run["practical"] or "--"),
+            "practical": prose_latex(run["practical"] or "--"),
             "s2_gain": format_number(run["s2_loop_gain"]), "s2_ripple": ripple}
 
 
 def _experiment_bound_row(design):
     """The Theorem 1 row of one design: r2, α, β, γ, γ_required, the settling bound against T_c."""
     within = design["bound_within_Tc"]
-    hypotheses = escape_latex(f"hypotheses {design['hypotheses'] or 'not evaluated'}")
+    hypotheses = prose_latex(f"hypotheses {design['hypotheses'] or 'not evaluated'}")
     if within is None:
         verdict = hypotheses
     else:
         verdict = LatexSafe(mark(bool(within)) + (r" $\le T_c$; " if within else r" $> T_c$; ") + hypotheses)
     return {"design": LatexSafe(r"\texttt{" + escape_latex(design["scenario"]) + "}"),
             "r2": format_number(design["r2"]),
-            "alpha": LatexSafe(format_number(design["alpha"]) + " (" + escape_latex(design["alpha_branch"] or "--")
+            "alpha": LatexSafe(format_number(design["alpha"]) + " (" + prose_latex(design["alpha_branch"] or "--")
                                + ")"),
-            "beta": LatexSafe(format_number(design["beta"]) + " (" + escape_latex(design["beta_branch"] or "--")
+            "beta": LatexSafe(format_number(design["beta"]) + " (" + prose_latex(design["beta_branch"] or "--")
                               + ")"),
             "gamma": format_number(design["gamma"]), "gamma_required": format_number(design["gamma_required"]),
             "bound": format_number(design["guaranteed_settling_time"]), "Tc": format_number(design["Tc"]),
@@ -1035,7 +1038,7 @@ def _experiment_explanation(study):
             f"{format_plain(d['runs'][0]['worst_joint'])} saturated "
             f"{format_plain(d['runs'][0]['saturated_fraction'])} of the run, practical level "
             f"{d['runs'][0]['practical']})" for d in missed)
-    out.append(escape_latex(verdict + "."))
+    out.append(prose_latex(verdict + "."))
     design = (met or designs)[-1]
     runs = [r for r in design["runs"] if r["per_joint_deg"]]
     if runs:
@@ -1050,7 +1053,7 @@ def _experiment_explanation(study):
                      f"with these gains unchanged the error goes from {_degrees(first['max_abs_error_after_deg'])} at "
                      f"{_period_text(first['dt'])} to {_degrees(last['max_abs_error_after_deg'])} at "
                      f"{_period_text(last['dt'])}")
-        out.append(escape_latex(text + "."))
+        out.append(prose_latex(text + "."))
     return out
 
 
@@ -1088,14 +1091,14 @@ def experiment_block(study):
              "of the joint with the largest error, over the whole run; the practical level and the sampled s2 loop's "
              "largest gain and position ripple h·A are the checker's at each period.")
     groups = [{"design": LatexSafe(r"\texttt{" + escape_latex(d["scenario"]) + "}"),
-               "scheme": escape_latex(f"scheme {d['scheme']} (the file's)"),
+               "scheme": prose_latex(f"scheme {d['scheme']} (the file's)"),
                "rows": [_experiment_run_row(run) for run in d["runs"]]} for d in designs]
-    return {"period": escape_latex(paper_period), "after": format_number(study["after_s"]),
-            "target": escape_latex(_degrees(study["target_deg"])), "intro": escape_latex(intro), "groups": groups,
+    return {"period": prose_latex(paper_period), "after": format_number(study["after_s"]),
+            "target": prose_latex(_degrees(study["target_deg"])), "intro": prose_latex(intro), "groups": groups,
             "bound_rows": [_experiment_bound_row(d) for d in designs],
-            "bounds": [escape_latex(_bound_sentence(d)) for d in designs],
+            "bounds": [prose_latex(_bound_sentence(d)) for d in designs],
             "explanation": _experiment_explanation(study),
-            "evidence": escape_latex(f"Evidence: {study['evidence']}.")}
+            "evidence": prose_latex(f"Evidence: {study['evidence']}.")}
 
 
 def report_context(title, intro, variants, obligations, expressions, recon, audit_intro, experiment=None):

@@ -24,6 +24,7 @@ __all__ = [
     "format_plain",
     "format_interval",
     "latex_math",
+    "prose_latex",
 ]
 
 #: ASCII characters with a special meaning in LaTeX (or ligatures in T1 fonts).
@@ -309,3 +310,317 @@ def latex_math(expr):
     import sympy
 
     return LatexSafe("$" + sympy.latex(expr) + "$")
+
+
+# ---------------------------------------------------------------- prose with its formulas typeset
+
+#: Characters a formula written in plain text may contain (nothing else enters math mode).
+_MATH_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.+-*/^()|=<>!_,[]{}−'")
+#: Non-ASCII symbols of formulas, by their plain-text spelling (used to read a formula, never printed as such).
+_PLAIN_SPELLING = {"≤": "<=", "≥": ">=", "≠": "!=", "·": "*", "‖": "||", "²": "^2", "³": "^3", "⁻¹": "^-1",
+                   "\u0308": "_ddot", "\u0302": "_hat", "\u0304": "_bar", "\u0307": "_dot", "\u0303": "_tilde"}
+#: Greek letters and the reconstruction's symbols by their plain names.
+_GREEK = {"alpha", "beta", "gamma", "Gamma", "delta", "Delta", "eta", "theta", "kappa", "lambda", "Lambda", "mu",
+          "xi", "pi", "rho", "sigma", "tau", "phi", "psi", "Psi", "varsigma", "omega", "zeta", "iota", "chi",
+          "varphi", "varepsilon", "vartheta", "epsilon", "nu", "upsilon"}
+_NAMES = {"phi": r"\varphi", "lam": r"\lambda", "Tc": "T_c", "Psi": r"\Psi", "inf": r"\infty"}
+_FUNCTIONS = {"exp", "sin", "cos", "tan", "tanh", "log", "ln", "min", "max", "sqrt"}
+_ACCENTS = {"hat": r"\hat", "tilde": r"\tilde", "bar": r"\bar", "dot": r"\dot", "ddot": r"\ddot"}
+_WORDS = {"a", "A", "I", "an", "as", "at", "be", "by", "do", "if", "in", "is", "it", "no", "of", "on", "or", "so",
+          "to", "up", "we", "and", "the", "for", "not", "per", "all", "any", "one", "two"}
+#: Units written after a number (kept out of a formula).
+_UNITS = {"s", "ms", "m", "N", "Hz", "kg", "rad", "deg"}
+#: Letter runs that may stand in a formula besides symbols and one- or two-letter names.
+_FORMULA_RUNS = {"sat", "dot", "ddot", "hat", "bar", "tilde", "max", "min", "ii", "Tc", "lam", "dt", "inf"}
+_OPERATORS = {"=", "<", ">", "<=", ">=", "!=", "+", "-", "−", "->", "~", "x"}
+
+
+def _spelled(text):
+    """``text`` with Greek letters and formula symbols spelled in ASCII (``ρ^(4/3)`` -> ``rho^(4/3)``, ``σ̂`` ->
+    ``sigma_hat``), so that a formula written with them is recognised; other characters are left as they are."""
+    out, greek = [], False
+    text = text.replace("⁻¹", "^-1").replace("⁻", "^-").replace("¹", "1")
+    for char in unicodedata.normalize("NFD", text):
+        name = _UNICODE_MATH.get(char, "")
+        if char in _PLAIN_SPELLING:
+            out.append(_PLAIN_SPELLING[char])
+        elif name.startswith("\\") and name[1:].isalpha():
+            if out and out[-1][-1:].isalpha():
+                out.append("*")  # αγ is the product of two symbols
+            out.append(name[1:])
+            greek = True
+            continue
+        else:
+            if greek and char.isalpha():
+                out.append("*")
+            out.append(char)
+        greek = greek and not char.isalnum() and char in _PLAIN_SPELLING
+    return unicodedata.normalize("NFC", "".join(out))
+
+
+def _bare(token):
+    """A token without the punctuation around it: ``(leading, core, trailing)``."""
+    start, end = 0, len(token)
+    while start < end and token[start] in "([":
+        start += 1
+    while end > start and token[end - 1] in ".,;:)]":
+        end -= 1
+    return token[:start], token[start:end], token[end:]
+
+
+def _is_number(core):
+    """True for a plain number such as ``0.005``, ``-3``, ``1e-6`` or ``3/4``."""
+    import re
+
+    return bool(re.fullmatch(r"[-+]?\d+(\.\d+)?([eE][-+]?\d+)?(/\d+)?", core))
+
+
+def _is_formula(core):
+    """A token that only a formula writes: ``s*k1``, ``rho^(4/3)``, ``b!=1``, ``||W*||^2``, ``q_d``, ``<=``."""
+    import re
+
+    if not core or not set(core) <= _MATH_SAFE or re.search(r"\.[A-Za-z]{2,4}$", core):
+        return False  # a file name is no formula
+    if re.search(r"[A-Za-z]-[A-Za-z]", core):
+        return False  # an identifier such as settling-bound-exceeds-Tc
+    if core in _OPERATORS - {"x", "-", "+", "~"} or re.search(r"[\^*|]|<=|>=|!=", core):
+        return True
+    if re.fullmatch(r"[A-Za-z]+_[A-Za-z]+\d*'?", core) and core.split("_")[0] not in _WORDS:
+        return True
+    short = re.search(r"(?<![A-Za-z0-9])([A-Za-z]{1,2}\d*|" + "|".join(sorted(_GREEK)) + r")_[A-Za-z0-9]+", core)
+    return bool(short) and short.group(1) not in _WORDS  # m_p in B(m_p, m_q), T_s, M_ii
+
+
+def _is_operand(core):
+    """A token that may stand inside a formula: a number, a symbol (``e1``, ``k_min``, ``gamma``) or an operator."""
+    import re
+
+    if not core or not set(core) <= _MATH_SAFE or core in _WORDS:
+        return False
+    if core in _OPERATORS or core in _GREEK or core in _NAMES:
+        return True
+    if re.fullmatch(r"[-+]?\d+(\.\d+)?([eE][-+]?\d+)?(/\d+)?", core):
+        return True
+    if re.fullmatch(r"[A-Za-z]\d{0,2}|[A-Za-z]+\d+|[A-Za-z]+(_[A-Za-z]+)+\d*|Lambda\d|V\d", core):
+        return True
+    coefficient = re.fullmatch(r"\d+(\.\d+)?([A-Za-z]+)\d*", core)  # 3Lambda2, 2a
+    if coefficient and (coefficient.group(2) in _GREEK or len(coefficient.group(2)) <= 2):
+        return True
+    if re.search(r"[()/+\-−\[\]{}]", core) and re.search(r"[A-Za-z0-9]", core) and not re.search(r"[A-Za-z]-[A-Za-z]", core):
+        runs = re.findall(r"[A-Za-z]+", core)
+        return all(run in _GREEK or run in _NAMES or run in _FUNCTIONS or run in _FORMULA_RUNS
+                   or (len(run) <= 2 and run not in _WORDS) for run in runs)
+    return False
+
+
+def _identifier_latex(name):
+    """``k1`` -> ``k_{1}``, ``sigma_hat`` -> ``\\hat{\\sigma}``, ``tau_max`` -> ``\\tau_{\\max}``, ``Tc`` -> ``T_c``."""
+    import re
+
+    if name in _NAMES:
+        return _NAMES[name]
+    if name in _FUNCTIONS:
+        return "\\" + name
+    if name == "sat":
+        return r"\operatorname{sat}"
+    match = re.fullmatch(r"([A-Za-z]+)((?:_[A-Za-z]+)*)(\d*)", name)
+    if not match:
+        return name
+    base, parts, digits = match.group(1), [p for p in match.group(2).split("_") if p], match.group(3)
+    head = ("\\" + base) if base in _GREEK else (base if len(base) == 1 else (
+        _NAMES.get(base) or r"\mathrm{" + base + "}"))
+    subscripts = []
+    for part in parts:
+        if part in _ACCENTS:
+            head = _ACCENTS[part] + "{" + head + "}"
+        elif part in ("max", "min"):
+            subscripts.append("\\" + part)
+        elif part in _GREEK:
+            subscripts.append("\\" + part)
+        else:
+            subscripts.append(part if len(part) <= 2 else r"\mathrm{" + part + "}")
+    if digits:
+        subscripts.append(digits)
+    return head + ("_{" + ",".join(subscripts) + "}" if subscripts else "")
+
+
+def _formula_latex(text):
+    """A formula written in plain text (only :data:`_MATH_SAFE` characters) as LaTeX math."""
+    import re
+
+    text = text.replace("||", "‖")
+    out, i = [], 0
+    while i < len(text):
+        rest = text[i:]
+        two = rest[:2]
+        if two in ("<=", ">=", "!=", "->"):
+            out.append({"<=": r"\le ", ">=": r"\ge ", "!=": r"\ne ", "->": r"\to "}[two])
+            i += 2
+        elif rest[0] == "‖":
+            out.append(r"\|")
+            i += 1
+        elif rest[0] in "{}":
+            out.append("\\" + rest[0])
+            i += 1
+        elif rest[0] in "^_" and text[i + 1:i + 2] == "{":
+            depth, j = 0, i + 1
+            while j < len(text):
+                depth += {"{": 1, "}": -1}.get(text[j], 0)
+                if depth == 0:
+                    break
+                j += 1
+            out.append(rest[0] + "{" + _formula_latex(text[i + 2:j]) + "}")
+            i = j + 1
+        elif rest[0] == "^":
+            i += 1
+            if text[i:i + 1] == "(":
+                depth, j = 0, i
+                while j < len(text):
+                    depth += {"(": 1, ")": -1}.get(text[j], 0)
+                    if depth == 0:
+                        break
+                    j += 1
+                out.append("^{" + _formula_latex(text[i + 1:j]) + "}")
+                i = j + 1
+            else:
+                match = re.match(r"-?[A-Za-z0-9.]+", text[i:])
+                piece = match.group(0) if match else ""
+                out.append("^{" + (_formula_latex(piece) if piece else "") + "}")
+                i += len(piece)
+        elif rest[0] == "*":
+            following, previous = text[i + 1:i + 2], text[i - 1:i]
+            if previous.isalnum() and following in ("", "‖", ")", " ", ",", "^"):
+                out.append("^{*}")  # W*: the optimal weights
+            elif " " in (previous, following):
+                out.append(r"\cdot ")
+            else:
+                out.append(r"\,")
+            i += 1
+        elif rest[0] == "−":
+            out.append("-")
+            i += 1
+        elif rest.startswith("sqrt("):
+            depth, j = 0, i + 4
+            while j < len(text):
+                depth += {"(": 1, ")": -1}.get(text[j], 0)
+                if depth == 0:
+                    break
+                j += 1
+            out.append(r"\sqrt{" + _formula_latex(text[i + 5:j]) + "}")
+            i = j + 1
+        elif rest[0].isalpha():
+            match = re.match(r"[A-Za-z]+(?:_[A-Za-z]+)*\d*", rest)
+            name = match.group(0)
+            if name.endswith("_dot") or name == "V_dot":
+                out.append(r"\dot{" + _identifier_latex(name[:-4]) + "}")
+            else:
+                out.append(_identifier_latex(name))
+            if name in _FUNCTIONS or name == "sat":
+                out.append(" ")
+            i += len(name)
+        else:
+            out.append({"<": "<", ">": ">", "=": "=", "!": "!"}.get(rest[0], rest[0]))
+            i += 1
+    return "".join(out)
+
+
+def prose_latex(value):
+    """Escape prose for LaTeX and typeset the formulas written in it as math.
+
+    Package messages write formulas in plain text (``b != 1``, ``s*k1``,
+    ``rho^(4/3)``, ``||W*||^2``, ``q_d``, ``T_c``); in a report they are
+    typeset: each maximal run of words that holds a formula token, with the
+    numbers and symbols around it, becomes ``$...$``. Only the characters of
+    :data:`_MATH_SAFE` ever enter math mode; everything else goes through
+    :func:`escape_latex`, so no input can run a TeX command. File names
+    and hyphenated identifiers stay text.
+
+    Parameters
+    ----------
+    value : object
+        Usually a string; :class:`LatexSafe` is returned unchanged; None gives ``""``.
+
+    Returns
+    -------
+    LatexSafe
+    """
+    import re
+
+    if value is None:
+        return LatexSafe("")
+    if isinstance(value, LatexSafe):
+        return value
+    text = unicodedata.normalize("NFC", str(value))
+    tokens = re.split(r"(\s+)", text)
+    words = tokens[0::2]
+    spelled = [_spelled(word).replace("V-dot", "V_dot").replace("V1-dot", "V1_dot") for word in words]
+    kinds = []
+    for word in spelled:
+        lead, core, trail = _bare(word)
+        kinds.append("formula" if _is_formula(core) else ("operand" if _is_operand(core) else "text"))
+    spans, k = [], 0
+    while k < len(words):
+        if kinds[k] == "formula":
+            lo = hi = k
+            ends = lambda j: any(mark in _bare(spelled[j])[2] for mark in ".;:")  # noqa: E731 (a clause ends)
+            unit = lambda j: (j > 0 and _bare(spelled[j])[1] in _UNITS  # noqa: E731 (9.95 s stays text)
+                              and _is_number(_bare(spelled[j - 1])[1]))
+            while lo > 0 and kinds[lo - 1] == "operand" and not ends(lo - 1) and not unit(lo - 1):
+                lo -= 1
+            while (hi + 1 < len(words) and kinds[hi + 1] in ("operand", "formula") and not ends(hi)
+                   and not (_bare(spelled[hi + 1])[1] in _UNITS and _is_number(_bare(spelled[hi])[1]))):
+                hi += 1  # a unit after a number stays text: $t = 9.4$ s
+            spans.append(_balanced_span(spelled, lo, k, hi))
+            k = hi + 1
+        else:
+            k += 1
+    starts = {lo: hi for lo, hi in spans}
+    out, k = [], 0
+    while k < len(words):
+        hi = starts.get(k, k)
+        joined = " ".join(spelled[k:hi + 1])
+        lead, core, trail = _balance(*_bare(joined))
+        if k in starts and core and set(core.replace(" ", "")) <= _MATH_SAFE and _balanced(core):
+            out.append(escape_latex(lead) + "$" + _formula_latex(core) + "$" + escape_latex(trail))
+        else:
+            out.append(escape_latex("".join(tokens[2 * k:2 * hi + 1])))
+        if 2 * hi + 1 < len(tokens):
+            out.append(" ")
+        k = hi + 1
+    return LatexSafe("".join(out))
+
+
+def _balanced_span(spelled, lo, k, hi):
+    """The widest words ``lo'..hi'`` around the formula word ``k`` whose brackets close (else ``k..k``)."""
+    for left in range(lo, k + 1):
+        for right in range(hi, k - 1, -1):
+            lead, core, trail = _balance(*_bare(" ".join(spelled[left:right + 1])))
+            if core and _balanced(core):
+                return left, right
+    return k, k
+
+
+def _balanced(core):
+    """True when every bracket of a formula closes, in order."""
+    stack, pairs = [], {")": "(", "]": "[", "}": "{"}
+    for char in core:
+        if char in "([{":
+            stack.append(char)
+        elif char in pairs:
+            if not stack or stack.pop() != pairs[char]:
+                return False
+    return not stack
+
+
+def _balance(lead, core, trail):
+    """Move the brackets a formula does not close back into the text around it (and those it needs into it)."""
+    for opening, closing in ("()", "[]"):
+        while core.count(opening) > core.count(closing) and core.startswith(opening):
+            lead, core = lead + opening, core[1:]
+        while core.count(closing) > core.count(opening) and core.endswith(closing):
+            core, trail = core[:-1], closing + trail
+        while lead.endswith(opening) and core.count(closing) > core.count(opening):
+            lead, core = lead[:-1], opening + core
+        while trail.startswith(closing) and core.count(opening) > core.count(closing):
+            core, trail = core + closing, trail[1:]
+    return lead, core, trail

@@ -3,8 +3,8 @@
 The templates (``pptnc_proof/templates/*.tex.j2``) use LaTeX-safe
 delimiters: ``\\VAR{x}`` prints a value, ``\\BLOCK{for ...}`` is a statement,
 ``\\#{...}`` a comment. Every printed value passes through
-:func:`finalize_value`: strings are escaped with
-:func:`~pptnc_proof.presentation.report.latex.escape_latex` unless the package marked them
+:func:`finalize_value`: strings are escaped (their plain-text formulas
+typeset) with :func:`~pptnc_proof.presentation.report.latex.prose_latex` unless the package marked them
 :class:`~pptnc_proof.presentation.report.latex.LatexSafe`, and numbers are formatted with
 :func:`~pptnc_proof.presentation.report.latex.format_number`. Escaping is therefore the
 default: a template cannot forget it.
@@ -13,7 +13,7 @@ default: a template cannot forget it.
 from functools import lru_cache
 from pathlib import Path
 
-from pptnc_proof.presentation.report.latex import LatexSafe, escape_code, escape_latex, format_number
+from pptnc_proof.presentation.report.latex import LatexSafe, escape_code, escape_latex, format_number, prose_latex
 from pptnc_proof.paths import TEMPLATE_DIR as _TEMPLATE_DIR
 
 __all__ = ["TEMPLATE_DIR", "finalize_value", "latex_environment", "render_template"]
@@ -35,7 +35,8 @@ def finalize_value(value):
     LatexSafe
         ``value`` itself if already :class:`LatexSafe`; a formatted number for
         ints and floats; ``"yes"``/``"no"`` for booleans; the escaped ``str``
-        of anything else (``None`` prints nothing).
+        of anything else, its plain-text formulas typeset as math
+        (:func:`~pptnc_proof.presentation.report.latex.prose_latex`; ``None`` prints nothing).
     """
     if isinstance(value, LatexSafe):
         return value
@@ -43,7 +44,7 @@ def finalize_value(value):
         return LatexSafe("yes" if value else "no")
     if isinstance(value, (int, float)):
         return format_number(value)
-    return escape_latex(value)
+    return prose_latex(value)
 
 
 @lru_cache(maxsize=2)

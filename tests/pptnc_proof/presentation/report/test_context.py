@@ -1,5 +1,7 @@
 """From computed results to template rows (pptnc_proof.presentation.report.context)."""
 
+import re
+
 from pptnc_proof.presentation.report import context
 from pptnc_proof.presentation.report.latex import format_number
 from pptnc_proof.input.scenarios import resolve_scenario
@@ -100,7 +102,7 @@ def test_fidelity_section_names_each_system(variant_factory, obligations):
         return str(text).replace(r"\allowbreak{}", "")
 
     assert [plain(row["settling"]) for row in block["rows"]] == ["21/21", "15/21", "21/21", "0/21"]
-    assert plain(block["rows"][0]["system"]).startswith("the law (continuous, converged at h = 0.00015625 s")
+    assert plain(block["rows"][0]["system"]).startswith("the law (continuous, converged at $h = 0.00015625$ s")
     assert plain(block["rows"][3]["worst"]) == "a start diverged"
     assert "the 5 ms implementation, scheme held fails on 2 starts where the law settles" in plain(block["verdict"])
     assert "discretization failures, not counterexamples to Theorem 1" in plain(block["verdict"])
@@ -243,7 +245,7 @@ def test_the_experiment_section_prints_the_studys_numbers(variant_factory, oblig
     for design in EXPERIMENT_FIXTURE["designs"]:
         assert f"& {format_number(design['guaranteed_settling_time'])} & 10 &" in section
     assert r"\fail{} $> T_c$; hypotheses violated" in section and r"\ok{} $\le T_c$; hypotheses hold" in section
-    assert "14.43 s exceeds T" in section and "the bound is 9.95 s" in section
+    assert "= 14.43$ s exceeds $T_{c}" in section and "the bound is 9.95 s $\\le  T_{c} = 10$ s" in section
     assert "joint 4: 0.1219" in section and "19.1 \\% of" in section
     assert "from 0.1219\\(^{\\circ}\\) at 5 ms to 0.1124\\(^{\\circ}\\) at 1 ms" in section
     assert "Evidence: simulated, nominal start, not a proof." in section
@@ -267,3 +269,69 @@ def test_the_experiment_section_compiles(tmp_path, variant_factory, obligations)
     assert "Thepaper’sexperiment(Sect.5)at5ms" in text or "Thepaper'sexperiment(Sect.5)at5ms" in text
     assert "3.943" in text and "0.1219" in text and "notmet" in text and "14.43sexceeds" in text
     assert "Evidence:simulated,nominalstart,notaproof." in text
+
+
+_ASCII_MATH = {
+    "a subscript written with an underscore": re.compile(r"\b[A-Za-z]+\d*\\_(\\allowbreak\{\})?[A-Za-z0-9]"),
+    "!=, <=, >=": re.compile(r"!=|<=|>=|\\textless\{\}=|\\textgreater\{\}="),
+    "a caret": re.compile(r"\\textasciicircum|\^\("),
+    "a norm written ||": re.compile(r"\|\||\\textbar\{\}\\textbar"),
+    "a product written *": re.compile(r"[A-Za-z0-9)]\s?\*\s?[A-Za-z(]"),
+    "sqrt(": re.compile(r"\bsqrt\("),
+}
+
+
+def _prose(tex):
+    """The prose of a .tex: the body without comments, math, \\texttt{...} and file names."""
+    tex = tex.split(r"\begin{document}", 1)[-1]
+    tex = re.sub(r"(?<!\\)%.*", "", tex)
+    tex = re.sub(r"\\\[.*?\\\]|\\\(.*?\\\)|(?<!\\)\$.*?(?<!\\)\$", " ", tex, flags=re.S)
+    out, i = [], 0
+    opening = re.compile(r"\\(texttt|includegraphics(\[[^\]]*\])?)\{")
+    while (match := opening.search(tex, i)) is not None:
+        out.append(tex[i:match.start()])
+        depth, j = 1, match.end()
+        while j < len(tex) and depth:
+            depth += {"{": 1, "}": -1}.get(tex[j], 0) if tex[j - 1] != "\\" else 0
+            j += 1
+        i = j
+    out.append(tex[i:])
+    return re.sub(r"\S+\.(toml|pdf|json|csv|png|urdf)\b", " ", "".join(out))
+
+
+def _ascii_math(tex):
+    """Every place where the prose of ``tex`` writes a formula in program syntax."""
+    prose = _prose(tex)
+    return [(name, prose[max(0, m.start() - 40):m.end() + 20]) for name, pattern in _ASCII_MATH.items()
+            for m in pattern.finditer(prose)]
+
+
+def test_the_ascii_math_check_has_teeth():
+    """The check finds program syntax in prose and leaves math, code and file names alone."""
+    from pptnc_proof.presentation.report.latex import escape_latex
+
+    for text in ("input gain b != 1", "loop gain s*k1", "rho^(4/3)", "||W*||^2", "tracking q_d", "|e1| <= sqrt(2V)"):
+        assert _ascii_math(r"\begin{document}" + escape_latex(text)), text
+    assert not _ascii_math(r"\begin{document} $q_d \le \|W\|^2$ \texttt{a\_b} paper\_2dof.toml")
+
+
+def test_the_report_typesets_its_formulas(variant_factory):
+    """The .tex of a two-joint report (the real checker's findings for the published and tuned gains, an audit,
+    the fidelity study and the experiment section): no formula in captions or prose is left in program syntax."""
+    import json
+    from dataclasses import replace
+    from pathlib import Path
+
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.presentation.report import render_report
+
+    fidelity = json.loads((Path(__file__).parent / "fidelity_fixture.json").read_text())
+    variants = [variant_factory(resolve_scenario("paper-2dof")),
+                replace(variant_factory(resolve_scenario("paper-2dof-tuned"), label="tuned gains"), fidelity=fidelity)]
+    from lemmas.base import Obligation
+
+    obligations = [("Lemma 1", Obligation("lemma1.symbolic.beta_substitution", "symbolic", True,
+                                          "the integral equals B(m_p, m_q)/(q - p) for kp < 1 < kq"))]
+    tex = render_report(variants, obligations, experiment=EXPERIMENT_FIXTURE)
+    found = _ascii_math(tex)
+    assert not found, found[:8]

@@ -2,6 +2,8 @@
 
 import re
 
+import pytest
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -78,3 +80,33 @@ def test_format_number_has_no_ligature_dash():
     assert format_number(1.5e-7) == r"\mbox{1.500e-{}07}"
     assert format_number(3.25) == "3.25"
     assert format_interval(1.0, 2.0) == "[1, 2]"
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("input gain b != 1", r"input gain $b \ne  1$"),
+    ("loop gain s*k1 = 876.5", r"loop gain $s\,k_{1} = 876.5$"),
+    ("beta = 2 r2 - 4.5 rho^(4/3) r2", r"$\beta = 2 r_{2} - 4.5 \rho^{4/3} r_{2}$"),
+    ("sigma = ||W*||^2 and delta", r"$\sigma = \|W^{*}\|^{2}$ and delta"),
+    ("references q_d (nominal", r"references $q_{d}$ (nominal"),
+    ("converged at h = 0.005 s, checked", r"converged at $h = 0.005$ s, checked"),
+    ("|e1| ≤ sqrt(2V) here", r"$|e_{1}| \le  \sqrt{2V}$ here"),
+    ("d = −M_ii⁻¹ τ_di, which", r"$d = -M_{ii}^{-1} \tau_{di}$, which"),
+])
+def test_prose_latex_typesets_plain_text_formulas(text, expected):
+    """Formulas written in program syntax become math; the words around them stay text."""
+    from pptnc_proof.presentation.report.latex import prose_latex
+
+    assert prose_latex(text) == expected
+
+
+def test_prose_latex_leaves_names_files_and_hostile_text_alone():
+    """Codes, file names and words stay text; TeX commands and specials are escaped, never entered into math."""
+    from pptnc_proof.presentation.report.latex import escape_latex, prose_latex
+
+    for text in ("settling-bound-exceeds-Tc", "paper_2dof.toml", "Theorem 1's bound", "and/or the (24)"):
+        assert prose_latex(text) == escape_latex(text), text
+    hostile = prose_latex(r"\input{/etc/passwd} $x^2$ 100% #1 ~ & k_min >= 1 } ^{")
+    assert r"\input" not in hostile.replace(r"\textbackslash{}input", "")
+    assert "$k_{\\min} \\ge  1$" in hostile and r"\$x" in hostile and r"\%" in hostile and r"\#" in hostile
+    math = re.findall(r"(?<!\\)\$(.*?)(?<!\\)\$", hostile)
+    assert all("\\input" not in m and "%" not in m and "#" not in m for m in math)
