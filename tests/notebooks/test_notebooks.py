@@ -97,6 +97,7 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
     for cell in figure_cells:
         images = [out for out in cell.outputs if "image/png" in out.get("data", {})]
         assert images, cell.source[:200]
-    texts = [out.get("data", {}).get("text/plain", "") for cell in nb.cells if cell.cell_type == "code"
-             for out in cell.outputs]
-    assert not any(str(text).startswith("<Figure size") for text in texts)
+    bare = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs
+            if str(out.get("data", {}).get("text/plain", "")).startswith("<Figure size")
+            and "image/png" not in out.get("data", {})]
+    assert not bare  # a figure shown as its text repr only
