@@ -40,5 +40,5 @@ def test_an_upward_import_breaks_a_contract(tmp_path, module, line, contract):
     target.write_text(target.read_text(encoding="utf-8") + "\n" + line, encoding="utf-8")
     done = _lint(tmp_path)
     assert done.returncode != 0, done.stdout[-3000:]
-    broken = [row for row in done.stdout.splitlines() if row.endswith("BROKEN")]
+    broken = [row for row in done.stdout.splitlines() if " BROKEN" in row]  # "BROKEN (1 ignored import)"
     assert any(contract in row for row in broken), done.stdout[-3000:]

@@ -389,7 +389,16 @@ def print_table(console, table, heading=1):
 
 
 def shown_path(path):
-    """A path relative to the working directory when it lies below it, else absolute."""
+    """A path relative to the working directory when it lies below it, else absolute.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    str
+    """
     path = Path(path).absolute()
     try:
         return str(path.relative_to(Path.cwd().absolute())) or "."

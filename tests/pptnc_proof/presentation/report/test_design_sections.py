@@ -1,0 +1,56 @@
+"""The design sections of the report: hypotheses, parameters, constants, summary (pptnc_proof.presentation.report.design_sections)."""
+
+from pptnc_proof.input.scenarios import resolve_scenario
+from pptnc_proof.presentation.report import design_sections as section
+
+
+def test_hypotheses_show_holds_and_violations(variant_factory):
+    """Each hypothesis gets a check mark unless the checker reports it; violations carry their message."""
+    published = variant_factory(resolve_scenario("paper-2dof"))
+    rows = section.hypothesis_rows(published.check, published.scenario.controller)
+    marks = {row["code"]: row["mark"] for row in rows}
+    messages = {row["code"]: row["message"] for row in rows}
+    assert "(p = 0.7)" in messages["p-range"] and "1.741 s vs T_c = 4 s" in messages["settling-bound-exceeds-Tc"]
+    for code, _, _ in section.HYPOTHESES:
+        assert marks[code] == r"\ok{}"
+    floor = [row for row in rows if row["code"] == "sampling-floor"]
+    assert floor and floor[0]["mark"] == r"\fail{}" and "876.5" in floor[0]["message"]
+    broken = dict(published.check)
+    broken["violations"] = [{"code": "rho-range", "parameter": "rho", "message": "rho too big", "suggestion": "0.5"}]
+    rows = section.hypothesis_rows(broken)
+    assert [r["mark"] for r in rows if r["code"] == "rho-range"] == [r"\fail{}"]
+
+
+def test_gamma_finding_sentence():
+    """The γ finding says 'conservative' below T_c and 'above' (a violation) beyond it."""
+    below = section.gamma_finding({"gamma": 175.3, "gamma_required": 76.31, "guaranteed_settling_time": 1.741,
+                                   "Tc": 4.0})
+    assert "conservative" in below and "1.741" in below
+    above = section.gamma_finding({"gamma": 10.0, "gamma_required": 14.4, "guaranteed_settling_time": 11.5,
+                                   "Tc": 8.0})
+    assert "above" in above and "11.5" in above
+
+
+def test_summary_shows_the_ladder_and_never_guaranteed_when_not_covered(variant_factory):
+    """The summary rows carry each level of the check's ladder for every variant; with the proof not covering
+    the plant, the settling-time row says "bound", not "guaranteed"."""
+    variants = [variant_factory(resolve_scenario("paper-2dof")), variant_factory(resolve_scenario("paper-2dof-tuned"))]
+    rows = {str(row["label"]): row["cells"] for row in section.summary_rows(variants)}
+    assert "hold" in str(rows["hypotheses (Theorem 1 as stated; exact)"][1])
+    assert all("not covered" in str(cell) for cell in rows["proof covers this plant"])
+    practical = [str(c) for c in rows["practical checks (sampled loops at the control period, torque; sampled)"]]
+    assert "violated" in practical[0] and "hold" in practical[1]
+    assert all("not simulated" in str(c) for c in rows["empirical falsification of the file's implementation"])
+    assert not any("guaranteed" in label for label in rows)
+
+
+def test_side_by_side_rows(variant_factory):
+    """Summary and parameter rows have one cell per variant, in order."""
+    variants = [variant_factory(resolve_scenario("paper-2dof")),
+                variant_factory(resolve_scenario("paper-2dof-tuned"), label="tuned gains")]
+    summary = section.summary_rows(variants)
+    assert all(len(row["cells"]) == 2 for row in summary)
+    loop = [row for row in summary if "loop gain" in row["label"]][0]
+    assert loop["cells"][0] == "876.5" and loop["cells"][1] == "13.15"
+    k1 = [row for row in section.parameter_rows(variants) if row["label"] == "k1"][0]
+    assert k1["cells"] == ["20", "0.3"]
