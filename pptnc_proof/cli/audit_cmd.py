@@ -17,6 +17,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution", "attribution_line"]
 
 
@@ -170,7 +172,7 @@ def audit_command(
     seed: int = typer.Option(0, "--seed", help="Seed of the Monte Carlo draw (an integer >= 0)."),
     out: Path = typer.Option(None, "--out", help="Directory for the CSV tables, audit.json and the PNG figures "
                              "(default pptnc-runs/audit/<scenario>)."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| (rad)."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance on |e1| (rad; or 0.5deg, 2mrad)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON object (with the files written)."),
     eta_update: str = typer.Option(None, "--eta-update",
                                    help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),

@@ -14,7 +14,11 @@ finding, or the JSON contract with ``--json``::
                    "guaranteed_settling_time", ...},
      "violations": [{"code", "parameter", "message", "suggestion", "severity", "level"}],
      "warnings": [...], "settings": {"tol", "samples", "seed", "dt", ...},
-     "counterexample_files": [...]}
+     "counterexample_files": [...], "input_notes": [...], "input_warnings": [...]}
+
+``input_warnings`` (printed as ``warning:``) names legal values that are
+likely mistakes: an initial box, start or reference beyond a full turn
+(degrees written where radians are meant).
 
 The empirical level is on by default (about 2 s for a two-joint arm);
 ``--no-simulate`` skips it and the verdict then says "not simulated". Its
@@ -32,6 +36,8 @@ import json
 from pathlib import Path
 
 import typer
+
+from pptnc_proof.cli.common import angle, seconds
 
 __all__ = ["register", "check_command", "render_table", "write_counterexamples"]
 
@@ -146,7 +152,7 @@ def check_command(
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract instead of a table."),
     suggest: bool = typer.Option(False, "--suggest", help="Also propose the nearest parameter set (TOML), "
                                  "run through the whole ladder."),
-    tol: float = typer.Option(0.01, "--tol", help="Tolerance (rad) on the chattering floor and settling band."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Tolerance (rad; or 0.5deg, 2mrad) on the chattering floor and settling band."),
     samples: int = typer.Option(1000, "--samples", min=1, help="Sampled poses for the arm checks."),
     no_simulate: bool = typer.Option(False, "--no-simulate", help="Skip the empirical level (falsification by "
                                      "simulation); the verdict then says 'not simulated'."),
@@ -168,7 +174,7 @@ def check_command(
     from dataclasses import replace
 
     from pptnc_proof.analysis.checker import DEFAULT_BUDGET, check
-    from pptnc_proof.input.reference import reference_notes
+    from pptnc_proof.input.reference import reference_notes, sanity_notes
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
@@ -186,22 +192,26 @@ def check_command(
 
     written = write_counterexamples(report, out, safe_stem(loaded.name))
     notes = reference_notes(loaded)
+    warnings = sanity_notes(loaded)
     if as_json:
         data = report.as_dict()
         data["counterexample_files"] = [str(p) for p in written]
         data["input_notes"] = list(notes)
+        data["input_warnings"] = list(warnings)
         if proposal is not None:
             data["suggest"] = proposal.as_dict()
         typer.echo(json.dumps(data, ensure_ascii=False))
     else:
-        _print_human(report, proposal, written, notes)
+        _print_human(report, proposal, written, notes, warnings)
     if not report.passed:
         raise typer.Exit(1)
 
 
-def _print_human(report, proposal, written, notes=()):
+def _print_human(report, proposal, written, notes=(), warnings=()):
     """Ladder and tables, the counterexample files, the input notes, then the suggestion as TOML (values never
     wrapped; its comments wrapped as comment lines)."""
+    from rich.markup import escape
+
     from pptnc_proof.cli.common import make_console, print_command, print_paragraph, print_written, shown_path
 
     console = make_console()
@@ -211,6 +221,8 @@ def _print_human(report, proposal, written, notes=()):
         print_command(console, "replay a counterexample:", f"pptnc simulate {shown_path(written[0])}")
     for note in notes:
         print_paragraph(console, f"note: {note}", hanging=2)
+    for warning in warnings:
+        print_paragraph(console, f"[bold yellow]warning:[/bold yellow] {escape(warning)}", hanging=2, markup=True)
     if proposal is not None:
         from rich.text import Text
 

@@ -29,6 +29,8 @@ __all__ = [
     "EXIT_TEXT",
     "command_help",
     "check_seed",
+    "angle",
+    "seconds",
     "register_command",
     "DEFAULT_WIDTH",
     "terminal_width",
@@ -137,6 +139,61 @@ def terminal_width():
 
     width = shutil.get_terminal_size(fallback=(DEFAULT_WIDTH, 24)).columns
     return max(int(width or DEFAULT_WIDTH), MIN_WIDTH)
+
+
+_QUANTITY = re.compile(r"^(?P<number>[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\s*(?P<unit>[a-zµ°]*)$")
+#: Units of time an option accepts (to seconds).
+TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0}
+
+
+def _quantity(value, units, default, kind, option):
+    """A number with an optional unit, in the base unit; a click error naming the option and the units otherwise."""
+    import click
+
+    if value is None or isinstance(value, (int, float)):
+        return None if value is None else float(value)
+    match = _QUANTITY.match(str(value).strip())
+    unit = (match.group("unit") or default) if match else None
+    if match is None or unit not in units:
+        raise click.BadParameter(f"{option}: {value!r} is not {kind} (a number, or with a unit: "
+                                 f"{', '.join(u for u in units if u != '°')})")
+    return float(match.group("number")) * units[unit]
+
+
+def angle(option):
+    """The parser of an angle option, in radians: ``0.01``, ``0.5deg``, ``2mrad``, ``500mdeg`` (``--target``'s units).
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+
+    Returns
+    -------
+    callable
+        ``parse(value) -> float or None``; raises :class:`click.BadParameter`
+        (exit 2, one line naming the option and the units) for anything else.
+    """
+    from pptnc_proof.analysis.tune.target import UNITS
+
+    return lambda value: _quantity(value, UNITS, "rad", "an angle", option)
+
+
+def seconds(option):
+    """The parser of a time option, in seconds: ``0.005``, ``5ms``, ``200us``, ``10s``.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+
+    Returns
+    -------
+    callable
+        ``parse(value) -> float or None``; raises :class:`click.BadParameter`
+        (exit 2, one line naming the option and the units) for anything else.
+    """
+    return lambda value: _quantity(value, TIME_UNITS, "s", "a time", option)
 
 
 def make_console(stderr=False):

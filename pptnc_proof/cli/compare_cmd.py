@@ -20,6 +20,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "compare_command", "write_outputs"]
 
 _COLUMNS = ("controller", "joint", "max_abs_error_after_Tc", "rms_error_after_Tc", "settling_time", "iae",
@@ -129,9 +131,9 @@ def compare_command(
                                     help="Comma-separated comparators: pid, arbfnn, afbtc, dafc, sopsmc, sfsmc."),
     out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/compare/<scenario>)."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract instead of the table."),
-    tol: float = typer.Option(0.01, "--tol", help="Tolerance on |e| (rad) for settling and recovery."),
-    dt: float = typer.Option(None, "--dt", help="Step / control period in s (overrides [simulation] dt)."),
-    duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Tolerance on |e| (rad; or 0.5deg, 2mrad) for settling and recovery."),
+    dt: float = typer.Option(None, "--dt", parser=seconds("--dt"), metavar="TIME", help="Step / control period in s (or 5ms) (overrides [simulation] dt)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Simulated time in s (or 500ms)."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures (PDF and PNG)."),
     eta_update: str = typer.Option(None, "--eta-update",

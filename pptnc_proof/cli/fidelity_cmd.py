@@ -15,6 +15,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "fidelity_command", "parse_periods", "summary_lines", "DEFAULT_MAX_SECONDS"]
 
 #: Default wall-time budget of the law's converged reference (s); ``--max-seconds 0`` lifts it.
@@ -104,12 +106,12 @@ def fidelity_command(
                                         help="A bundled scenario (see `pptnc scenarios`) or a TOML file."),
     samples: int = typer.Option(20, "--samples", help="Draws from the [initial] box (besides the nominal start)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the draw (an integer >= 0)."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| in rad."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance on |e1| in rad (or with a unit: 0.5deg, 2mrad)."),
     schemes: str = typer.Option("held,implicit,explicit", "--schemes",
                                 help="Digital schemes of eta (and sigma_hat) to compare, comma-separated."),
     periods: str = typer.Option("5,2,1,0.5", "--periods",
                                 help="Control periods of the period study in ms ('none': no study)."),
-    duration: float = typer.Option(None, "--duration", help="Simulated time in s (at least T_c)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Simulated time in s (or 500ms) (at least T_c)."),
     h_min: float = typer.Option(None, "--h-min", help="Smallest RK4 step of the reference in s "
                                 "(default control period / 128)."),
     max_seconds: float = typer.Option(DEFAULT_MAX_SECONDS, "--max-seconds",

@@ -22,6 +22,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "simulate_command", "summary", "warnings_for", "attribution", "settles", "csv_table",
            "run_name", "scheme_overrides", "reference_verdict"]
 
@@ -48,7 +50,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     -------
     dict
     """
-    from pptnc_proof.input.reference import reference_notes
+    from pptnc_proof.input.reference import reference_notes, sanity_notes
 
     warnings = warnings_for(scenario, record, joint_metrics, tol, arm)
     out = {
@@ -58,6 +60,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
         "joints": joint_metrics,
         "warnings": warnings,
         "notes": list(reference_notes(scenario)),
+        "input_warnings": list(sanity_notes(scenario)),
         "arm_warnings": list(getattr(arm, "warnings", ())),
         "attribution": attribution(record, joint_metrics, tol),
         "files": files,
@@ -401,6 +404,8 @@ def _print_table(result):
         print_paragraph(console, f"[bold red]FAILS:[/bold red] {escape(message)}", hanging=2, markup=True)
     for note in result.get("notes", []):
         print_paragraph(console, f"note: {note}", hanging=2)
+    for warning in result.get("input_warnings", []):
+        print_paragraph(console, f"[bold yellow]warning:[/bold yellow] {escape(warning)}", hanging=2, markup=True)
     print_paragraph(console, result["attribution"])
     reference = result.get("reference")
     if reference is not None:
@@ -412,10 +417,10 @@ def simulate_command(
     scenario_name: str = typer.Argument(..., metavar="SCENARIO|FILE",
                                         help="A bundled scenario (see `pptnc scenarios`) or a TOML file."),
     out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/simulate/<scenario>)."),
-    dt: float = typer.Option(None, "--dt", help="Step / control period in s (overrides [simulation] dt)."),
-    duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
+    dt: float = typer.Option(None, "--dt", parser=seconds("--dt"), metavar="TIME", help="Step / control period in s (or 5ms) (overrides [simulation] dt)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Simulated time in s (or 500ms)."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| in rad."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance on |e1| in rad (or with a unit: 0.5deg, 2mrad)."),
     eta_update: str = typer.Option(None, "--eta-update",
                                    help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),
     sigma_update: str = typer.Option(None, "--sigma-update",

@@ -45,6 +45,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "sweep_command", "json_safe"]
 
 _HELP = ("Sweep a parameter grid × initial states on Dask (LocalCluster or --scheduler); write points/samples "
@@ -97,8 +99,8 @@ def sweep_command(
                                          help="Also simulate points whose theorem hypotheses fail."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract; no progress bar."),
     batch_size: int = typer.Option(64, "--batch-size", help="Initial states per Dask task."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance (rad)."),
-    duration: float = typer.Option(None, "--duration", help="Override [simulation] duration (s)."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance (rad; or 0.5deg, 2mrad)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Override [simulation] duration (s, or 500ms)."),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write heatmaps and line plots."),
     audit: bool = typer.Option(True, "--audit/--no-audit",
                                help="Also run `pptnc audit` (nominal run, σ–δ fit, residual bound) per point."),

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "tune_command"]
 
 _EXITS = {0: "a design passes every level of `pptnc check` that ran and meets the target",
@@ -52,7 +54,7 @@ def tune_command(
     free: str = typer.Option("k1,k2,c1,c2,l1,l2,a,lam", "--free", help="Controller parameters to search."),
     per_joint: bool = typer.Option(False, "--per-joint", help="One variable per joint for each free gain "
                                    "(k1, k2, c1, c2); otherwise one factor scales the file's per-joint profile."),
-    dt: float = typer.Option(None, "--dt", help="Control period in s (replaces [simulation] dt)."),
+    dt: float = typer.Option(None, "--dt", parser=seconds("--dt"), metavar="TIME", help="Control period in s (or 5ms) (replaces [simulation] dt)."),
     eta_update: str = typer.Option(None, "--eta-update",
                                    help="Digital scheme of eta the design is tuned for: held | implicit | explicit "
                                         "(overrides the file; written into the tuned file)."),
@@ -67,7 +69,7 @@ def tune_command(
     popsize: int = typer.Option(None, "--popsize", help="Candidates per generation (default max(32, CMA-ES's 4 + 3 ln d); 16 for Pinocchio arms)."),
     saturation_weight: float = typer.Option(1.0, "--saturation-weight", help="Weight of the worst saturated "
                                             "fraction in the objective log10(error) + weight*saturated (>= 0)."),
-    tol: float = typer.Option(0.01, "--tol", help="The checker's tolerance: chattering floor and settling band (rad)."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="The checker's tolerance: chattering floor and settling band (rad; or 0.5deg, 2mrad)."),
     workers: int = typer.Option(None, "--workers", help="Worker processes of a Dask LocalCluster (default: "
                                 "evaluate in this process)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler."),

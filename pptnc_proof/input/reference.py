@@ -28,6 +28,8 @@ __all__ = [
     "Reference",
     "reference_expressions",
     "reference_notes",
+    "LARGE_ANGLE",
+    "sanity_notes",
 ]
 
 #: The paper's desired trajectories (one expression for every joint) by arm model.
@@ -101,6 +103,53 @@ def reference_notes(scenario):
         parsed = parse_expression(text, f"[reference] q_d[{i}]")
         second = parsed.derivative().derivative()
         notes += [f"{parsed.where} = {parsed.text!r}: {note}" for note in second.notes]
+    return tuple(notes)
+
+
+#: Angles (rad) beyond which an initial box, start or reference is legal but likely a unit mistake.
+LARGE_ANGLE = 2 * np.pi
+
+
+def sanity_notes(scenario):
+    """Warnings for legal inputs that are likely mistakes: angles of more than a full turn.
+
+    ``box_q = 30`` meant as degrees is 30 rad, almost five turns; such a
+    value passes validation (an arm may turn), so it is said, not refused.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    tuple of str
+        One line per ``[initial] box_q``, ``[initial] q`` or ``[reference]
+        q_d`` whose magnitude exceeds :data:`LARGE_ANGLE` (for the reference:
+        on 2001 times over the run), with its value in degrees if radians
+        were not meant.
+    """
+    def said(key, value, verb="="):
+        return (f"{key} {verb} {value:.4g} rad, more than a full turn ({np.degrees(value):.4g} deg); angles are in "
+                f"radians: if {value:.4g} deg was meant, write {np.radians(value):.4g}")
+
+    notes = []
+    initial = scenario.initial
+    box = np.max(np.abs(np.atleast_1d(np.asarray(initial.box_q, dtype=float))))
+    if box > LARGE_ANGLE:
+        notes.append(said("[initial] box_q", float(box)))
+    if initial.q is not None:
+        q0 = np.asarray(initial.q, dtype=float)
+        if np.max(np.abs(q0)) > LARGE_ANGLE:
+            joint = int(np.argmax(np.abs(q0)))
+            notes.append(said(f"[initial] q[{joint}]", float(q0[joint])))
+    times = np.linspace(0.0, float(scenario.simulation.duration), 2001)
+    for i, text in enumerate(scenario.reference.q_d):
+        parsed = parse_expression(text, f"[reference] q_d[{i}]")
+        values = np.broadcast_to(np.asarray(parsed(times), dtype=float), times.shape)
+        finite = values[np.isfinite(values)]
+        if finite.size and np.max(np.abs(finite)) > LARGE_ANGLE:
+            peak = float(finite[np.argmax(np.abs(finite))])
+            notes.append(said(f"{parsed.where} over the run", peak, "reaches"))
     return tuple(notes)
 
 

@@ -159,8 +159,12 @@ def build_arm(model: str | None = None, urdf: str | None = None, tau_max=None,
         limits = check_tau_max(NINE_LINK_TAU_MAX if tau_max is None else tau_max, 9)
         arm = nine_link_arm(limits, parameters.pop("gravity", NINE_LINK_GRAVITY))
         return arm.with_parameters(**parameters) if parameters else arm
+    from pathlib import Path
+
     from pptnc_proof.dynamics.arms.urdf import from_urdf
 
+    if not Path(urdf).is_file():  # the missing file first: the keys are judged against what it would hold
+        raise InputError(f"URDF file not found: {urdf}", code="missing-file")
     _check_keys(parameters, _URDF_KEYS, f"URDF {urdf}")
     arm = from_urdf(urdf, tau_max, parameters.pop("end_effector_frame", None),
                     parameters.pop("armature", None), parameters.pop("gravity", None))

@@ -204,3 +204,36 @@ def test_bad_scheduler_address_is_one_line(capsys):
         main(["sweep", "paper-2dof-tuned", "--grid", "k1=0.3", "--scheduler", "not a url"])
     err = capsys.readouterr().err
     assert done.value.code == 2 and "--scheduler 'not a url'" in err and len(err.strip().splitlines()) == 1
+
+
+def test_angle_and_time_options_accept_units():
+    """--tol 1deg, 2mrad, 0.01 and --dt 5ms, 200us, 0.005 are converted; an unknown unit is one line naming the
+    option and the units (click's usage error, exit 2)."""
+    import math
+
+    import click
+
+    from pptnc_proof.cli.common import angle, seconds
+
+    tol = angle("--tol")
+    assert tol("1deg") == pytest.approx(math.pi / 180) and tol("2mrad") == pytest.approx(2e-3)
+    assert tol("0.01") == 0.01 and tol(0.01) == 0.01 and tol(None) is None
+    dt = seconds("--dt")
+    assert dt("5ms") == pytest.approx(5e-3) and dt("200us") == pytest.approx(2e-4) and dt("0.005") == 0.005
+    with pytest.raises(click.BadParameter, match=r"--tol: '1xyz' is not an angle .*deg"):
+        tol("1xyz")
+    with pytest.raises(click.BadParameter, match=r"--dt: '5 parsecs' is not a time"):
+        dt("5 parsecs")
+
+
+def test_tol_in_degrees_reaches_the_check(capsys):
+    """`pptnc check --tol 1deg` runs with 0.01745 rad; `--tol 1xyz` exits 2."""
+    import json as _json
+
+    with pytest.raises(SystemExit) as done:
+        main(["check", "paper-2dof-tuned", "--no-simulate", "--tol", "1deg", "--json"])
+    assert done.value.code == 0
+    assert _json.loads(capsys.readouterr().out)["settings"]["tol"] == pytest.approx(0.0174533, rel=1e-5)
+    with pytest.raises(SystemExit) as done:
+        main(["check", "paper-2dof-tuned", "--no-simulate", "--tol", "1xyz"])
+    assert done.value.code == 2

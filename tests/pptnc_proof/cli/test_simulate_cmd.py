@@ -230,3 +230,14 @@ def test_reference_says_a_held_failure_is_the_discretizations(tmp_path, capsys):
     assert code == 0 and result["reference"]["verdict"] == "discretization"
     assert result["reference"]["reference"]["all_converged"]
     assert "not to the law" in result["reference"]["statement"]
+
+
+def test_exit_1_when_the_run_fails_and_0_when_it_does_not(tmp_path, capsys):
+    """The published two-joint gains saturate at 5 ms: the run FAILS and exits 1 (JSON too); a run whose joints
+    neither saturate half the time nor miss tracking exits 0."""
+    code, out = _run(["simulate", "paper-2dof", "--duration", "0.3", "--out", str(tmp_path / "a"), "--json",
+                      "--quiet"], capsys)
+    assert code == 1 and json.loads(out.out)["warnings"]
+    code, out = _run(["simulate", "paper-2dof-tuned", "--duration", "0.3", "--out", str(tmp_path / "b"), "--json",
+                      "--quiet"], capsys)
+    assert code == 0 and json.loads(out.out)["warnings"] == []

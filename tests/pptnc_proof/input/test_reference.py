@@ -62,3 +62,21 @@ def test_reference_notes_say_when_impulses_are_dropped():
     stepped = replace(scenario, reference=ReferenceSpec(q_d=("1.25 + 0.1*Heaviside(t - 5)",)))
     (note,) = reference_notes(stepped)
     assert note.startswith("[reference] q_d[0] = '1.25 + 0.1*Heaviside(t - 5)'") and "impulse" in note
+
+
+def test_sanity_notes_flag_angles_beyond_a_turn_only():
+    """box_q = 30 (degrees meant), a start at 7 rad and a reference reaching 90 rad are said, with the value in
+    radians if degrees were meant; the bundled file's 1 rad box and 1.25 rad reference are not."""
+    from dataclasses import replace
+
+    from pptnc_proof.input.reference import sanity_notes
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    base = resolve_scenario("paper-2dof")
+    assert sanity_notes(base) == ()
+    notes = sanity_notes(replace(base, initial=replace(base.initial, box_q=30.0, q=(0.0, 7.0))))
+    assert len(notes) == 2 and notes[0].startswith("[initial] box_q = 30 rad") and "write 0.5236" in notes[0]
+    assert notes[1].startswith("[initial] q[1] = 7 rad")
+    assert not sanity_notes(replace(base, initial=replace(base.initial, box_q=6.2)))  # just under 2π
+    far = sanity_notes(replace(base, reference=replace(base.reference, q_d=("90*sin(t)", "0"))))
+    assert len(far) == 1 and far[0].startswith("[reference] q_d[0] over the run reaches 90 rad")

@@ -51,3 +51,14 @@ def test_unknown_model_suggests_the_nearest():
     """A misspelt model name names the closest valid one."""
     with pytest.raises(InputError, match="did you mean 'nine_link'"):
         build_arm(model="nine_lnk")
+
+
+def test_a_missing_urdf_is_the_first_error(tmp_path):
+    """A URDF path that does not exist is reported before the parameter names (which are judged against the
+    file): 'missing-file', not 'unknown-key' for the two-link model's 'lengths'."""
+    from pptnc_proof.dynamics.arms import build_arm
+    from pptnc_proof.errors import InputError
+
+    with pytest.raises(InputError) as refused:
+        build_arm(urdf=str(tmp_path / "missing.urdf"), parameters={"lengths": [1.0, 0.8]})
+    assert refused.value.code == "missing-file" and "missing.urdf" in refused.value.message
