@@ -17,11 +17,12 @@ def _run(argv, capsys):
 
 @pytest.mark.slow
 def test_json_contract_and_files(tmp_path, capsys):
-    """A completed run exits 0 and prints the documented JSON; every listed file exists."""
+    """A completed run that does not fail exits 0 (no FAILS line) and prints the documented JSON; every listed
+    file exists."""
     code, out = _run(["simulate", "paper-2dof-tuned", "--duration", "4.5", "--out", str(tmp_path), "--json"],
                      capsys)
-    assert code == 0
     result = json.loads(out.out)
+    assert code == 0 and result["warnings"] == []
     for key in ("scenario", "dt", "duration", "Tc", "mode", "joints", "files"):
         assert key in result
     assert result["scenario"] == "paper-2dof-tuned" and result["Tc"] == 4.0 and result["dt"] == 0.005
@@ -232,12 +233,10 @@ def test_reference_says_a_held_failure_is_the_discretizations(tmp_path, capsys):
     assert "not to the law" in result["reference"]["statement"]
 
 
-def test_exit_1_when_the_run_fails_and_0_when_it_does_not(tmp_path, capsys):
-    """The published two-joint gains saturate at 5 ms: the run FAILS and exits 1 (JSON too); a run whose joints
-    neither saturate half the time nor miss tracking exits 0."""
+def test_exit_1_when_the_run_fails(tmp_path, capsys):
+    """The published two-joint gains saturate at 5 ms: the run FAILS and exits 1, in JSON too (a run that does
+    not fail exits 0: test_json_contract_and_files)."""
     code, out = _run(["simulate", "paper-2dof", "--duration", "0.3", "--out", str(tmp_path / "a"), "--json",
                       "--quiet"], capsys)
-    assert code == 1 and json.loads(out.out)["warnings"]
-    code, out = _run(["simulate", "paper-2dof-tuned", "--duration", "0.3", "--out", str(tmp_path / "b"), "--json",
-                      "--quiet"], capsys)
-    assert code == 0 and json.loads(out.out)["warnings"] == []
+    data = json.loads(out.out)
+    assert code == 1 and any("saturated" in w for w in data["warnings"])
