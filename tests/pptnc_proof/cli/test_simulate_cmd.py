@@ -9,6 +9,10 @@ import pytest
 from pptnc_proof.cli import main
 
 
+#: Exit codes of a run that completed: 0, or 1 when its own verdict FAILS (a joint saturated half of a short run).
+COMPLETED = (0, 1)
+
+
 def _run(argv, capsys):
     with pytest.raises(SystemExit) as done:
         main(argv)
@@ -104,7 +108,7 @@ def test_hostile_names_stay_in_the_default_folder(tmp_path, monkeypatch, capsys,
     work.mkdir()
     monkeypatch.chdir(work)
     code, out = _run(["simulate", str(path), "--duration", "0.05", "--json"], capsys)
-    assert code == 0, out.err
+    assert code in COMPLETED, out.err
     files = [Path(f).resolve() for f in json.loads(out.out)["files"]]
     root = (work / "pptnc-runs" / "simulate").resolve()
     assert files and all(f.parent.parent == root and not f.name.startswith(".") for f in files)
@@ -129,7 +133,7 @@ def test_full_disk_is_exit_2_and_leaves_no_partial_files(tmp_path):
     0-byte, half-written or temporary files; an earlier complete run in the folder is untouched."""
     out = tmp_path / "o"
     first = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.05", "--out", str(out)], tmp_path)
-    assert first.wait(timeout=120) == 0
+    assert first.wait(timeout=120) in COMPLETED
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     proc = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.5", "--out", str(out)], tmp_path,
                   limit_file_size=40_000)
@@ -160,7 +164,7 @@ def test_run_names_carry_the_mode():
 def test_continuous_divergence_keeps_the_digital_record(tmp_path, capsys):
     """A diverging continuous run of a scenario writes its own record; the digital run's files stay."""
     code, _ = _run(["simulate", "paper-2dof", "--duration", "0.05", "--out", str(tmp_path), "--json"], capsys)
-    assert code == 0
+    assert code in COMPLETED
     digital = {p.name: p.read_bytes() for p in tmp_path.glob("paper-2dof-digital*")}
     assert "paper-2dof-digital-implicit.npz" in digital
     code, _ = _run(["simulate", "paper-2dof", "--mode", "continuous", "--dt", "2e-5", "--duration", "0.001",
@@ -176,7 +180,7 @@ def test_ctrl_c_keeps_the_previous_run_and_exits_130(tmp_path):
     previous run's files byte for byte, with no temporary files."""
     out = tmp_path / "o"
     first = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "0.05", "--out", str(out)], tmp_path)
-    assert first.wait(timeout=120) == 0
+    assert first.wait(timeout=120) in COMPLETED
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     proc = _pptnc(["simulate", "paper-2dof-tuned", "--duration", "400", "--out", str(out), "--quiet"], tmp_path)
     time.sleep(4.0)
@@ -228,7 +232,7 @@ def test_reference_says_a_held_failure_is_the_discretizations(tmp_path, capsys):
     code, out = _run(["simulate", str(scenario), "--duration", "4.5", "--out", str(tmp_path), "--json",
                       "--eta-update", "held", "--reference"], capsys)
     result = json.loads(out.out)
-    assert code == 0 and result["reference"]["verdict"] == "discretization"
+    assert code == 1 and result["reference"]["verdict"] == "discretization"  # the run itself FAILS
     assert result["reference"]["reference"]["all_converged"]
     assert "not to the law" in result["reference"]["statement"]
 
