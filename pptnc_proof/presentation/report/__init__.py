@@ -40,7 +40,7 @@ from pathlib import Path
 
 __all__ = ["MAX_DESCRIPTION", "DEFAULT_SAMPLES", "LEMMA_SAMPLES", "LEMMA_SEED", "EXPERIMENT_REPORTS",
            "EXPERIMENT_CACHE", "ReportResult", "companions", "has_experiment_section", "experiment_study",
-           "report_variants", "render_report", "build_report", "TEXT_WIDTH_IN", "figure_print_width"]
+           "report_variants", "render_report", "build_report", "TEXT_WIDTH_IN", "figure_print_width", "previous_seconds"]
 
 #: Default Monte Carlo initial states of a report's audits.
 DEFAULT_SAMPLES = 50
@@ -188,6 +188,29 @@ def _main_label(scenario, has_companion):
     return "published gains" if has_companion else "this parameter file"
 
 
+def previous_seconds(path):
+    """The wall seconds a cached result file records for its computation (any cache, even a stale one).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A ``<stem>.results.json`` cache file.
+
+    Returns
+    -------
+    float or None
+        None without the file, without the record (caches written before it
+        was recorded) or when the file cannot be read.
+    """
+    import json
+
+    try:
+        value = json.loads(Path(path).read_text()).get("results", {}).get("compute_seconds")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return float(value) if isinstance(value, (int, float)) and value > 0 else None
+
+
 def figure_print_width(columns):
     """The printed width (inches) of a figure in a report with ``columns`` variants side by side.
 
@@ -260,12 +283,17 @@ def report_variants(scenario, out_dir, samples=DEFAULT_SAMPLES, seed=0, progress
         Variants and, per variant, the cache status (``"reused"``, or why
         the results were computed: ``"no cache"``, ``"other inputs"``, ...).
     """
+    from pptnc_proof.output import safe_stem
+
     extra = companions(scenario)
     pairs = [(_main_label(scenario, bool(extra)), scenario)] + extra
     variants, reused = [], []
     for label, item in pairs:
         if progress is not None:
-            progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples), fidelity study")
+            took = previous_seconds(Path(out_dir) / f"{safe_stem(item.name)}.results.json")
+            progress(f"{item.name}: check, simulation, audit ({samples} Monte Carlo samples), fidelity study"
+                     + (f" (a verified cache is reused if the inputs are unchanged; computing took {took:.0f} s "
+                        "wall last time)" if took else ""))
         variant, was_reused = _variant(label, item, out_dir, samples, seed, recompute, columns=len(pairs))
         variants.append(variant)
         reused.append(was_reused)

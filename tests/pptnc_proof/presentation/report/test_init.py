@@ -106,3 +106,20 @@ def test_build_report_renders_the_experiment_section_only_for_paper_9dof(tmp_pat
             assert f"& {format_number(run['max_abs_error_after_deg'])} &" in section
     again = report.build_report("paper-9dof", out_dir=tmp_path / "nine", samples=0, pdf=False)
     assert again.experiment_status == "reused" and runs == [1] and again.tex.read_text() == tex
+
+
+def test_previous_seconds_reads_any_cache_and_says_nothing_without_the_record(tmp_path):
+    """The recorded compute time of a cache file (even a stale one); None without a file, a record or valid JSON."""
+    import json
+
+    from pptnc_proof.presentation.report import figure_print_width, previous_seconds
+
+    path = tmp_path / "x.results.json"
+    assert previous_seconds(path) is None
+    path.write_text(json.dumps({"key": "old", "results": {"compute_seconds": 412.5}}))
+    assert previous_seconds(path) == 412.5
+    path.write_text(json.dumps({"key": "old", "results": {}}))
+    assert previous_seconds(path) is None
+    path.write_text("{not json")
+    assert previous_seconds(path) is None
+    assert figure_print_width(2) == pytest.approx(0.48 * 170 / 25.4) and figure_print_width(1) > 6.0
