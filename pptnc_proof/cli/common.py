@@ -226,7 +226,8 @@ def _as_text(console, value):
 def wrap_lines(text, width, indent=0, hanging=None):
     """Word-wrap ``text`` to ``width`` cells, never breaking a word.
 
-    Breaks only at spaces (never at hyphens, slashes or inside a number); a
+    Breaks only at spaces (never at hyphens, slashes or inside a number, nor
+    inside ``name = value``); a
     word longer than the line (a long path, a command) is kept whole on its
     own line, even if that line is longer than ``width``.
 
@@ -253,7 +254,7 @@ def wrap_lines(text, width, indent=0, hanging=None):
             lines.append(Text(""))
             continue
         breaks, start, end = [], None, None
-        for word in re.finditer(r"\S+", plain):
+        for word in re.finditer(r"\S+(?: [=<>≤≥] \S+)*", plain):  # "k1 = 0.3" is kept on one line
             pad = indent if not lines and not breaks else hanging
             if start is None:
                 start, end = word.start(), word.end()
