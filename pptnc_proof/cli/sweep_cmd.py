@@ -57,6 +57,7 @@ _EXITS = {0: "done (fragments that failed verification were recomputed, and the 
           130: "interrupted (finished tasks are kept as fragments; the tables show what finished)"}
 
 #: Columns of the human table: points-table key -> header.
+_VERDICT_KEYS = ("status", "hypotheses", "coverage", "practical")
 _SHOWN = {"status": "status", "hypotheses": "hyp.", "coverage": "proof covers", "practical": "pract.",
           "theorem1_bound_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
           "fraction_meeting_Tc": "meet", "observed_max_abs_error_after_Tc": "max|e1| t≥Tc"}
@@ -271,14 +272,25 @@ def _print_human(plan, store, outcome, files, points):
 
     console = make_console()
     names = [axis.name for axis in plan.spec.axes]
-    table = Table(title=escape(f"pptnc sweep {plan.spec.scenario.name}: {plan.spec.samples} states/point, "
-                               f"tol {plan.spec.tol:g} rad, dt {plan.spec.scenario.simulation.dt:g} s"))
-    for column in ["#"] + names + list(_SHOWN.values()) + ["diverged"]:
-        table.add_column(column)
     rows = _rows(plan, points)
+    print_paragraph(console, f"pptnc sweep {plan.spec.scenario.name}: {plan.spec.samples} states/point, "
+                    f"tol {plan.spec.tol:g} rad, dt {plan.spec.scenario.simulation.dt:g} s")
+    verdicts = [key for key in _SHOWN if key in _VERDICT_KEYS]
+    numbers = [key for key in _SHOWN if key not in _VERDICT_KEYS]
+    # two tables on the same point numbers, so that each fits 80 columns: the verdicts, then the numbers
+    table = Table(title="grid points and the check's verdicts")
+    for column in ["#"] + names + [_SHOWN[key] for key in verdicts]:
+        table.add_column(column)
     for row in rows:
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
-                      *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
+                      *[_cell(row[key]) for key in verdicts])
+    print_table(console, table, heading=1 + len(names))
+    table = Table(title="what the simulations gave")
+    for column in ["#"] + [_SHOWN[key] for key in numbers] + ["diverged"]:
+        table.add_column(column, justify="right")
+    for row in rows:
+        table.add_row(str(row["point_id"]), *[_cell(row[key]) for key in numbers],
+                      f"{row['diverged']}/{row['samples']}")
     print_table(console, table)
     print_paragraph(console, "hyp., proof covers, pract. = the check's verdict ladder (without its empirical "
                     "level: the sweep's simulations are the evidence); bound = Theorem 1's settling bound "
