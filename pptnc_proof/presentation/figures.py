@@ -264,11 +264,11 @@ def error_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, f"Tracking errors e1 (dashed: T_c = {record.Tc:g} s)\n{_subtitle(record)}")
+    fig, axes = _grid(record.n, f"Tracking errors $e_1$ (dashed: $T_c$ = {record.Tc:g} s)\n{_subtitle(record)}")
     for i, ax in enumerate(axes):
         ax.plot(record.t, record.e1[:, b, i], "C3", lw=1.0)
         ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
-    _finish(axes, "e1 (rad), joint")
+    _finish(axes, "$e_1$ (rad), joint")
     return fig
 
 
@@ -284,14 +284,14 @@ def torque_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, f"Applied torques sat(τ) and limits\n{_subtitle(record)}")
+    fig, axes = _grid(record.n, f"Applied torques $\\mathrm{{sat}}(\\tau)$ and limits\n{_subtitle(record)}")
     for i, ax in enumerate(axes):
         ripple = ripple_amplitude(record.t, record.tau_sat[:, b, i], record.Tc)
-        label = "sat(τ)" + ("" if ripple is None else f", ripple after $T_c$ ±{ripple:.3g} N·m")
+        label = r"$\mathrm{sat}(\tau)$" + ("" if ripple is None else f", ripple after $T_c$ ±{ripple:.3g} N·m")
         ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8, label=label)
         for sign in (1, -1):
             ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8,
-                       label="±τ_max" if sign == 1 else None)
+                       label=r"$\pm\tau_{max}$" if sign == 1 else None)
         ax.legend(fontsize=7, loc="upper right")
     _finish(axes, "τ (N·m), joint")
     return fig
@@ -352,11 +352,11 @@ def network_figure(record, F, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, "True F(Z) (29) [recon] vs the network term σ̂ s2‖Ψ‖²/(2a²) of (37)\n"
+    fig, axes = _grid(record.n, "True $F(Z)$ (29) [recon] vs the network term $\\hat\\sigma s_2\\|\\Psi\\|^2/(2a^2)$ of (37)\n"
                       f"{_subtitle(record)}")
     for i, ax in enumerate(axes):
-        ax.plot(record.t, F[:, i], "k", lw=0.8, label="F (model)")
-        ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label="σ̂ s2‖Ψ‖²/(2a²)")
+        ax.plot(record.t, F[:, i], "k", lw=0.8, label="$F$ (model)")
+        ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label=r"$\hat\sigma s_2\|\Psi\|^2/(2a^2)$")
         limits = robust_limits(F[:, i], record.network_term[:, b, i])
         if limits is not None:
             ax.set_ylim(limits[0], limits[1])
@@ -394,7 +394,7 @@ def end_effector_figure(record, errors):
         ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=3)
-    fig.suptitle(f"End-effector errors (desired pose = FK of q_d)\n{_subtitle(record)}", fontsize=10)
+    fig.suptitle(f"End-effector errors (desired pose = FK of $q_d$)\n{_subtitle(record)}", fontsize=10)
     return fig
 
 
