@@ -119,10 +119,10 @@ def _print_summary(result, console):
         samples = sorted({step.samples for step in steps})
         table = Table(title=escape("each proof step checked pointwise along the nominal run, over "
                                    + " or ".join(str(n) for n in samples) + " sampled (t, joint) pairs; "
-                                   "tightness = rhs/lhs at the worst point; proof: the step's verdict for all "
+                                   "rhs/lhs: the step's tightness at the worst point; proof: the step's verdict for all "
                                    "states (`pptnc prove`)"))
         for col, kw in (("step", {}), ("verdict", {}), ("holds at", {"justify": "right"}),
-                        ("worst margin", {"justify": "right"}), ("where", {}), ("tightness", {"justify": "right"}),
+                        ("worst margin", {"justify": "right"}), ("where", {}), ("rhs/lhs", {"justify": "right"}),
                         ("proof", {})):
             table.add_column(col, **kw)
         for step in steps:
@@ -131,7 +131,7 @@ def _print_summary(result, console):
                           f"{step.holds_fraction:.2%}", number_text(step.worst_margin, ".3g"),
                           f"t={step.worst_time:g}s j{step.worst_joint + 1}",
                           f"{step.tightness:.3g}" if step.tightness else "—",
-                          escape(clean_text(str(step.proof)).replace(", for all states)", ")")))
+                          escape(clean_text(str(step.proof)).replace(", for all states)", ")").replace("+", ", ")))
         print_table(console, table, heading=2)
     for step in result.step_results:
         if step.equation not in _CLAIMS:
