@@ -11,7 +11,9 @@ tau, tau_sat, sigma_hat, eta), the figures of
 previous run's files as they were. Prints a table of per-joint
 metrics (:mod:`pptnc_proof.dynamics.metrics`), or the JSON contract with ``--json``.
 A diverging run writes its partial record and exits 3 with one line naming
-the time and the joint.
+the time and the joint; a run that completes but FAILS (a joint saturated
+half the run or more, or not tracking after T_c) exits 1, so a script
+checking ``$?`` does not take a failed design as fine.
 """
 
 import json
@@ -19,6 +21,8 @@ import time
 from pathlib import Path
 
 import typer
+
+from pptnc_proof.cli.common import angle, seconds
 
 __all__ = ["register", "simulate_command", "summary", "warnings_for", "attribution", "settles", "csv_table",
            "run_name", "scheme_overrides", "reference_verdict"]
@@ -46,7 +50,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     -------
     dict
     """
-    from pptnc_proof.input.reference import reference_notes
+    from pptnc_proof.input.reference import reference_notes, sanity_notes
 
     warnings = warnings_for(scenario, record, joint_metrics, tol, arm)
     out = {
@@ -56,6 +60,7 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
         "joints": joint_metrics,
         "warnings": warnings,
         "notes": list(reference_notes(scenario)),
+        "input_warnings": list(sanity_notes(scenario)),
         "arm_warnings": list(getattr(arm, "warnings", ())),
         "attribution": attribution(record, joint_metrics, tol),
         "files": files,
@@ -369,7 +374,7 @@ def _print_table(result):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_paragraph, print_table, print_written
 
     console = make_console()
     table = Table(title=escape(f"{result['scenario']}: {result['system']}, "
@@ -389,20 +394,22 @@ def _print_table(result):
     print_table(console, table)
     ee = result.get("end_effector")
     if ee is not None and ee["max_position_error"] is not None:
-        console.print(f"end effector, t >= {ee['after']:g} s: max |position error| (x, y, z) = "
-                      + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
-                      "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
-                      + " deg", markup=False)
+        print_paragraph(console, f"end effector, t >= {ee['after']:g} s: max |position error| (x, y, z) = "
+                        + ", ".join(f"{v:.4g}" for v in ee["max_position_error"]) + " m; max |attitude error| "
+                        "(roll, pitch, yaw) = " + ", ".join(f"{v:.3g}" for v in ee["max_attitude_error_deg"])
+                        + " deg", hanging=2)
     for message in result.get("arm_warnings", ()):
-        console.print(f"[bold yellow]arm:[/bold yellow] {escape(message)}")
+        print_paragraph(console, f"[bold yellow]arm:[/bold yellow] {escape(message)}", hanging=2, markup=True)
     for message in result["warnings"]:
-        console.print(f"[bold red]FAILS:[/bold red] {escape(message)}")
+        print_paragraph(console, f"[bold red]FAILS:[/bold red] {escape(message)}", hanging=2, markup=True)
     for note in result.get("notes", []):
-        console.print(f"note: {note}", markup=False)
-    console.print(result["attribution"], markup=False)
+        print_paragraph(console, f"note: {note}", hanging=2)
+    for warning in result.get("input_warnings", []):
+        print_paragraph(console, f"[bold yellow]warning:[/bold yellow] {escape(warning)}", hanging=2, markup=True)
+    print_paragraph(console, result["attribution"])
     reference = result.get("reference")
     if reference is not None:
-        console.print(reference["statement"], markup=False)
+        print_paragraph(console, reference["statement"])
     print_written(result["files"], console)
 
 
@@ -410,10 +417,10 @@ def simulate_command(
     scenario_name: str = typer.Argument(..., metavar="SCENARIO|FILE",
                                         help="A bundled scenario (see `pptnc scenarios`) or a TOML file."),
     out: Path = typer.Option(None, "--out", help="Output directory (default pptnc-runs/simulate/<scenario>)."),
-    dt: float = typer.Option(None, "--dt", help="Step / control period in s (overrides [simulation] dt)."),
-    duration: float = typer.Option(None, "--duration", help="Simulated time in s."),
+    dt: float = typer.Option(None, "--dt", parser=seconds("--dt"), metavar="TIME", help="Step / control period in s (or 5ms) (overrides [simulation] dt)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Simulated time in s (or 500ms)."),
     mode: str = typer.Option(None, "--mode", help="continuous | digital (overrides [simulation] mode)."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance on |e1| in rad."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance on |e1| in rad (or with a unit: 0.5deg, 2mrad)."),
     eta_update: str = typer.Option(None, "--eta-update",
                                    help="Digital scheme of eta: held | implicit | explicit (overrides the file)."),
     sigma_update: str = typer.Option(None, "--sigma-update",
@@ -477,6 +484,8 @@ def simulate_command(
         typer.echo(json.dumps(result))
     else:
         _print_table(result)
+    if result["warnings"]:
+        raise typer.Exit(1)
 
 
 def register(app):
@@ -490,7 +499,8 @@ def register(app):
     from pptnc_proof.cli.common import register_command
 
     register_command(app, "simulate", simulate_command, {
-        0: "the run completed (its warnings say what fails)",
+        0: "the run completed and nothing fails",
+        1: "the run completed and its own verdict FAILS (saturation or no tracking after T_c, as printed)",
         2: "bad input or an output directory that cannot be written",
         3: "the simulation diverged (the partial record is written)",
         130: "interrupted (the previous run's files are kept)"})

@@ -1,7 +1,7 @@
 """``pptnc sweep FILE --grid NAME=SPEC ...``: parameter grids × initial-state Monte Carlo on Dask.
 
 Every grid point gets the checker's verdict and constants (γ (28), the
-guaranteed bound ``T_c·γ_required/γ`` of (62) [recon], the sampling floor)
+Theorem 1's bound ``T_c·γ_required/γ`` of (62) [recon], the sampling floor)
 and, when Theorem 1's hypotheses hold (or with ``--include-invalid``), a batch
 simulation of ``--samples`` initial states from the ``[initial]`` box, in
 tasks of ``--batch-size`` states run on a dask.distributed LocalCluster
@@ -27,10 +27,10 @@ tables of what finished and exits 130.
      "interrupted": bool,
      "files": [...], "plots_skipped": [...],
      "table": [{"point_id", "grid": {name: value}, "status", "hypotheses", "coverage", "practical", "hypotheses_hold", "codes",
-                "messages", "gamma", "guaranteed_settling_time", "sampling_floor_e1", "samples",
+                "messages", "gamma", "theorem1_settling_bound", "sampling_floor_e1", "samples",
                 "diverged", "never_settled", "observed_max_settling_time",
                 "fraction_meeting_Tc", "observed_max_abs_error_after_Tc", "settling_over_Tc",
-                "guaranteed_over_Tc", "residual_over_observed", "residual_bound_source",
+                "theorem1_bound_over_Tc", "residual_over_observed", "residual_bound_source",
                 "audit_holds", "audit_vacuous", "audit_residual_bound_e1",
                 "audit_empirical_residual_bound_e1", "empirical_residual_over_observed", ...}]}
 
@@ -45,6 +45,8 @@ from pathlib import Path
 
 import typer
 
+from pptnc_proof.cli.common import angle, seconds
+
 __all__ = ["register", "sweep_command", "json_safe"]
 
 _HELP = ("Sweep a parameter grid × initial states on Dask (LocalCluster or --scheduler); write points/samples "
@@ -55,8 +57,9 @@ _EXITS = {0: "done (fragments that failed verification were recomputed, and the 
           130: "interrupted (finished tasks are kept as fragments; the tables show what finished)"}
 
 #: Columns of the human table: points-table key -> header.
+_VERDICT_KEYS = ("status", "hypotheses", "coverage", "practical")
 _SHOWN = {"status": "status", "hypotheses": "hyp.", "coverage": "proof covers", "practical": "pract.",
-          "guaranteed_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
+          "theorem1_bound_over_Tc": "bound/Tc", "settling_over_Tc": "settle/Tc",
           "fraction_meeting_Tc": "meet", "observed_max_abs_error_after_Tc": "max|e1| t≥Tc"}
 
 
@@ -97,8 +100,8 @@ def sweep_command(
                                          help="Also simulate points whose theorem hypotheses fail."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON contract; no progress bar."),
     batch_size: int = typer.Option(64, "--batch-size", help="Initial states per Dask task."),
-    tol: float = typer.Option(0.01, "--tol", help="Settling tolerance (rad)."),
-    duration: float = typer.Option(None, "--duration", help="Override [simulation] duration (s)."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="Settling tolerance (rad; or 0.5deg, 2mrad)."),
+    duration: float = typer.Option(None, "--duration", parser=seconds("--duration"), metavar="TIME", help="Override [simulation] duration (s, or 500ms)."),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write heatmaps and line plots."),
     audit: bool = typer.Option(True, "--audit/--no-audit",
                                help="Also run `pptnc audit` (nominal run, σ–δ fit, residual bound) per point."),
@@ -265,34 +268,46 @@ def _print_human(plan, store, outcome, files, points):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_paragraph, print_table, print_written
 
     console = make_console()
     names = [axis.name for axis in plan.spec.axes]
-    table = Table(title=escape(f"pptnc sweep {plan.spec.scenario.name}: {plan.spec.samples} states/point, "
-                               f"tol {plan.spec.tol:g} rad, dt {plan.spec.scenario.simulation.dt:g} s"))
-    for column in ["#"] + names + list(_SHOWN.values()) + ["diverged"]:
-        table.add_column(column)
     rows = _rows(plan, points)
+    print_paragraph(console, f"pptnc sweep {plan.spec.scenario.name}: {plan.spec.samples} states/point, "
+                    f"tol {plan.spec.tol:g} rad, dt {plan.spec.scenario.simulation.dt:g} s")
+    verdicts = [key for key in _SHOWN if key in _VERDICT_KEYS]
+    numbers = [key for key in _SHOWN if key not in _VERDICT_KEYS]
+    # two tables on the same point numbers, so that each fits 80 columns: the verdicts, then the numbers
+    table = Table(title="grid points and the check's verdicts")
+    for column in ["#"] + names + [_SHOWN[key] for key in verdicts]:
+        table.add_column(column)
     for row in rows:
         table.add_row(str(row["point_id"]), *[_cell(row["grid"][name]) for name in names],
-                      *[_cell(row[key]) for key in _SHOWN], f"{row['diverged']}/{row['samples']}")
+                      *[_cell(row[key]) for key in verdicts])
+    print_table(console, table, heading=1 + len(names))
+    table = Table(title="what the simulations gave")
+    for column in ["#"] + [_SHOWN[key] for key in numbers] + ["diverged"]:
+        table.add_column(column, justify="right")
+    for row in rows:
+        table.add_row(str(row["point_id"]), *[_cell(row[key]) for key in numbers],
+                      f"{row['diverged']}/{row['samples']}")
     print_table(console, table)
-    console.print(escape("hyp., proof covers, pract. = the check's verdict ladder (without its empirical level: the "
-                         "sweep's simulations are the evidence); bound = Theorem 1's settling bound "
-                         "T_c·γ_required/γ (28), (62) [recon], unproved where the proof does not cover the plant; "
-                         "settle = max settling time over the "
-                         "finite trajectories; meet = fraction of states settled by T_c"), highlight=False)
+    print_paragraph(console, "hyp., proof covers, pract. = the check's verdict ladder (without its empirical "
+                    "level: the sweep's simulations are the evidence); bound = Theorem 1's settling bound "
+                    "T_c·γ_required/γ (28), (62) [recon], unproved where the proof does not cover the plant; "
+                    "settle = max settling time over the finite trajectories; meet = fraction of states settled "
+                    "by T_c")
     for message in dict.fromkeys(row.get("arm_warnings") for row in rows if row.get("arm_warnings")):
-        console.print(f"arm: {escape(message)}", highlight=False)
+        print_paragraph(console, f"arm: {message}", hanging=2)
     for row in rows:
         if row["codes"]:
-            console.print(f"#{row['point_id']} violations: {escape(row['codes'])}", highlight=False)
+            print_paragraph(console, f"#{row['point_id']} violations: {row['codes']}", hanging=2)
     for name, reason in sorted(store.rejected.items()):
         again = "its task was computed again" if name in store.recomputed else "its task is still to be computed"
-        console.print(f"fragment {name} not reused: {reason}; {again}", markup=False)
+        print_paragraph(console, f"fragment {name} not reused: {reason}; {again}", hanging=2)
     state = "[red]interrupted[/red]" if outcome.interrupted else "done"
-    console.print(f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of {outcome.total}")
+    print_paragraph(console, f"{state}: {outcome.computed} task(s) computed, {outcome.reused} reused, of "
+                    f"{outcome.total}", markup=True)
     print_written(files, console)
 
 

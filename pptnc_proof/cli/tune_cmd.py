@@ -14,7 +14,7 @@ while it runs (the fragment store's ``sweep.lock``): ``<name>.toml`` (the chosen
 other sections as they were), ``history.parquet``/``.csv`` (every asked
 candidate: screen verdict, scores, theorem constants, variables),
 ``front.parquet``/``.csv`` and ``front.png`` (error vs saturated fraction vs
-guaranteed settling time), ``tune.json`` (the summary), and ``fragments/``
+Theorem 1's settling bound), ``tune.json`` (the summary), and ``fragments/``
 (one verified file per generation: a rerun with the same options replays
 them and continues, to the same numbers). Ctrl-C keeps the finished
 generations and exits 130.
@@ -29,6 +29,8 @@ import math
 from pathlib import Path
 
 import typer
+
+from pptnc_proof.cli.common import angle, seconds
 
 __all__ = ["register", "tune_command"]
 
@@ -52,7 +54,7 @@ def tune_command(
     free: str = typer.Option("k1,k2,c1,c2,l1,l2,a,lam", "--free", help="Controller parameters to search."),
     per_joint: bool = typer.Option(False, "--per-joint", help="One variable per joint for each free gain "
                                    "(k1, k2, c1, c2); otherwise one factor scales the file's per-joint profile."),
-    dt: float = typer.Option(None, "--dt", help="Control period in s (replaces [simulation] dt)."),
+    dt: float = typer.Option(None, "--dt", parser=seconds("--dt"), metavar="TIME", help="Control period in s (or 5ms) (replaces [simulation] dt)."),
     eta_update: str = typer.Option(None, "--eta-update",
                                    help="Digital scheme of eta the design is tuned for: held | implicit | explicit "
                                         "(overrides the file; written into the tuned file)."),
@@ -67,7 +69,7 @@ def tune_command(
     popsize: int = typer.Option(None, "--popsize", help="Candidates per generation (default max(32, CMA-ES's 4 + 3 ln d); 16 for Pinocchio arms)."),
     saturation_weight: float = typer.Option(1.0, "--saturation-weight", help="Weight of the worst saturated "
                                             "fraction in the objective log10(error) + weight*saturated (>= 0)."),
-    tol: float = typer.Option(0.01, "--tol", help="The checker's tolerance: chattering floor and settling band (rad)."),
+    tol: float = typer.Option(0.01, "--tol", parser=angle("--tol"), metavar="ANGLE", help="The checker's tolerance: chattering floor and settling band (rad; or 0.5deg, 2mrad)."),
     workers: int = typer.Option(None, "--workers", help="Worker processes of a Dask LocalCluster (default: "
                                 "evaluate in this process)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler."),
@@ -220,7 +222,7 @@ def _provenance(result):
                             "some joint's commanded |tau| >= tau_max; diverged: starts that diverged; settled: "
                             "fraction of starts with error_Tc <= tol; objective = log10(error) + "
                             "saturation_weight*saturated (10 + diverged fraction if a start diverged; 20 + "
-                            "violation measure if rejected before simulation); guaranteed_settling_time = "
+                            "violation measure if rejected before simulation); theorem1_settling_bound = "
                             "Tc*gamma_required/gamma, eqs. (28), (62) [recon]; x_<name> = log10 of the variable "
                             "(of the factor of the file's profile for a shared per-joint gain); simulated evidence "
                             "of the named implementation, not a proof")}
@@ -275,7 +277,7 @@ def _summary(result, store, files, workers, scheduler):
     simulated = sum(bool(v) for v in h.get("simulated", ()))
     rejected = sum(not bool(v) for v in h.get("admissible", ()))
     front = [{"row": i, "error": h["error"][i], "saturated": h["saturated"][i],
-              "guaranteed_settling_time": h["guaranteed_settling_time"][i],
+              "theorem1_settling_bound": h["theorem1_settling_bound"][i],
               "design": spec.space.design([h[f"x_{n}"][i] for n in spec.space.names])} for i in result.front]
     return {
         "scenario": spec.scenario.name, "system": _system(spec.scenario), "dt": spec.scenario.simulation.dt,
@@ -327,13 +329,13 @@ def _print_human(result, summary, files):
     from rich.markup import escape
     from rich.table import Table
 
-    from pptnc_proof.cli.common import make_console, print_table, print_written
+    from pptnc_proof.cli.common import make_console, print_lines, print_table, print_written
 
     console = make_console()
     setup, run = result.setup, result.run
     spec = setup.spec
     s = summary["search"]
-    say = lambda text: console.print(text, markup=False, soft_wrap=True)  # noqa: E731
+    say = lambda text: print_lines(console, [text])  # noqa: E731
     say(f"pptnc tune {spec.scenario.name}: {summary['system']}; target {spec.target.label} <= "
         f"{spec.target.value:.4g} rad ({math.degrees(spec.target.value):.4g} deg)")
     say(f"space: {', '.join(spec.space.names)} (log10, x{1 / 100:g}..x100 of the file); kept: "
@@ -375,7 +377,10 @@ def _print_human(result, summary, files):
         table.add_row("chosen", *cells(sc), _fmt(sc["saturated"]), _fmt(sc["settled"]), _fmt(sc["diverged"], "g"),
                       _fmt(ho["error"]))
     print_table(console, table)
-    if chosen is None:
+    if chosen is None and run.interrupted:
+        say("interrupted before a design was chosen and checked: nothing to write (the progress bar's best is "
+            "a candidate's score, not a checked design); rerun with the same options to resume")
+    elif chosen is None:
         say("no candidate passed the hard constraints: nothing to write")
     else:
         say("design: " + ", ".join(f"{k} = {v}" for k, v in chosen.design.items()))
@@ -388,10 +393,10 @@ def _print_human(result, summary, files):
     if result.front:
         front = Table(title=escape(f"trade-off front ({len(result.front)} designs)"))
         label = spec.target.label
-        for column in (label, "saturated", "guaranteed settling (s)"):
+        for column in (label, "saturated", "Theorem 1's bound (s)"):
             front.add_column(escape(column))
         for row in summary["front"][:12]:
-            front.add_row(_fmt(row["error"]), _fmt(row["saturated"]), _fmt(row["guaranteed_settling_time"], ".4g"))
+            front.add_row(_fmt(row["error"]), _fmt(row["saturated"]), _fmt(row["theorem1_settling_bound"], ".4g"))
         print_table(console, front)
     if run.interrupted:
         say("interrupted: the finished generations are stored; rerun with the same options to resume")

@@ -1,7 +1,9 @@
 """Figures of a simulated run in the style of the paper's Sects. 4–5 (matplotlib objects, no files).
 
 Every function returns a :class:`matplotlib.figure.Figure` built without
-pyplot (no global state); the CLI saves them as PDF and PNG. Each figure
+pyplot (no global state) by :func:`new_figure`, whose figures display
+themselves in Jupyter (``_repr_png_``: a bare Figure is otherwise shown
+as text); the CLI saves them as PDF and PNG. Each figure
 shows trajectory ``b`` (default 0) of the record.
 
 - joint tracking ``q`` vs ``q_d``; tracking errors ``e1`` with a dashed line
@@ -18,6 +20,10 @@ shows trajectory ``b`` (default 0) of the record.
 import numpy as np
 
 __all__ = [
+    "new_figure",
+    "print_ready",
+    "ripple_amplitude",
+    "robust_limits",
     "true_F",
     "tracking_figure",
     "error_figure",
@@ -28,6 +34,147 @@ __all__ = [
     "end_effector_figure",
     "simulation_figures",
 ]
+
+
+_FIGURE_CLASS = []
+
+
+def new_figure(**kwargs):
+    """A :class:`matplotlib.figure.Figure` (no pyplot) that displays itself as a PNG in Jupyter.
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to :class:`matplotlib.figure.Figure` (``figsize``, ``layout``, ...).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Of a subclass with ``_repr_png_`` (IPython's ``display`` and a cell's
+        last value render it, whatever the backend).
+    """
+    if not _FIGURE_CLASS:
+        from matplotlib.figure import Figure
+
+        class DisplayedFigure(Figure):
+            """A Figure rendered as a PNG by IPython's display system."""
+
+            def _repr_png_(self):
+                """The figure as PNG bytes (100 dpi, tight bounding box)."""
+                import io
+
+                buffer = io.BytesIO()
+                self.savefig(buffer, format="png", dpi=100, bbox_inches="tight")
+                return buffer.getvalue()
+
+        DisplayedFigure.__module__ = __name__
+        DisplayedFigure.__qualname__ = "DisplayedFigure"
+        globals()["DisplayedFigure"] = DisplayedFigure  # found by pickle under its module's name
+        _FIGURE_CLASS.append(DisplayedFigure)
+    return _FIGURE_CLASS[0](**kwargs)
+
+
+def print_ready(figure, width_in, min_points=7.5):
+    """Resize a figure to its printed width and raise every text to at least ``min_points``.
+
+    A figure drawn at 7 in and printed in a 3.2 in column shrinks its text by
+    half; here the figure is drawn at the printed width itself (height
+    scaled alike, never below 0.6 of the width), so its text sizes are the
+    printed sizes, and none is below ``min_points``.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    width_in : float
+        Printed width in inches.
+    min_points : float, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The same figure, modified in place.
+    """
+    from matplotlib.text import Text
+
+    width, height = figure.get_size_inches()
+    figure.set_size_inches(width_in, max(height * width_in / width, 0.6 * width_in))
+    for ax in figure.get_axes():
+        for axis in (ax.xaxis, ax.yaxis):
+            for label in axis.get_ticklabels(which="both"):
+                label.set_fontsize(max(label.get_fontsize(), min_points))
+        ax.tick_params(labelsize=max(min_points, 7.5))
+    for text in figure.findobj(Text):
+        if text.get_fontsize() < min_points:
+            text.set_fontsize(min_points)
+    return figure
+
+
+def ripple_amplitude(t, signal, start, window=0.1):
+    """Half the 5–95 % range of a signal minus its moving average, over ``t >= start``.
+
+    The amplitude of the chattering of a sampled loop's torque: a band that
+    looks solid in a plot is given a number.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(T,)`` times, uniformly spaced.
+    signal : numpy.ndarray
+        ``(T,)`` values.
+    start : float
+        Only samples at ``t >= start`` (e.g. T_c).
+    window : float, optional
+        Width of the centred moving average in s.
+
+    Returns
+    -------
+    float or None
+        None when fewer than 3 samples lie after ``start``.
+    """
+    t, signal = np.asarray(t, float), np.asarray(signal, float)
+    late = t >= start
+    if late.sum() < 3:
+        return None
+    step = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    k = max(1, int(round(window / step)) | 1)
+    smooth = np.convolve(signal, np.ones(k) / k, mode="same")
+    residual = (signal - smooth)[late]
+    residual = residual[np.isfinite(residual)]
+    if residual.size < 3:
+        return None
+    low, high = np.percentile(residual, [5, 95])
+    return float(0.5 * (high - low))
+
+
+def robust_limits(*series, low=0.5, high=99.5, pad=0.1):
+    """Axis limits that a single spike does not stretch: the ``low``–``high`` percentiles of every series, padded.
+
+    Parameters
+    ----------
+    *series : numpy.ndarray
+    low, high : float, optional
+        Percentiles.
+    pad : float, optional
+        Fraction of the range added on both sides.
+
+    Returns
+    -------
+    tuple (float, float, bool) or None
+        ``(bottom, top, clipped)`` — ``clipped`` is True when some value lies
+        outside — or None without finite values.
+    """
+    values = np.concatenate([np.ravel(np.asarray(s, float)) for s in series])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return None
+    lo, hi = np.percentile(values, [low, high])
+    if hi <= lo:
+        lo, hi = float(values.min()), float(values.max())
+        if hi <= lo:
+            lo, hi = lo - 1.0, hi + 1.0
+    span = hi - lo
+    bottom, top = lo - pad * span, hi + pad * span
+    return float(bottom), float(top), bool(values.min() < bottom or values.max() > top)
 
 
 def true_F(record, arm, events=(), b=0):
@@ -59,11 +206,9 @@ def true_F(record, arm, events=(), b=0):
 
 def _grid(n, title, sharex=True):
     """A figure with one axes per joint (1 column up to 3 joints, else 3 columns)."""
-    from matplotlib.figure import Figure
-
     cols = 1 if n <= 3 else 3
     rows = int(np.ceil(n / cols))
-    fig = Figure(figsize=(4.2 * cols, 2.2 * rows + 0.6), layout="constrained")
+    fig = new_figure(figsize=(4.2 * cols, 2.2 * rows + 0.6), layout="constrained")
     axes = fig.subplots(rows, cols, sharex=sharex, squeeze=False).ravel()
     for ax in axes[n:]:
         ax.set_visible(False)
@@ -119,11 +264,11 @@ def error_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, f"Tracking errors e1 (dashed: T_c = {record.Tc:g} s)\n{_subtitle(record)}")
+    fig, axes = _grid(record.n, f"Tracking errors $e_1$ (dashed: $T_c$ = {record.Tc:g} s)\n{_subtitle(record)}")
     for i, ax in enumerate(axes):
         ax.plot(record.t, record.e1[:, b, i], "C3", lw=1.0)
         ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
-    _finish(axes, "e1 (rad), joint")
+    _finish(axes, "$e_1$ (rad), joint")
     return fig
 
 
@@ -139,11 +284,15 @@ def torque_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, f"Applied torques sat(τ) and limits\n{_subtitle(record)}")
+    fig, axes = _grid(record.n, f"Applied torques $\\mathrm{{sat}}(\\tau)$ and limits\n{_subtitle(record)}")
     for i, ax in enumerate(axes):
-        ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8)
+        ripple = ripple_amplitude(record.t, record.tau_sat[:, b, i], record.Tc)
+        label = r"$\mathrm{sat}(\tau)$" + ("" if ripple is None else f", ripple after $T_c$ ±{ripple:.3g} N·m")
+        ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8, label=label)
         for sign in (1, -1):
-            ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8)
+            ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8,
+                       label=r"$\pm\tau_{max}$" if sign == 1 else None)
+        ax.legend(fontsize=7, loc="upper right")
     _finish(axes, "τ (N·m), joint")
     return fig
 
@@ -179,9 +328,7 @@ def psi_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(5.0, 2.6), layout="constrained")
+    fig = new_figure(figsize=(5.0, 2.6), layout="constrained")
     ax = fig.subplots()
     ax.plot(record.t, np.sqrt(record.psi_norm2[:, b, 0]), "C1", lw=1.0)
     ax.set_xlabel("t (s)", fontsize=8)
@@ -205,11 +352,17 @@ def network_figure(record, F, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, "True F(Z) (29) [recon] vs the network term σ̂ s2‖Ψ‖²/(2a²) of (37)\n"
+    fig, axes = _grid(record.n, "True $F(Z)$ (29) [recon] vs the network term $\\hat\\sigma s_2\\|\\Psi\\|^2/(2a^2)$ of (37)\n"
                       f"{_subtitle(record)}")
     for i, ax in enumerate(axes):
-        ax.plot(record.t, F[:, i], "k", lw=0.8, label="F (model)")
-        ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label="σ̂ s2‖Ψ‖²/(2a²)")
+        ax.plot(record.t, F[:, i], "k", lw=0.8, label="$F$ (model)")
+        ax.plot(record.t, record.network_term[:, b, i], "C0", lw=0.8, label=r"$\hat\sigma s_2\|\Psi\|^2/(2a^2)$")
+        limits = robust_limits(F[:, i], record.network_term[:, b, i])
+        if limits is not None:
+            ax.set_ylim(limits[0], limits[1])
+            if limits[2]:
+                ax.text(0.99, 0.02, "axis clipped at the 0.5–99.5 % range", transform=ax.transAxes,
+                        ha="right", va="bottom", fontsize=7, color="0.35")
     axes[0].legend(fontsize=7)
     _finish(axes, "joint")
     return fig
@@ -228,9 +381,7 @@ def end_effector_figure(record, errors):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6.0, 4.2), layout="constrained")
+    fig = new_figure(figsize=(6.0, 4.2), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     for k, axis in enumerate("xyz"):
         top.plot(record.t, errors["position_error"][:, k], lw=0.9, label=axis)
@@ -243,7 +394,7 @@ def end_effector_figure(record, errors):
         ax.axvline(record.Tc, color="k", ls="--", lw=0.8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=3)
-    fig.suptitle(f"End-effector errors (desired pose = FK of q_d)\n{_subtitle(record)}", fontsize=10)
+    fig.suptitle(f"End-effector errors (desired pose = FK of $q_d$)\n{_subtitle(record)}", fontsize=10)
     return fig
 
 
