@@ -31,6 +31,7 @@ COMMAND_MODULES = (
     "pptnc_proof.cli.tune_cmd",
     "pptnc_proof.cli.report_cmd",
     "pptnc_proof.cli.prove_cmd",
+    "pptnc_proof.cli.codegen_cmd",
 )
 
 app = typer.Typer(

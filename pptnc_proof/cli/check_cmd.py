@@ -104,6 +104,9 @@ def render_table(report, console):
     console.print(f"{verdict} — {escape(report.summary)}", soft_wrap=True)
     console.print(f"(tol {report.settings['tol']:g} rad, control period {report.settings['dt']:g} s, "
                   f"{report.settings['samples']} sampled poses)")
+    if report.settings.get("controller") == "pptnc-c":
+        console.print("the empirical level simulated the generated C code (`pptnc codegen`), compiled with cc",
+                      markup=False)
 
 
 def write_counterexamples(report, out, stem):
@@ -163,6 +166,9 @@ def check_command(
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the sampled poses and of the falsification."),
     out: Path = typer.Option(None, "--out", help="Directory for counterexample TOML files "
                              "(default pptnc-runs/check/<scenario>)."),
+    controller: str = typer.Option("python", "--controller",
+                                   help="python | c: the empirical level simulates the Python implementation, "
+                                        "or the generated C code (`pptnc codegen`) compiled with cc."),
 ):
     """Check a parameter file: hypotheses, the proof's coverage, practical checks, empirical falsification."""
     from dataclasses import replace
@@ -172,10 +178,13 @@ def check_command(
     from pptnc_proof.input.scenarios import resolve_scenario
 
     loaded = resolve_scenario(scenario)
+    from pptnc_proof.cli.common import controller_option
+
+    law = controller_option(controller, loaded, tol) if not no_simulate else None
     budget = replace(DEFAULT_BUDGET, samples=falsify_samples, generations=falsify_generations, seed=seed,
                      seconds=falsify_seconds or None)
     report = check(loaded, tol=tol, samples=samples, seed=seed, simulate=not no_simulate, budget=budget,
-                   strict=strict, replay=replay)
+                   strict=strict, replay=replay, controller=law)
     proposal = None
     if suggest:
         from pptnc_proof.analysis.suggest import suggest_parameters

@@ -31,6 +31,8 @@ __all__ = [
     "print_table",
     "print_written",
     "StageProgress",
+    "CONTROLLERS",
+    "controller_option",
 ]
 
 #: The meaning of each exit code, as the commands' ``--help`` states it.
@@ -245,3 +247,38 @@ class StageProgress:
         """Remove the status line."""
         self.close()
         return False
+
+
+#: Values of ``--controller`` in ``pptnc simulate`` and ``pptnc check``.
+CONTROLLERS = ("python", "c")
+
+
+def controller_option(value, scenario, tol=None):
+    """The controller a ``--controller`` value names: None for the Python implementation, or the compiled C one.
+
+    Parameters
+    ----------
+    value : str
+        ``"python"`` or ``"c"``.
+    scenario : pptnc_proof.input.params.Scenario
+    tol : float, optional
+        The C monitor's settling band.
+
+    Returns
+    -------
+    pptnc_proof.analysis.codegen.sil.CController or None
+
+    Raises
+    ------
+    InputError
+        An unknown value, no C compiler, or a scenario that is not digital.
+    """
+    from pptnc_proof.errors import InputError
+
+    if value not in CONTROLLERS:
+        raise InputError(f"--controller must be one of {', '.join(CONTROLLERS)}, got {value!r}", code="out-of-range")
+    if value == "python":
+        return None
+    from pptnc_proof.analysis.codegen.sil import CController
+
+    return CController(scenario, tol=tol)

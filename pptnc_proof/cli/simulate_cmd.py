@@ -400,6 +400,12 @@ def _print_table(result):
     for note in result.get("notes", []):
         console.print(f"note: {note}", markup=False)
     console.print(result["attribution"], markup=False)
+    generated = result.get("controller")
+    if generated is not None:
+        for b, member in enumerate(generated["monitor"]):
+            raised = ", ".join(f"{name} (first at t = {member['first_time'][name]:g} s)" for name in member["latched"])
+            console.print(f"generated C controller ({generated['library']}): monitor flags "
+                          + (raised if raised else "none"), markup=False)
     reference = result.get("reference")
     if reference is not None:
         console.print(reference["statement"], markup=False)
@@ -423,6 +429,9 @@ def simulate_command(
                                         "which system a failure belongs to."),
     reference_budget: float = typer.Option(300.0, "--reference-budget",
                                            help="Wall-time budget of --reference in s."),
+    controller: str = typer.Option("python", "--controller",
+                                   help="python | c: the Python implementation, or the generated C code "
+                                        "(`pptnc codegen`) compiled with cc and run in the loop."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
     as_json: bool = typer.Option(False, "--json", help="Print the results as JSON (implies --quiet)."),
 ):
@@ -450,12 +459,15 @@ def simulate_command(
                                                                **scheme_overrides(eta_update, sigma_update))
     plant = resolve(scenario)
     arm, events = plant.arm, plant.events
+    from pptnc_proof.cli.common import controller_option
+
+    law = controller_option(controller, scenario, tol)
     out_dir = output_dir(out, "simulate", safe_stem(scenario.name))
-    name = run_name(scenario)
+    name = run_name(scenario) + ("-c" if law is not None else "")
     progress = None if (quiet or as_json) else _LazyProgress(f"simulating {scenario.name}")
     with RunOutputs(out_dir, name, "simulate") as run:
         try:
-            record = simulate(plant, progress=progress)
+            record = simulate(plant, controller=law, progress=progress)
         except DivergenceError as error:
             _stage_record(run, error.partial, name)
             files = run.commit()
@@ -470,6 +482,8 @@ def simulate_command(
         _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
     result = summary(scenario, record, joint_metrics, ee_errors, files, tol, arm)
+    if law is not None:
+        result["controller"] = {"kind": "c", "library": str(law.library), "monitor": law.monitor()}
     if reference:
         result["reference"] = reference_verdict(plant, record, joint_metrics, tol, reference_budget,
                                                 progress=None if (quiet or as_json) else _say)

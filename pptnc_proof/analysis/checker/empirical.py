@@ -295,13 +295,14 @@ def system_description(scenario):
     return f"the law integrated by RK4 at h = {sim.dt:g} s (step not checked for convergence)"
 
 
-def _run(scenario, q0, dq0):
+def _run(scenario, q0, dq0, controller=None):
     """Simulate a batch; a diverging member leaves the batch (its divergence time kept) and the others go on."""
     from pptnc_proof.dynamics.simulate import simulate
 
     B = q0.shape[0]
     try:
-        record = simulate(scenario, batch_initial=(q0, dq0), keep=_KEEP, on_divergence="drop")
+        record = simulate(scenario, controller=controller, batch_initial=(q0, dq0), keep=_KEEP,
+                          on_divergence="drop")
     except DivergenceError as error:  # every member diverged
         partial = error.partial
         when = getattr(partial, "divergence_time", None)
@@ -311,7 +312,7 @@ def _run(scenario, q0, dq0):
     return record, np.arange(B), np.asarray(when, dtype=float)
 
 
-def simulate_starts(scenario, q0, dq0, tol, stage):
+def simulate_starts(scenario, q0, dq0, tol, stage, controller=None):
     """Simulate starts as one batch and score each (see :class:`Trial`).
 
     Parameters
@@ -323,13 +324,16 @@ def simulate_starts(scenario, q0, dq0, tol, stage):
         Settling band on ``|e1|`` (rad).
     stage : str
         Label stored in each trial.
+    controller : object, optional
+        The controller to simulate (default the scenario's Python implementation), e.g. the generated
+        C code (:class:`pptnc_proof.analysis.codegen.sil.CController`).
 
     Returns
     -------
     list of Trial
     """
     B = q0.shape[0]
-    record, members, when = _run(scenario, q0, dq0)
+    record, members, when = _run(scenario, q0, dq0, controller)
     after = np.full(B, np.inf)
     settle = np.full(B, np.inf)
     saturated = np.full(B, np.nan)
@@ -492,7 +496,7 @@ def _objective(trial):
     return trial.error_after_Tc if math.isfinite(trial.error_after_Tc) else _DIVERGED
 
 
-def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None):
+def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None, controller=None):
     """Differential evolution over the box, one simulator batch per generation (module docstring)."""
     from scipy.optimize import differential_evolution
 
@@ -505,7 +509,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None):
         values = np.empty(points.shape[0])
         new = [k for k in range(points.shape[0]) if tuple(np.round(points[k], 15)) not in known]
         if new:
-            batch = simulate_starts(scenario, points[new, :n], points[new, n:], tol, "evolution")
+            batch = simulate_starts(scenario, points[new, :n], points[new, n:], tol, "evolution", controller)
             for k, trial in zip(new, batch):
                 known[tuple(np.round(points[k], 15))] = trial
                 trials.append(trial)
@@ -534,7 +538,7 @@ def _evolve(scenario, lo, hi, seeds, tol, budget, n, deadline=None):
     return trials, generations[0]
 
 
-def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_count=3):
+def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_count=3, controller=None):
     """Search the ``[initial]`` box for counterexamples of the file's implementation (module docstring).
 
     Parameters
@@ -549,6 +553,8 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
         Replay the worst counterexamples on the law's converged reference (:func:`replay_status`).
     replay_count : int, optional
         How many of them.
+    controller : object, optional
+        The controller to falsify (default the scenario's Python implementation of the law).
 
     Returns
     -------
@@ -574,7 +580,7 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
     dq_nom = np.zeros(n) if scenario.initial.dq is None else np.asarray(scenario.initial.dq, dtype=float)
     points = _sobol(lo, hi, budget.samples, budget.seed) if budget.samples > 0 else np.zeros((0, 2 * n))
     starts = np.vstack([np.concatenate([q_nom, dq_nom])[None, :], points])
-    trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol")
+    trials = simulate_starts(scenario, starts[:, :n], starts[:, n:], tol, "sobol", controller)
     trials[0] = Trial(**{**trials[0].__dict__, "stage": "nominal"})
     refined, why, generations = False, "", 0
     found = any(t.fails(tol) for t in trials)
@@ -589,7 +595,8 @@ def falsify(scenario, tol, budget=DEFAULT_BUDGET, n=None, replay=False, replay_c
         why = f"no refinement: the sample alone took more than the {budget.seconds:g} s budget"
     else:
         pool = sorted((t for t in trials if t.evaluated), key=_objective, reverse=True)
-        evolved, generations = _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n, deadline)
+        evolved, generations = _evolve(scenario, lo, hi, pool[:budget.population], tol, budget, n, deadline,
+                                       controller)
         trials += evolved
         refined = True
     result = Falsification(trials=tuple(trials), tol=float(tol), Tc=float(c.Tc), duration=float(sim.duration),

@@ -125,7 +125,7 @@ def _practical(scenario, consts, arm, events, tol, samples, seed, extra):
 
 
 def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, simulate=True,
-          budget=DEFAULT_BUDGET, strict=False, replay=False):
+          budget=DEFAULT_BUDGET, strict=False, replay=False, controller=None):
     """Run the verdict ladder on a scenario (see :mod:`pptnc_proof.analysis.checker`).
 
     Parameters
@@ -148,6 +148,9 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     replay : bool, optional
         Replay the empirical level's worst counterexamples on the law's converged continuous reference
         (about a minute), to tell a discretization counterexample from one of the law.
+    controller : object, optional
+        The controller the empirical level simulates (default the file's Python implementation), e.g. the
+        generated C code (:class:`pptnc_proof.analysis.codegen.sil.CController`).
 
     Returns
     -------
@@ -194,7 +197,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     elif not usable or arm is None:
         levels["empirical"] = empirical_level(ran=False, why_not=why or "no [arm] to simulate")
     else:
-        result = falsify(scenario, tol, budget, arm.n, replay=replay)
+        result = falsify(scenario, tol, budget, arm.n, replay=replay, controller=controller)
         levels["empirical"] = empirical_level(result)
     constants = consts.as_dict() if consts is not None else _partial_constants(c)
     constants.update(extra)
@@ -208,5 +211,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
                 "mode": scenario.simulation.mode, "simulate": bool(simulate),
                 "budget": budget.as_dict() if simulate else None, "strict": bool(strict),
                 "replay": bool(replay)}
+    if controller is not None:
+        settings["controller"] = getattr(controller, "name", "controller")
     return CheckReport(levels=ladder, constants=constants, violations=violations, warnings=others,
                        settings=settings, strict=bool(strict))
