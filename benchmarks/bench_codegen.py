@@ -1,9 +1,12 @@
 """Accuracy and cost of the generated C controller (prints measurements; not a test).
 
-Run: ``python benchmarks/bench_codegen.py [--states 100000] [--write]``.
+Run: ``python benchmarks/bench_codegen.py [--states 100000] [--states-9dof 12000] [--write]``
+(about 25 CPU minutes at the defaults: the 50-digit evaluation is the cost).
 
-1. **Accuracy.** For paper-2dof-tuned and paper-9dof-tuned, ``--states``
-   random controller inputs per scenario (default 10⁵): ``q, q̇, y_d, ẏ_d,
+1. **Accuracy.** For paper-2dof-tuned and paper-9dof-tuned, random
+   controller inputs (default 10⁵ states of the two-joint scenario, 2·10⁵
+   joint torques, and 12 000 of the nine-joint one, 1.08·10⁵ joint
+   torques): ``q, q̇, y_d, ẏ_d,
    ÿ_d, σ̂, η`` per joint, each of random sign, magnitudes log-uniform over
    ``[1e-3, 3]`` (``σ̂`` nonnegative), so that every branch of the law is
    taken with both signs (sig^{1/2} of e1, η and s2; the sign of the
@@ -204,13 +207,15 @@ def step_cost(name, scheme):
 def main(argv=None):
     """Measure and print; with ``--write`` store the accuracy file."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--states", type=int, default=100_000)
+    parser.add_argument("--states", type=int, default=100_000, help="random states of the two-joint scenario")
+    parser.add_argument("--states-9dof", type=int, default=12_000,
+                        help="random states of the nine-joint scenario (12 000 x 9 = 108 000 joint torques)")
     parser.add_argument("--write", action="store_true")
     args = parser.parse_args(argv)
     rows = []
     for name in SCENARIOS:
         start = time.perf_counter()
-        report, _ = accuracy(name, args.states)
+        report, _ = accuracy(name, args.states if name == SCENARIOS[0] else args.states_9dof)
         costs = [step_cost(name, scheme) for scheme in ("held", "implicit")]
         report["step_us"] = max(c["c_us"] for c in costs)
         report["costs"] = costs

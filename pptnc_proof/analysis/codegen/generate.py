@@ -303,6 +303,7 @@ def write(generated, directory):
     ----------
     generated : GeneratedController
     directory : pathlib.Path
+        Created when missing.
 
     Returns
     -------
@@ -312,4 +313,5 @@ def write(generated, directory):
     from pptnc_proof.output import atomic_write_text
 
     directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
     return [atomic_write_text(directory / name, text) for name, text in generated.files.items()]

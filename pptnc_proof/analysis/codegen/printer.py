@@ -17,6 +17,7 @@ the expressions have exactly that form (the C solvers assume it).
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import sympy as sp
 from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
@@ -126,6 +127,7 @@ def _function(name, signature, outputs, inputs, doc, pointer_outputs=True):
     return CFunction(name, "\n".join(lines))
 
 
+@lru_cache(maxsize=None)
 def law_functions(eta_drive="g", nonsingular=False):
     """The C functions of the law (26)–(37), (64) of one joint ``i``, printed from :mod:`pptnc_proof.theory.law`.
 
@@ -142,7 +144,8 @@ def law_functions(eta_drive="g", nonsingular=False):
 
     Returns
     -------
-    list of CFunction
+    tuple of CFunction
+        (Cached per variant.)
     """
     symbols, mapping = plain_symbols()
     L = law(eta_drive, nonsingular)
@@ -180,9 +183,10 @@ def law_functions(eta_drive="g", nonsingular=False):
         {"eta_dot": plain(L["eta_dot"].expr), "sigma_dot": plain(sigma_dot),
          "sigma_drive": plain(sigma_dot.subs(S.sigma_hat, 0))},
         ("eta", "tau", "sigma_hat", "s2", "psi2"), "(34), (30) at one state (printed from sympy)")
-    return [sample, eta_part, rates]
+    return (sample, eta_part, rates)
 
 
+@lru_cache(maxsize=None)
 def monitor_functions(nonsingular=False):
     """The sampled scalar loops' maps ``u1(x)``, ``u2(x)`` of the practical level, printed from the law.
 
@@ -196,7 +200,8 @@ def monitor_functions(nonsingular=False):
 
     Returns
     -------
-    list of CFunction
+    tuple of CFunction
+        (Cached per variant.)
     """
     symbols, mapping = plain_symbols()
     L = law("g", nonsingular)
@@ -204,9 +209,9 @@ def monitor_functions(nonsingular=False):
     x = sp.Symbol("x", real=True)
     u1 = -L.xi1(x)  # (26)-(27)
     u2 = -L.tau(x, 0, 0, 0)  # (36)-(37) without the network and kappa_eta terms
-    return [_function("loop_maps", "double x, int i, double *u1, double *u2",
+    return (_function("loop_maps", "double x, int i, double *u1, double *u2",
                       {"u1": u1.xreplace(mapping), "u2": u2.xreplace(mapping)}, ("x",),
-                      "the sampled loops' maps of the practical level (printed from sympy)")]
+                      "the sampled loops' maps of the practical level (printed from sympy)"),)
 
 
 def _number(expr, values):

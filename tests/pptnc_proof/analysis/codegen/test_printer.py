@@ -1,0 +1,75 @@
+"""pptnc_proof.analysis.codegen.printer: C99 printed from the sympy law, and constants read off it."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from pptnc_proof.analysis.codegen import printer
+from pptnc_proof.analysis.codegen.printer import (law_functions, monitor_functions, plain_symbols, print_block,
+                                                  solve_constants)
+from pptnc_proof.dynamics.solvers import eta_constants, sigma_hat_constants
+from pptnc_proof.theory.law import PPTNCLaw
+
+
+def test_plain_symbols_keep_the_assumptions_and_take_c_names():
+    """Every law symbol gets its field name as a C identifier and keeps real/positive/nonnegative."""
+    symbols, mapping = plain_symbols()
+    for standard, plain in mapping.items():
+        assert plain.name.isidentifier()
+        assert standard.assumptions0 == plain.assumptions0
+    assert symbols.psi2.is_nonnegative and symbols.k1.is_positive and symbols.e1.is_real
+
+
+def test_print_block_shares_subexpressions_and_expands_small_powers():
+    """A repeated subexpression becomes one temporary; x**3 is printed as a product; names are reported."""
+    x, y = sp.symbols("x y", real=True)
+    text, used = print_block({"*a": sp.tanh(x + y) * (x + y) ** 3, "*b": sp.tanh(x + y)})
+    assert text.count("tanh(") == 1
+    assert "pow(" not in text and "*" in text
+    assert used == {"x", "y"}
+
+
+def test_the_printed_law_is_c_without_latex_and_declares_only_what_it_reads():
+    """No LaTeX symbol leaks into the C text; each function declares the parameters it uses (and no others)."""
+    for variant in (("g", False), ("sat", False), ("g", True)):
+        functions = law_functions(*variant) + monitor_functions(variant[1])
+        for function in functions:
+            assert "\\" not in function.text and "{" in function.text
+            for line in function.text.splitlines():
+                if line.strip().startswith("const double") and "= P_" in line:
+                    name = line.split()[2]
+                    body = function.text.split(line, 1)[1]
+                    assert name in body.replace(f"const double {name}", "")
+    sat = "\n".join(f.text for f in law_functions("sat", False))
+    assert "fmin(" in sat and "fmax(" in sat
+    nonsingular = "\n".join(f.text for f in law_functions("g", True))
+    assert "s0" in nonsingular and "pow(" in nonsingular
+
+
+def test_an_unknown_symbol_is_refused():
+    """A block reading a symbol that is neither an input nor a parameter cannot be printed."""
+    with pytest.raises(ValueError, match="unprinted"):
+        printer._declarations({"mystery"}, ("x",))
+
+
+@pytest.mark.parametrize("h, s, k2, c2, r1, r2, lam", [(0.005, 0.93, 5.0, 0.2, 0.1, 0.3, 0.7),
+                                                       (0.001, 2.4, 17.0, 1.7, 0.4, 2.0, 0.1)])
+def test_solve_constants_equal_the_python_controllers_to_an_ulp(h, s, k2, c2, r1, r2, lam):
+    """lin, six of (34) and A, B of (30) read off the sympy law equal the Python solvers' constants."""
+    got = solve_constants(dict(s=s, k2=k2, c2=c2, r1=r1, r2=r2, lam=lam), h)
+    lin, six, _, _ = eta_constants(h, s, np.array([k2]), np.array([c2]))
+    A, B, _, _ = sigma_hat_constants(h, s, r1, r2, lam)
+    np.testing.assert_allclose([got["lin"], got["six"], got["sigma_A"], got["sigma_B"]],
+                               [lin[0], six[0], A, B], rtol=4.5e-16, atol=0)
+
+
+def test_solve_constants_refuse_a_law_of_another_form(monkeypatch):
+    """A compensator decay that is not lin*u + six*u^6 in u = sqrt|eta| is not what the C solver solves."""
+
+    class Linear(PPTNCLaw):
+        def kappa_eta(self, eta):
+            return self.symbols.s * self.symbols.k2 * eta
+
+    monkeypatch.setattr(printer, "law", lambda *args: Linear())
+    with pytest.raises(ValueError, match="kappa_eta"):
+        solve_constants(dict(s=1.0, k2=1.0, c2=1.0, r1=0.1, r2=0.1, lam=0.1), 0.005)
