@@ -18,6 +18,7 @@ from pptnc_proof.errors import InputError
 from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
 
 BUNDLED = [name for name, _ in list_scenarios()]
+QUICK = ("paper-2dof-tuned", "paper-9dof-tuned")
 needs_cc = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
 
 
@@ -29,7 +30,8 @@ def _compile(generated, tmp_path):
 
 
 @needs_cc
-@pytest.mark.parametrize("name", BUNDLED)
+@pytest.mark.parametrize("name", [pytest.param(name, marks=() if name in QUICK else pytest.mark.slow)
+                                  for name in BUNDLED])
 def test_every_bundled_scenario_compiles_under_the_strict_flags(name, tmp_path):
     """cc -std=c99 -O2 -Wall -Wextra -Werror -pedantic accepts the controller of every bundled scenario."""
     done = _compile(generate(resolve_scenario(name)), tmp_path)
@@ -37,8 +39,9 @@ def test_every_bundled_scenario_compiles_under_the_strict_flags(name, tmp_path):
 
 
 @needs_cc
-@pytest.mark.parametrize("eta, sigma", [("held", "explicit"), ("explicit", "held"), ("explicit", "explicit"),
-                                        ("implicit", "held")])
+@pytest.mark.parametrize("eta, sigma", [("held", "explicit"), pytest.param("explicit", "held", marks=pytest.mark.slow),
+                                        pytest.param("explicit", "explicit", marks=pytest.mark.slow),
+                                        pytest.param("implicit", "held", marks=pytest.mark.slow)])
 def test_every_scheme_and_variant_compiles(eta, sigma, tmp_path):
     """Mixed schemes, the sat drive and the non-singular (64) variant compile without a warning."""
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(eta_update=eta, sigma_update=sigma)
