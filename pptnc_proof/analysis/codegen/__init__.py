@@ -8,4 +8,4 @@
   simulator (``pptnc simulate --controller c``, ``pptnc check --controller c``).
 """
 
-__all__ = ["printer", "generate", "sil"]
+__all__ = []

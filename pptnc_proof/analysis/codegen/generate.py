@@ -1,6 +1,6 @@
 """``pptnc codegen``: the scenario's digital PPTNC controller as one C99 header and one source file.
 
-Sai, Xu & Zhang 2023, eqs. (20), (25)–(37), (64) [recon], in the digital form
+Sai, Xu & Zhang 2023, eq. (20) [text] and eqs. (25)–(37), (64) [recon], in the digital form
 the toolkit simulates and checks (control period ``[simulation] dt``, the η
 and σ̂ schemes of :mod:`pptnc_proof.dynamics.controller`). The law's
 formulas are printed from :mod:`pptnc_proof.theory.law` by

@@ -1,6 +1,6 @@
 """The PPTNC law's formulas printed as C99 functions from their sympy expressions.
 
-Sai, Xu & Zhang 2023, eqs. (20), (26)–(37) and (64) [recon], as written once in
+Sai, Xu & Zhang 2023, eq. (20) [text] and eqs. (26)–(37), (64) [recon], as written once in
 :mod:`pptnc_proof.theory.law`. Nothing here restates a formula: every C
 expression is ``sympy.ccode`` (C99) of an expression built by
 :class:`~pptnc_proof.theory.law.PPTNCLaw` (its terms, or its methods applied
