@@ -98,7 +98,7 @@ def test_refinement_finds_what_the_sample_misses(tuned, monkeypatch):
     sample (4 points) misses it and differential evolution finds it."""
     corner = None
 
-    def fake(scenario, q0, dq0, tol, stage):
+    def fake(scenario, q0, dq0, tol, stage, controller=None):
         x = np.hstack([q0, dq0])
         error = 0.02 * np.exp(-np.sum(((x - corner) / 0.5) ** 2, axis=1))  # > tol only near the corner
         return [empirical.Trial(q0=q0[b], dq0=dq0[b], stage=stage, error_after_Tc=float(error[b]),
