@@ -61,8 +61,12 @@ def random_inputs(rng, rows, n, tau_max):
     return q, dq, q_d, dq_d, ddq_d, np.concatenate([sigma, eta], axis=1)
 
 
-def exact_tau(scenario, controller, rows, digits=50):
-    """The sympy law's τ (36) at each row in mpmath at ``digits`` digits, with ‖Ψ‖² of the network."""
+def exact_tau(scenario, controller, rows, tau_c, digits=50):
+    """The sympy law's τ (36) at each row in mpmath at ``digits`` digits, with ‖Ψ‖² of the network.
+
+    Also the conditioning ``|∂τ/∂s2| · eps · (|x2| + |ẏ_d| + |ξ1| + |η|)`` where the C torque ``tau_c`` is
+    more than 4 ulp away (0 elsewhere).
+    """
     import mpmath
     import sympy as sp
 
@@ -90,11 +94,14 @@ def exact_tau(scenario, controller, rows, digits=50):
     mp = mpmath.mpf
     q, dq, q_d, dq_d, ddq_d, state = rows
     out = np.empty(q.shape)
-    cond = np.empty(q.shape)
+    cond = np.zeros(q.shape)
     width2 = mp(net.width) ** 2
     for r in range(q.shape[0]):
         Z = [mp(float(v)) for v in np.concatenate([q[r], dq[r], q_d[r], dq_d[r], ddq_d[r]])]
-        psi2 = mpmath.fsum(mpmath.exp(-2 * mpmath.fsum((z - mp(cj)) ** 2 for z in Z) / width2) for cj in net.centers)
+        z_sum, z_norm2, m = mpmath.fsum(Z), mpmath.fsum(z * z for z in Z), len(Z)
+        # ||Z - c 1||^2 = ||Z||^2 - 2 c sum Z + m c^2 (exact algebra; at 50 digits)
+        psi2 = mpmath.fsum(mpmath.exp(-2 * (z_norm2 - 2 * cj * z_sum + m * cj * cj) / width2)
+                           for cj in (mp(c) for c in net.centers))
         for i in range(n):
             values = [mp(float(q[r, i] - 0.0)) - mp(float(q_d[r, i])), mp(float(dq[r, i])), mp(float(dq_d[r, i])),
                       mp(float(state[r, n + i])), mp(float(state[r, i])), psi2, mp(controller.generated.details["s"]),
@@ -102,8 +109,9 @@ def exact_tau(scenario, controller, rows, digits=50):
                       mp(c.l2), mp(c.a), mp(float(tau_max[i])), mp(float(c.s0))]
             t = tau_f(*values)
             out[r, i] = float(t)
-            scale = abs(values[1]) + abs(values[2]) + abs(xi1_f(*values)) + abs(values[3])
-            cond[r, i] = float(abs(dtau(*values)) * scale * mp(2) ** -52)
+            if abs(float(t) - tau_c[r, i]) > 4 * math.ulp(abs(float(t))):  # the conditioning, where it matters
+                scale = abs(values[1]) + abs(values[2]) + abs(xi1_f(*values)) + abs(values[3])
+                cond[r, i] = float(abs(dtau(*values)) * scale * mp(2) ** -52)
     return out, cond
 
 
@@ -119,7 +127,7 @@ def accuracy(name, states, seed=0):
     rows = random_inputs(rng, states, controller.n, controller.python.tau_max)
     q, dq, q_d, dq_d, ddq_d, state = rows
     tau_c, _, _ = controller.update(q, dq, ReferenceSample(q_d, dq_d, ddq_d), state)
-    exact, cond = exact_tau(scenario, controller, rows)
+    exact, cond = exact_tau(scenario, controller, rows, tau_c)
     ulp = np.vectorize(math.ulp)(np.abs(exact))
     errors = np.abs(tau_c - exact) / ulp
     relative = np.abs(tau_c - exact) / (cond + ulp)
