@@ -39,11 +39,14 @@ def test_every_bundled_scenario_compiles_under_the_strict_flags(name, tmp_path):
 
 
 @needs_cc
-@pytest.mark.parametrize("eta, sigma", [("held", "explicit"), pytest.param("explicit", "held", marks=pytest.mark.slow),
-                                        pytest.param("explicit", "explicit", marks=pytest.mark.slow),
-                                        pytest.param("implicit", "held", marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("eta, sigma", [("held", "explicit"), ("explicit", "held"), ("explicit", "explicit"),
+                                        ("implicit", "held")])
 def test_every_scheme_and_variant_compiles(eta, sigma, tmp_path):
-    """Mixed schemes, the sat drive and the non-singular (64) variant compile without a warning."""
+    """Mixed schemes, the sat drive and the non-singular (64) variant compile without a warning.
+
+    (The quick SIL tests build their libraries under the same strict flags, a few of these among them.)
+    """
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(eta_update=eta, sigma_update=sigma)
     assert _compile(generate(scenario), tmp_path).returncode == 0
     controller = dataclasses.replace(scenario.controller, s0=0.05, eta_drive="sat")

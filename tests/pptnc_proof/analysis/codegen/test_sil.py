@@ -119,6 +119,7 @@ def test_no_compiler_is_a_clear_input_error(monkeypatch):
     assert error.value.code == "no-compiler" and error.value.exit_code == 2
 
 
+@pytest.mark.slow
 def test_the_library_is_cached_on_the_generated_source(monkeypatch, tmp_path):
     """A second build of the same source reuses the library; another source (another scheme) builds anew."""
     from pptnc_proof.analysis.codegen.generate import generate
