@@ -45,7 +45,8 @@ def _agreement(scenario):
     ("paper-2dof-tuned", 0.4, None, None), ("paper-2dof-tuned", 0.3, "held", None),
     ("paper-2dof-tuned", 0.3, "implicit", "held"), ("paper-2dof-tuned", 0.3, "held", "explicit"),
     ("paper-9dof-tuned", 0.05, None, None), ("paper-experiment-tuned", 0.05, None, None),
-    ("paper-9dof", 0.05, None, None)])
+    ("paper-9dof", 0.05, None, None), ("paper-experiment", 0.05, None, None), ("paper-2dof", 0.2, None, None),
+    ("paper-2dof-load", 0.2, None, None)])
 def test_the_c_controller_reproduces_the_python_one_over_the_run(name, duration, eta, sigma):
     """|q_C − q_Python| ≤ 1e-12 rad at every recorded step, for the bundled scenarios and mixed schemes."""
     scenario = resolve_scenario(name).with_simulation(duration=duration, eta_update=eta, sigma_update=sigma)
@@ -210,3 +211,44 @@ def test_a_whole_run_agrees_to_1e_12_rad():
     """paper-2dof-tuned over its whole 10 s (2000 periods of the implicit scheme): |q_C − q_Python| ≤ 1e-12 rad."""
     error, when_p, when_c, _ = _agreement(resolve_scenario("paper-2dof-tuned"))
     assert when_p is None and when_c is None and error <= 1e-12
+
+
+class _Nudged:
+    """The Python controller with its torque scaled by 1 + 2^-52 at every period: a one-ulp difference."""
+
+    def __init__(self, scenario):
+        from pptnc_proof.dynamics.controller import PPTNCController
+        from pptnc_proof.dynamics.plant import resolve
+
+        plant = resolve(scenario)
+        sim = scenario.simulation
+        self.inner = PPTNCController(scenario.controller, scenario.network, plant.tau_max, plant.arm.n, s=plant.s,
+                                     eta_update=sim.eta_update, sigma_update=sim.sigma_update)
+        self.n, self.n_states, self.name = self.inner.n, self.inner.n_states, "nudged"
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def digital_sample(self, t, q, dq, ref, state, h):
+        tau, new_state, law_state = self.inner.digital_sample(t, q, dq, ref, state, h)
+        return tau * (1 + 2.0 ** -52), new_state, law_state
+
+    def digital_update(self, t, q, dq, ref, state, h):
+        return self.digital_sample(t, q, dq, ref, state, h)[:2]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper-2dof-load", "paper-9dof-tuned"])
+def test_over_a_whole_sensitive_run_the_difference_is_the_loops_own_rounding_floor(name):
+    """Where the closed loop amplifies rounding, C and Python differ as Python differs from itself by one ulp.
+
+    The Python run with its torque changed by one ulp at every period is the floor any float64
+    implementation of the same law meets (glibc's tanh and numpy's differ in the last bit on about a
+    quarter of the arguments); the C run stays within three times that floor of the Python run.
+    """
+    scenario = resolve_scenario(name)
+    error, when_p, when_c, _ = _agreement(scenario)
+    floor = float(np.max(np.abs(simulate(scenario).q - simulate(scenario, controller=_Nudged(scenario)).q)))
+    assert when_p is None and when_c is None
+    assert floor > 1e-12  # the loop amplifies a one-ulp difference beyond the 1e-12 rad of the quiet designs
+    assert error <= 3 * floor
