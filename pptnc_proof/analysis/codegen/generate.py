@@ -144,11 +144,16 @@ def accuracy_lines(path=None):
     lines = [f"Measured by benchmarks/bench_codegen.py (pptnc-proof {data['version']}, {data['date']}, "
              f"{data['machine']}, cc -O2):"]
     for row in data["rows"]:
-        lines.append(f"  {row['scenario']} ({row['n']} joints, scheme {row['scheme']}): largest error of the law's "
-                     f"torque against the sympy law in 50-digit mpmath over {row['states']} random states: "
-                     f"{row['max_ulp']:.3g} ulp (of the exact value; {row['median_ulp']:.2g} median);")
-        lines.append(f"    {row['step_us']:.3g} us per {row['n']}-joint control step "
-                     f"({row['per_step_note']}).")
+        lines.append(f"  {row['scenario']} ({row['n']} joints, scheme {row['scheme']}), the step's torque against the "
+                     f"sympy law in 50-digit mpmath over {row['states']} random states ({row['states'] * row['n']} "
+                     "joint torques, both signs of every branch):")
+        lines.append(f"    largest error {row['max_ulp']:.3g} ulp, median {row['median_ulp']:.2g}, 99.9 % below "
+                     f"{row.get('p999_ulp', float('nan')):.3g}; saturated torques at most "
+                     f"{row.get('max_ulp_saturated', float('nan')):.3g} ulp;")
+        lines.append("    the large errors sit where s2 cancels, within "
+                     f"{row.get('max_conditioned', float('nan')):.2g} x the error the rounding of the inputs "
+                     "themselves causes there;")
+        lines.append(f"    {row['step_us']:.3g} us of CPU per {row['n']}-joint control step ({row['per_step_note']}).")
     return lines
 
 

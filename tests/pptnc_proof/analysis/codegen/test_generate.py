@@ -130,10 +130,12 @@ def test_the_accuracy_lines_state_the_measurement_or_its_absence(tmp_path):
     assert "not measured" in accuracy_lines(tmp_path / "missing.json")[0]
     path = tmp_path / "acc.json"
     row = {"scenario": "paper-2dof-tuned", "n": 2, "scheme": "held", "states": 100000, "max_ulp": 179.0,
-           "median_ulp": 1.0, "step_us": 1.5, "per_step_note": "note"}
+           "median_ulp": 1.0, "p999_ulp": 86.0, "max_ulp_saturated": 11.0, "max_conditioned": 1.9, "step_us": 1.5,
+           "per_step_note": "note"}
     path.write_text(json.dumps({"version": "9.9", "date": "2026-12-22", "machine": "x86_64", "rows": [row]}))
     text = "\n".join(accuracy_lines(path))
     assert "179 ulp" in text and "100000 random states" in text and "1.5 us" in text and "9.9" in text
+    assert "200000 joint torques" in text and "86" in text and "1.9 x" in text
     assert "179 ulp" in generate(resolve_scenario("paper-2dof-tuned"), accuracy=path).header
 
 
