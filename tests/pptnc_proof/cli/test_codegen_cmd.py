@@ -4,6 +4,7 @@ import io
 import json
 import shutil
 from contextlib import redirect_stdout
+from pathlib import Path
 
 import pytest
 
@@ -45,8 +46,6 @@ def test_codegen_refuses_bad_input_with_one_line_and_exit_2(tmp_path, capsys):
         assert code == 2 and err.startswith("error [") and len(err.strip().splitlines()) == 1
     continuous = tmp_path / "continuous.toml"
     text = resolve_scenario("paper-2dof-tuned").source
-    from pathlib import Path
-
     continuous.write_text(Path(text).read_text().replace('mode = "digital"', 'mode = "continuous"'))
     code, _ = _run(["codegen", str(continuous), "--out", str(tmp_path / "o")])
     assert code == 2 and "mode = 'continuous'" in capsys.readouterr().err
@@ -84,16 +83,22 @@ def test_simulate_with_the_c_controller_reports_its_monitor(tmp_path):
     assert all("-c." in f or "-c_" in f for f in c["files"])
 
 
+CORPUS = Path(__file__).resolve().parents[2] / "corpus"
+
+
 @needs_cc
 @pytest.mark.slow
-def test_check_on_the_c_controller_gives_the_same_verdict(tmp_path):
-    """check --controller c: the empirical level's verdict and worst error are those of the Python run."""
-    args = ["check", "paper-2dof-tuned", "--json", "--falsify-samples", "2", "--falsify-generations", "0",
-            "--falsify-seconds", "0", "--out", str(tmp_path)]
-    code_c, out_c = _run(args + ["--controller", "c"])
-    code_p, out_p = _run(args)
+@pytest.mark.parametrize("scenario, code, status", [("paper-2dof-tuned", 0, "no counterexample"),
+                                                    (str(CORPUS / "c01_box_start_held.toml"), 1, "counterexample")])
+def test_check_on_the_c_controller_gives_the_same_verdict(scenario, code, status, tmp_path):
+    """check --controller c: the empirical level's verdict and worst error are those of the Python run,
+    on a design that passes and on one whose nominal start fails."""
+    args = ["check", scenario, "--json", "--falsify-samples", "2", "--falsify-generations", "0",
+            "--falsify-seconds", "0"]
+    code_c, out_c = _run(args + ["--controller", "c", "--out", str(tmp_path / "c")])
+    code_p, out_p = _run(args + ["--out", str(tmp_path / "p")])
     c, p = json.loads(out_c), json.loads(out_p)
-    assert code_c == code_p == 0 and c["settings"]["controller"] == "pptnc-c" and "controller" not in p["settings"]
+    assert code_c == code_p == code and c["settings"]["controller"] == "pptnc-c" and "controller" not in p["settings"]
     ec, ep = c["ladder"]["empirical"], p["ladder"]["empirical"]
-    assert ec["status"] == ep["status"] == "no counterexample"
+    assert ec["status"] == ep["status"] == status
     assert ec["words"] == ep["words"]
