@@ -7,7 +7,8 @@ formulas are printed from :mod:`pptnc_proof.theory.law` by
 :mod:`pptnc_proof.analysis.codegen.printer`; the templates
 (``templates/codegen/*.j2``) hold the algorithmic part: the network sum, the
 bracketed scalar solves with fixed iteration caps, the period's sequence of
-updates and the runtime monitor, step for step the Python controller's.
+updates and the runtime monitor, step for step the compiled kernel's
+(:mod:`pptnc_proof.dynamics.kernel`, which the simulator runs).
 
 The parameters are fixed at generation (``static const`` arrays), so the
 code has no dynamic memory and includes only ``<math.h>``. The header names
@@ -32,7 +33,7 @@ from pathlib import Path
 
 from pptnc_proof.errors import InputError
 
-__all__ = ["FLAGS", "GeneratedController", "generate", "write", "ACCURACY_FILE", "accuracy_lines", "c_number"]
+__all__ = ["HELD_CAP", "HELD_STOP", "SIGMA_CAP", "SIGMA_STOP", "FLAGS", "GeneratedController", "generate", "write", "ACCURACY_FILE", "accuracy_lines", "c_number"]
 
 #: Monitor flags: ``(name, meaning)``; bit k of the returned mask is the k-th entry.
 FLAGS = (
@@ -50,8 +51,12 @@ FLAGS = (
 #: Measured accuracy and cost of the generated step (package data, written by benchmarks/bench_codegen.py).
 ACCURACY_FILE = "codegen_accuracy.json"
 
-_NEWTON_CAP = 100
-_BRENT_CAP = 300
+#: Literals inside functions of :mod:`pptnc_proof.dynamics.kernel` that the C solvers repeat (the kernel
+#: states them in its code, not as module constants; tests compare the C solves with the kernel's):
+#: ``kernel.eta_held`` — at most 100 Newton steps, stop when a step changes u by at most 4 eps u;
+HELD_CAP, HELD_STOP = 100, 4.0
+#: ``kernel.sigma_backward`` — at most 50 Newton polish steps, stop at a step of at most 4 eps |x|.
+SIGMA_CAP, SIGMA_STOP = 50, 4.0
 
 
 @dataclass(frozen=True)
@@ -185,24 +190,38 @@ def _scenario_numbers(scenario, tol):
 
 
 def _solver_numbers(numbers, h, eta_drive, nonsingular):
-    """Per-joint backward-Euler constants and the wind-up limit, read off the sympy law."""
+    """Per-joint constants of the exact solves, formed as the compiled kernel forms them, and the wind-up limit.
+
+    ``lin = h c_½``, ``six = h c3`` of κ_η (34) and ``cubic = h c3``,
+    ``linear = 1 + h c1`` of the leakage of (30), with the coefficients of the
+    printed law (:func:`pptnc_proof.dynamics.law_generated.kappa_coefficients`,
+    :func:`~pptnc_proof.dynamics.law_generated.sigma_leak`) in the kernel's
+    float64 arithmetic (``kernel.law_period``, ``kernel.eta_implicit``);
+    :func:`~pptnc_proof.analysis.codegen.printer.solve_constants` checks that
+    the sympy law has the form these solves assume.
+    """
     import sympy as sp
 
     from pptnc_proof.analysis.codegen.printer import solve_constants
+    from pptnc_proof.dynamics.law_generated import kappa_coefficients, sigma_leak
     from pptnc_proof.theory.law import law
 
     L = law(eta_drive, nonsingular)
     S = L.symbols
+    scalars, gains = numbers["scalars"], numbers["gains"]
+    solve_constants(dict(scalars, **{key: gains[key][0] for key in gains}), h, eta_drive, nonsingular)  # form
     out = {"lin": [], "six": [], "eta_limit": []}
     for i in range(numbers["n"]):
-        values = dict(numbers["scalars"], **{key: numbers["gains"][key][i] for key in numbers["gains"]})
-        constants = solve_constants(values, h, eta_drive, nonsingular)
-        out["lin"].append(constants["lin"])
-        out["six"].append(constants["six"])
-        out["sigma_A"], out["sigma_B"] = constants["sigma_A"], constants["sigma_B"]
+        c_half, c3 = kappa_coefficients(scalars["s"], gains["k2"][i], gains["c2"][i])  # (34)
+        out["lin"].append(h * c_half)
+        out["six"].append(h * c3)
+        values = dict(scalars, **{key: gains[key][i] for key in gains})
         subs = {getattr(S, key): sp.Float(value, 17) for key, value in values.items()}
         subs[S.e1] = sp.Float(numbers["tol"], 17)
         out["eta_limit"].append(float(sp.N(-L["xi1"].expr.xreplace(subs), 17)))  # u1(tol) = -xi1(tol) (26)
+    leak_lin, leak_cub = sigma_leak(scalars["s"], scalars["r1"], scalars["r2"], scalars["lam"])  # (30)
+    out.update(sigma_leak_lin=leak_lin, sigma_leak_cub=leak_cub, sigma_cubic=h * leak_cub,
+               sigma_linear=1.0 + h * leak_lin)
     return out
 
 
@@ -240,8 +259,7 @@ def generate(scenario, tol=None, prefix="pptnc", accuracy=None):
     from pptnc_proof import __version__
     from pptnc_proof.analysis.checker.ladder import DEFAULT_TOL
     from pptnc_proof.analysis.codegen.printer import law_functions, monitor_functions
-    from pptnc_proof.dynamics.solvers import (_CLIFF, _CLIFF_PROBES, _LOCAL_STEPS, _ROUNDING, _SETTLED_DECREASE,
-                                              _SETTLED_STEP)
+    from pptnc_proof.dynamics.kernel import _EPS, _ITERATIONS, _ROUNDING, _TINY
     from pptnc_proof.output import safe_stem
     from pptnc_proof.paths import TEMPLATE_DIR
 
@@ -277,14 +295,13 @@ def generate(scenario, tol=None, prefix="pptnc", accuracy=None):
                  if f"P_{key.upper()}" in printed or (key == "l2" and sim.eta_update == "implicit")],
         rbf_alpha=c_number(numbers["alpha"]), rbf_beta=_numbers(numbers["beta"]),
         rbf_gamma=_numbers(numbers["gamma"]), eta_lin=_numbers(solver["lin"]), eta_six=_numbers(solver["six"]),
-        eta_monotone=int(all(v > 0 for v in solver["lin"]) and all(v >= 0 for v in solver["six"])),
-        sigma_A=c_number(solver["sigma_A"]), sigma_B=c_number(solver["sigma_B"]),
+        sigma_cubic=c_number(solver["sigma_cubic"]), sigma_linear=c_number(solver["sigma_linear"]),
+        sigma_leak_lin=c_number(solver["sigma_leak_lin"]), sigma_leak_cub=c_number(solver["sigma_leak_cub"]),
         loop_gain_limit=c_number(numbers["loop_gain_limit"]), law_range=c_number(numbers["law_range"]),
         tol=c_number(tol), b_bar=_numbers(numbers["b_bar"]), eta_limit=_numbers(solver["eta_limit"]),
         saturation_steps=steps_tc, tc_step=tc_step,
-        newton_cap=_NEWTON_CAP, brent_cap=_BRENT_CAP, local_steps=_LOCAL_STEPS, rounding=c_number(_ROUNDING),
-        cliff=c_number(_CLIFF), cliff_probes=_numbers(_CLIFF_PROBES), settled_step=c_number(_SETTLED_STEP),
-        settled_decrease=c_number(_SETTLED_DECREASE),
+        held_cap=HELD_CAP, held_stop=c_number(HELD_STOP), sigma_cap=SIGMA_CAP, sigma_stop=c_number(SIGMA_STOP),
+        brent_cap=_ITERATIONS, rounding=c_number(_ROUNDING), eps=c_number(_EPS), tiny=c_number(_TINY),
         law_functions=functions,
         flags=[dict(name=name, bit=bit, doc=doc) for bit, (name, doc) in enumerate(FLAGS)],
         bits={name: bit for bit, (name, _) in enumerate(FLAGS)},

@@ -6,7 +6,7 @@ expression is ``sympy.ccode`` (C99) of an expression built by
 :class:`~pptnc_proof.theory.law.PPTNCLaw` (its terms, or its methods applied
 to a fresh symbol), after common-subexpression elimination (``sympy.cse``)
 and with integer powers up to 3 expanded into products (``x*x*x``, the
-arithmetic the Python controller does). The digital form needs the law at a
+arithmetic the compiled kernel does). The digital form needs the law at a
 trial value of η with the sample's part held, so the torque is printed as a
 function of ``A = x2 − ẏ_d − ξ1`` and ``η`` (``s2 = A − η`` (35)).
 
@@ -21,6 +21,8 @@ from functools import lru_cache
 
 import sympy as sp
 from sympy.codegen.rewriting import create_expand_pow_optimization, optimize
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.precedence import precedence
 
 from pptnc_proof.theory.law import LawSymbols, law
 
@@ -33,6 +35,30 @@ GAIN_NAMES = ("k1", "k2", "c1", "c2", "tau_max")
 SCALAR_NAMES = ("s", "l1", "l2", "a", "lam", "r1", "r2", "s0")
 
 _EXPAND = create_expand_pow_optimization(3)
+
+
+class _Printer(C99CodePrinter):
+    """C99 printer that divides by a negative fractional power, as the kernel's printed Python does.
+
+    ``k/(x*x + y*y)**(1/4)``: after the power expansion the base holds
+    unevaluated products, which sympy's printer would keep in the numerator as
+    ``k*pow(..., -1.0/4.0)`` (another rounding than ``k/pow(..., 1.0/4.0)``).
+    """
+
+    def _print_Mul(self, expr):
+        factors = expr.as_ordered_factors()
+        below = [f for f in factors if f.is_Pow and f.exp.is_Rational and f.exp.is_negative and f.exp != -1]
+        if not below:
+            return super()._print_Mul(expr)
+        above = [f for f in factors if f not in below]
+        prec = precedence(expr)
+        if len(above) > 1:
+            numerator = self._print(sp.Mul(*above, evaluate=False))
+        else:
+            numerator = self.parenthesize(above[0], prec) if above else "1.0"
+        denominator = [sp.Pow(f.base, -f.exp, evaluate=False) for f in below]
+        text = "*".join(self.parenthesize(f, prec) for f in denominator)
+        return f"{numerator}/{text}" if len(denominator) == 1 else f"{numerator}/({text})"
 
 
 @dataclass(frozen=True)
@@ -70,7 +96,7 @@ def plain_symbols():
 
 def _c(expr):
     """``sympy.ccode`` (C99) of ``expr`` with small integer powers expanded."""
-    return sp.ccode(optimize(expr, [_EXPAND]), standard="C99")
+    return _Printer().doprint(optimize(expr, [_EXPAND]))
 
 
 def print_block(outputs, indent="    "):
@@ -131,11 +157,18 @@ def _function(name, signature, outputs, inputs, doc, pointer_outputs=True):
 def law_functions(eta_drive="g", nonsingular=False):
     """The C functions of the law (26)–(37), (64) of one joint ``i``, printed from :mod:`pptnc_proof.theory.law`.
 
-    - ``law_sample(e1, x2, dy_d, i, &xi1, &A)``: ξ1 (26)–(27) and ``A = x2 − ẏ_d − ξ1`` (35 with η = 0);
-    - ``law_eta_part(A, eta, sigma_hat, psi2, i, &s2, &kappa, &tau, &drive)``: (34)–(37) at η, with
-      ``drive`` the η drive g(τ) (32) or sat(τ) (20);
-    - ``law_rates(eta, tau, sigma_hat, s2, psi2, i, &eta_dot, &sigma_dot, &sigma_drive)``: (34), (30) and
-      the forcing term of (30) (σ̂̇ at σ̂ = 0).
+    The expressions and their grouping into functions are those
+    :mod:`pptnc_proof.dynamics.lawgen` prints for the compiled kernel (the same
+    sympy expressions, the same ``sympy.cse`` over the same outputs), so the C
+    arithmetic is the kernel's operation for operation:
+
+    - ``law_sample(e1, x2, dy_d, i, &xi1, &A)``: ``(ξ̄1, ξ1)`` (27), (26) and
+      ``A = x2 − ẏ_d − ξ1`` (35 with η = 0);
+    - ``law_eta_part(A, eta, sigma_hat, psi2, i, &s2, &kappa, &tau, &drive)``:
+      ``(s2, κ_η, network term, ξ̄2, τ)`` of (35), (34), (37), (36) at η, then
+      the η drive g(τ) (32) or sat(τ) (20) of the torque computed;
+    - ``law_sigma_drive(s2, psi2, &sigma_drive)``: the forcing
+      ``λ/(2a²) s2² ‖Ψ‖²`` of (30).
 
     Parameters
     ----------
@@ -148,42 +181,45 @@ def law_functions(eta_drive="g", nonsingular=False):
         (Cached per variant.)
     """
     symbols, mapping = plain_symbols()
-    L = law(eta_drive, nonsingular)
-    S = L.symbols
+    base = law("g", False)
+    variant = law(eta_drive, nonsingular)
+    S = base.symbols
 
     def plain(expr):
-        return expr.xreplace(mapping)
+        return sp.sympify(expr).xreplace(mapping)
 
+    # (27), (26): the pair lawgen prints as ``virtual``
+    body, used = print_block({"xi1_bar": plain(base.xi1_bar(S.e1)), "*xi1": plain(base.xi1(S.e1))})
+    lines = ["/* (27), (26), (35): the part of the law fixed by the sample (printed from sympy) */",
+             "static void law_sample(double e1, double x2, double dy_d, int i, double *xi1, double *A)", "{",
+             "    double xi1_bar;"]
+    lines += _declarations(used, ("e1",)) + [body, "    (void)xi1_bar;",
+                                             "    *A = x2 - dy_d - *xi1;  /* (35): s2 = A - eta */", "}"]
+    sample = CFunction("law_sample", "\n".join(lines))
     A = sp.Symbol("A", real=True)
     s2 = A - S.eta  # (35)
-    tau = L.tau(s2, S.sigma_hat, S.psi2, S.eta)  # (36)-(37)
-    drive = L["g_tau"].expr if eta_drive == "g" else L["sat_tau"].expr
+    bar2 = variant.xi2_bar(s2, S.sigma_hat, S.psi2, S.eta)
+    network_term = sp.simplify(bar2 - variant.xi2_bar(s2, 0, S.psi2, S.eta))
+    outputs = {"*s2": s2, "*kappa": variant.kappa_eta(S.eta), "network": network_term, "bar2": bar2,
+               "*tau": variant.tau(s2, S.sigma_hat, S.psi2, S.eta)}  # (35), (34), (37)/(64), (36)
+    body1, used1 = print_block({key: plain(value) for key, value in outputs.items()})
     tau_c = sp.Symbol("tau_c", real=True)
-    sample = _function(
-        "law_sample", "double e1, double x2, double dy_d, int i, double *xi1, double *A",
-        {"xi1": plain(L["xi1"].expr), "A": plain(L["s2"].expr.subs(S.eta, 0))},
-        ("e1", "x2", "dy_d"), "(26)-(27), (35): the part of the law fixed by the sample (printed from sympy)")
-    # the torque is an input of its drive: printed as two blocks so the drive is of the torque computed
-    eta_part_outputs = {"s2": plain(s2), "kappa": plain(L["kappa_eta"].expr), "tau": plain(tau)}
-    body1, used1 = print_block({f"*{k}": v for k, v in eta_part_outputs.items()})
-    body2, used2 = print_block({"*drive": plain(drive).subs(symbols.tau, tau_c)})
+    drive = variant.g(S.tau) if eta_drive == "g" else variant.sat(S.tau)  # (32) / (20)
+    body2, used2 = print_block({"*drive": plain(drive.xreplace({S.tau: tau_c}))}, indent="        ")
     used = (used1 | used2) - {"tau_c"}
     lines = ["/* (34)-(37), (20)/(32): the law at a trial eta with the sample held (printed from sympy) */",
              "static void law_eta_part(double A, double eta, double sigma_hat, double psi2, int i, double *s2, "
-             "double *kappa, double *tau, double *drive)", "{"]
+             "double *kappa, double *tau, double *drive)", "{", "    double network, bar2;"]
     lines += _declarations(used, ("A", "eta", "sigma_hat", "psi2"))
-    lines += [body1, "    {", "        const double tau_c = *tau;", body2.replace("\n", "\n    ").replace(
-        "    *drive", "        *drive", 1), "    }", "}"]
+    lines += [body1, "    (void)network;", "    (void)bar2;", "    {", "        const double tau_c = *tau;", body2,
+              "    }", "}"]
     eta_part = CFunction("law_eta_part", "\n".join(lines))
     s2_symbol = sp.Symbol("s2", real=True)
-    sigma_dot = L.sigma_hat_dot(S.sigma_hat, s2_symbol, S.psi2)  # (30)
-    rates = _function(
-        "law_rates", "double eta, double tau, double sigma_hat, double s2, double psi2, int i, double *eta_dot, "
-        "double *sigma_dot, double *sigma_drive",
-        {"eta_dot": plain(L["eta_dot"].expr), "sigma_dot": plain(sigma_dot),
-         "sigma_drive": plain(sigma_dot.subs(S.sigma_hat, 0))},
-        ("eta", "tau", "sigma_hat", "s2", "psi2"), "(34), (30) at one state (printed from sympy)")
-    return (sample, eta_part, rates)
+    forcing = base.sigma_hat_dot(0, S.eta, S.psi2).xreplace({S.eta: s2_symbol})  # (30) at sigma_hat = 0
+    drive30 = _function("law_sigma_drive", "double s2, double psi2, double *sigma_drive",
+                        {"sigma_drive": plain(forcing)}, ("s2", "psi2"),
+                        "(30): the forcing lambda/(2 a^2) s2^2 ||Psi||^2 (printed from sympy)")
+    return (sample, eta_part, drive30)
 
 
 @lru_cache(maxsize=None)
