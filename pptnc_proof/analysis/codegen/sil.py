@@ -11,6 +11,14 @@ included — in place of the Python implementation. The record's diagnostics
 the C code applied its torque with; τ, the states and the monitor flags are
 the C code's.
 
+The simulator runs :class:`~pptnc_proof.dynamics.controller.PPTNCController`
+(exactly that class) in its compiled closed loop and any other controller in
+the stepped loop (:mod:`pptnc_proof.dynamics.steppers`), whose arm is
+numpy's (the two-link closed form) or Pinocchio's where the compiled loop has
+its own compiled copy. :class:`SteppedPython` is the Python controller shown
+to the simulator as another type, so that it runs in the same stepped loop as
+the C code: the like-for-like comparison of the two controllers.
+
 The shared library is built once per generated source: the cache key is the
 SHA-256 of the generated header, source and harness, the compiler's
 identification and the flags (:func:`compile_library`). Without a C
@@ -30,7 +38,7 @@ import numpy as np
 from pptnc_proof.errors import InputError
 
 __all__ = ["CFLAGS", "STRICT_FLAGS", "cache_dir", "compiler", "compile_library", "CController", "harness_source",
-           "monitor_structure"]
+           "monitor_structure", "SteppedPython"]
 
 #: Flags of the SIL build (the strict set of the tests, position-independent, shared).
 STRICT_FLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic")
@@ -459,3 +467,33 @@ class CController:
                         "steps": int(mon.step), "saturated_longest": list(mon.saturated_longest),
                         "e1_loop_gain": list(mon.e1_loop_gain), "s2_loop_gain": list(mon.s2_loop_gain)})
         return out
+
+
+class SteppedPython:
+    """The scenario's :class:`~pptnc_proof.dynamics.controller.PPTNCController` run in the stepped loop.
+
+    Every attribute is the wrapped controller's; only the type differs, so
+    :func:`~pptnc_proof.dynamics.simulate.simulate` takes the stepped loop
+    with the same arm evaluation as for :class:`CController` (module
+    docstring).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Attributes
+    ----------
+    inner : pptnc_proof.dynamics.controller.PPTNCController
+    """
+
+    def __init__(self, scenario):
+        from pptnc_proof.dynamics.controller import PPTNCController
+        from pptnc_proof.dynamics.plant import resolve
+
+        plant = resolve(scenario)
+        sim = scenario.simulation
+        self.inner = PPTNCController(scenario.controller, scenario.network, plant.tau_max, plant.arm.n, s=plant.s,
+                                     eta_update=sim.eta_update, sigma_update=sim.sigma_update)
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)

@@ -7,7 +7,7 @@ import sympy as sp
 from pptnc_proof.analysis.codegen import printer
 from pptnc_proof.analysis.codegen.printer import (law_functions, monitor_functions, plain_symbols, print_block,
                                                   solve_constants)
-from pptnc_proof.dynamics.solvers import eta_constants, sigma_hat_constants
+from pptnc_proof.dynamics.law_generated import kappa_coefficients, sigma_leak
 from pptnc_proof.theory.law import PPTNCLaw
 
 
@@ -46,6 +46,16 @@ def test_the_printed_law_is_c_without_latex_and_declares_only_what_it_reads():
     assert "s0" in nonsingular and "pow(" in nonsingular
 
 
+def test_a_negative_fractional_power_is_a_division_as_in_the_kernels_printed_law():
+    """k/(x² + s0²)^(1/4) is printed as a division by pow(.., 1/4) (one rounding less than k*pow(.., -1/4))."""
+    x, s0, k = sp.symbols("x s0 k", real=True)
+    text, _ = print_block({"*y": 2 * k / (x ** 2 + s0 ** 2) ** sp.Rational(1, 4), "*z": x / (x + s0)})
+    assert "2*k/pow(" in text and ", 1.0/4.0)" in text and "-1.0/4.0" not in text
+    assert "*z = x/(s0 + x);" in text
+    nonsingular = "\n".join(f.text for f in law_functions("g", True))
+    assert "/pow(" in nonsingular and "-1.0/4.0" not in nonsingular
+
+
 def test_an_unknown_symbol_is_refused():
     """A block reading a symbol that is neither an input nor a parameter cannot be printed."""
     with pytest.raises(ValueError, match="unprinted"):
@@ -54,13 +64,13 @@ def test_an_unknown_symbol_is_refused():
 
 @pytest.mark.parametrize("h, s, k2, c2, r1, r2, lam", [(0.005, 0.93, 5.0, 0.2, 0.1, 0.3, 0.7),
                                                        (0.001, 2.4, 17.0, 1.7, 0.4, 2.0, 0.1)])
-def test_solve_constants_equal_the_python_controllers_to_an_ulp(h, s, k2, c2, r1, r2, lam):
-    """lin, six of (34) and A, B of (30) read off the sympy law equal the Python solvers' constants."""
+def test_solve_constants_equal_the_kernels_to_an_ulp(h, s, k2, c2, r1, r2, lam):
+    """lin, six of (34) and A, B of (30) read off the sympy law equal the kernel's h c_½, h c3, h c3', 1 + h c1'."""
     got = solve_constants(dict(s=s, k2=k2, c2=c2, r1=r1, r2=r2, lam=lam), h)
-    lin, six, _, _ = eta_constants(h, s, np.array([k2]), np.array([c2]))
-    A, B, _, _ = sigma_hat_constants(h, s, r1, r2, lam)
+    c_half, c3 = kappa_coefficients(s, k2, c2)
+    leak_lin, leak_cub = sigma_leak(s, r1, r2, lam)
     np.testing.assert_allclose([got["lin"], got["six"], got["sigma_A"], got["sigma_B"]],
-                               [lin[0], six[0], A, B], rtol=4.5e-16, atol=0)
+                               [h * c_half, h * c3, h * leak_cub, 1.0 + h * leak_lin], rtol=4.5e-16, atol=0)
 
 
 def test_solve_constants_refuse_a_law_of_another_form(monkeypatch):

@@ -2,7 +2,10 @@
 
 Agreement with the Python implementation is measured on whole runs (short
 durations in the quick tests, the scenario's own duration in the slow
-ones); the runtime monitor is judged on a failing and on passing designs.
+ones), both controllers in the same stepped loop of the simulator
+(:class:`SteppedPython`), and against the compiled closed loop the simulator
+runs by default; the runtime monitor is judged on a failing and on passing
+designs.
 """
 
 import dataclasses
@@ -13,7 +16,7 @@ import numpy as np
 import pytest
 
 from pptnc_proof.analysis.codegen import sil
-from pptnc_proof.analysis.codegen.sil import CController, compile_library
+from pptnc_proof.analysis.codegen.sil import CController, SteppedPython, compile_library
 from pptnc_proof.dynamics.simulate import simulate
 from pptnc_proof.errors import DivergenceError, InputError
 from pptnc_proof.input.reference import ReferenceSample
@@ -33,12 +36,17 @@ def _run(scenario, controller=None):
         return error.partial, error.time
 
 
+def _gap(a, b):
+    """Largest |q_a − q_b| over the rows both records hold."""
+    rows = min(len(a.t), len(b.t))
+    return float(np.max(np.abs(a.q[:rows] - b.q[:rows])))
+
+
 def _agreement(scenario):
-    """Largest |q_C − q_Python| over the run, and both divergence times."""
-    python, when_p = _run(scenario)
+    """Largest |q_C − q_Python| over the run (both in the stepped loop), both divergence times, the C record."""
+    python, when_p = _run(scenario, SteppedPython(scenario))
     c, when_c = _run(scenario, CController(scenario))
-    rows = min(len(python.t), len(c.t))
-    return float(np.max(np.abs(python.q[:rows] - c.q[:rows]))), when_p, when_c, c
+    return _gap(python, c), when_p, when_c, c
 
 
 @pytest.mark.parametrize("name, duration, eta, sigma", [
@@ -48,12 +56,25 @@ def _agreement(scenario):
     ("paper-9dof", 0.05, None, None), ("paper-experiment", 0.05, None, None), ("paper-2dof", 0.2, None, None),
     ("paper-2dof-load", 0.2, None, None)])
 def test_the_c_controller_reproduces_the_python_one_over_the_run(name, duration, eta, sigma):
-    """|q_C − q_Python| ≤ 1e-12 rad at every recorded step, for the bundled scenarios and mixed schemes."""
+    """|q_C − q_Python| ≤ 1e-12 rad at every recorded step (same loop), for the bundled scenarios and schemes.
+
+    Against the compiled loop the simulator runs by default (its own arm evaluation: the two-link closed form
+    compiled, or its recursive Newton-Euler for Pinocchio arms) the runs stay within 1e-12 rad too.
+    """
     scenario = resolve_scenario(name).with_simulation(duration=duration, eta_update=eta, sigma_update=sigma)
     error, when_p, when_c, record = _agreement(scenario)
     assert when_p is None and when_c is None
     assert error <= 1e-12
     assert record.controller == "pptnc-c"
+    compiled, when_k = _run(scenario)
+    assert when_k is None and _gap(compiled, record) <= 1e-12
+
+
+def test_the_same_loop_gives_the_same_trajectory_bit_for_bit():
+    """The C step is the kernel's arithmetic: in the same stepped loop the two runs are identical."""
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.3)
+    error, _, _, record = _agreement(scenario)
+    assert error == 0.0 and len(record.t) == 61
 
 
 def test_a_diverging_scheme_diverges_at_the_same_step():
@@ -207,27 +228,23 @@ def test_the_monitor_flags_a_saturated_run_after_tc_quickly():
 
 
 @pytest.mark.slow
-def test_a_whole_run_agrees_to_1e_12_rad():
-    """paper-2dof-tuned over its whole 10 s (2000 periods of the implicit scheme): |q_C − q_Python| ≤ 1e-12 rad."""
-    error, when_p, when_c, _ = _agreement(resolve_scenario("paper-2dof-tuned"))
+@pytest.mark.parametrize("name", ["paper-2dof-tuned", "paper-2dof-load"])
+def test_a_whole_run_agrees_to_1e_12_rad(name):
+    """Whole 10 s runs (2000 periods of the implicit scheme): |q_C − q_Python| ≤ 1e-12 rad, in either loop.
+
+    paper-2dof-load amplifies a one-ulp torque difference to about 5e-9 rad over its run: the agreement
+    is the C step's equality with the kernel's, not the loop's insensitivity.
+    """
+    scenario = resolve_scenario(name)
+    error, when_p, when_c, record = _agreement(scenario)
     assert when_p is None and when_c is None and error <= 1e-12
+    assert _gap(simulate(scenario), record) <= 1e-12
 
 
-class _Nudged:
-    """The Python controller with its torque scaled by 1 + 2^-52 at every period: a one-ulp difference."""
+class _Nudged(SteppedPython):
+    """The Python controller (stepped loop) with its torque scaled by 1 + 2^-52 each period: one ulp."""
 
-    def __init__(self, scenario):
-        from pptnc_proof.dynamics.controller import PPTNCController
-        from pptnc_proof.dynamics.plant import resolve
-
-        plant = resolve(scenario)
-        sim = scenario.simulation
-        self.inner = PPTNCController(scenario.controller, scenario.network, plant.tau_max, plant.arm.n, s=plant.s,
-                                     eta_update=sim.eta_update, sigma_update=sim.sigma_update)
-        self.n, self.n_states, self.name = self.inner.n, self.inner.n_states, "nudged"
-
-    def __getattr__(self, name):
-        return getattr(self.inner, name)
+    name = "nudged"
 
     def digital_sample(self, t, q, dq, ref, state, h):
         tau, new_state, law_state = self.inner.digital_sample(t, q, dq, ref, state, h)
@@ -238,17 +255,17 @@ class _Nudged:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["paper-2dof-load", "paper-9dof-tuned"])
-def test_over_a_whole_sensitive_run_the_difference_is_the_loops_own_rounding_floor(name):
-    """Where the closed loop amplifies rounding, C and Python differ as Python differs from itself by one ulp.
+def test_over_a_whole_sensitive_run_c_and_the_compiled_loop_differ_by_the_loops_rounding_floor():
+    """paper-9dof-tuned: in the same loop C equals Python; against the compiled loop, the one-ulp floor.
 
-    The Python run with its torque changed by one ulp at every period is the floor any float64
-    implementation of the same law meets (glibc's tanh and numpy's differ in the last bit on about a
-    quarter of the arguments); the C run stays within three times that floor of the Python run.
+    The compiled loop evaluates the arm by its own recursive Newton-Euler, the stepped loop by Pinocchio
+    (equal to ~1e-15); this loop amplifies a one-ulp torque difference to about 1e-3 rad over 10 s, and
+    the difference between the loops stays within three times that floor.
     """
-    scenario = resolve_scenario(name)
-    error, when_p, when_c, _ = _agreement(scenario)
-    floor = float(np.max(np.abs(simulate(scenario).q - simulate(scenario, controller=_Nudged(scenario)).q)))
-    assert when_p is None and when_c is None
-    assert floor > 1e-12  # the loop amplifies a one-ulp difference beyond the 1e-12 rad of the quiet designs
-    assert error <= 3 * floor
+    scenario = resolve_scenario("paper-9dof-tuned")
+    error, when_p, when_c, record = _agreement(scenario)
+    assert when_p is None and when_c is None and error <= 1e-12
+    stepped = simulate(scenario, controller=SteppedPython(scenario))
+    floor = _gap(stepped, simulate(scenario, controller=_Nudged(scenario)))
+    assert floor > 1e-6  # the loop amplifies one ulp far beyond 1e-12 rad
+    assert _gap(simulate(scenario), record) <= 3 * floor
