@@ -1,7 +1,8 @@
 """Accuracy and cost of the generated C controller (prints measurements; not a test).
 
 Run: ``python benchmarks/bench_codegen.py [--states 100000] [--states-9dof 12000] [--write]``
-(about 25 CPU minutes at the defaults: the 50-digit evaluation is the cost).
+(about 25 CPU minutes at the defaults: the 50-digit evaluation is the cost; ``--states 20000
+--states-9dof 2400`` takes about a fifth).
 
 1. **Accuracy.** For paper-2dof-tuned and paper-9dof-tuned, random
    controller inputs (default 10⁵ states of the two-joint scenario, 2·10⁵
@@ -27,9 +28,15 @@ Run: ``python benchmarks/bench_codegen.py [--states 100000] [--states-9dof 12000
    implicit), along the scenario's own closed-loop run (every period's
    inputs logged from the run, then replayed): inside C, every period in
    one batch call (no Python per step), monitor included; side by side, the
-   Python controller's ``digital_update`` on the same inputs, one period at
-   a time (the simulator's per-step call), and the ratio. Best of 5 (C) and
-   3 (Python) rounds of CPU time (the machine is shared; wall time would count waiting).
+   compiled kernel's period (``kernel.digital_rows`` through
+   ``PPTNCController.digital_sample``) on the same inputs in one batch call
+   (no monitor), and the Python controller's ``digital_update`` one period at
+   a time (the stepped simulator's per-step call, a compiled call from
+   Python), with the ratios. Best of 5 (C, kernel) and 3 (per-step) rounds of
+   CPU time (the machine is shared; wall time would count waiting).
+
+The generated step is the kernel's arithmetic bit for bit (tests compare
+them at random states), so the accuracy printed is the kernel's too.
 
 ``--write`` stores the numbers in ``pptnc_proof/data/codegen_accuracy.json``,
 which ``pptnc codegen`` quotes in every generated header.
@@ -208,8 +215,14 @@ def step_cost(name, scheme):
             python.digital_update(0.0, q[k:k + 1], dq[k:k + 1], row, state[k:k + 1], controller.h)
 
     py_us = _best(python_steps, 3) / len(take) * 1e6
+
+    def kernel_steps():
+        python.digital_sample(0.0, q, dq, ref, state, controller.h)
+
+    kernel_steps()  # compiled (or loaded from numba's cache) outside the timing
+    kernel_us = _best(kernel_steps) / steps * 1e6
     return {"scenario": name, "scheme": scheme, "n": controller.n, "steps": int(steps), "c_us": c_us,
-            "python_us": py_us, "ratio": py_us / c_us}
+            "kernel_us": kernel_us, "python_us": py_us, "ratio": py_us / c_us, "kernel_ratio": kernel_us / c_us}
 
 
 def main(argv=None):
@@ -229,8 +242,9 @@ def main(argv=None):
         report["costs"] = costs
         report["per_step_note"] = ("the slower of the held and implicit schemes, monitor included, averaged "
                                    "along the scenario's own run; " + ", ".join(
-                                       f"{c['scheme']} {c['c_us']:.3g} us vs Python {c['python_us']:.3g} us "
-                                       f"({c['ratio']:.0f}x)" for c in costs))
+                                       f"{c['scheme']} {c['c_us']:.3g} us, compiled kernel in one batch "
+                                       f"{c['kernel_us']:.3g} us, per-step call from Python {c['python_us']:.3g} us"
+                                       for c in costs))
         rows.append(report)
         print(json.dumps(report, indent=1), f"({time.perf_counter() - start:.0f} s)", flush=True)
     if args.write:

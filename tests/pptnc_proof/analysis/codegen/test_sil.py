@@ -103,7 +103,7 @@ def test_the_c_torque_is_the_sympy_laws_at_random_states():
     state = np.concatenate([np.abs(rng.standard_normal((rows, n))), rng.standard_normal((rows, n))], axis=1)
     tau, _, law_state = controller.update(q, dq, ReferenceSample(q_d, dq_d, ddq_d), state)
     np.testing.assert_array_equal(law_state, state)
-    psi2 = controller.python._psi_norm2(q, dq, ReferenceSample(q_d, dq_d, ddq_d))
+    psi2 = controller.python.diagnostics(q, dq, ReferenceSample(q_d, dq_d, ddq_d), state)["psi_norm2"]
     c = scenario.controller
     exact = law("g")._numeric["tau"](e1=q - q_d, x2=dq, dy_d=dq_d, eta=state[:, n:], sigma_hat=state[:, :n],
                                      psi2=psi2, s=controller.generated.details["s"], k1=np.array(c.k1),
