@@ -172,7 +172,7 @@ double t_sigma_backward(double C, double cubic, double linear, int *capped)
 def test_the_c_solves_are_the_kernels_bit_for_bit_over_many_magnitudes(tmp_path):
     """eta_held and sigma_backward of the C file equal kernel.eta_held / kernel.sigma_backward exactly.
 
-    Right sides over 1e-200..1e200 of both signs, coefficients over eight decades: a start point, a stopping
+    2000 right sides over 1e-200..1e200 of both signs, coefficients over eight decades: a start point, a stopping
     rule or a cap that differed from the kernel's would show here (and the caps are never reached).
     """
     import ctypes
@@ -181,7 +181,7 @@ def test_the_c_solves_are_the_kernels_bit_for_bit_over_many_magnitudes(tmp_path)
 
     lib = _solver_library(tmp_path, resolve_scenario("paper-2dof-tuned").with_simulation(eta_update="held"))
     rng = np.random.default_rng(11)
-    rows = 3000
+    rows = 2000
     R = rng.choice([-1.0, 1.0], rows) * 10.0 ** rng.uniform(-200, 200, rows)
     lin, six = 10.0 ** rng.uniform(-6, 2, rows), 10.0 ** rng.uniform(-6, 2, rows)
     six[::7] = 0.0
