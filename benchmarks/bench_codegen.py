@@ -1,8 +1,8 @@
 """Accuracy and cost of the generated C controller (prints measurements; not a test).
 
 Run: ``python benchmarks/bench_codegen.py [--states 100000] [--states-9dof 12000] [--write]``
-(about 25 CPU minutes at the defaults: the 50-digit evaluation is the cost; ``--states 20000
---states-9dof 2400`` takes about a fifth).
+(about 2 CPU minutes at the defaults, most of it the 50-digit evaluation; ``--states 20000
+--states-9dof 2400`` takes about a third).
 
 1. **Accuracy.** For paper-2dof-tuned and paper-9dof-tuned, random
    controller inputs (default 10⁵ states of the two-joint scenario, 2·10⁵
