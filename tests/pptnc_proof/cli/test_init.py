@@ -28,8 +28,8 @@ def test_every_command_module_registers_its_command(capsys):
     code, out, _ = _run(["--help"], capsys)
     assert code == 0
     names = [m.rsplit(".", 1)[1].removesuffix("_cmd") for m in COMMAND_MODULES]
-    assert names == ["lemmas", "check", "scenarios", "audit", "simulate", "compare", "fidelity", "sweep", "tune",
-                     "report", "prove", "codegen"]
+    assert names == ["lemmas", "check", "scenarios", "robots", "audit", "simulate", "compare", "fidelity", "sweep",
+                     "tune", "report", "prove", "codegen"]
     registered = {c.name or c.callback.__name__ for c in app.registered_commands}
     assert set(names) <= registered
     for name in names:
