@@ -45,7 +45,7 @@ def test_violation_exit_1(capsys):
 def test_empirical_counterexamples_written_and_exit_1(tmp_path, capsys):
     """paper-2dof (published gains, 5 ms): the empirical level fails, its counterexamples are written as TOML
     files that load, and the text names the failing levels and the simulated system."""
-    args = ["check", "paper-2dof", "--falsify-samples", "2", "--out", str(tmp_path)]
+    args = ["check", "paper-2dof", "--falsify-samples", "2", "--no-replay", "--out", str(tmp_path)]
     code, out, _ = run(args, capsys)
     assert code == 1 and "fails at: practical, empirical" in out and "5 ms implementation, scheme implicit" in out
     files = sorted(tmp_path.glob("counterexample-*.toml"))

@@ -81,7 +81,7 @@ def test_the_tolerance_decides(tuned):
 def test_divergence_is_a_counterexample():
     """The continuous form of the published gains diverges at once: each start is a diverged counterexample."""
     scenario = resolve_scenario("paper-2dof").with_simulation(mode="continuous", dt=0.001)
-    result = falsify(scenario, 0.01, replace(SMALL, samples=2))
+    result = falsify(scenario, 0.01, replace(SMALL, samples=2), replay=False)
     assert all(t.diverged and t.fails(0.01) for t in result.trials)
     assert "diverges at t =" in empirical.empirical_level(result).words
     assert "the law integrated by RK4 at h = 0.001 s" in result.system
