@@ -60,6 +60,7 @@ __all__ = [
     "latex",
     "generate_source",
     "write_source",
+    "young_1_3",
 ]
 
 #: The powers of (62): 3/4 (bound B1's instance, the ``V3^{3/4}`` of (58)) and 2 (Lemma 4 with p = 2, (61)).
@@ -90,6 +91,8 @@ PARAMETERS = {
     "d_bar": (r"\bar{d}", "the disturbance bound (largest over the joints)"),
     "delta": (r"\delta", "the network approximation error bound"),
     "sigma": (r"\sigma", "σ = ‖W*‖²"),
+    "b_lo": ("b_{lo}", "Theorem 1′: the smallest input gain b = M_ii⁻¹ of a joint over the reachable poses"),
+    "eta_bar": (r"\bar{\eta}", "Theorem 1′: a bound of |η| along the trajectory (0 when η ≡ 0)"),
 }
 
 
@@ -222,6 +225,63 @@ def _gamma_required(S, E):
     return gamma_bar_expr(S["alpha"], S["beta"] * _r(BETA_SHARE_62), _r(P62), _r(Q62), S["phi"])
 
 
+def young_1_3():
+    """Lemma 5's weights at ι1 = 1, ι2 = 3: ``|x||y|³ ≤ w_x ι3 x⁴ + w_y ι3^{e} y⁴`` (Theorem 1′'s split).
+
+    Sai, Xu & Zhang 2023, Lemma 5 [text] (Qian & Lin), read from the lemma
+    object :data:`lemmas.LEMMA5` (its conclusion at ι1 = 1, ι2 = 3), not typed in.
+
+    Returns
+    -------
+    tuple of sympy.Rational
+        ``(w_x, w_y, e) = (1/4, 3/4, −1/3)``.
+    """
+    import sympy as sp
+
+    import lemmas
+
+    st = lemmas.LEMMA5.statement
+    P = st.parameters
+    concl = st.conclusion.xreplace({P["iota1"]: 1, P["iota2"]: 3})
+    rhs = concl.rhs if isinstance(concl, (sp.LessThan, sp.StrictLessThan)) else concl.lhs
+    i3 = P["iota3"]
+    w_x = sp.nsimplify(rhs.xreplace({P["x"]: 1, P["y"]: 0, i3: 1}))
+    w_y = sp.nsimplify(rhs.xreplace({P["x"]: 0, P["y"]: 1, i3: 1}))
+    power = sp.nsimplify(sp.log(rhs.xreplace({P["x"]: 0, P["y"]: 1}) / w_y).xreplace({i3: sp.E}))
+    return sp.Rational(w_x), sp.Rational(w_y), sp.Rational(power)
+
+
+def _beta_c_1p(S, E):
+    """Theorem 1′'s gain branch of β': what is left of ``s c_min/2 · x⁴`` after Lemma 5 takes ``w_x s c_min x⁴``.
+
+    ``s (c_min/2 − w_x c_min) x⁴ = s β' x⁴/4`` for ``x = e1`` (V1 = e1²/2) and ``x = s2``.
+    """
+    w_x, _, _ = young_1_3()
+    return 2 * S["c_min"] - 4 * w_x * S["c_min"]
+
+
+def _young_constant(S, bound):
+    """``w_y (s c_min)^{e} · bound^{4/3}``: the constant Lemma 5 at ι = (1, 3, s c_min) leaves for ``bound·|x|``."""
+    _, w_y, power = young_1_3()
+    s = S["gamma"] / S["Tc"]
+    return w_y * (s * S["c_min"]) ** power * bound ** _r(Fraction(4, 3))
+
+
+def _gamma_required_1p(S, E):
+    """γ̄ of (6) with (62′)'s constants: (α, β′/3, 3/4, 2, φ)."""
+    from lemmas.lemma2 import gamma_bar_expr
+
+    return gamma_bar_expr(S["alpha"], S["beta_1p"] * _r(BETA_SHARE_62), _r(P62), _r(Q62), S["phi"])
+
+
+def _residual_V_1p(S, E):
+    """Lemma 2's (7) applied to (62′): ᾱ = α, β̄ = β'/3, p = 3/4, q = 2, η = Λ2', T_c' = Theorem 1′'s time."""
+    from lemmas.lemma2 import residual_set_expr
+
+    return residual_set_expr(S["alpha"], S["beta_1p"] * _r(BETA_SHARE_62), _r(P62), _r(Q62), S["phi"],
+                             S["Lambda2_1p"], S["guaranteed_settling_time_1p"], gamma_bar=S["gamma_required_1p"])
+
+
 def _solve_for(lhs, rhs, unknown):
     """The value of ``unknown`` that makes ``lhs = rhs`` (where the two branches of a ``min`` meet)."""
     import sympy as sp
@@ -288,6 +348,34 @@ CONSTANTS = (
     Constant("residual_bound_e1", r"\bar{e}_1", "(7), (38)", "residual_set_62",
              "|e1| ≤ sqrt(2V) because V ≥ e1²/2 (38)",
              lambda S, E: _sympy().sqrt(2 * S["residual_bound_V"])),
+    Constant("beta_c_1p", r"\beta'_c", "Theorem 1′", "theorem_1p_beta",
+             "β′'s gain branch: Lemma 5 at ι = (1, 3, s c_min) takes a quarter of s c_min x⁴ from the cubic "
+             "decay of e1 and of s2, leaving 2c_min − c_min = c_min", _beta_c_1p),
+    Constant("beta_1p", r"\beta'", "Theorem 1′", "theorem_1p_beta",
+             "Theorem 1′'s decay rate of the V² term: min{c_min, 2 r2 − (9/2) ρ^{4/3} r2}",
+             lambda S, E: _sympy().Min(E["beta_c_1p"], E["beta_r"])),
+    Constant("gamma_required_1p", r"\gamma'_{req}", "Theorem 1′ with Lemma 2 (6)", "theorem_1p_settling",
+             "what Lemma 2 needs for (62′): γ̄(α, β′/3, 3/4, 2, φ)",
+             _gamma_required_1p),
+    Constant("guaranteed_settling_time_1p", r"T_c''", "Theorem 1′ with Lemma 2", "theorem_1p_settling",
+             "Theorem 1′'s settling bound: (62′) is Lemma 2 with γ/T_c = γ′_req/T_c''",
+             lambda S, E: S["Tc"] * S["gamma_required_1p"] / S["gamma"]),
+    Constant("input_gain_deficit", r"\bar{D}", "Theorem 1′", "theorem_1p_lambda",
+             "τ_max (1 − b_lo)⁺: the largest |(b − 1) sat(τ)| where it can be positive (b < 1, τ opposing s2)",
+             lambda S, E: S["tau_max"] * _sympy().Max(0, 1 - S["b_lo"])),
+    Constant("Lambda_b", r"\Lambda_b", "Theorem 1′", "theorem_1p_lambda",
+             "Lemma 5 at ι = (1, 3, s c_min) on D̄|s2|: the constant (3/4)(s c_min)^{−1/3} D̄^{4/3}",
+             lambda S, E: _young_constant(S, S["input_gain_deficit"])),
+    Constant("Lambda_eta", r"\Lambda_\eta", "Theorem 1′", "theorem_1p_lambda",
+             "Lemma 5 at ι = (1, 3, s c_min) on η̄|e1|: the constant (3/4)(s c_min)^{−1/3} η̄^{4/3}",
+             lambda S, E: _young_constant(S, S["eta_bar"])),
+    Constant("Lambda2_1p", r"\Lambda_2'", "Theorem 1′", "theorem_1p_lambda",
+             "the constant of (62′): Λ2 + Λ_b + Λ_η", lambda S, E: S["Lambda2"] + S["Lambda_b"] + S["Lambda_eta"]),
+    Constant("residual_bound_V_1p", r"\bar{V}'", "(7) with (62′)", "theorem_1p_residual",
+             "Theorem 1′'s residual set: Lemma 2 (7) for (62′), with T_c'' = T_c γ′_req/γ", _residual_V_1p),
+    Constant("residual_bound_e1_1p", r"\bar{e}_1'", "(7), (38)", "theorem_1p_residual",
+             "|e1| ≤ sqrt(2V) because V ≥ e1²/2 (38)",
+             lambda S, E: _sympy().sqrt(2 * S["residual_bound_V_1p"])),
 )
 
 _BY_NAME = {c.name: c for c in CONSTANTS}
@@ -531,6 +619,9 @@ def _arb_printer():
         def _print_Min(self, expr):
             return "arb_min(" + ", ".join(self._print(a) for a in expr.args) + ")"
 
+        def _print_Max(self, expr):
+            return "arb_max(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
     return ArbPrinter
 
 
@@ -564,6 +655,20 @@ def arb_min(*values):
     flint.arb
     """
     return min(values, key=lambda v: float(v.mid()))
+
+
+def arb_max(*values):
+    """The ball of the largest midpoint (a ``max`` whose branches are told apart by their midpoints).
+
+    Parameters
+    ----------
+    *values : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    return max(values, key=lambda v: float(v.mid()))
 '''
 
 
@@ -594,7 +699,7 @@ def generate_source():
     """
     import sympy
 
-    names = ["arb_min"] + [c.name for c in CONSTANTS] + [c.name + "_arb" for c in CONSTANTS]
+    names = ["arb_min", "arb_max"] + [c.name for c in CONSTANTS] + [c.name + "_arb" for c in CONSTANTS]
     listing = "[\n" + "".join(f'    "{name}",\n' for name in names) + "]"
     text = _HEADER.replace("{version}", sympy.__version__).replace("{names!r}", listing)
     for c in CONSTANTS:

@@ -15,6 +15,7 @@ import math
 
 __all__ = [
     "arb_min",
+    "arb_max",
     "alpha_k",
     "alpha",
     "alpha_keeping_k_min",
@@ -34,6 +35,16 @@ __all__ = [
     "Lambda2",
     "residual_bound_V",
     "residual_bound_e1",
+    "beta_c_1p",
+    "beta_1p",
+    "gamma_required_1p",
+    "guaranteed_settling_time_1p",
+    "input_gain_deficit",
+    "Lambda_b",
+    "Lambda_eta",
+    "Lambda2_1p",
+    "residual_bound_V_1p",
+    "residual_bound_e1_1p",
     "alpha_k_arb",
     "alpha_arb",
     "alpha_keeping_k_min_arb",
@@ -53,6 +64,16 @@ __all__ = [
     "Lambda2_arb",
     "residual_bound_V_arb",
     "residual_bound_e1_arb",
+    "beta_c_1p_arb",
+    "beta_1p_arb",
+    "gamma_required_1p_arb",
+    "guaranteed_settling_time_1p_arb",
+    "input_gain_deficit_arb",
+    "Lambda_b_arb",
+    "Lambda_eta_arb",
+    "Lambda2_1p_arb",
+    "residual_bound_V_1p_arb",
+    "residual_bound_e1_1p_arb",
 ]
 
 
@@ -68,6 +89,20 @@ def arb_min(*values):
     flint.arb
     """
     return min(values, key=lambda v: float(v.mid()))
+
+
+def arb_max(*values):
+    """The ball of the largest midpoint (a ``max`` whose branches are told apart by their midpoints).
+
+    Parameters
+    ----------
+    *values : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    return max(values, key=lambda v: float(v.mid()))
 
 
 def alpha_k(k_min):
@@ -334,6 +369,146 @@ def residual_bound_e1(residual_bound_V):
     float
     """
     return math.sqrt(2)*math.sqrt(residual_bound_V)
+
+
+def beta_c_1p(c_min):
+    """beta_c_1p [project] (Theorem 1′), floating-point evaluation: β′'s gain branch: Lemma 5 at ι = (1, 3, s c_min) takes a quarter of s c_min x⁴ from the cubic decay of e1 and of s2, leaving 2c_min − c_min = c_min.
+
+    Parameters
+    ----------
+    c_min : float
+
+    Returns
+    -------
+    float
+    """
+    return c_min
+
+
+def beta_1p(rho, c_min, r2):
+    """beta_1p [project] (Theorem 1′), floating-point evaluation: Theorem 1′'s decay rate of the V² term: min{c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+
+    Parameters
+    ----------
+    rho, c_min, r2 : float
+
+    Returns
+    -------
+    float
+    """
+    return min(c_min, -9/2*rho**(4/3)*r2 + 2*r2)
+
+
+def gamma_required_1p(phi, alpha, beta_1p):
+    """gamma_required_1p [project] (Theorem 1′ with Lemma 2 (6)), floating-point evaluation: what Lemma 2 needs for (62′): γ̄(α, β′/3, 3/4, 2, φ).
+
+    Parameters
+    ----------
+    phi, alpha, beta_1p : float
+
+    Returns
+    -------
+    float
+    """
+    return (4/5)*3**(1/5)*math.gamma(1/5)*math.gamma(4/5)/(alpha**(4/5)*beta_1p**(1/5)*phi)
+
+
+def guaranteed_settling_time_1p(Tc, gamma, gamma_required_1p):
+    """guaranteed_settling_time_1p [project] (Theorem 1′ with Lemma 2), floating-point evaluation: Theorem 1′'s settling bound: (62′) is Lemma 2 with γ/T_c = γ′_req/T_c''.
+
+    Parameters
+    ----------
+    Tc, gamma, gamma_required_1p : float
+
+    Returns
+    -------
+    float
+    """
+    return Tc*gamma_required_1p/gamma
+
+
+def input_gain_deficit(tau_max, b_lo):
+    """input_gain_deficit [project] (Theorem 1′), floating-point evaluation: τ_max (1 − b_lo)⁺: the largest |(b − 1) sat(τ)| where it can be positive (b < 1, τ opposing s2).
+
+    Parameters
+    ----------
+    tau_max, b_lo : float
+
+    Returns
+    -------
+    float
+    """
+    return tau_max*max(0, 1 - b_lo)
+
+
+def Lambda_b(c_min, Tc, gamma, input_gain_deficit):
+    """Lambda_b [project] (Theorem 1′), floating-point evaluation: Lemma 5 at ι = (1, 3, s c_min) on D̄|s2|: the constant (3/4)(s c_min)^{−1/3} D̄^{4/3}.
+
+    Parameters
+    ----------
+    c_min, Tc, gamma, input_gain_deficit : float
+
+    Returns
+    -------
+    float
+    """
+    return (3/4)*Tc**(1/3)*input_gain_deficit**(4/3)/(gamma**(1/3)*c_min**(1/3))
+
+
+def Lambda_eta(c_min, Tc, eta_bar, gamma):
+    """Lambda_eta [project] (Theorem 1′), floating-point evaluation: Lemma 5 at ι = (1, 3, s c_min) on η̄|e1|: the constant (3/4)(s c_min)^{−1/3} η̄^{4/3}.
+
+    Parameters
+    ----------
+    c_min, Tc, eta_bar, gamma : float
+
+    Returns
+    -------
+    float
+    """
+    return (3/4)*Tc**(1/3)*eta_bar**(4/3)/(gamma**(1/3)*c_min**(1/3))
+
+
+def Lambda2_1p(Lambda2, Lambda_b, Lambda_eta):
+    """Lambda2_1p [project] (Theorem 1′), floating-point evaluation: the constant of (62′): Λ2 + Λ_b + Λ_η.
+
+    Parameters
+    ----------
+    Lambda2, Lambda_b, Lambda_eta : float
+
+    Returns
+    -------
+    float
+    """
+    return Lambda2 + Lambda_eta + Lambda_b
+
+
+def residual_bound_V_1p(phi, alpha, beta_1p, gamma_required_1p, guaranteed_settling_time_1p, Lambda2_1p):
+    """residual_bound_V_1p [project] ((7) with (62′)), floating-point evaluation: Theorem 1′'s residual set: Lemma 2 (7) for (62′), with T_c'' = T_c γ′_req/γ.
+
+    Parameters
+    ----------
+    phi, alpha, beta_1p, gamma_required_1p, guaranteed_settling_time_1p, Lambda2_1p : float
+
+    Returns
+    -------
+    float
+    """
+    return min(guaranteed_settling_time_1p**(4/3)*Lambda2_1p**(4/3)*(1/(1 - phi))**(4/3)/(alpha**(4/3)*gamma_required_1p**(4/3)), math.sqrt(3)*math.sqrt(guaranteed_settling_time_1p)*math.sqrt(Lambda2_1p)*math.sqrt(1/(1 - phi))/(math.sqrt(beta_1p)*math.sqrt(gamma_required_1p)))
+
+
+def residual_bound_e1_1p(residual_bound_V_1p):
+    """residual_bound_e1_1p [project] ((7), (38)), floating-point evaluation: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+
+    Parameters
+    ----------
+    residual_bound_V_1p : float
+
+    Returns
+    -------
+    float
+    """
+    return math.sqrt(2)*math.sqrt(residual_bound_V_1p)
 
 
 def alpha_k_arb(k_min):
@@ -638,3 +813,163 @@ def residual_bound_e1_arb(residual_bound_V):
     from flint import arb
 
     return (arb(2)).sqrt()*(residual_bound_V).sqrt()
+
+
+def beta_c_1p_arb(c_min):
+    """beta_c_1p [project] (Theorem 1′), certified arb enclosure: β′'s gain branch: Lemma 5 at ι = (1, 3, s c_min) takes a quarter of s c_min x⁴ from the cubic decay of e1 and of s2, leaving 2c_min − c_min = c_min.
+
+    Parameters
+    ----------
+    c_min : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return c_min
+
+
+def beta_1p_arb(rho, c_min, r2):
+    """beta_1p [project] (Theorem 1′), certified arb enclosure: Theorem 1′'s decay rate of the V² term: min{c_min, 2 r2 − (9/2) ρ^{4/3} r2}.
+
+    Parameters
+    ----------
+    rho, c_min, r2 : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb_min(c_min, -(arb(9) / 2)*(rho) ** ((arb(4) / 3))*r2 + arb(2)*r2)
+
+
+def gamma_required_1p_arb(phi, alpha, beta_1p):
+    """gamma_required_1p [project] (Theorem 1′ with Lemma 2 (6)), certified arb enclosure: what Lemma 2 needs for (62′): γ̄(α, β′/3, 3/4, 2, φ).
+
+    Parameters
+    ----------
+    phi, alpha, beta_1p : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(4) / 5))*(arb(3)) ** ((arb(1) / 5))*((arb(1) / 5)).gamma()*((arb(4) / 5)).gamma()/((alpha) ** ((arb(4) / 5))*(beta_1p) ** ((arb(1) / 5))*phi)
+
+
+def guaranteed_settling_time_1p_arb(Tc, gamma, gamma_required_1p):
+    """guaranteed_settling_time_1p [project] (Theorem 1′ with Lemma 2), certified arb enclosure: Theorem 1′'s settling bound: (62′) is Lemma 2 with γ/T_c = γ′_req/T_c''.
+
+    Parameters
+    ----------
+    Tc, gamma, gamma_required_1p : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return Tc*gamma_required_1p/gamma
+
+
+def input_gain_deficit_arb(tau_max, b_lo):
+    """input_gain_deficit [project] (Theorem 1′), certified arb enclosure: τ_max (1 − b_lo)⁺: the largest |(b − 1) sat(τ)| where it can be positive (b < 1, τ opposing s2).
+
+    Parameters
+    ----------
+    tau_max, b_lo : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return tau_max*arb_max(arb(0), arb(1) - b_lo)
+
+
+def Lambda_b_arb(c_min, Tc, gamma, input_gain_deficit):
+    """Lambda_b [project] (Theorem 1′), certified arb enclosure: Lemma 5 at ι = (1, 3, s c_min) on D̄|s2|: the constant (3/4)(s c_min)^{−1/3} D̄^{4/3}.
+
+    Parameters
+    ----------
+    c_min, Tc, gamma, input_gain_deficit : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(3) / 4))*(Tc) ** ((arb(1) / 3))*(input_gain_deficit) ** ((arb(4) / 3))/((gamma) ** ((arb(1) / 3))*(c_min) ** ((arb(1) / 3)))
+
+
+def Lambda_eta_arb(c_min, Tc, eta_bar, gamma):
+    """Lambda_eta [project] (Theorem 1′), certified arb enclosure: Lemma 5 at ι = (1, 3, s c_min) on η̄|e1|: the constant (3/4)(s c_min)^{−1/3} η̄^{4/3}.
+
+    Parameters
+    ----------
+    c_min, Tc, eta_bar, gamma : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(3) / 4))*(Tc) ** ((arb(1) / 3))*(eta_bar) ** ((arb(4) / 3))/((gamma) ** ((arb(1) / 3))*(c_min) ** ((arb(1) / 3)))
+
+
+def Lambda2_1p_arb(Lambda2, Lambda_b, Lambda_eta):
+    """Lambda2_1p [project] (Theorem 1′), certified arb enclosure: the constant of (62′): Λ2 + Λ_b + Λ_η.
+
+    Parameters
+    ----------
+    Lambda2, Lambda_b, Lambda_eta : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return Lambda2 + Lambda_eta + Lambda_b
+
+
+def residual_bound_V_1p_arb(phi, alpha, beta_1p, gamma_required_1p, guaranteed_settling_time_1p, Lambda2_1p):
+    """residual_bound_V_1p [project] ((7) with (62′)), certified arb enclosure: Theorem 1′'s residual set: Lemma 2 (7) for (62′), with T_c'' = T_c γ′_req/γ.
+
+    Parameters
+    ----------
+    phi, alpha, beta_1p, gamma_required_1p, guaranteed_settling_time_1p, Lambda2_1p : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return arb_min((guaranteed_settling_time_1p) ** ((arb(4) / 3))*(Lambda2_1p) ** ((arb(4) / 3))*((arb(1) - phi) ** (arb(-1))) ** ((arb(4) / 3))/((alpha) ** ((arb(4) / 3))*(gamma_required_1p) ** ((arb(4) / 3))), (arb(3)).sqrt()*(guaranteed_settling_time_1p).sqrt()*(Lambda2_1p).sqrt()*((arb(1) - phi) ** (arb(-1))).sqrt()/((beta_1p).sqrt()*(gamma_required_1p).sqrt()))
+
+
+def residual_bound_e1_1p_arb(residual_bound_V_1p):
+    """residual_bound_e1_1p [project] ((7), (38)), certified arb enclosure: |e1| ≤ sqrt(2V) because V ≥ e1²/2 (38).
+
+    Parameters
+    ----------
+    residual_bound_V_1p : flint.arb
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return (arb(2)).sqrt()*(residual_bound_V_1p).sqrt()
