@@ -79,6 +79,11 @@ __all__ = [
     "certified_constants",
     "theorem_symbols",
     "constants_expr",
+    "Theorem1pConstants",
+    "beta_1p",
+    "input_gain_deficit",
+    "theorem1p_constants",
+    "constants_expr_1p",
 ]
 
 #: ``1 − tanh 1``: the largest gap ``|sat(τ) − g(τ)|/τ_max`` (31)-(33) [recon] (Δ̄ at τ_max = 1).
@@ -747,4 +752,175 @@ def constants_expr(eta_drive="g"):
     lam2 = expression("Lambda2", expand=True, keep=keep + ("Lambda1",))
     out["Lambda2"] = lam2.xreplace({S["Lambda1"]: out["Lambda1"]})
     out["symbols"] = theorem_symbols()
+    return out
+
+
+# ---------------------------------------------------------------- Theorem 1′
+
+
+@dataclass(frozen=True)
+class Theorem1pConstants:
+    """The constants of Theorem 1′ (docs/reconstruction.md, "Theorem 1′") for one controller and arm.
+
+    Parameters
+    ----------
+    beta : float
+        ``β′ = min{c_min, 2r2 − (9/2)ρ^{4/3}r2}``.
+    gamma_required : float
+        ``γ̄(α, β′/3, 3/4, 2, φ)``.
+    guaranteed_settling_time : float
+        ``T_c″ = T_c γ′_req/γ``.
+    b_lo : tuple of float
+        Per joint, the smallest input gain ``b = M_ii⁻¹`` the bound covers.
+    input_gain_deficit : float
+        ``D̄ = max_i τ_max,i (1 − b_lo,i)⁺``.
+    eta_bar : float
+        The bound of ``|η|`` along the trajectory the constants are for.
+    Lambda_b, Lambda_eta : float
+        ``(3/4)(s c_min)^{−1/3} D̄^{4/3}`` and ``(3/4)(s c_min)^{−1/3} η̄^{4/3}``.
+    Lambda2, residual_bound_V, residual_bound_e1 : float or None
+        ``Λ2′ = Λ2 + Λ_b + Λ_η`` and Theorem 1′'s residual set (None when Λ2 is unknown).
+    """
+
+    beta: float
+    gamma_required: float
+    guaranteed_settling_time: float
+    b_lo: tuple
+    input_gain_deficit: float
+    eta_bar: float
+    Lambda_b: float
+    Lambda_eta: float
+    Lambda2: float | None = None
+    residual_bound_V: float | None = None
+    residual_bound_e1: float | None = None
+
+    def as_dict(self):
+        """The constants as a plain dict (tuples become lists), for JSON.
+
+        Returns
+        -------
+        dict
+        """
+        out = dict(self.__dict__)
+        out["b_lo"] = list(out["b_lo"])
+        return out
+
+
+def beta_1p(controller):
+    """``β′ = min{c_min, 2 r2 − (9/2) ρ^{4/3} r2}`` of Theorem 1′ (constant ``beta_1p``).
+
+    Theorem 1′ [project] (docs/reconstruction.md): Lemma 5 at ι = (1, 3, s c_min) takes a
+    quarter of ``s c_min x⁴`` from each cubic decay.
+
+    Parameters
+    ----------
+    controller : pptnc_proof.input.params.ControllerParams
+
+    Returns
+    -------
+    float
+    """
+    c = controller
+    return numeric.beta_1p(c.rho, c_min(c), c.r2)  # β′
+
+
+def input_gain_deficit(tau_max, b_lo):
+    """``D̄ = max_i τ_max,i (1 − b_lo,i)⁺`` of Theorem 1′ (constant ``input_gain_deficit``, largest over joints).
+
+    Theorem 1′ [project]: ``(b − 1) s2 sat(τ) ≤ τ_max (1 − b)⁺ |s2|`` because the
+    law's τ opposes s2.
+
+    Parameters
+    ----------
+    tau_max, b_lo : sequence of float
+        Per joint.
+
+    Returns
+    -------
+    float
+    """
+    return max(numeric.input_gain_deficit(float(t), float(b)) for t, b in zip(tau_max, b_lo))  # D̄
+
+
+def theorem1p_constants(base, controller, tau_max, b_lo, eta_bar=0.0):
+    """Every constant of Theorem 1′ from Theorem 1's (α, γ, s, φ, Λ2 unchanged: the law is the paper's).
+
+    Theorem 1′ [project] (docs/reconstruction.md, "Theorem 1′"), Lemma 2 eqs. (6), (7).
+
+    Parameters
+    ----------
+    base : TheoremConstants
+        Theorem 1's constants of the same controller (its Λ2 may be None).
+    controller : pptnc_proof.input.params.ControllerParams
+    tau_max : sequence of float
+        Torque limits per joint.
+    b_lo : sequence of float
+        Smallest input gain per joint (> 0).
+    eta_bar : float, optional
+        Bound of ``|η|`` along the trajectory (0: η ≡ 0).
+
+    Returns
+    -------
+    Theorem1pConstants
+
+    Raises
+    ------
+    ConditionViolation
+        ``b_lo ≤ 0``, ``η̄ < 0`` or ``β′ ≤ 0``.
+    """
+    from lemmas.lemma2 import check_lemma2_hypotheses
+
+    c = controller
+    b_lo = tuple(float(b) for b in b_lo)
+    if not all(b > 0 for b in b_lo):
+        raise ConditionViolation(f"b_lo = {b_lo} must be > 0 (an input gain M_ii^-1)", code="b-nonpositive")
+    if not (math.isfinite(eta_bar) and eta_bar >= 0):
+        raise ConditionViolation(f"eta_bar = {eta_bar!r} must be a finite number >= 0", code="eta-bar")
+    be = beta_1p(c)
+    if not be > 0:
+        raise ConditionViolation(f"beta' = {be:g} must be > 0", code="beta-nonpositive")
+    g_req = numeric.gamma_required_1p(c.phi, base.alpha, be)  # γ′_req
+    t = numeric.guaranteed_settling_time_1p(base.Tc, base.gamma, g_req)  # T_c″
+    D = input_gain_deficit(tau_max, b_lo)
+    lam_b = numeric.Lambda_b(base.c_min, base.Tc, base.gamma, D)
+    lam_eta = numeric.Lambda_eta(base.c_min, base.Tc, float(eta_bar), base.gamma)
+    out = Theorem1pConstants(beta=be, gamma_required=g_req, guaranteed_settling_time=t, b_lo=b_lo,
+                             input_gain_deficit=D, eta_bar=float(eta_bar), Lambda_b=lam_b, Lambda_eta=lam_eta)
+    if base.Lambda2 is None:
+        return out
+    lam2 = numeric.Lambda2_1p(base.Lambda2, lam_b, lam_eta)  # Λ2′
+    with translated():
+        check_lemma2_hypotheses(base.alpha, _beta_share(be), _P62, _Q62, c.phi, lam2, t)
+    V = numeric.residual_bound_V_1p(c.phi, base.alpha, be, g_req, t, lam2)  # (7) with T_c″
+    return replace(out, Lambda2=lam2, residual_bound_V=V, residual_bound_e1=numeric.residual_bound_e1_1p(V))
+
+
+def constants_expr_1p(eta_drive="g"):
+    """Sympy expressions of Theorem 1′'s β′, γ′_req, T_c″ and Λ2′ in the parameters.
+
+    Theorem 1′ [project]; the definitions of :mod:`pptnc_proof.theory.constants`
+    expanded like :func:`constants_expr` (Δ̄ and ``D̄ = input_gain_deficit`` kept as symbols).
+
+    Parameters
+    ----------
+    eta_drive : {"g", "sat"}, optional
+
+    Returns
+    -------
+    dict of str to sympy.Expr
+        Keys ``alpha gamma beta gamma_required guaranteed_settling_time Lambda1 Lambda2``
+        (the primed ones under the unprimed names) and ``"symbols"`` (with ``b_lo``,
+        ``eta_bar``, ``input_gain_deficit``).
+    """
+    from pptnc_proof.theory.constants import expression, symbols
+
+    base = constants_expr(eta_drive)
+    S = symbols()
+    keep = ("Delta_bar", "input_gain_deficit")
+    out = {"alpha": base["alpha"], "gamma": base["gamma"], "Lambda1": base["Lambda1"]}
+    for name in ("beta", "gamma_required", "guaranteed_settling_time"):
+        out[name] = expression(name + "_1p", expand=True, keep=keep)
+    lam2 = expression("Lambda2_1p", expand=True, keep=keep + ("Lambda2",))
+    out["Lambda2"] = lam2.xreplace({S["Lambda2"]: base["Lambda2"]})
+    out["symbols"] = {**base["symbols"], **{k: S[k] for k in ("b_lo", "eta_bar", "input_gain_deficit")}}
     return out

@@ -69,7 +69,7 @@ _PLAIN = {r"\eta": "eta", r"\tilde{\sigma}": "sigma_tilde", r"\sigma": "sigma", 
           r"\tau": "tau", r"\tau_{max}": "tau_max", r"\hat{\sigma}": "sigma_hat", r"\lambda": "lam",
           r"\rho": "rho", r"\Delta": "Delta", r"\bar{\Delta}": "Delta_bar", r"\bar{d}": "d_bar",
           r"\delta": "delta", r"\|\Psi\|^2": "P", r"\ddot{y}_d": "ddy_d", r"\dot{y}_d": "dy_d",
-          "k_{min}": "k_min", "c_{min}": "c_min"}
+          "k_{min}": "k_min", "c_{min}": "c_min", "b_{lo}": "b_lo", r"\bar{D}": "D_bar", r"\bar{\eta}": "eta_bar"}
 
 
 def plain_name(symbol):
