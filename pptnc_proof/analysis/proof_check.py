@@ -20,7 +20,7 @@ satisfying Theorem 1's hypotheses holds for every scenario that satisfies them.
 """
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -103,7 +103,7 @@ class ScenarioProof:
 
         first = self.reports[0]
         return {
-            "scenario": self.name, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
+            "scenario": self.name, "theorem": first.theorem, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
             "exit_code": self.exit_code, "counts": self.counts(), "seconds": round(self.seconds, 3),
             "b_range": self.b_range, "eta_drive": first.setting.eta_drive, "options": first.options,
             "constants_source": first.constants_source, "conclusion": first.conclusion, "lemmas": first.lemmas,
@@ -164,7 +164,7 @@ def scenario_settings(scenario, samples=1000, seed=0):
     from pptnc_proof.dynamics.plant import scenario_bounds
     from pptnc_proof.input.params import per_joint
     from pptnc_proof.theory.proof import ProofSetting, ProofSymbols
-    from pptnc_proof.theory.theorem import theorem_constants
+    from pptnc_proof.theory.theorem import input_gain_deficit, theorem_constants
 
     c = scenario.controller
     consts = theorem_constants(c)
@@ -203,13 +203,28 @@ def scenario_settings(scenario, samples=1000, seed=0):
         rng = None
         if b_range is not None:
             rng = (float(b_range[joints, 0].min()), float(b_range[joints, 1].max()))
+            numbers["b_lo"] = rng[0]  # Theorem 1′: the smallest input gain of these joints
+            if tau_all and len(tau_all) == n:
+                numbers["D_bar"] = input_gain_deficit(tau_all, b_range[:, 0])  # largest over every joint
+                numbers["guaranteed_settling_time_1p"] = _settling_1p(c, consts, tau_all, b_range[:, 0])
         label = f"{scenario.name}, joint{'s' if len(joints) > 1 else ''} {', '.join(str(j + 1) for j in joints)}"
         settings.append(ProofSetting.scenario(sym, label, numbers, eta_drive=c.eta_drive, b_range=rng,
                                               joints=tuple(j + 1 for j in joints)))
     return settings, (b_range.tolist() if b_range is not None else None), notes
 
 
-def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0):
+def _settling_1p(controller, consts, tau_max, b_lo):
+    """Theorem 1′'s settling bound T_c″ (None when its constants cannot be computed)."""
+    from pptnc_proof.errors import ConditionViolation
+    from pptnc_proof.theory.theorem import theorem1p_constants
+
+    try:
+        return theorem1p_constants(consts, controller, tau_max, b_lo).guaranteed_settling_time
+    except ConditionViolation:
+        return None
+
+
+def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0, theorem="1"):
     """Check the proof of Theorem 1 with a scenario's numbers.
 
     Parameters
@@ -220,6 +235,8 @@ def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0):
         ``progress(obligation)``.
     samples, seed : int, optional
         Poses for the input gain's range.
+    theorem : {"1", "1'"}, optional
+        The paper's Theorem 1 or the project's Theorem 1′.
 
     Returns
     -------
@@ -229,12 +246,14 @@ def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0):
 
     start = time.perf_counter()
     settings, b_range, notes = scenario_settings(scenario, samples, seed)
-    reports = [prove(setting, options=options, progress=progress) for setting in settings]
+    if theorem == "1'":
+        settings = [replace(s, numbers={k: v for k, v in s.numbers.items() if v is not None}) for s in settings]
+    reports = [prove(setting, options=options, progress=progress, theorem=theorem) for setting in settings]
     return ScenarioProof(name=scenario.name, mode="scenario", reports=reports, seconds=time.perf_counter() - start,
                          b_range=b_range, notes=notes)
 
 
-def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None):
+def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None, theorem="1"):
     """Check the proof of Theorem 1 for every parameter satisfying its hypotheses.
 
     Parameters
@@ -243,6 +262,7 @@ def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None)
     nonsingular : bool, optional
     options : pptnc_proof.theory.proof.Options, optional
     progress : callable, optional
+    theorem : {"1", "1'"}, optional
 
     Returns
     -------
@@ -252,7 +272,7 @@ def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None)
 
     start = time.perf_counter()
     setting = ProofSetting.general(ProofSymbols.make(), eta_drive=eta_drive, nonsingular=nonsingular)
-    report = prove(setting, options=options, progress=progress)
+    report = prove(setting, options=options, progress=progress, theorem=theorem)
     return ScenarioProof(name="general", mode="general", reports=[report], seconds=time.perf_counter() - start)
 
 

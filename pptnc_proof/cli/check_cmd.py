@@ -77,7 +77,7 @@ def render_table(report, console):
         text = escape(level.words) + (f"\n[dim]{escape(level.evidence)}[/dim]" if level.evidence else "")
         ladder.add_row(level.name, f"[{style}]{escape(level.status)}[/{style}]", text)
     print_table(console, ladder)
-    covered = report.level("coverage").status == "covered"
+    covered = report.level("coverage").status == "covered"  # Theorem 1's constants (Theorem 1′'s below)
     consts = Table(title=escape("Theorem 1 constants ([recon]: (28), (62) and Δ̄ are reconstructions; "
                                "see docs/reconstruction.md)" + ("" if covered else
                                                                 "; bounds unproved for this plant: the proof does not "
@@ -88,6 +88,15 @@ def render_table(report, console):
         if key in report.constants:
             label = (_COVERED_LABELS if covered else _LABELS).get(key, key)
             consts.add_row(label, _number(report.constants[key]))
+    t1p = report.constants.get("theorem_1p")
+    if t1p:
+        by_1p = report.level("coverage").status == "covered by Theorem 1′"
+        settling = "guaranteed settling time, Theorem 1′ (s)" if by_1p else "Theorem 1′'s settling bound (s)"
+        for label, key in (("beta' (Theorem 1′)", "beta"), (settling, "guaranteed_settling_time"),
+                           ("D_bar = max tau_max (1 - b_lo)+ (N m)", "input_gain_deficit"),
+                           ("eta_bar (Theorem 1′)", "eta_bar"), ("Lambda2' (Theorem 1′)", "Lambda2"),
+                           ("residual |e1| bound, Theorem 1′ (rad)", "residual_bound_e1")):
+            consts.add_row(escape(label), _number(t1p.get(key)))
     print_table(console, consts)
     table = Table(title="Findings", show_lines=True, expand=True)
     table.add_column("condition", overflow="fold", ratio=1)

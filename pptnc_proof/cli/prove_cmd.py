@@ -8,7 +8,9 @@ refuted with a counterexample replayed in exact and floating-point
 arithmetic; a timeout is reported as unknown. The proof's gaps (the e1·η
 term, the input gain b ≠ 1) are refuted and re-proved under the weakest
 extra assumption. ``--general`` quantifies over every parameter satisfying
-Theorem 1's hypotheses instead of a scenario's numbers.
+Theorem 1's hypotheses instead of a scenario's numbers. ``--theorem 1'``
+checks Theorem 1′ instead (the project's: input gain ``b ≥ b_lo > 0`` and
+``|η| ≤ η̄``, the gaps kept in the chain; :mod:`pptnc_proof.theory.proof.theorem1p`).
 
 JSON per obligation: ``{equation, statement, latex, method, verdict,
 counterexample, assumptions, solver, seconds, ...}``. Exit codes: 0 every
@@ -44,7 +46,8 @@ def render_text(proof, console):
     console.print(escape(f"Gap terms found by sympy in V̇ − V̇_proof: "
                          + ", ".join(f"{t['name']} (vanishes if {t['extra_assumption']})" for t in first.gap_terms)))
     for report in proof.reports:
-        table = Table(title=escape(f"Proof of Theorem 1 — {report.setting.label}"), show_lines=False)
+        name = "1′" if report.theorem == "1'" else report.theorem
+        table = Table(title=escape(f"Proof of Theorem {name} — {report.setting.label}"), show_lines=False)
         for col, kw in (("equation", {}), ("obligation", {}), ("method", {}), ("verdict", {}),
                         ("s", {"justify": "right"}), ("detail", {"overflow": "fold", "ratio": 1})):
             table.add_column(col, **kw)
@@ -72,6 +75,8 @@ def prove_command(
     as_json: bool = typer.Option(False, "--json", help="Print the JSON object."),
     cross_check: bool = typer.Option(False, "--cross-check", help="Re-check every solver verdict with cvc5."),
     timeout: float = typer.Option(10.0, "--timeout", help="Seconds allowed to each solver query."),
+    theorem: str = typer.Option("1", "--theorem", help="1 (the paper's Theorem 1) or 1' (Theorem 1′: input gain "
+                                "b ≥ b_lo > 0 and |η| ≤ η̄, the gaps of Theorem 1's proof closed)."),
 ):
     """Check Theorem 1's proof step by step, for every state.
 
@@ -93,13 +98,16 @@ def prove_command(
         raise InputError(f"--timeout must be a finite number of seconds > 0, got {timeout!r}", code="out-of-range")
     if eta_drive not in ("g", "sat"):
         raise InputError(f"--eta-drive must be 'g' or 'sat', got {eta_drive!r}", code="out-of-range")
+    theorem = {"1p": "1'", "1′": "1'"}.get(theorem, theorem)
+    if theorem not in ("1", "1'"):
+        raise InputError(f"--theorem must be 1 or 1', got {theorem!r}", code="out-of-range")
     options = Options(timeout=timeout, cross_check=cross_check)
     if general:
-        proof = prove_general(eta_drive=eta_drive, options=options)
+        proof = prove_general(eta_drive=eta_drive, options=options, theorem=theorem)
     else:
         from pptnc_proof.input.scenarios import resolve_scenario
 
-        proof = prove_scenario(resolve_scenario(scenario), options=options)
+        proof = prove_scenario(resolve_scenario(scenario), options=options, theorem=theorem)
     if as_json:
         typer.echo(json.dumps(proof.to_json(), ensure_ascii=False))
     else:

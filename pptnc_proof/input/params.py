@@ -32,7 +32,7 @@ Sections (see ``examples/paper_2dof.toml``)::
                   eta_update, sigma_update = "held" | "implicit" | "explicit"
                   (the digital scheme of (34) and (30); sigma_update
                   defaults to eta_update)
-    [bounds]      optional known sigma, delta, d_bar
+    [bounds]      optional known sigma, delta, d_bar; eta_bar (an assumed bound of |eta|, Theorem 1′)
 """
 
 import difflib
@@ -210,11 +210,12 @@ class SimulationSpec:
 
 @dataclass(frozen=True)
 class BoundsSpec:
-    """Optional known constants of the proof: sigma = ||W*||^2, delta, d_bar."""
+    """Optional known constants of the proof: sigma = ||W*||^2, delta, d_bar, and Theorem 1′'s eta_bar >= |eta|."""
 
     sigma: float | None = None
     delta: float | None = None
     d_bar: float | None = None
+    eta_bar: float | None = None
 
 
 @dataclass(frozen=True)
@@ -739,9 +740,9 @@ def check_resources(scenario, batch=1, what="this run"):
 
 
 def _parse_bounds(table):
-    """Validate ``[bounds]``: optional known sigma, delta, d_bar (all >= 0)."""
+    """Validate ``[bounds]``: optional known sigma, delta, d_bar, eta_bar (all >= 0)."""
     where = "[bounds]"
-    _reject_unknown(table, ("sigma", "delta", "d_bar"), where)
+    _reject_unknown(table, ("sigma", "delta", "d_bar", "eta_bar"), where)
     values = {key: _non_negative(table[key], f"{where} {key}", magnitude=(1e-300, 1e300)) for key in table}
     return BoundsSpec(**values)
 

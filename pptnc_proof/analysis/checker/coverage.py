@@ -22,7 +22,14 @@ code                  gap
 ``disturbance-bound`` ``|τ_d,i(t)| ≤ d̄_i`` of (20) fails for the file's own τ_d over the run
 ``reference-limits``  following the reference needs more than τ_max somewhere in the run: the
                       actuator must saturate there (η ≠ 0, ς ≠ 0)
+``theorem-1p``        Theorem 1′ (the project's, docs/reconstruction.md "Theorem 1′"): the input
+                      gain is covered for every b ≥ b_lo > 0 (b_lo over the sampled poses), and
+                      e1·η under ``|η| ≤ η̄`` — η ≡ 0 as above, or ``[bounds] eta_bar`` declared
+                      (an assumption, like d̄); closed when, besides, ``disturbance-bound`` is
 ====================  ===========================================================================
+
+The level is ``covered`` when every item of Theorem 1 is closed, ``covered by
+Theorem 1′`` when ``theorem-1p`` is, and ``not covered`` otherwise.
 """
 
 import numpy as np
@@ -31,6 +38,8 @@ from pptnc_proof.analysis.checker.report import Finding, Level, number_text
 
 __all__ = [
     "GAIN_TOLERANCE",
+    "COVERED",
+    "theorem1p_finding",
     "coverage_findings",
     "coverage_level",
     "input_gain_range",
@@ -39,6 +48,9 @@ __all__ = [
 
 #: ``|b − 1|`` below this counts as unit input gain.
 GAIN_TOLERANCE = 1e-9
+
+#: The statuses of a covered plant (where "guaranteed" may be printed), by theorem.
+COVERED = ("covered", "covered by Theorem 1′")
 
 
 def _gap(code, parameter, message, suggestion=""):
@@ -209,7 +221,65 @@ def _reference_limits_finding(torque):
                    f"following the reference takes at most {worst:.3g} x tau_max ({grid}, load events included)")
 
 
-def coverage_findings(scenario, arm, events, controller, torque, samples=1000, seed=0):
+def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, disturbance):
+    """``theorem-1p``: does Theorem 1′ cover the plant, and its constants (docs/reconstruction.md, "Theorem 1′").
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    consts : pptnc_proof.theory.theorem.TheoremConstants
+        Theorem 1's constants (Λ2 when σ, δ are known).
+    tau_max : sequence of float
+        Torque limits per joint.
+    b_lo, b_hi : numpy.ndarray
+        Per joint, the input gain's range over the sampled poses.
+    count : int
+        Number of sampled poses.
+    cross, disturbance : Finding
+        The ``cross-term`` and ``disturbance-bound`` items.
+
+    Returns
+    -------
+    tuple
+        ``(Finding, Theorem1pConstants or None)``.
+    """
+    from pptnc_proof.errors import ConditionViolation
+    from pptnc_proof.theory.theorem import theorem1p_constants
+
+    ranges = ", ".join(f"joint {i + 1}: [{lo:.3g}, {hi:.3g}]" for i, (lo, hi) in enumerate(zip(b_lo, b_hi)))
+    declared = scenario.bounds.eta_bar
+    if cross.severity == "info":
+        eta_bar, eta_text = 0.0, "eta = 0 along the run (shown above)"
+    elif declared is not None:
+        eta_bar, eta_text = float(declared), f"|eta| <= eta_bar = {declared:g} as declared in [bounds] (assumed)"
+    else:
+        eta_bar, eta_text = 0.0, None
+    try:
+        t1p = theorem1p_constants(consts, scenario.controller, tau_max, b_lo, eta_bar)
+    except ConditionViolation as error:
+        return _gap("theorem-1p", "[arm], c1, c2, r2", f"Theorem 1′ does not apply: {error}"), None
+    numbers = (f"D_bar = {t1p.input_gain_deficit:.4g} N m, Lambda_b = {number_text(t1p.Lambda_b)}, settling bound "
+               f"Tc*gamma'_req/gamma = {t1p.guaranteed_settling_time:.4g} s")
+    if t1p.residual_bound_e1 is not None:
+        numbers += f", residual set |e1| <= {number_text(t1p.residual_bound_e1)} rad"
+    where = f"b = 1/M_ii over {count} sampled poses ({ranges}; sampled, b_lo = the smallest seen; b_hi does not enter)"
+    if disturbance.severity != "info":
+        return _gap("theorem-1p", "[disturbance]", f"Theorem 1′ covers the input gain ({where}) but |tau_d| <= "
+                    "d_bar fails (disturbance-bound)"), t1p
+    if eta_text is None:
+        return _gap("theorem-1p", "[bounds] eta_bar",
+                    f"Theorem 1′ covers the input gain ({where}; {numbers}) but the cross term e1*eta only under "
+                    "|eta| <= eta_bar, which the law does not bound a priori (the prover shows that no bound of "
+                    "the form (62) holds without it)",
+                    "declare [bounds] eta_bar (an assumption, adding Lambda_eta = 0.75 (s c_min)^(-1/3) "
+                    "eta_bar^(4/3) to Lambda2'), or use eta_drive = \"sat\" with eta0 = 0 and no saturation"), t1p
+    return _closed("theorem-1p", "[arm], [bounds]",
+                   f"covered by Theorem 1′, which guarantees for the continuous-time law, under its assumptions, that "
+                   f"V reaches its residual set within {t1p.guaranteed_settling_time:.4g} s: {where}; {eta_text}; "
+                   f"{numbers}"), t1p
+
+
+def coverage_findings(scenario, arm, events, controller, torque, samples=1000, seed=0, consts=None, out=None):
     """Every coverage item for a scenario with an arm (module docstring).
 
     Parameters
@@ -222,6 +292,10 @@ def coverage_findings(scenario, arm, events, controller, torque, samples=1000, s
     samples : int, optional
         Poses sampled for b.
     seed : int, optional
+    consts : pptnc_proof.theory.theorem.TheoremConstants, optional
+        Theorem 1's constants: with them, the ``theorem-1p`` item is added.
+    out : dict, optional
+        Receives ``"theorem_1p"``: Theorem 1′'s constants (:meth:`Theorem1pConstants.as_dict`).
 
     Returns
     -------
@@ -230,9 +304,17 @@ def coverage_findings(scenario, arm, events, controller, torque, samples=1000, s
     limits = _reference_limits_finding(torque)
     worst = float(np.max(torque.ratio))
     over = f"up to {number_text(worst, '.3g')} x tau_max" if worst > 1 else None
-    return [_input_gain_finding(scenario, arm, events, samples, seed),
-            _cross_term_finding(scenario, controller, arm.n, over),
-            _disturbance_finding(scenario, torque), limits]
+    cross = _cross_term_finding(scenario, controller, arm.n, over)
+    disturbance = _disturbance_finding(scenario, torque)
+    items = [_input_gain_finding(scenario, arm, events, samples, seed), cross, disturbance, limits]
+    if consts is not None:
+        lo, hi, count = input_gain_range(scenario, arm, events, samples, seed)
+        tau_max = [float(v) for v in np.broadcast_to(controller.tau_max, (arm.n,))]
+        found, t1p = theorem1p_finding(scenario, consts, tau_max, lo, hi, count, cross, disturbance)
+        items.append(found)
+        if out is not None and t1p is not None:
+            out["theorem_1p"] = t1p.as_dict()
+    return items
 
 
 def coverage_level(findings, ran=True, why_not=""):
@@ -255,7 +337,8 @@ def coverage_level(findings, ran=True, why_not=""):
         return Level("coverage", "not covered", False, False,
                      f"the proof's coverage of this plant was not assessed ({why_not})",
                      "", (why_not,))
-    gaps = [f for f in findings if f.severity == "gap"]
+    t1p = next((f for f in findings if f.code == "theorem-1p"), None)
+    gaps = [f for f in findings if f.severity == "gap" and f.code != "theorem-1p"]
     evidence = ("input gain over sampled poses; the file's tau_d and the torque the reference takes on a time "
                 "grid of the run; the law's torque at t = 0 over a sample of the [initial] box; the eta drive "
                 "from the law's form")
@@ -264,6 +347,12 @@ def coverage_level(findings, ran=True, why_not=""):
     names = {"input-gain": "input gain b != 1", "cross-term": "e1*eta cross term",
              "disturbance-bound": "|tau_d| > d_bar", "reference-limits": "reference needs more than tau_max"}
     listed = ", ".join(names.get(f.code, f.code) for f in gaps)
+    if t1p is not None and t1p.severity == "info":
+        return Level("coverage", COVERED[1], True, False,
+                     f"Theorem 1's proof does not cover this plant ({listed}); {t1p.message}",
+                     evidence + "; Theorem 1′'s hypotheses as stated with it", (t1p.message,))
+    reasons = tuple(f.message for f in gaps) + ((t1p.message,) if t1p is not None else ())
+    also = "" if t1p is None else "; nor does Theorem 1′ (see its item)"
     return Level("coverage", "not covered", True, False,
-                 f"the proof does not cover this plant ({listed}): Theorem 1's bounds are unproved for it",
-                 evidence, tuple(f.message for f in gaps))
+                 f"the proof does not cover this plant ({listed}){also}: Theorem 1's bounds are unproved for it",
+                 evidence, reasons)

@@ -22,6 +22,9 @@ code                           severity   condition
 ``beta-branch``                info       which term sets β; smallest c_min keeping it
 ``residual-bound``             info       Λ2 and the residual bound on V, |e1| ([bounds])
 ``residual-bound-unknown``     warning    σ or δ missing: Λ2 needs ``pptnc audit``
+``theorem-1p-settling-bound``  info/warn  Theorem 1′ (the project's, docs/reconstruction.md):
+                                          ``β′ = min{c_min, 2r2 − 4.5ρ^{4/3}r2} > 0`` and its
+                                          settling bound ``T_c·γ′_req/γ`` vs T_c (warning above)
 =============================  =========  ==================================================
 """
 
@@ -37,6 +40,7 @@ __all__ = [
     "hypothesis_findings",
     "constants_findings",
     "safe_constants",
+    "theorem1p_settling_finding",
 ]
 
 #: Upper limit of ρ: ``2 − 4.5 ρ^{4/3} > 0`` iff ``ρ < (4/9)^{3/4} = (2/3)^{3/2}``.
@@ -228,4 +232,39 @@ def constants_findings(scenario):
     out.append(_settling_finding(consts))
     out += _branch_findings(c, consts)
     out.append(_residual_finding(consts))
+    out.append(theorem1p_settling_finding(c, consts))
     return consts, out
+
+
+def theorem1p_settling_finding(controller, consts):
+    """Theorem 1′'s β′ and settling bound ``T_c″ = T_c γ′_req/γ`` against T_c (Theorem 1′ [project]).
+
+    The input-gain and η parts of Theorem 1′ (D̄, Λ_b, Λ_η) need the arm and are the coverage level's.
+
+    Parameters
+    ----------
+    controller : pptnc_proof.input.params.ControllerParams
+    consts : pptnc_proof.theory.theorem.TheoremConstants
+
+    Returns
+    -------
+    Finding
+    """
+    from pptnc_proof.theory import constants_numeric as numeric
+    from pptnc_proof.theory.theorem import beta_1p
+
+    c = controller
+    be = beta_1p(c)  # β′
+    if not be > 0:
+        return _finding("theorem-1p-settling-bound", "c1, c2, r2, rho",
+                        f"Theorem 1′'s beta' = min{{c_min, 2 r2 - 4.5 rho^(4/3) r2}} = {be:.4g} <= 0: Theorem 1′ "
+                        "does not apply", "raise c_min or lower rho", "warning")
+    g_req = numeric.gamma_required_1p(c.phi, consts.alpha, be)
+    t = numeric.guaranteed_settling_time_1p(consts.Tc, consts.gamma, g_req)
+    text = (f"Theorem 1′ (input gain b >= b_lo > 0, |eta| <= eta_bar): beta' = {be:.4g} "
+            f"({'= beta' if be == consts.beta else 'beta = ' + format(consts.beta, '.4g')}), settling bound "
+            f"Tc*gamma'_req/gamma = {t:.4g} s")
+    if t > consts.Tc:
+        return _finding("theorem-1p-settling-bound", "c1, c2, Tc", text + f" > Tc = {consts.Tc:g} s",
+                        "raise c_min: beta' = min{c_min, 2 r2 - 4.5 rho^(4/3) r2}", "warning")
+    return _finding("theorem-1p-settling-bound", "c1, c2, Tc", text + f" <= Tc = {consts.Tc:g} s", "", "info")

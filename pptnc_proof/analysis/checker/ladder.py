@@ -184,7 +184,8 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     else:
         levels["practical"] = practical_level([], ran=False, why_not=why)
     if usable and arm is not None:
-        cover = coverage_findings(scenario, arm, events, _controller(scenario, consts, arm), torque, samples, seed)
+        cover = coverage_findings(scenario, arm, events, _controller(scenario, consts, arm), torque, samples, seed,
+                                  consts=consts, out=extra)
         findings += cover
         levels["coverage"] = coverage_level(cover)
     else:

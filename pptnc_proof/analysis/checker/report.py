@@ -9,7 +9,8 @@ level           statuses                                     evidence
 ==============  ===========================================  ==================================
 hypotheses      ``hold`` | ``violated``                      Theorem 1's conditions as stated,
                                                              evaluated exactly on the numbers
-coverage        ``covered`` | ``not covered``                whether the proof's argument
+coverage        ``covered`` | ``covered by Theorem 1′`` |   whether the proof's argument
+                ``not covered``                              (Theorem 1's, or Theorem 1′'s)
                                                              applies to this plant (sampled
                                                              witnesses of its gaps)
 practical       ``hold`` | ``violated`` | ``not run``        the sampled loops at the control
@@ -238,7 +239,8 @@ class CheckReport:
     def failing_levels(self):
         """Names of the levels that ran and do not hold (coverage only with ``strict``)."""
         return tuple(level.name for level in self.levels
-                     if level.fails or (self.strict and level.name == "coverage" and level.status != "covered"))
+                     if level.fails or (self.strict and level.name == "coverage"
+                                        and level.status not in ("covered", "covered by Theorem 1′")))
 
     @property
     def passed(self):

@@ -10,13 +10,13 @@ a scenario's numbers (gains, the input gain's range) are passed in.
 
 Modules: :mod:`.model` (symbols, the closed loop, the gaps), :mod:`.steps`,
 :mod:`.lemma_use`, :mod:`.encode`, :mod:`.solver`, :mod:`.check`,
-:mod:`.chain`, :mod:`.gaps`, :mod:`.prover` (:func:`prove`).
+:mod:`.chain`, :mod:`.gaps`, :mod:`.theorem1p` (Theorem 1′), :mod:`.prover` (:func:`prove`).
 """
 
 from pptnc_proof.theory.proof.check import Options
 from pptnc_proof.theory.proof.model import ClosedLoopModel, ProofConstants, ProofSetting, ProofSymbols
 from pptnc_proof.theory.proof.obligation import Obligation
-from pptnc_proof.theory.proof.prover import PROVED_MEANS, ProofReport, prove
+from pptnc_proof.theory.proof.prover import PROVED_MEANS, THEOREMS, ProofReport, prove
 
 __all__ = ["Options", "ClosedLoopModel", "ProofConstants", "ProofSetting", "ProofSymbols", "Obligation",
-           "PROVED_MEANS", "ProofReport", "prove"]
+           "PROVED_MEANS", "THEOREMS", "ProofReport", "prove"]

@@ -32,8 +32,11 @@ from pptnc_proof.theory.proof.obligation import Obligation
 from pptnc_proof.theory.proof.steps import proof_steps
 from pptnc_proof.theory.proof.symbolic import identically_zero, plain
 
-__all__ = ["PROVED_MEANS", "ProofReport", "prove", "verify_lemmas", "derivative_obligation",
+__all__ = ["PROVED_MEANS", "THEOREMS", "ProofReport", "prove", "verify_lemmas", "derivative_obligation",
            "assumed_obligations", "lemma2_obligation", "exit_code"]
+
+#: The theorems ``prove`` checks: the paper's Theorem 1 and the project's Theorem 1′.
+THEOREMS = ("1", "1'")
 
 #: The two sentences every output carries.
 PROVED_MEANS = ("\"Proved\" means: the inequality holds for every state (and, with --general, for every "
@@ -179,6 +182,7 @@ class ProofReport:
     conclusion: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
     lemmas: dict = field(default_factory=dict)
+    theorem: str = "1"
 
     @property
     def exit_code(self):
@@ -217,7 +221,8 @@ class ProofReport:
         -------
         dict
         """
-        return {"mode": self.setting.mode, "label": self.setting.label, "eta_drive": self.setting.eta_drive,
+        return {"theorem": self.theorem, "mode": self.setting.mode, "label": self.setting.label,
+                "eta_drive": self.setting.eta_drive,
                 "nonsingular": self.setting.nonsingular, "joints": list(self.setting.joints),
                 "b_range": list(self.setting.b_range) if self.setting.b_range else None,
                 "proved_means": PROVED_MEANS, "verdict": self.verdict, "conclusion": self.conclusion,
@@ -298,7 +303,82 @@ def verify_lemmas():
     return {"seconds": round(time.perf_counter() - start, 3), "lemmas": out}
 
 
-def prove(setting, law=None, constants=None, options=None, progress=None, gaps=True):
+def _verdict_text_1p(setting, obligations):
+    """Theorem 1′'s conclusion in words, with the scenario's numbers."""
+    by_id = {ob.id: ob for ob in obligations}
+    main, lemma2 = by_id.get("1p.62"), by_id.get("1p.lemma2")
+    family = by_id.get("1p.e1*eta.family")
+    teeth = [ob for ob in obligations if ob.kind == "teeth"]
+    weak = [ob.id for ob in teeth if ob.verdict != "proved"]
+    if main is None or main.verdict != "proved" or lemma2 is None or lemma2.verdict != "proved":
+        failing = [f"{ob.equation} [{ob.id}]: {ob.verdict}" for ob in obligations
+                   if ob.kind in ("step", "chain", "identity", "conclusion") and ob.verdict != "proved"]
+        return "Theorem 1′ is not established: " + (", ".join(failing) or "(62′)") + "."
+    where = (" for every parameter satisfying its hypotheses" if setting.mode == "general"
+             else f" for {setting.label}")
+    numbers = setting.numbers
+    gain = "b ≥ b_lo"
+    if "b_lo" in numbers:
+        gain = f"b ≥ b_lo = {float(numbers['b_lo']):.4g} (D̄ = {float(numbers.get('D_bar', 0.0)):.4g} N·m)"
+    text = (f"Theorem 1′ is proved{where}: for the actual closed loop — input gain {gain}, the e1·η term kept, "
+            "|η| ≤ η̄ for any η̄ ≥ 0 — V̇ ≤ −(γ/T_c)(αV^{3/4} + (β′/3)V²) + Λ2′ (62′) holds for every state, given "
+            "the reconstructed law and the listed assumptions; by Lemma 2 the residual set (7) with Λ2′ is reached "
+            "within T_c·γ′_req/γ")
+    if "guaranteed_settling_time_1p" in numbers:
+        text += f" = {float(numbers['guaranteed_settling_time_1p']):.4g} s (T_c = {float(numbers['Tc']):g} s)"
+    text += "."
+    if setting.b_range:
+        lo, hi = setting.b_range
+        text += (f" This arm's b = M_ii⁻¹ ∈ [{lo:.3g}, {hi:.3g}] over sampled poses is covered (b_hi does not "
+                 "enter the bound).")
+    if family is not None and family.verdict == "proved":
+        text += (" The bound η̄ cannot be dropped: without it no inequality of the form (62) holds with V (38) "
+                 "(counterexample family proved); with the paper's drive η ≠ 0 whenever τ ≠ 0, and η̄ = 0 needs "
+                 "the sat drive, η(0) = 0 and an actuator that never saturates.")
+    if weak:
+        text += f" Teeth not shown for: {', '.join(weak)}."
+    return text
+
+
+def _prove_1p(setting, law, constants, options, say, lemma_check, start):
+    """Theorem 1′: Obligation 0 and the assumptions as for Theorem 1, then :mod:`.theorem1p`."""
+    from pptnc_proof.theory.proof.theorem1p import theorem1p_obligations
+
+    if law is None:
+        model = _default_model(setting.eta_drive, setting.nonsingular)
+    else:
+        model = ClosedLoopModel(law=law, symbols=ProofSymbols.make(law.symbols), eta_drive=setting.eta_drive,
+                                nonsingular=setting.nonsingular)
+    obligations = []
+    for ob in [derivative_obligation(model, setting)] + assumed_obligations(model, setting):
+        obligations.append(ob)
+        say(ob)
+    model_1p, setting_1p, more = theorem1p_obligations(setting, options, law=law, constants=constants)
+    for ob in more:
+        obligations.append(ob)
+        say(ob)
+    gap_terms = [{"name": t.name, "latex": t.latex, "extra_assumption": t.assumption_text}
+                 for t in model.gap_terms]
+    conclusion = {
+        "statement": ("V̇ ≤ −(γ/T_c)(αV^{3/4} + (β′/3)V²) + Λ2′ (62′) for the actual loop, hence by Lemma 2 "
+                      "(ᾱ = α, β̄ = β′/3, p = 3/4, q = 2, η = Λ2′) the residual set (7) is reached within "
+                      "T_c·γ′_req/γ"),
+        "holds_for": "the actual loop with input gain b ≥ b_lo and |η| ≤ η̄ (any η̄ ≥ 0)",
+        "assumptions": ["|F − W*ᵀΨ| ≤ δ on Ω_Z (assumed)", "|d| ≤ d̄ (assumed)"]
+        + (["|sat(τ) − g(τ)| ≤ Δ̄ (assumed)"] if model.eta_drive == "g" else [])
+        + ["b ≥ b_lo (the arm's input gain over reachable poses)", "|η(t)| ≤ η̄ along the trajectory",
+           "the reconstructed law (25)–(37), V (38), plant (24)"],
+        "numbers": {k: v for k, v in setting.numbers.items()
+                    if k in ("Tc", "gamma", "b_lo", "D_bar", "guaranteed_settling_time_1p")},
+    }
+    return ProofReport(setting=setting_1p, obligations=obligations, gap_terms=gap_terms,
+                       Vdot_latex=sp.latex(model.Vdot_proof + model.gap), Vdot_proof_latex=sp.latex(model.Vdot_proof),
+                       constants_source=model_1p.constants.source, seconds=time.perf_counter() - start,
+                       verdict=_verdict_text_1p(setting_1p, obligations), conclusion=conclusion, lemmas=lemma_check,
+                       options={"timeout": options.timeout, "cross_check": options.cross_check}, theorem="1'")
+
+
+def prove(setting, law=None, constants=None, options=None, progress=None, gaps=True, theorem="1"):
     """Check the proof of Theorem 1 step by step (see the module docstring).
 
     Parameters
@@ -316,15 +396,22 @@ def prove(setting, law=None, constants=None, options=None, progress=None, gaps=T
     gaps : bool, optional
         Also check the gaps and the actual loop (False: the steps, the chain
         and (62) for the proof's model only — what a mutation test needs).
+    theorem : {"1", "1'"}, optional
+        The paper's Theorem 1, or the project's Theorem 1′ (input gain b ≥ b_lo,
+        |η| ≤ η̄; :mod:`.theorem1p`). For Theorem 1′, ``constants`` are Theorem 1′'s.
 
     Returns
     -------
     ProofReport
     """
+    if theorem not in THEOREMS:
+        raise ValueError(f"theorem must be one of {THEOREMS}, got {theorem!r}")
     start = time.perf_counter()
     lemma_check = verify_lemmas()  # first, so that no step's time includes it
     options = options or Options()
     say = progress or (lambda ob: None)
+    if theorem == "1'":
+        return _prove_1p(setting, law, constants, options, say, lemma_check, start)
     if law is None and constants is None:
         model = _default_model(setting.eta_drive, setting.nonsingular)
     else:
