@@ -303,6 +303,53 @@ def gap_form_obligation(model, setting):
                 if ok else "the gap terms do not reduce to e1·η + (b − 1)·s2·sat(τ)"))
 
 
+def _discharge_b(step, setting, model, options, X):
+    """Step ``1p.b`` in three small parts (each a tiny query, so that z3 and cvc5 both decide it).
+
+    1. identity: ``s2·τ = −ϑ tanh(ϑ/l2)`` at ``ϑ = s2 ξ̄2`` (the law's (36), sympy);
+    2. solver: ``ϑ tanh(ϑ/l2) ≥ 0`` for every real ϑ — hence ``s2·τ ≤ 0`` whatever the sign of ξ̄2;
+    3. solver, for an arbitrary torque t: ``s2·t ≤ 0, b ≥ b_lo, D̄ ≥ τ_max(1 − b_lo)
+       ⇒ (b − 1) s2 sat(t) ≤ D̄|s2|``; instantiated at t = τ (36) by 1. and 2.
+    """
+    start = time.perf_counter()
+    S, L = model.sym, model.law
+    theta = sp.Symbol(r"\vartheta", real=True)
+    t_ = sp.Symbol("t", real=True)
+    xi2_bar = L.xi2_bar(S.s2, model.sigma_hat, S.psi2, S.eta)
+    parts, crosses, solver = [], [], None
+    ok = identically_zero(sp.expand(S.s2 * model.tau - (-theta * sp.tanh(theta / S.l2)).xreplace({theta: S.s2 * xi2_bar})))
+    parts.append(("s2·τ = −ϑ tanh(ϑ/l2) at ϑ = s2 ξ̄2", "proved" if ok else "unknown", "identity"))
+    hyps = [setting.fix(h) for h in setting.hypotheses]
+    res = prove_relation(sp.Ge(theta * sp.tanh(theta / setting.fix(S.l2)), 0, evaluate=False), [], options,
+                         identity_first=False)
+    parts.append(("ϑ tanh(ϑ/l2) ≥ 0", res["verdict"], res["method"]))
+    crosses.append(res["cross_check"])
+    solver = res["solver"]
+    step_hyps = [setting.fix(h) for h, _, _ in step.hypotheses]
+    goal = sp.Le(setting.fix((S.b - 1) * S.s2 * L.sat(t_)), setting.fix(X.D * sp.Abs(S.s2)), evaluate=False)
+    res = prove_relation(goal, hyps + step_hyps + [sp.Le(S.s2 * t_, 0)], options, identity_first=False)
+    parts.append(("s2·t ≤ 0 ⇒ (b − 1) s2 sat(t) ≤ D̄|s2| for every torque t", res["verdict"], res["method"]))
+    crosses.append(res["cross_check"])
+    verdict = combine_verdicts(v for _, v, _ in parts)
+    cross = None
+    crosses = [c for c in crosses if c]
+    if crosses:
+        agrees = all(c["agrees"] for c in crosses)
+        cross = {"solver": crosses[0]["solver"], "verdict": verdict if agrees else "unknown",
+                 "seconds": round(sum(c["seconds"] for c in crosses), 4), "agrees": agrees,
+                 "contradicts": any(c["contradicts"] for c in crosses),
+                 "detail": f"{sum(c['agrees'] for c in crosses)} of {len(crosses)} solver sub-check(s) agree"}
+        if any(c["contradicts"] for c in crosses):
+            verdict = "unknown"
+    return Obligation(id=step.id, equation=step.equation, kind="step", method="smt", verdict=verdict,
+                      statement=statement_text(step.lhs, step.rhs, [h for h, _, _ in step.hypotheses]),
+                      latex=sp.latex(step.lhs) + r" \le " + sp.latex(step.rhs), solver=solver,
+                      seconds=time.perf_counter() - start, cross_check=cross, joints=list(setting.joints),
+                      assumptions=[text for _, _, text in step.hypotheses],
+                      detail=f"{step.title}: " + "; ".join(f"{a} [{m}: {v}]" for a, v, m in parts)
+                      + "; the last for every t, hence at t = τ (36)")
+
+
 def _teeth(step_id, twin, what, setting, model, options, X):
     """The obligation "the twin is refuted" (proved when z3 refutes it with a replayed counterexample).
 
@@ -405,7 +452,10 @@ def theorem1p_obligations(setting, options, law=None, constants=None, nonsingula
     steps = theorem1p_steps(model, X)
     step_obs = []
     for st in steps:
-        ob = discharge(st, setting, model, options, ob_id=f"1p.step.{st.id}" if not st.id.startswith("1p") else st.id)
+        if st.id == "1p.b":
+            ob = _discharge_b(st, setting, model, options, X)
+        else:
+            ob = discharge(st, setting, model, options, ob_id=f"1p.step.{st.id}" if not st.id.startswith("1p") else st.id)
         step_obs.append(ob)
     out += step_obs
     start = time.perf_counter()
@@ -444,9 +494,21 @@ def theorem1p_obligations(setting, options, law=None, constants=None, nonsingula
         for step_id, twin, what in theorem1p_twins(model, X):
             out.append(_teeth(step_id, twin, what, setting, model, options, X))
     out.append(family_obligation(model, setting, options))
-    goal = sp.And(sp.Gt(setting.fix(C.alpha), 0, evaluate=False), sp.Gt(setting.fix(C.beta), 0, evaluate=False),
-                  sp.Ge(setting.fix(C.Lambda2), 0, evaluate=False))
-    res = prove_relation(goal, list(setting.hypotheses), options, identity_first=False)
+    goals = [sp.Gt(setting.fix(C.alpha), 0, evaluate=False), sp.Gt(setting.fix(C.beta), 0, evaluate=False)]
+    goals += [sp.Ge(setting.fix(term), 0, evaluate=False) for term in sp.Add.make_args(sp.expand(C.Lambda2))]
+    results = [prove_relation(g, list(setting.hypotheses), options, identity_first=False) for g in goals]
+    crosses = [r["cross_check"] for r in results if r["cross_check"]]
+    res = {"verdict": combine_verdicts(r["verdict"] for r in results), "solver": results[0]["solver"],
+           "seconds": sum(r["seconds"] for r in results),
+           "counterexample": next((r["counterexample"] for r in results if r["verdict"] == "refuted"), None),
+           "cross_check": None if not crosses else {
+               "solver": crosses[0]["solver"], "agrees": all(c["agrees"] for c in crosses),
+               "contradicts": any(c["contradicts"] for c in crosses),
+               "verdict": "proved" if all(c["verdict"] == "proved" for c in crosses) else "unknown",
+               "seconds": round(sum(c["seconds"] for c in crosses), 4),
+               "detail": f"{sum(c['agrees'] for c in crosses)} of {len(crosses)} solver sub-check(s) agree"},
+           "detail": f"α > 0, β′ > 0 and each of the {len(goals) - 2} terms of Λ2′ ≥ 0, one query each: "
+                     + ", ".join(r["verdict"] for r in results)}
     out.append(Obligation(
         id="1p.lemma2", equation="Lemma 2 at (62′)", kind="conclusion", method="smt", verdict=res["verdict"],
         statement="alpha > 0, beta'/3 > 0, Lambda2' >= 0 (p = 3/4 in (0, 1), q = 2 > 1)",
