@@ -225,6 +225,7 @@ def _gamma_required(S, E):
     return gamma_bar_expr(S["alpha"], S["beta"] * _r(BETA_SHARE_62), _r(P62), _r(Q62), S["phi"])
 
 
+@lru_cache(maxsize=1)
 def young_1_3():
     """Lemma 5's weights at ι1 = 1, ι2 = 3: ``|x||y|³ ≤ w_x ι3 x⁴ + w_y ι3^{e} y⁴`` (Theorem 1′'s split).
 
@@ -245,9 +246,8 @@ def young_1_3():
     concl = st.conclusion.xreplace({P["iota1"]: 1, P["iota2"]: 3})
     rhs = concl.rhs if isinstance(concl, (sp.LessThan, sp.StrictLessThan)) else concl.lhs
     i3 = P["iota3"]
-    w_x = sp.nsimplify(rhs.xreplace({P["x"]: 1, P["y"]: 0, i3: 1}))
-    w_y = sp.nsimplify(rhs.xreplace({P["x"]: 0, P["y"]: 1, i3: 1}))
-    power = sp.nsimplify(sp.log(rhs.xreplace({P["x"]: 0, P["y"]: 1}) / w_y).xreplace({i3: sp.E}))
+    w_x, _ = rhs.xreplace({P["x"]: 1, P["y"]: 0}).as_coeff_exponent(i3)
+    w_y, power = rhs.xreplace({P["x"]: 0, P["y"]: 1}).as_coeff_exponent(i3)
     return sp.Rational(w_x), sp.Rational(w_y), sp.Rational(power)
 
 
