@@ -760,7 +760,7 @@ def constants_expr(eta_drive="g"):
 
 @dataclass(frozen=True)
 class Theorem1pConstants:
-    """The constants of Theorem 1′ (docs/reconstruction.md, "Theorem 1′") for one controller and arm.
+    """The constants of Theorem 1′ (docs/reconstruction.md, "Theorem 1") for one controller and arm.
 
     Parameters
     ----------
@@ -845,7 +845,7 @@ def input_gain_deficit(tau_max, b_lo):
 def theorem1p_constants(base, controller, tau_max, b_lo, eta_bar=0.0):
     """Every constant of Theorem 1′ from Theorem 1's (α, γ, s, φ, Λ2 unchanged: the law is the paper's).
 
-    Theorem 1′ [project] (docs/reconstruction.md, "Theorem 1′"), Lemma 2 eqs. (6), (7).
+    Theorem 1′ [project] (docs/reconstruction.md, "Theorem 1"), Lemma 2 eqs. (6), (7).
 
     Parameters
     ----------

@@ -22,7 +22,7 @@ code                  gap
 ``disturbance-bound`` ``|τ_d,i(t)| ≤ d̄_i`` of (20) fails for the file's own τ_d over the run
 ``reference-limits``  following the reference needs more than τ_max somewhere in the run: the
                       actuator must saturate there (η ≠ 0, ς ≠ 0)
-``theorem-1p``        Theorem 1′ (the project's, docs/reconstruction.md "Theorem 1′"): the input
+``theorem-1p``        Theorem 1′ (the project's, docs/reconstruction.md, "Theorem 1"): the input
                       gain is covered for every b ≥ b_lo > 0 (b_lo over the sampled poses), and
                       e1·η under ``|η| ≤ η̄`` — η ≡ 0 as above, or ``[bounds] eta_bar`` declared
                       (an assumption, like d̄); closed when, besides, ``disturbance-bound`` is
@@ -222,7 +222,7 @@ def _reference_limits_finding(torque):
 
 
 def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, disturbance):
-    """``theorem-1p``: does Theorem 1′ cover the plant, and its constants (docs/reconstruction.md, "Theorem 1′").
+    """``theorem-1p``: does Theorem 1′ cover the plant, and its constants (docs/reconstruction.md, "Theorem 1").
 
     Parameters
     ----------

@@ -1,6 +1,6 @@
 """Theorem 1′ machine-checked: the paper's law for plants with input gain b ≥ b_lo > 0 and a bounded η.
 
-Theorem 1′ [project] (docs/reconstruction.md, "Theorem 1′"). The proof of
+Theorem 1′ [project] (docs/reconstruction.md, "Theorem 1"). The proof of
 Theorem 1 drops two terms from V̇ (Obligation 0 of :mod:`.prover`): ``e1·η``
 and ``(b − 1)·s2·sat(τ)`` (for the paper's drive written as
 ``s2(b − 1)g(τ) + s2(b − 1)ς`` with ``ς = sat(τ) − g(τ)``). Theorem 1′ keeps
