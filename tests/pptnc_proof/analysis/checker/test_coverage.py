@@ -33,7 +33,7 @@ def test_two_link_is_not_covered(tuned):
     """The two-link arm: b = 1/M_ii ∈ [0.097, 0.17] and η driven by g(τ) − τ — two gaps, not covered."""
     report = quick(tuned)
     assert items(report) == {"input-gain": "gap", "cross-term": "gap", "disturbance-bound": "info",
-                             "reference-limits": "info"}
+                             "reference-limits": "info", "theorem-1p": "gap"}
     level = report.level("coverage")
     assert level.status == "not covered" and not level.fails and "does not cover" in level.words
     assert report.exit_code == 0  # coverage does not fail the exit code ...
@@ -112,3 +112,45 @@ def test_coverage_level_from_findings():
     assert not_covered.status == "not covered" and "e1*eta cross term" in not_covered.words
     assert not_covered.reasons == ("eta != 0",)
     assert coverage_level([], ran=False, why_not="no arm").ran is False
+
+
+def test_theorem_1p_covers_the_input_gain_but_not_an_unbounded_eta(tuned):
+    """Theorem 1′ item without [bounds] eta_bar: a gap naming the b ranges, D̄ and the missing bound of |η|."""
+    report = quick(tuned)
+    item = next(f for f in report.findings("coverage") if f.code == "theorem-1p")
+    assert item.severity == "gap" and "joint 1: [0.0965" in item.message and "eta_bar" in item.message
+    assert "does not bound a priori" in item.message and "D_bar = 271" in item.message
+    assert report.level("coverage").status == "not covered" and "nor does Theorem 1′" in report.level("coverage").words
+    t1p = report.constants["theorem_1p"]
+    assert t1p["b_lo"][0] == pytest.approx(0.0965, abs=5e-4) and t1p["eta_bar"] == 0.0
+    assert t1p["input_gain_deficit"] == pytest.approx(300 * (1 - t1p["b_lo"][0]), rel=1e-12)
+
+
+def test_theorem_1p_covers_with_a_declared_eta_bar(tuned):
+    """With [bounds] eta_bar = 0.5: "covered by Theorem 1′", naming what it guarantees; not failing --strict."""
+    declared = with_section(tuned, bounds={"eta_bar": 0.5})
+    report = quick(declared)
+    level = report.level("coverage")
+    assert level.status == "covered by Theorem 1′" and "guarantees" in level.words and "1.741 s" in level.words
+    assert "eta_bar = 0.5 as declared in [bounds] (assumed)" in level.words
+    assert check(declared, simulate=False, strict=True).exit_code == 0
+    t1p = report.constants["theorem_1p"]
+    assert t1p["eta_bar"] == 0.5 and t1p["Lambda_eta"] > 0
+
+
+def test_theorem_1p_needs_the_disturbance_bound(tuned):
+    """A declared η̄ does not cover a plant whose τ_d exceeds d̄: the other side of the rule."""
+    low = with_section(tuned, bounds={"eta_bar": 0.5},
+                       disturbance={"tau_d": ["2*sin(t)", "2*cos(t)"], "d_bar": [1.0, 1.0]})
+    report = quick(low)
+    assert items(report)["theorem-1p"] == "gap" and report.level("coverage").status == "not covered"
+
+
+def test_coverage_level_by_theorem_1p_from_findings():
+    """A Theorem-1 gap with the theorem-1p item closed gives "covered by Theorem 1′"; open, "not covered"."""
+    gap = [Finding("input-gain", "", "b != 1", "", "gap", "coverage")]
+    closed = Finding("theorem-1p", "", "covered by Theorem 1′, which guarantees x", "", "info", "coverage")
+    opened = Finding("theorem-1p", "", "needs eta_bar", "", "gap", "coverage")
+    assert coverage_level(gap + [closed]).status == "covered by Theorem 1′"
+    level = coverage_level(gap + [opened])
+    assert level.status == "not covered" and level.reasons == ("b != 1", "needs eta_bar")
