@@ -69,7 +69,8 @@ _UNICODE_MATH = {
     "₀": "_{0}", "₁": "_{1}", "₂": "_{2}", "₃": "_{3}", "ᵢ": "_{i}", "ⱼ": "_{j}",
     "°": r"^{\circ}", "✓": r"\checkmark", "✗": r"\times", "…": r"\ldots",
     "¼": r"\tfrac{1}{4}", "½": r"\tfrac{1}{2}", "¾": r"\tfrac{3}{4}", "⇔": r"\Leftrightarrow",
-    "∘": r"\circ", "⊂": r"\subset", "∪": r"\cup", "∩": r"\cap",
+    "∘": r"\circ", "⊂": r"\subset", "∪": r"\cup", "∩": r"\cap", "′": r"^{\prime}", "″": r"^{\prime\prime}",
+    "⁺": "^{+}",
 }
 
 #: Non-ASCII characters printed in text mode.
