@@ -45,3 +45,22 @@ def test_general_text_output(capsys):
     code, out, _ = run(["prove", "--general", "--eta-drive", "sat"], capsys)
     assert code == 1
     assert "s2*(b-1)*sat(tau)" in out and "Verdict: Theorem 1 is proved" in out and "every state" in out
+
+
+def test_bad_theorem_exits_2(capsys):
+    """--theorem accepts 1 or 1' (1p, 1′ as spellings of 1')."""
+    code, out, _ = run(["prove", "--general", "--theorem", "2", "--json"], capsys)
+    assert code == 2 and "--theorem" in json.loads(out)["error"]["message"]
+
+
+@pytest.mark.slow
+def test_theorem_1p_scenario_json(capsys):
+    """``prove paper-2dof-tuned --theorem 1'``: every obligation proved, exit 0, the b range and T_c″ named."""
+    code, out, _ = run(["prove", "paper-2dof-tuned", "--theorem", "1p", "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0 == data["exit_code"] and data["theorem"] == "1'"
+    assert data["counts"]["refuted"] == 0 == data["counts"]["unknown"]
+    by_id = {ob["id"]: ob for ob in data["obligations"]}
+    assert by_id["1p.62"]["verdict"] == "proved" and by_id["1p.chain"]["method"] == "identity"
+    assert by_id["1p.teeth.1p.b"]["verdict"] == "proved" and by_id["1p.e1*eta.family"]["verdict"] == "proved"
+    assert "b_lo = 0.0965" in data["verdict"] and "1.741 s" in data["verdict"]

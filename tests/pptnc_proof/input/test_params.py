@@ -271,3 +271,14 @@ def test_update_schemes_parse_and_sigma_follows_eta(tmp_path):
     assert mixed.sigma_update == "held" and mixed.scheme == "eta=implicit,sigma=held"
     plain = load_scenario(write(tmp_path, TUNED.replace('eta_update = "implicit"\n', ""), "plain.toml")).simulation
     assert plain.eta_update == DEFAULT_ETA_UPDATE == "implicit" and plain.sigma_update is None
+
+
+def test_bounds_eta_bar_is_an_optional_nonnegative_number():
+    """``[bounds] eta_bar`` (Theorem 1′'s assumed bound of |η|): absent → None, 0.5 kept, −1 rejected by name."""
+    with open(EXAMPLES_DIR / "paper_2dof_tuned.toml", "rb") as handle:
+        doc = tomllib.load(handle)
+    assert parse_scenario(doc, name="x").bounds.eta_bar is None
+    assert parse_scenario({**doc, "bounds": {"eta_bar": 0.5}}, name="x").bounds.eta_bar == 0.5
+    with pytest.raises(InputError) as info:
+        parse_scenario({**doc, "bounds": {"eta_bar": -1.0}}, name="x")
+    assert "eta_bar" in str(info.value)

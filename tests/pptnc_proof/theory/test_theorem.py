@@ -206,3 +206,49 @@ def test_beta_leakage_branch_by_hand():
     """The leakage branch 2r2 − (9/2)ρ^{4/3} r2 at r2 = 0.17, ρ = 0.5 (not r1's or λ's value)."""
     c = resolve_scenario("paper-2dof").with_controller(r1=0.1, r2=0.17, lam=0.07).controller
     assert beta(c) == pytest.approx(2 * 0.17 - 4.5 * 0.5 ** (4 / 3) * 0.17, rel=1e-14)
+
+
+def test_theorem_1p_constants_term_by_term(asymmetric):
+    """Theorem 1′: β′ = min{c_min, β_r}; D̄ = max τ_max (1 − b_lo)⁺ (b ≥ 1 contributes 0); Λ_b, Λ_η with
+    (3/4)(s c_min)^{−1/3}; Λ2′ = Λ2 + Λ_b + Λ_η; T_c″ and the residual set (7) with β′/3 and Λ2′."""
+    from pptnc_proof.theory.theorem import beta_1p, input_gain_deficit, theorem1p_constants
+
+    c = asymmetric.controller
+    k = theorem_constants(c, tau_max=(210.0, 300.0), d_bar=(1.5, 2.0), sigma=0.5, delta=0.1)
+    t = theorem1p_constants(k, c, (210.0, 300.0), (0.3, 1.7), eta_bar=0.4)
+    c_min = 1.7
+    r2, rho = 0.17, 0.5
+    assert t.beta == pytest.approx(min(c_min, 2 * r2 - 4.5 * rho ** (4 / 3) * r2), rel=1e-14) == beta_1p(c)
+    assert t.input_gain_deficit == pytest.approx(210 * 0.7, rel=1e-14) == input_gain_deficit((210, 300), (0.3, 1.7))
+    s = k.gamma / c.Tc
+    assert t.Lambda_b == pytest.approx(0.75 * (s * c_min) ** (-1 / 3) * (210 * 0.7) ** (4 / 3), rel=1e-12)
+    assert t.Lambda_eta == pytest.approx(0.75 * (s * c_min) ** (-1 / 3) * 0.4 ** (4 / 3), rel=1e-12)
+    assert t.Lambda2 == pytest.approx(k.Lambda2 + t.Lambda_b + t.Lambda_eta, rel=1e-14)
+    from lemmas.lemma2 import gamma_bar
+
+    g_req = gamma_bar(k.alpha, t.beta / 3, 0.75, 2.0, c.phi)
+    assert t.gamma_required == pytest.approx(g_req, rel=1e-10)
+    assert t.guaranteed_settling_time == pytest.approx(c.Tc * g_req / k.gamma, rel=1e-10)
+    V = min((t.Lambda2 * c.Tc / ((1 - c.phi) * k.alpha * k.gamma)) ** (4 / 3),
+            (t.Lambda2 * c.Tc / ((1 - c.phi) * (t.beta / 3) * k.gamma)) ** 0.5)
+    assert t.residual_bound_V == pytest.approx(V, rel=1e-10) and t.residual_bound_e1 == pytest.approx(math.sqrt(2 * V))
+
+
+def test_theorem_1p_constants_both_sides(paper_2dof):
+    """Every b ≥ 1 and η̄ = 0: Λ2′ = Λ2 exactly; β′ < β once c_min is below the leakage branch; bad inputs raise."""
+    from pptnc_proof.theory.theorem import theorem1p_constants
+
+    c = paper_2dof.controller
+    k = theorem_constants(c, tau_max=(300.0, 300.0), d_bar=2.0, sigma=0.5, delta=0.1)
+    t = theorem1p_constants(k, c, (300.0, 300.0), (1.0, 2.5))
+    assert t.Lambda_b == 0.0 and t.Lambda_eta == 0.0 and t.Lambda2 == k.Lambda2 and t.beta == k.beta
+    assert theorem1p_constants(k, c, (300.0, 300.0), (0.999, 2.5)).Lambda_b > 0
+    low = paper_2dof.with_controller(c1=0.015, c2=0.015)
+    k_low = theorem_constants(low.controller)
+    t_low = theorem1p_constants(k_low, low.controller, (300.0, 300.0), (0.5, 0.5))
+    assert t_low.beta == pytest.approx(0.015) and t_low.beta < k_low.beta
+    assert t_low.guaranteed_settling_time > k_low.guaranteed_settling_time
+    assert t_low.Lambda2 is None  # σ, δ unknown: not invented
+    for b_lo, eta_bar in (((0.0, 0.5), 0.0), ((0.5, 0.5), -1.0)):
+        with pytest.raises(ConditionViolation):
+            theorem1p_constants(k, c, (300.0, 300.0), b_lo, eta_bar)

@@ -155,3 +155,18 @@ def test_broken_files_listed_nowhere():
 
     assert len(list(EXAMPLES_DIR.glob("broken_*.toml"))) >= 4
     assert not any(name.startswith("broken") for name, _ in list_scenarios())
+
+
+def test_theorem_1p_settling_bound_both_sides(tuned):
+    """Theorem 1′'s bound: info at β′ = β (c_min above the leakage branch); a warning when c_min is just below
+    the leakage branch of the nine-joint tuned design (β′ = c_min = 0.15 < β = 0.1692 pushes T_c″ above T_c)."""
+    from pptnc_proof.analysis.checker.hypotheses import theorem1p_settling_finding
+    from pptnc_proof.theory.theorem import theorem_constants
+
+    ok = next(f for f in quick(tuned).warnings if f.code == "theorem-1p-settling-bound")
+    assert ok.severity == "info" and "(= beta)" in ok.message and "1.741 s <= Tc" in ok.message
+    nine = resolve_scenario("paper-9dof-tuned")
+    for c, severity, text in ((0.15, "warning", "8.154 s > Tc = 8 s"), (0.2, "info", "7.96 s <= Tc = 8 s")):
+        changed = nine.with_controller(c1=c, c2=c).controller
+        found = theorem1p_settling_finding(changed, theorem_constants(changed))
+        assert found.severity == severity and text in found.message
