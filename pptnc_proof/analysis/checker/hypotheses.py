@@ -232,7 +232,6 @@ def constants_findings(scenario):
     out.append(_settling_finding(consts))
     out += _branch_findings(c, consts)
     out.append(_residual_finding(consts))
-    out.append(theorem1p_settling_finding(c, consts))
     return consts, out
 
 
@@ -240,6 +239,8 @@ def theorem1p_settling_finding(controller, consts):
     """Theorem 1′'s β′ and settling bound ``T_c″ = T_c γ′_req/γ`` against T_c (Theorem 1′ [project]).
 
     The input-gain and η parts of Theorem 1′ (D̄, Λ_b, Λ_η) need the arm and are the coverage level's.
+    :func:`pptnc_proof.analysis.checker.check` appends this finding after the coverage items (the
+    hypotheses level's earlier findings keep their order).
 
     Parameters
     ----------

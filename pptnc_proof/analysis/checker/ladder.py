@@ -13,7 +13,8 @@ from dataclasses import replace
 
 from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level
 from pptnc_proof.analysis.checker.empirical import DEFAULT_BUDGET, empirical_level, falsify
-from pptnc_proof.analysis.checker.hypotheses import HYPOTHESIS_CODES, constants_findings, hypothesis_findings
+from pptnc_proof.analysis.checker.hypotheses import (HYPOTHESIS_CODES, constants_findings, hypothesis_findings,
+                                                     theorem1p_settling_finding)
 from pptnc_proof.analysis.checker.practical import (DEFAULT_SAMPLES, arm_findings, armature_findings,
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_torque, reference_torque_findings, sampling_findings)
@@ -190,6 +191,8 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
         levels["coverage"] = coverage_level(cover)
     else:
         levels["coverage"] = coverage_level([], ran=False, why_not=why or "no [arm]: the input gain is unknown")
+    if usable:
+        findings.append(theorem1p_settling_finding(c, consts))  # Theorem 1′'s β′ and T_c″ (hypotheses level)
     if not simulate:
         levels["empirical"] = empirical_level(ran=False, why_not="--no-simulate")
     elif not usable or arm is None:
