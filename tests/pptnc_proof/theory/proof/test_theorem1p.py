@@ -9,7 +9,7 @@ from pptnc_proof.theory.proof import Options, ProofSetting, ProofSymbols, prove
 from pptnc_proof.theory.proof.check import discharge
 from pptnc_proof.theory.proof.theorem1p import (NEW_STEPS, T1pSymbols, _discharge_b, _teeth, chain_residual_1p,
                                                 family_obligation, gap_form_obligation, setting_1p,
-                                                theorem1p_constants_expr, theorem1p_model, theorem1p_obligations,
+                                                theorem1p_constants_expr, theorem1p_model,
                                                 theorem1p_steps, theorem1p_twins)
 from pptnc_proof.theory.proof.symbolic import identically_zero
 
