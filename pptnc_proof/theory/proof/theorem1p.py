@@ -242,7 +242,9 @@ def theorem1p_twins(model, X):
     half = sp.Rational(1, 2)
     out = []
     st = steps["1p.b"]
-    out.append(("1p.b", replace(st, rhs=half * st.rhs, method="smt"), "D̄ halved"))
+    flipped = model.fix_tau((S.b - 1) * S.s2 * model.law.sat(-S.tau))
+    out.append(("1p.b", replace(st, lhs=flipped, method="smt"),
+                "the torque's sign flipped: sat(−τ), a torque that does not oppose s2"))
     st = steps["1p.eta"]
     out.append(("1p.eta", replace(st, rhs=half * st.rhs, method="smt"), "η̄ halved"))
     for key, x in (("1p.b.young", S.s2), ("1p.eta.young", S.e1)):
@@ -353,15 +355,15 @@ def _discharge_b(step, setting, model, options, X):
 def _teeth(step_id, twin, what, setting, model, options, X):
     """The obligation "the twin is refuted" (proved when z3 refutes it with a replayed counterexample).
 
-    The twin is searched first in the slice ``σ̃ = σ = ‖Ψ‖² = η = 0`` (``b = b_lo``
-    and, in the general mode, the parameters at the witness point), then everywhere.
+    The twin is searched first in the slice ``σ̃ = σ = ‖Ψ‖² = 0`` (and ``η = 0`` for
+    ``1p.b``; in the general mode, the parameters at the witness point), then everywhere.
     """
     S = model.sym
     L, R = setting.fix(twin.lhs), setting.fix(twin.rhs)
     hyps = [setting.fix(h) for h in list(setting.hypotheses) + [h for h, _, _ in twin.hypotheses]]
     pins = {S.sigma_tilde: 0, S.sigma: 0, S.psi2: 0}
     if step_id == "1p.b":
-        pins.update({S.eta: 0, S.b: setting.values.get(X.b_lo, setting.witness.get(X.b_lo))})
+        pins[S.eta] = 0
     free = (L - R).free_symbols | set().union(*[h.free_symbols for h in hyps])
     slice_ = {k: v for k, v in {**setting.witness, **pins}.items() if k in free and v is not None}
     res = prove_relation(sp.Le(L, R, evaluate=False), hyps, options, identity_first=False, slices=[slice_])

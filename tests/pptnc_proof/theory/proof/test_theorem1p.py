@@ -29,6 +29,11 @@ def general():
     return model, X, setting, steps
 
 
+def steps_of(model, X):
+    """Theorem 1′'s steps by id."""
+    return {st.id: st for st in theorem1p_steps(model, X)}
+
+
 def test_new_steps_and_the_chain_is_exact(general):
     """The six new steps are in the chain, 59b and 59d are replaced, and the residual N is identically 0."""
     model, X, _, steps = general
@@ -53,10 +58,16 @@ def test_input_gain_step_proved(general):
 
 @pytest.mark.slow
 def test_input_gain_twin_refuted(general):
-    """With D̄/2 z3 finds a saturated state that the exact replay confirms (the search goes through tanh: slow)."""
+    """With the torque's sign flipped (sat(−τ)) z3 finds a state that the exact replay confirms, in the general
+    mode and for a joint whose b_lo ≥ 1 (b is not bounded above); the search goes through tanh: slow."""
     model, X, setting, _ = general
     twin = dict((k, (t, w)) for k, t, w in theorem1p_twins(model, X))["1p.b"]
     teeth = _teeth("1p.b", twin[0], twin[1], setting, model, OPT, X)
+    assert teeth.verdict == "proved" and teeth.counterexample["replayed"]
+    high = setting_1p(ProofSetting.scenario(model.sym, "x", dict(PAPER, tau_max=135.0, b_lo=1.43, D_bar=309.0)),
+                      model.sym, X)
+    assert discharge(steps_of(model, X)["1p.b"], high, model, OPT).verdict == "proved"  # b ≥ 1.43: slack
+    teeth = _teeth("1p.b", twin[0], twin[1], high, model, OPT, X)
     assert teeth.verdict == "proved" and teeth.counterexample["replayed"]
 
 
