@@ -59,7 +59,7 @@ __all__ = [
 ]
 
 #: Signals the falsification runs keep.
-_KEEP = ("e1", "tau")
+_KEEP = ("e1", "tau", "eta")
 #: Objective value standing for a diverged run (DE maximises the error after T_c).
 _DIVERGED = 1.0e6
 
@@ -145,6 +145,9 @@ class Trial:
         NaN unless diverged.
     evaluated : bool
         The start was simulated (False only for a synthetic placeholder).
+    max_abs_eta : float
+        ``max_{t, i} |η_i|`` over the run (NaN when not recorded or diverged): the simulated value
+        Theorem 1′'s assumed bound ``|η| ≤ η̄`` is compared with.
     """
 
     q0: np.ndarray
@@ -156,6 +159,7 @@ class Trial:
     diverged: bool = False
     divergence_time: float = math.nan
     evaluated: bool = True
+    max_abs_eta: float = math.nan
 
     def fails(self, tol):
         """True when this start is a counterexample at ``tol``.
@@ -241,6 +245,12 @@ class Falsification:
         bad = [t for t in self.trials if t.fails(self.tol)]
         bad.sort(key=lambda t: (not t.diverged, -np.nan_to_num(t.error_after_Tc, posinf=np.finfo(float).max)))
         return bad if limit is None else bad[:limit]
+
+    @property
+    def max_abs_eta(self):
+        """``max |η|`` over every evaluated, not diverged trial (NaN when none recorded it)."""
+        values = [t.max_abs_eta for t in self.trials if t.evaluated and not math.isnan(t.max_abs_eta)]
+        return max(values) if values else math.nan
 
     @property
     def worst(self):
@@ -333,11 +343,15 @@ def simulate_starts(scenario, q0, dq0, tol, stage):
     after = np.full(B, np.inf)
     settle = np.full(B, np.inf)
     saturated = np.full(B, np.nan)
+    eta = np.full(B, np.nan)
     if record is not None:
         alive = np.isnan(when)
         members = members[alive[members]]
         after[members], settle[members], saturated[members] = score(
             record.t, record.e1[:, members], record.tau[:, members], record.tau_max, scenario.controller.Tc, tol)
+        recorded = getattr(record, "eta", None)
+        if recorded is not None and len(members):
+            eta[members] = np.max(np.abs(np.asarray(recorded)[:, members]), axis=(0, 2))
     trials = []
     for b in range(B):
         diverged = not math.isnan(when[b])
@@ -345,7 +359,7 @@ def simulate_starts(scenario, q0, dq0, tol, stage):
                             error_after_Tc=math.inf if diverged else float(after[b]),
                             settling_time=math.inf if diverged else float(settle[b]),
                             saturated_fraction=float(saturated[b]), diverged=diverged,
-                            divergence_time=float(when[b])))
+                            divergence_time=float(when[b]), max_abs_eta=float(eta[b])))
     return trials
 
 

@@ -92,6 +92,27 @@ def _partial_constants(controller):
     return out
 
 
+def _declared_eta_bar(scenario, coverage, result):
+    """Theorem 1′'s declared ``[bounds] eta_bar`` against the simulated ``max |η|`` of the empirical level.
+
+    A coverage that rests on the declared bound (``covered by Theorem 1′``) is withdrawn when a simulated
+    trajectory exceeds it (a counterexample to the assumption, simulated evidence); otherwise the
+    evidence says on how many trajectories it held.
+    """
+    declared = scenario.bounds.eta_bar
+    seen = result.max_abs_eta
+    if declared is None or coverage.status != "covered by Theorem 1′" or math.isnan(seen):
+        return coverage
+    where = f"{result.count} simulated trajectories of {result.system}"
+    if seen > declared:
+        reason = (f"the declared [bounds] eta_bar = {declared:g} is exceeded: max |eta| = {seen:.4g} on {where} "
+                  "(simulated), so Theorem 1′'s hypothesis |eta| <= eta_bar fails")
+        return replace(coverage, status="not covered", words=f"not covered: {reason}",
+                       reasons=(reason,) + tuple(coverage.reasons))
+    return replace(coverage, evidence=coverage.evidence + f"; declared eta_bar not exceeded on {where} "
+                                                           f"(max |eta| = {seen:.4g}; simulated, not a proof)")
+
+
 def _controller(scenario, consts, arm):
     """The PPTNC law of the scenario with the checker's s (for the law's torque at t = 0)."""
     from pptnc_proof.dynamics.controller import PPTNCController
@@ -200,6 +221,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     else:
         result = falsify(scenario, tol, budget, arm.n, replay=replay)
         levels["empirical"] = empirical_level(result)
+        levels["coverage"] = _declared_eta_bar(scenario, levels["coverage"], result)
     constants = consts.as_dict() if consts is not None else _partial_constants(c)
     constants.update(extra)
     ladder = tuple(levels[name] for name in ("hypotheses", "coverage", "practical", "empirical"))

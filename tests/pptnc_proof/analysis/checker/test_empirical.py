@@ -239,3 +239,17 @@ def test_the_default_sample_does_not_import_scipy_stats():
             "p = _sobol(np.zeros(4), np.ones(4), 64, 0); print(p.shape, 'scipy.stats' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "(64, 4) False"
+
+
+def test_simulated_eta_is_recorded_per_start_and_maximised():
+    """Each start records max |η| of its run (one short batch of the tuned two-link arm); the result's
+    max_abs_eta is the largest over evaluated starts and ignores NaN (diverged or not recorded)."""
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.3)
+    q0, dq0 = np.array([[0.0, 0.4], [0.3, 0.1]]), np.zeros((2, 2))
+    trials = empirical.simulate_starts(scenario, q0, dq0, 0.01, "sobol")
+    record = simulate(scenario, batch_initial=(q0, dq0), keep=("eta",))
+    expected = np.max(np.abs(record.eta), axis=(0, 2))
+    assert [t.max_abs_eta for t in trials] == pytest.approx(list(expected), rel=1e-12) and expected.min() > 0
+    result = empirical.Falsification(trials=tuple(trials) + (replace(trials[0], max_abs_eta=math.nan),), tol=0.01,
+                                     Tc=4.0, duration=0.3, system="x", budget=Budget(), refined=False)
+    assert result.max_abs_eta == pytest.approx(expected.max(), rel=1e-12)

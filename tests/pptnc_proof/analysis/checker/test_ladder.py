@@ -55,3 +55,27 @@ def test_strict_and_replay_settings(tuned):
     report = check(tuned, simulate=False, strict=True)
     assert report.failing_levels == ("coverage",) and report.settings["strict"] is True
     assert report.settings["replay"] is False
+
+
+def test_declared_eta_bar_is_compared_with_the_simulated_eta(tuned):
+    """Coverage by Theorem 1′ that rests on [bounds] eta_bar: withdrawn when a simulated |η| exceeds it, kept
+    (with the simulated evidence named) when none does; other statuses and a missing record are left alone."""
+    from types import SimpleNamespace
+
+    from pptnc_proof.analysis.checker.ladder import _declared_eta_bar
+    from pptnc_proof.analysis.checker.report import Level
+
+    doc = scenario_document(tuned)
+    doc["bounds"] = {"eta_bar": 2.0}
+    declared = parse_scenario(doc, name="declared")
+    covered = Level("coverage", "covered by Theorem 1′", True, False, "covered by Theorem 1′, which guarantees x", "ev")
+    run = SimpleNamespace(max_abs_eta=2.5, count=7, system="the 5 ms implementation, scheme implicit")
+    out = _declared_eta_bar(declared, covered, run)
+    assert out.status == "not covered" and "eta_bar = 2 is exceeded: max |eta| = 2.5 on 7" in out.words
+    kept = _declared_eta_bar(declared, covered, SimpleNamespace(**{**run.__dict__, "max_abs_eta": 1.5}))
+    assert kept.status == "covered by Theorem 1′" and "not exceeded on 7 simulated" in kept.evidence
+    assert _declared_eta_bar(tuned, covered, run) is covered  # nothing declared: nothing to compare
+    assert _declared_eta_bar(declared, covered, SimpleNamespace(**{**run.__dict__, "max_abs_eta": float("nan")})) \
+        is covered
+    other = Level("coverage", "not covered", True, False, "not covered", "")
+    assert _declared_eta_bar(declared, other, run) is other
