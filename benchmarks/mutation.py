@@ -47,7 +47,9 @@ TESTS = {
                   "tests/pptnc_proof/theory/test_theorem.py::test_theorem_1p_constants_term_by_term",
                   "tests/pptnc_proof/theory/test_theorem.py::test_theorem_1p_constants_both_sides",
                   "tests/pptnc_proof/analysis/checker/test_coverage.py",
-                  "tests/pptnc_proof/analysis/checker/test_hypotheses.py::test_theorem_1p_settling_bound_both_sides"],
+                  "tests/pptnc_proof/analysis/checker/test_hypotheses.py::test_theorem_1p_settling_bound_both_sides",
+                  "tests/pptnc_proof/analysis/checker/test_ladder.py::"
+                  "test_declared_eta_bar_is_compared_with_the_simulated_eta"],
 }
 
 _P = "pptnc_proof/"
@@ -235,6 +237,8 @@ MUTANTS = [
      "    if t1p is not None:", "Theorem 1′ coverage from an open item"),
     ("theorem1p", _P + "analysis/checker/hypotheses.py", "    if t > consts.Tc:\n        return _finding(\"theorem-1p",
      "    if t > 2 * consts.Tc:\n        return _finding(\"theorem-1p", "Theorem 1′ settling bound compared with 2 Tc"),
+    ("theorem1p", _P + "analysis/checker/ladder.py", "    if seen > declared:", "    if seen > 10 * declared:",
+     "Theorem 1′ declared eta_bar compared with 10x the simulated eta"),
 ]
 
 
