@@ -13,7 +13,8 @@ from dataclasses import replace
 
 from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level
 from pptnc_proof.analysis.checker.empirical import DEFAULT_BUDGET, empirical_level, falsify
-from pptnc_proof.analysis.checker.hypotheses import HYPOTHESIS_CODES, constants_findings, hypothesis_findings
+from pptnc_proof.analysis.checker.hypotheses import (HYPOTHESIS_CODES, constants_findings, hypothesis_findings,
+                                                     theorem1p_settling_finding)
 from pptnc_proof.analysis.checker.practical import (DEFAULT_SAMPLES, arm_findings, armature_findings, limit_findings,
                                                     build_scenario_arm, check_numerical_range, loop_analysis,
                                                     reference_torque, reference_torque_findings, sampling_findings)
@@ -89,6 +90,27 @@ def _partial_constants(controller):
     if c.q != c.p:
         out["m_p"], out["m_q"] = exponents(c.p, c.q)  # (6)
     return out
+
+
+def _declared_eta_bar(scenario, coverage, result):
+    """Theorem 1′'s declared ``[bounds] eta_bar`` against the simulated ``max |η|`` of the empirical level.
+
+    A coverage that rests on the declared bound (``covered by Theorem 1′``) is withdrawn when a simulated
+    trajectory exceeds it (a counterexample to the assumption, simulated evidence); otherwise the
+    evidence says on how many trajectories it held.
+    """
+    declared = scenario.bounds.eta_bar
+    seen = result.max_abs_eta
+    if declared is None or coverage.status != "covered by Theorem 1′" or math.isnan(seen):
+        return coverage
+    where = f"{result.count} simulated trajectories of {result.system}"
+    if seen > declared:
+        reason = (f"the declared [bounds] eta_bar = {declared:g} is exceeded: max |eta| = {seen:.4g} on {where} "
+                  "(simulated), so Theorem 1′'s hypothesis |eta| <= eta_bar fails")
+        return replace(coverage, status="not covered", words=f"not covered: {reason}",
+                       reasons=(reason,) + tuple(coverage.reasons))
+    return replace(coverage, evidence=coverage.evidence + f"; declared eta_bar not exceeded on {where} "
+                                                           f"(max |eta| = {seen:.4g}; simulated, not a proof)")
 
 
 def _controller(scenario, consts, arm):
@@ -190,11 +212,14 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     else:
         levels["practical"] = practical_level([], ran=False, why_not=why)
     if usable and arm is not None:
-        cover = coverage_findings(scenario, arm, events, _controller(scenario, consts, arm), torque, samples, seed)
+        cover = coverage_findings(scenario, arm, events, _controller(scenario, consts, arm), torque, samples, seed,
+                                  consts=consts, out=extra)
         findings += cover
         levels["coverage"] = coverage_level(cover)
     else:
         levels["coverage"] = coverage_level([], ran=False, why_not=why or "no [arm]: the input gain is unknown")
+    if usable:
+        findings.append(theorem1p_settling_finding(c, consts))  # Theorem 1′'s β′ and T_c″ (hypotheses level)
     findings += limits
     if not simulate:
         levels["empirical"] = empirical_level(ran=False, why_not="--no-simulate")
@@ -203,6 +228,7 @@ def check(scenario, arm=None, tol=DEFAULT_TOL, samples=DEFAULT_SAMPLES, seed=0, 
     else:
         result = falsify(scenario, tol, budget, arm.n, replay=replay, controller=controller)
         levels["empirical"] = empirical_level(result)
+        levels["coverage"] = _declared_eta_bar(scenario, levels["coverage"], result)
     constants = consts.as_dict() if consts is not None else _partial_constants(c)
     constants.update(extra)
     ladder = tuple(levels[name] for name in ("hypotheses", "coverage", "practical", "empirical"))

@@ -350,3 +350,14 @@ def test_robot_resolves_to_the_published_urdf_with_its_default_chain(tmp_path):
     scenario = load_scenario(write(tmp_path, TUNED.split("[arm]")[0] + '[arm]\nrobot = "panda"\n'))
     assert scenario.arm.robot == "panda" and scenario.arm.urdf.endswith("panda_description/urdf/panda.urdf")
     assert scenario.n_joints == 7 and set(scenario.arm.locked) == {"panda_finger_joint1", "panda_finger_joint2"}
+
+
+def test_bounds_eta_bar_is_an_optional_nonnegative_number():
+    """``[bounds] eta_bar`` (Theorem 1′'s assumed bound of |η|): absent → None, 0.5 kept, −1 rejected by name."""
+    with open(EXAMPLES_DIR / "paper_2dof_tuned.toml", "rb") as handle:
+        doc = tomllib.load(handle)
+    assert parse_scenario(doc, name="x").bounds.eta_bar is None
+    assert parse_scenario({**doc, "bounds": {"eta_bar": 0.5}}, name="x").bounds.eta_bar == 0.5
+    with pytest.raises(InputError) as info:
+        parse_scenario({**doc, "bounds": {"eta_bar": -1.0}}, name="x")
+    assert "eta_bar" in str(info.value)

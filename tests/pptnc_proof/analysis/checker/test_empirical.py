@@ -260,3 +260,17 @@ def test_a_chosen_chain_round_trips_as_toml(tmp_path):
     assert 'locked = {"finger_joint1" = 0.02, "finger_joint2" = 0.0}' in document
     back = parse_scenario(tomllib.loads(document), name=scenario.name)
     assert back.arm == scenario.arm and back.n_joints == 2
+
+
+def test_simulated_eta_is_recorded_per_start_and_maximised():
+    """Each start records max |η| of its run (one short batch of the tuned two-link arm); the result's
+    max_abs_eta is the largest over evaluated starts and ignores NaN (diverged or not recorded)."""
+    scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.3)
+    q0, dq0 = np.array([[0.0, 0.4], [0.3, 0.1]]), np.zeros((2, 2))
+    trials = empirical.simulate_starts(scenario, q0, dq0, 0.01, "sobol")
+    record = simulate(scenario, batch_initial=(q0, dq0), keep=("eta",))
+    expected = np.max(np.abs(record.eta), axis=(0, 2))
+    assert [t.max_abs_eta for t in trials] == pytest.approx(list(expected), rel=1e-12) and expected.min() > 0
+    result = empirical.Falsification(trials=tuple(trials) + (replace(trials[0], max_abs_eta=math.nan),), tol=0.01,
+                                     Tc=4.0, duration=0.3, system="x", budget=Budget(), refined=False)
+    assert result.max_abs_eta == pytest.approx(expected.max(), rel=1e-12)
