@@ -271,8 +271,8 @@ def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, distu
                     f"Theorem 1′ covers the input gain ({where}; {numbers}) but the cross term e1*eta only under "
                     "|eta| <= eta_bar, which the law does not bound a priori (the prover shows that no bound of "
                     "the form (62) holds without it)",
-                    "declare [bounds] eta_bar (an assumption, adding Lambda_eta = 0.75 (s c_min)^(-1/3) "
-                    "eta_bar^(4/3) to Lambda2'), or use eta_drive = \"sat\" with eta0 = 0 and no saturation"), t1p
+                    "declare [bounds] eta_bar (an assumption, adding Lambda_eta = 0.75*(s*c_min)^(-1/3)*"
+                    "eta_bar^(4/3) to Λ2′), or use eta_drive = \"sat\" with eta0 = 0 and no saturation"), t1p
     return _closed("theorem-1p", "[arm], [bounds]",
                    f"covered by Theorem 1′, which guarantees for the continuous-time law, under its assumptions, that "
                    f"V reaches its residual set within {t1p.guaranteed_settling_time:.4g} s: {where}; {eta_text}; "

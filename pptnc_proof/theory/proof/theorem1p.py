@@ -518,5 +518,5 @@ def theorem1p_obligations(setting, options, law=None, constants=None, nonsingula
         counterexample=res["counterexample"], cross_check=res["cross_check"], joints=list(setting.joints),
         assumptions=["(62′) as proved above", "0 < φ < 1 (checked by `pptnc check`)"],
         detail=("Lemma 2 (verified by `pptnc lemmas`) applies to (62′) with ᾱ = α, β̄ = β′/3, p = 3/4, q = 2, "
-                "η = Λ2′: the residual set (7) is reached within T_c·γ′_req/γ: " + res["detail"])))
+                "η = Λ2′: the residual set (7) is reached within T_c*gamma_req'/gamma: " + res["detail"])))
     return model, setting, out

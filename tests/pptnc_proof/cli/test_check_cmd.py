@@ -47,9 +47,9 @@ def test_empirical_counterexamples_written_and_exit_1(tmp_path, capsys):
     files that load, and the text names the failing levels and the simulated system."""
     args = ["check", "paper-2dof", "--falsify-samples", "2", "--no-replay", "--out", str(tmp_path)]
     code, out, _ = run(args, capsys)
-    assert code == 1 and "fails at: practical, empirical" in out and "5 ms implementation, scheme implicit" in out
+    flat = " ".join(out.split())  # paragraphs and table cells are wrapped at spaces; the command has its own line
+    assert code == 1 and "fails at: practical, empirical" in flat and "5 ms implementation, scheme implicit" in flat
     files = sorted(tmp_path.glob("counterexample-*.toml"))
-    flat = " ".join(out.split())  # paragraphs are wrapped at spaces; the command is on a line of its own
     assert files and f"wrote {len(files)} file(s) to {tmp_path}" in flat and f"  pptnc simulate {files[0]}\n" in out
     from pptnc_proof.input.params import load_scenario
 
