@@ -41,7 +41,7 @@ import numpy as np
 
 __all__ = ["LAW", "PARAMETERS", "SCHEMES", "DRIVES", "RigidBodyModel", "rigid_body_model", "law_rows",
            "digital_rows", "continuous_rows", "forward_dynamics", "mass_matrix", "bias", "run_digital",
-           "run_continuous", "REASONS", "numba_cache_dir"]
+           "run_continuous", "REASONS", "OUTPUTS", "numba_cache_dir", "two_link_closed_form"]
 
 #: Columns of the per-member, per-joint parameter array ``P`` ``(B, n, len(PARAMETERS))``.
 PARAMETERS = ("s", "k1", "k2", "c1", "c2", "l1", "l2", "a", "lam", "r1", "r2", "tau_max", "s0")
@@ -870,13 +870,19 @@ def _member_digital(parent, kind, axis, rotation, translation, mass, com, inerti
         if bad >= 0:
             fail[0], fail[1], fail[2] = k * h, bad, 1
             return
-        if k % every == 0:
+        if k % every == 0:  # outputs are (B, rows, ·), member-contiguous; an empty one is not kept
             row = k // every
             for i in range(n):
-                out_q[row, b, i], out_dq[row, b, i], out_ddq[row, b, i] = q[i], dq[i], a1[i]
-                out_tau[row, b, i], out_tau_sat[row, b, i] = tau[i], tau_sat[i]
-            for i in range(2 * n):
-                out_state[row, b, i] = law_c[i]
+                if out_q.shape[1] > 0:
+                    out_q[b, row, i], out_dq[b, row, i] = q[i], dq[i]
+                if out_ddq.shape[1] > 0:
+                    out_ddq[b, row, i] = a1[i]
+                if out_tau.shape[1] > 0:
+                    out_tau[b, row, i], out_tau_sat[b, row, i] = tau[i], tau_sat[i]
+            if out_state.shape[1] > 0:
+                for i in range(2 * n):
+                    out_state[b, row, i] = law_c[i]
+            fail[3] = row + 1
         if k == steps:
             return
         for i in range(n):
@@ -976,11 +982,17 @@ def _member_continuous(parent, kind, axis, rotation, translation, mass, com, ine
                 if k % every == 0:
                     row = k // every
                     for i in range(n):
-                        out_q[row, b, i], out_dq[row, b, i], out_ddq[row, b, i] = y[i], y[n + i], acc[i]
-                        out_tau[row, b, i] = tau[i]
-                        out_tau_sat[row, b, i] = min(max(tau[i], -P[i, _P_TMAX]), P[i, _P_TMAX])
-                    for i in range(2 * n):
-                        out_state[row, b, i] = y[2 * n + i]
+                        if out_q.shape[1] > 0:
+                            out_q[b, row, i], out_dq[b, row, i] = y[i], y[n + i]
+                        if out_ddq.shape[1] > 0:
+                            out_ddq[b, row, i] = acc[i]
+                        if out_tau.shape[1] > 0:
+                            out_tau[b, row, i] = tau[i]
+                            out_tau_sat[b, row, i] = min(max(tau[i], -P[i, _P_TMAX]), P[i, _P_TMAX])
+                    if out_state.shape[1] > 0:
+                        for i in range(2 * n):
+                            out_state[b, row, i] = y[2 * n + i]
+                    fail[3] = row + 1
                 if k == steps:
                     return
         for i in range(N):
@@ -1017,15 +1029,24 @@ def _run_continuous(parent, kind, axis, rotation, translation, mass, com, inerti
                            out_state, b, fail[b])
 
 
-def _outputs(rows, B, n):
-    """Preallocated NaN outputs and the per-member failure array ``(B, 3)`` (time, joint, reason; NaN: none)."""
-    shape = (rows, B, n)
-    outs = tuple(np.full(shape, np.nan) for _ in range(5)) + (np.full((rows, B, 2 * n), np.nan),)
-    return outs, np.full((B, 3), np.nan)
+#: The loops' outputs, in order: the ``(q, q̇)`` pair, q̈, the ``(τ, sat τ)`` pair and the law state.
+OUTPUTS = ("q", "ddq", "tau", "state")
+
+
+def _outputs(rows, B, n, keep=OUTPUTS):
+    """Preallocated NaN outputs ``(B, rows, ·)`` (empty ``(B, 0, ·)`` for a group not in ``keep``) and the
+    per-member failure array ``(B, 4)``: time, joint, reason (NaN: none), rows written."""
+    def make(group, width):
+        return np.full((B, rows if group in keep else 0, width), np.nan)
+
+    outs = (make("q", n), make("q", n), make("ddq", n), make("tau", n), make("tau", n), make("state", 2 * n))
+    fail = np.full((B, 4), np.nan)
+    fail[:, 3] = 0
+    return outs, fail
 
 
 def run_digital(models, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf, grid, tau_d, h, m, steps,
-                every, dq_max):
+                every, dq_max, keep=OUTPUTS):
     """The digital closed loop for a batch (module docstring): ``(q, dq, ddq, tau, tau_sat, law_state), fail``.
 
     Parameters
@@ -1056,28 +1077,32 @@ def run_digital(models, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_schem
         Sub-steps, control steps N, record stride.
     dq_max : float
         Divergence bound on ``|q̇|`` (0: none).
+    keep : tuple of str, optional
+        The output groups to store (:data:`OUTPUTS`); the others come back empty.
 
     Returns
     -------
     outputs : tuple of numpy.ndarray
-        ``(N/every + 1, B, n)`` arrays (the state ``2n`` wide), NaN after a member's divergence.
+        ``(q, q̇, q̈, τ, sat τ, law state)`` as ``(B, N/every + 1, ·)`` arrays (the state ``2n`` wide), NaN
+        after a member's divergence.
     fail : numpy.ndarray
-        ``(B, 3)`` ``(time, joint, reason code)`` per member, NaN when it ran to the end.
+        ``(B, 4)`` ``(time, joint, reason code, rows written)`` per member; the first three NaN when it ran
+        to the end.
     """
     B, n = q0.shape
-    outs, fail = _outputs(steps // every + 1, B, n)
+    outs, fail = _outputs(steps // every + 1, B, n, keep)
     _run_digital(*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0), _c(P), int(variant),
                  int(eta_scheme), int(sigma_scheme), float(rbf[0]), _c(rbf[1]), _c(rbf[2]), _c(grid[0]), _c(grid[1]),
                  _c(grid[2]), _c(tau_d), float(h), int(m), int(steps), int(every), float(dq_max or 0.0), *outs, fail)
     return outs, fail
 
 
-def run_continuous(models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h, steps, every, dq_max):
+def run_continuous(models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h, steps, every, dq_max, keep=OUTPUTS):
     """The continuous closed loop (classical RK4, law in every stage) for a batch; as :func:`run_digital`.
 
     Parameters
     ----------
-    models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h, steps, every, dq_max
+    models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h, steps, every, dq_max, keep
         As :func:`run_digital` (``grid`` and ``tau_d`` on the half-step grid, ``2N + 1`` rows).
 
     Returns
@@ -1086,7 +1111,7 @@ def run_continuous(models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h,
     fail : numpy.ndarray
     """
     B, n = q0.shape
-    outs, fail = _outputs(steps // every + 1, B, n)
+    outs, fail = _outputs(steps // every + 1, B, n, keep)
     _run_continuous(*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0), _c(P), int(variant),
                     float(rbf[0]), _c(rbf[1]), _c(rbf[2]), _c(grid[0]), _c(grid[1]), _c(grid[2]), _c(tau_d), float(h),
                     int(steps), int(every), float(dq_max or 0.0), *outs, fail)

@@ -150,18 +150,23 @@ def _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid
     digital = sim.mode == "digital"
     switch = np.asarray(event_steps(events, h), dtype=np.int64)
     P = np.ascontiguousarray(np.broadcast_to(controller.parameters_for(batch), (batch, n, len(kernel.PARAMETERS))))
+    rebuilt = any(key in DIAGNOSTIC_SIGNALS for key in keep)
+    groups = tuple(group for group, needed in (("q", rebuilt or "q" in keep or "dq" in keep),
+                                               ("ddq", "ddq" in keep), ("tau", "tau" in keep or "tau_sat" in keep),
+                                               ("state", rebuilt)) if needed)
     if progress is not None:
         progress(0, steps)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         grids = (grid.q_d, grid.dq_d, grid.ddq_d)
         if digital:
             outs, fail = kernel.run_digital(models, switch, q, dq, c, P, controller.variant, *controller.scheme_codes,
-                                            controller.rbf, grids, tau_d, h, m, steps, every, sim.dq_max)
+                                            controller.rbf, grids, tau_d, h, m, steps, every, sim.dq_max, groups)
         else:
             outs, fail = kernel.run_continuous(models, switch, q, dq, c, P, controller.variant, controller.rbf, grids,
-                                               tau_d, h, steps, every, sim.dq_max)
+                                               tau_d, h, steps, every, sim.dq_max, groups)
     if progress is not None:
         progress(steps, steps)
+    outs = tuple(out.transpose(1, 0, 2) for out in outs)  # (rows, B, ·), the record's layout
     rows_total = steps // every + 1
     failed = np.isfinite(fail[:, 0])
     rows = rows_total
@@ -170,8 +175,7 @@ def _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid
     if failed.any() and (not drop or failed.all()):
         times = np.where(failed, fail[:, 0], np.inf)
         error_member = int(np.argmin(times) if not drop else np.argmax(np.where(failed, fail[:, 0], -np.inf)))
-        written = np.isfinite(outs[0][:, error_member, 0])
-        rows = int(written.sum())
+        rows = int(fail[error_member, 3])
     recorder = Recorder(rows, batch, n, keep, rebuild=(controller, control_grid), n_states=controller.n_states)
     recorder.t[:] = np.arange(rows) * (every * h)
     values = dict(q=outs[0], dq=outs[1], ddq=outs[2], tau=outs[3], tau_sat=outs[4],
@@ -191,7 +195,7 @@ def _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid
     if drop:
         metadata["divergence_time"] = np.where(failed, fail[:, 0], np.nan)
     if error_member is not None:
-        when, joint, reason = fail[error_member]
+        when, joint, reason = fail[error_member, :3]
         blowup = Blowup(error_member, int(joint), _reason(int(reason), outs, error_member, int(joint), sim.dq_max))
         raise _divergence(recorder, metadata, blowup, float(when), sim.mode, h) from None
     return recorder.record(**metadata)
