@@ -36,6 +36,10 @@ ATOL = 1e-10
 #: rank-deficient basis (condition number ~1e16, README "What the paper's own parameters give") moves σ = ‖W*‖²
 #: and everything derived from it by orders of magnitude under rounding-level changes of the data.
 ILL_POSED = ("minimax_", "basis_condition_number")
+#: Above this tolerance a scenario is chaotic at the rounding level (its 1e-12 perturbation moves q by more than
+#: 1e-5 rad): its warning texts (which quote per-joint numbers and list the joints that fail) and whether a
+#: joint's settling time exists at all are not pinned, only its numbers within the tolerance and its verdicts.
+CHAOTIC = 1e-3
 
 #: Keys whose values are text, paths or timings (not results).
 TEXT_KEYS = {"message", "messages", "suggestion", "description", "notes", "note", "files", "title",
@@ -102,34 +106,39 @@ def _appended(command, scenario, path):
     return any(cmd == command and scen in ("*", scenario) and key == path for (cmd, scen, key) in APPENDED)
 
 
-def scenario_rtol(scenario, _cache={}):
+def scenario_rtol(scenario, eta_update=None, _cache={}):
     """The relative tolerance of a scenario's numbers: ``max(RTOL, 100·max|q(q0) − q(q0 + 1e-12)|)``.
 
-    Both runs are the nominal start over the scenario's own ``[simulation]`` (the compiled loop, in process).
+    Both runs are the nominal start over the scenario's own ``[simulation]`` (the compiled loop, in process),
+    with its own η scheme or ``eta_update``.
 
     Parameters
     ----------
     scenario : str
+    eta_update : str, optional
 
     Returns
     -------
     float
     """
-    if scenario not in _cache:
+    key = (scenario, eta_update)
+    if key not in _cache:
         import numpy as np
 
         import pptnc_proof as pp
         from pptnc_proof.dynamics.simulate import simulate
 
         plant = pp.resolve_scenario(scenario)
+        if eta_update is not None:
+            plant = plant.with_simulation(eta_update=eta_update, sigma_update=eta_update)
         initial = plant.scenario.initial
         q0 = np.zeros(plant.n) if initial.q is None else np.asarray(initial.q, dtype=float)
         dq0 = np.zeros(plant.n) if initial.dq is None else np.asarray(initial.dq, dtype=float)
         runs = [simulate(plant, batch_initial=((q0 + shift)[None], dq0[None]), keep=("q",)).q
                 for shift in (0.0, 1e-12)]
         rows = min(len(runs[0]), len(runs[1]))
-        _cache[scenario] = max(RTOL, 100.0 * float(np.nanmax(np.abs(runs[0][:rows] - runs[1][:rows]))))
-    return _cache[scenario]
+        _cache[key] = max(RTOL, 100.0 * float(np.nanmax(np.abs(runs[0][:rows] - runs[1][:rows]))))
+    return _cache[key]
 
 
 def compare(golden, fresh, path="", grown=lambda path: False, rtol=RTOL):
@@ -150,6 +159,8 @@ def compare(golden, fresh, path="", grown=lambda path: False, rtol=RTOL):
     list of tuple
     """
     diffs = []
+    if rtol > CHAOTIC and (path.endswith(".warnings") or (golden is None) != (fresh is None)):
+        return []
     if isinstance(golden, dict):
         if not isinstance(fresh, dict):
             return [(path, golden, fresh)]
@@ -202,6 +213,9 @@ def test_compare_sees_a_change_in_the_last_digits():
     assert compare(golden, {"a": [1.0, {"b": 2.0 * (1 + 1e-3)}], "verdict": "holds"}, rtol=1e-2) == []
     assert compare({"minimax_sigma": 1e15}, {"minimax_sigma": 1e13}) == []
     assert compare({"minimax_sigma": 1e15}, {"minimax_sigma": -1e13}) != []
+    chaotic = {"warnings": ["joint 3 fails"], "settling_time": None, "x": 1.0}
+    assert compare(chaotic, {"warnings": ["joint 1 fails"], "settling_time": 9.9, "x": 1.5}, rtol=1.0) == []
+    assert compare(chaotic, {"warnings": ["joint 1 fails"], "settling_time": 9.9, "x": 1.5}, rtol=1e-8) != []
     assert compare(golden, {"a": [1.0, {"b": 2.0}], "verdict": "fails"}) != []
     assert compare(golden, {"a": [1.0], "verdict": "holds"}) != []
     grown = {"a": [1.0, {"b": 2.0}, 3.0], "verdict": "holds"}
@@ -236,7 +250,8 @@ def test_pinned_old_behaviour_reproduces_the_golden_copy(variant, scenario):
     code, data, err = run_command(variant, scenario)
     assert data is not None, err[-2000:]
     grown = lambda path: _appended(command, scenario, path)  # noqa: E731
-    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=grown, rtol=scenario_rtol(scenario))
+    diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=grown,
+                                              rtol=scenario_rtol(scenario, eta_update="held"))
              if _deliberate(command, scenario, p) in (None, _IMPLICIT)]
     if _deliberate(command, scenario, ".exit_code") in (None, _IMPLICIT):
         assert code == golden["exit_code"], err[-2000:]
