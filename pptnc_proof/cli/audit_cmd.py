@@ -96,9 +96,9 @@ def _step_line(step):
     if step.equation in ("settling within tol by Tc", "residual bound by Tc"):
         runs = step.samples // max(1, step.margins.shape[-1]) if step.margins.ndim > 1 else step.samples
         count = step.margins.shape[0] if step.margins.ndim > 1 else runs
-        return (f"  {step.equation:<26} {step.verdict:<12} met by {step.holds_fraction:.1%} of {count} run(s) "
+        return (f"  {step.equation:<26} {step.status:<12} met by {step.holds_fraction:.1%} of {count} run(s) "
                 f"(simulated): {step.description}")
-    return (f"  {step.equation:<26} {step.verdict:<12} at {step.holds_fraction:7.2%} of {step.samples} sampled "
+    return (f"  {step.equation:<26} {step.status:<12} at {step.holds_fraction:7.2%} of {step.samples} sampled "
             f"(t, joint) pairs, worst margin {number_text(step.worst_margin, '.3g')} at t={step.worst_time:g}s "
             f"joint {step.worst_joint + 1}" + (f", tightness {step.tightness:.3g}" if step.tightness else "")
             + f"; proof: {step.proof}")

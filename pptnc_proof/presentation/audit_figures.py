@@ -63,7 +63,7 @@ def margins_figure(result):
             ax.plot(result.series["t"], step.margins[:, i], lw=0.8, label=f"joint {i + 1}")
         ax.set_yscale("symlog", linthresh=1e-6)
         ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_title(f"{step.equation} [{step.method}, {step.verdict}]", fontsize=8)
+        ax.set_title(f"{step.equation} [{step.method}, {step.status}]", fontsize=8)
         ax.tick_params(labelsize=7)
     axes[-1, 0].set_xlabel("t (s)")
     return figure

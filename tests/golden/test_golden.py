@@ -43,6 +43,8 @@ _TUNED = ("paper-9dof-tuned and paper-experiment-tuned carry the gains `pptnc tu
           "r2 lowered 2 -> 0.79 so that Theorem 1's own bound T_c*gamma_required/gamma is below T_c (their hypotheses "
           "now hold; every level of `pptnc check` passes); the earlier per-joint suggestion gains left the nominal "
           "error above tol after T_c and failed from the [initial] box")
+_LOOSE = ("every verdict word is one of pptnc_proof.evidence.Verdict: an audit step that holds only because its "
+          "constant is far larger than the data needs is now verdict 'holds' with 'loose': true (was 'holds-loose')")
 #: ``(command, scenario or "*", key path prefix) -> reason`` for results changed on purpose.
 DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
@@ -50,6 +52,7 @@ DELIBERATE = {
     ("audit", "*", ".holds"): _TOL_CLAIM,
     ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
                                             "'residual bound by Tc' (|e1| enters the residual bound by T_c)",
+    **{("audit", "*", f".steps[{i}].verdict"): _LOOSE for i in (13, 14)},
     ("simulate", "paper-2dof", ".warnings[4]"): _HINT,
     ("simulate", "paper-9dof", ".warnings[8]"): _HINT,
     ("simulate", "paper-experiment", ".warnings[14]"): _HINT,

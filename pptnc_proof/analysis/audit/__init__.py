@@ -618,7 +618,7 @@ def _audit_notes(record, loop, max_fit_samples, grid):
         f"fits: CLARABEL, evenly thinned subsets of <= {max_fit_samples} of {loop.t.size} samples; "
         "delta re-evaluated on every sample; sigma_max grid "
         f"{grid[0]:.3g}..{grid[-1]:.3g} ({grid.size} log-spaced points)",
-        f"pointwise steps: tolerance {steps.RTOL:g}*scale + {steps.ATOL:g}; 'holds-loose' when the constant "
+        f"pointwise steps: tolerance {steps.RTOL:g}*scale + {steps.ATOL:g}; 'holds' with loose = true when the constant "
         f"exceeds {steps.LOOSE_FACTOR:g}x the constant the data needs",
         "Vdot: analytic closed-loop right-hand side at the recorded samples (continuous-time laws (30), (34) "
         "evaluated at the sampling instants in digital mode); xi1_dot by the sympy chain rule",

@@ -9,9 +9,10 @@ evaluation, not a modelling allowance).
 Beyond "does it hold", every step with an additive constant reports the
 smallest constant the data needs, ``needed = max(lhs − variable)``, and the
 ratio ``tightness = constant / needed``. A step whose constant exceeds what
-the data needs by more than :data:`LOOSE_FACTOR` is reported with verdict
-``"holds-loose"`` — it holds only because the constant is enormous — not
-``"holds"``.
+the data needs by more than :data:`LOOSE_FACTOR` holds with ``loose`` set
+(status ``"holds-loose"``) — it holds only because the constant is enormous.
+Verdicts are :class:`pptnc_proof.evidence.Verdict` values (``holds`` or
+``fails``, at the samples).
 
 Methods: ``identity`` (an algebraic identity: holds up to round-off),
 ``lemma`` (a proven inequality — Lemma 3, 4, 5 or an elementary bound — so a
@@ -37,6 +38,7 @@ from lemmas.bounds import (POWER_BOUND_CONSTANT, POWER_BOUND_EXPONENT, SIGMA_HAT
 from lemmas.lemma4 import zuo_factor
 from lemmas.lemma5 import PROOF_INSTANCE
 from pptnc_proof.analysis.audit.residual import decay_62
+from pptnc_proof.evidence import Verdict, step_verdict
 
 __all__ = [
     "RTOL",
@@ -90,8 +92,9 @@ class StepResult:
         ``max(lhs − variable)`` over samples and joints: the constant the data needs.
     tightness : float or None
         ``constant / needed_constant`` (None when no constant or none needed).
-    verdict : str
-        ``"holds"``, ``"holds-loose"`` or ``"fails"``.
+    verdict : pptnc_proof.evidence.Verdict
+        ``holds`` or ``fails`` at the samples (:class:`~pptnc_proof.evidence.Verdict`); given as
+        ``"holds-loose"`` it is ``holds`` with :attr:`loose` set.
     margins : numpy.ndarray
         ``(T, n)`` margins, for the figures (not serialised).
     proof : str
@@ -99,6 +102,9 @@ class StepResult:
         ``"proved (lemma)"``, shown beside the sampled margin (from
         :func:`pptnc_proof.analysis.proof_check.proof_verdicts`); ``"not checked"`` until that verdict is
         supplied, ``"no step of the proof"`` for a check with no counterpart in the proof.
+    loose : bool
+        The step holds only because its constant is more than :data:`LOOSE_FACTOR` times what the
+        data needs.
     """
 
     equation: str
@@ -115,6 +121,17 @@ class StepResult:
     verdict: str
     margins: np.ndarray = field(repr=False, compare=False)
     proof: str = "not checked"
+    loose: bool = False
+
+    def __post_init__(self):
+        if self.verdict == "holds-loose":
+            object.__setattr__(self, "loose", True)
+        object.__setattr__(self, "verdict", step_verdict(self.verdict))
+
+    @property
+    def status(self):
+        """The status in words: ``"holds"``, ``"holds-loose"`` (see :attr:`loose`) or ``"fails"``."""
+        return "holds-loose" if self.loose and self.verdict == Verdict.HOLDS else str(self.verdict)
 
     @property
     def samples(self):
@@ -136,7 +153,7 @@ class StepResult:
         return {key: getattr(self, key) for key in (
             "equation", "description", "method", "holds_fraction", "worst_margin",
             "worst_relative_margin", "worst_time", "worst_joint", "constant",
-            "needed_constant", "tightness", "verdict", "proof")} | {"samples": self.samples}
+            "needed_constant", "tightness", "verdict", "proof", "loose")} | {"samples": self.samples}
 
 
 def _as2d(x, shape):

@@ -29,8 +29,11 @@ exit code (``pptnc check --strict`` makes it), but it removes the word
 import math
 from dataclasses import dataclass, field
 
+from pptnc_proof.evidence import Method, finding_verdict, level_verdict
+
 __all__ = [
     "LEVELS",
+    "LEVEL_METHODS",
     "Finding",
     "Level",
     "CheckReport",
@@ -42,6 +45,13 @@ __all__ = [
 
 #: The verdict levels, in order.
 LEVELS = ("hypotheses", "coverage", "practical", "empirical")
+
+#: The kind of evidence behind each level (:class:`pptnc_proof.evidence.Method`): coverage and the practical
+#: checks at sampled points, the empirical level by simulating one named system. The hypotheses are Theorem 1's
+#: conditions evaluated on the file's own numbers (complete for those numbers, a statement about no state):
+#: no method of evidence about states, None.
+LEVEL_METHODS = {"hypotheses": None, "coverage": Method.SAMPLED, "practical": Method.SAMPLED,
+                 "empirical": Method.SIMULATED}
 
 
 def number_text(value, spec=".4g"):
@@ -131,15 +141,23 @@ class Finding:
 
         return replace(self, message=clean_text(self.message), suggestion=clean_text(self.suggestion))
 
+    @property
+    def verdict(self):
+        """The :class:`~pptnc_proof.evidence.Verdict` the finding carries: ``fails`` for a violation,
+        ``cannot-tell`` for a gap of the proof's coverage, None for a warning or information."""
+        return finding_verdict(self.severity)
+
     def as_dict(self):
         """The finding as a JSON-ready dict.
 
         Returns
         -------
         dict
+            ``{"code", "parameter", "message", "suggestion", "severity", "level", "verdict"}``.
         """
         return {"code": self.code, "parameter": self.parameter, "message": self.message,
-                "suggestion": self.suggestion, "severity": self.severity, "level": self.level}
+                "suggestion": self.suggestion, "severity": self.severity, "level": self.level,
+                "verdict": self.verdict}
 
 
 @dataclass(frozen=True)
@@ -177,15 +195,27 @@ class Level:
     reasons: tuple = ()
     details: dict = field(default_factory=dict)
 
+    @property
+    def verdict(self):
+        """The level's :class:`~pptnc_proof.evidence.Verdict` (None when it did not run); see
+        :func:`pptnc_proof.evidence.level_verdict`."""
+        return level_verdict(self.status) if self.ran else None
+
+    @property
+    def method(self):
+        """The kind of evidence behind the level (:data:`LEVEL_METHODS`)."""
+        return LEVEL_METHODS[self.name]
+
     def as_dict(self):
         """JSON-ready form.
 
         Returns
         -------
         dict
-            ``{"status", "ran", "fails", "words", "evidence", "reasons", "details"}``.
+            ``{"status", "verdict", "method", "ran", "fails", "words", "evidence", "reasons", "details"}``.
         """
-        return {"status": self.status, "ran": self.ran, "fails": self.fails, "words": self.words,
+        return {"status": self.status, "verdict": self.verdict, "method": self.method if self.ran else None,
+                "ran": self.ran, "fails": self.fails, "words": self.words,
                 "evidence": self.evidence, "reasons": list(self.reasons), "details": json_safe(self.details)}
 
 

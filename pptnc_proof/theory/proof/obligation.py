@@ -23,13 +23,15 @@ of proved steps, checked symbolically), ``assumed``.
 
 from dataclasses import dataclass, field
 
+from pptnc_proof.evidence import Method, Verdict, combine
+
 __all__ = ["VERDICTS", "METHODS", "Obligation", "combine_verdicts"]
 
 #: The four verdicts, weakest claim last.
-VERDICTS = ("proved", "refuted", "unknown", "assumed")
+VERDICTS = (Verdict.PROVED, Verdict.REFUTED, Verdict.UNKNOWN, Verdict.ASSUMED)
 
 #: How an obligation is discharged.
-METHODS = ("identity", "lemma", "smt", "chain", "assumed")
+METHODS = (Method.IDENTITY, Method.LEMMA, Method.SMT, Method.CHAIN, Method.ASSUMED)
 
 
 @dataclass
@@ -91,6 +93,7 @@ class Obligation:
             raise ValueError(f"unknown verdict {self.verdict!r}")
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}")
+        self.verdict, self.method = Verdict(self.verdict), Method(self.method)
 
     @property
     def proved(self):
@@ -124,9 +127,5 @@ def combine_verdicts(verdicts):
     -------
     str
     """
-    verdicts = list(verdicts)
-    if "refuted" in verdicts:
-        return "refuted"
-    if "unknown" in verdicts:
-        return "unknown"
-    return "proved"
+    verdicts = [Verdict(v) for v in verdicts]
+    return Verdict.PROVED if not verdicts else combine(verdicts)

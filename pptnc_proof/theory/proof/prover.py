@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from pptnc_proof import evidence
 from pptnc_proof.theory.proof.chain import chain_obligation, conclusion_62
 from pptnc_proof.theory.proof.check import Options, discharge, prove_relation
 from pptnc_proof.theory.proof.gaps import actual_loop_obligations, eta_invariance, gap_obligations
@@ -143,7 +144,7 @@ def exit_code(obligations):
     -------
     int
     """
-    return 0 if all(ob.verdict in ("proved", "assumed") for ob in obligations) else 1
+    return evidence.exit_code(ob.verdict for ob in obligations)
 
 
 @dataclass

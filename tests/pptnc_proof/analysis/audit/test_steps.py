@@ -67,7 +67,7 @@ def test_lemma4_steps_and_loose_verdict():
     V = V1 + V2 + V3
     Vdot = -V + 1.0
     loose = steps.step_62(t, Vdot, V, 1.0, 0.1, 0.1, 1e6)
-    assert loose.verdict == "holds-loose" and loose.tightness > 1e3
+    assert loose.status == "holds-loose" and loose.verdict == "holds" and loose.loose and loose.tightness > 1e3
 
 
 def test_identity_check_catches_a_missing_term():

@@ -106,7 +106,7 @@ def test_identity_tolerance_both_sides():
 def test_loose_factor_both_sides():
     """A constant more than 1000× what the data needs is 'holds-loose'; below that 'holds'; a failure stays 'fails'."""
     lhs, var = np.full((T, N), 1.0), np.zeros((T, N))
-    assert steps.check_inequality("x", "", "sampled", t, lhs, var, 1001.0).verdict == "holds-loose"
+    assert steps.check_inequality("x", "", "sampled", t, lhs, var, 1001.0).status == "holds-loose"
     assert steps.check_inequality("x", "", "sampled", t, lhs, var, 999.0).verdict == "holds"
     assert steps.check_inequality("x", "", "sampled", t, lhs, var, 0.5).verdict == "fails"
 
