@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pptnc_proof.errors import DivergenceError, InputError
+from pptnc_proof.evidence import System
 
 __all__ = [
     "ControllerRun",
@@ -312,8 +313,7 @@ def run_comparison(scenario, names=None, tol=None, progress=None):
         controller = COMPARATORS[name](scenario)
         runs.append(_run(name, controller, plant, tol, event_time, _info(controller)))
     sim = scenario.simulation
-    system = (f"the law (continuous, RK4 at h = {sim.dt:g} s)" if sim.mode == "continuous" else
-              f"the {sim.dt * 1e3:g} ms implementation, scheme {pptnc.scheme}")
+    system = str(System.law(sim.dt) if sim.mode == "continuous" else System.implementation(sim.dt, pptnc.scheme))
     return Comparison(scenario=scenario.name, tol=tol, mode=sim.mode, dt=float(sim.dt),
                       Tc=float(scenario.controller.Tc), event_time=event_time, runs=tuple(runs),
                       pptnc_system=system)

@@ -11,6 +11,8 @@ import json
 
 import typer
 
+from pptnc_proof.evidence import lemma_evidence
+
 __all__ = ["register", "lemmas_command", "collect", "DEFAULT_SAMPLES"]
 
 #: Default number of samples of each sampled search (keeps the command to a few seconds).
@@ -30,12 +32,15 @@ def collect(samples=DEFAULT_SAMPLES, seed=0):
     Returns
     -------
     list of dict
-        ``[{"name", "source", "obligations": [{"id", "method", "ok", "detail"}]}]``.
+        ``[{"name", "source", "obligations": [{"id", "method", "ok", "detail", "verdict"}]}]``; the
+        verdict is the lemma verifier's result in the package's vocabulary
+        (:func:`pptnc_proof.evidence.lemma_evidence`).
     """
     from lemmas import ALL
 
     return [{"name": lemma.name, "source": lemma.source,
-             "obligations": [ob.as_dict() for ob in lemma.verify(samples=samples, seed=seed)]}
+             "obligations": [{**ob.as_dict(), "verdict": lemma_evidence(ob.method, ob.ok)[1]}
+                             for ob in lemma.verify(samples=samples, seed=seed)]}
             for lemma in ALL]
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from pptnc_proof.input.reference import ReferenceSample
+from pptnc_proof.evidence import System
 
 __all__ = ["SIGNALS", "DIAGNOSTIC_SIGNALS", "SimulationRecord", "Recorder"]
 
@@ -111,12 +112,14 @@ class SimulationRecord:
         implementation, scheme held"`` (a comparator: ``"<name>, digital at
         5 ms"``).
         """
+        return str(self.system_value)
+
+    @property
+    def system_value(self):
+        """Which system this record is about (:class:`pptnc_proof.evidence.System`)."""
         if self.mode == "continuous":
-            return f"the law (continuous, RK4 at h = {self.dt:g} s)"
-        period = f"{self.dt * 1e3:g} ms"
-        if self.scheme is None:
-            return f"{self.controller}, digital at {period}"
-        return f"the {period} implementation, scheme {self.scheme}"
+            return System.law(self.dt)
+        return System.implementation(self.dt, self.scheme, controller=self.controller)
 
     @property
     def n(self):

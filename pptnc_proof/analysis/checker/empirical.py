@@ -34,6 +34,7 @@ import numpy as np
 
 from pptnc_proof.analysis.checker.report import Level, number_text
 from pptnc_proof.errors import DivergenceError, InputError
+from pptnc_proof.evidence import System
 
 __all__ = [
     "Budget",
@@ -291,7 +292,7 @@ def system_description(scenario):
     """
     sim = scenario.simulation
     if sim.mode == "digital":
-        return f"the {sim.dt * 1000:g} ms implementation, scheme {sim.scheme}"
+        return str(System.implementation(sim.dt, sim.scheme))
     return f"the law integrated by RK4 at h = {sim.dt:g} s (step not checked for convergence)"
 
 
