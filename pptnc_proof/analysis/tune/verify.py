@@ -215,7 +215,7 @@ def ladder(report):
     Returns
     -------
     dict
-        ``{"levels": [{"name", "status", "ran", "fails", "words", "evidence"}], "passed": bool,
+        ``{"levels": [{"name", "status", "verdict", "ran", "fails", "words", "evidence"}], "passed": bool,
         "violations": [codes]}``. A report without levels (the checker before
         its ladder) is mapped onto the hypotheses and practical levels by its
         violation codes, and coverage and empirical are reported as not run by
@@ -224,8 +224,8 @@ def ladder(report):
     codes = [f.code for f in report.violations]
     levels = getattr(report, "levels", None)
     if levels is not None:
-        out = [{"name": lv.name, "status": lv.status, "ran": bool(lv.ran), "fails": bool(lv.fails),
-                "words": lv.words, "evidence": getattr(lv, "evidence", "")} for lv in levels]
+        out = [{"name": lv.name, "status": lv.status, "verdict": lv.verdict, "ran": bool(lv.ran),
+                "fails": bool(lv.fails), "words": lv.words, "evidence": getattr(lv, "evidence", "")} for lv in levels]
         return {"levels": out, "passed": bool(report.passed), "violations": codes}
     hyp = [c for c in codes if c in _HYPOTHESIS_CODES]
     prac = [c for c in codes if c not in _HYPOTHESIS_CODES]
