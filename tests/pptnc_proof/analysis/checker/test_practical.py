@@ -64,6 +64,18 @@ def test_sampling_floor_tolerance(nine):
     assert "sampling-floor" not in codes(quick(nine, tol=0.05))
 
 
+def test_sampling_floor_threshold_is_tol_itself(nine):
+    """The e1 floor against tol, pinned just inside and just outside: floor·(1 + 1e-6) passes, floor·(1 − 1e-6)
+    fails (the rule is ``floor > tol``, not a multiple of tol)."""
+    s = quick(nine).constants["s"]
+    loops = loop_analysis(nine, s)
+    floor = max(loops.floor_e1)
+    assert 0.03 < floor < 0.04
+    found = lambda tol: {f.code for f in sampling_findings(nine, loops, s, tol)}  # noqa: E731
+    assert "sampling-floor" not in found(floor * (1 + 1e-6))
+    assert "sampling-floor" in found(floor * (1 - 1e-6))
+
+
 def test_floor_matches_crude_estimate_without_smoothing(nine):
     """When tanh smoothing is negligible the floor is (s·k1·dt/2)² (9-joint published gains)."""
     s = quick(nine).constants["s"]
