@@ -1,24 +1,29 @@
-"""Mutation testing of the verdict rules, by hand (not in CI): do the tests notice a wrong rule?
+"""Mutation testing of the verdict rules, by hand (not in CI): does the quick loop notice a wrong rule?
 
-Each mutant is one *semantic* change to the theory (Theorem 1's constants),
-the audit (proof steps, residual bound, claims), the checker (the verdict
-ladder's rules) or the lemma verifier — a wrong constant, a flipped
-comparison, a tolerance made 10⁶× looser, a check hard-wired to pass — the
-kinds of mistakes a reviewer worries about (mutmut-style operator mutants of
-every token would be thousands of runs on a 2-core machine; these are the
-ones whose survival would let a verdict lie). For each mutant the script
-copies the repository to a scratch folder, applies the change (it must match
-exactly once), runs the test files that own the mutated module, and records
-*killed* (a test failed), *survived* (every test passed) or *not applicable*
-(the source no longer contains the text: the mutant must be updated).
+Each mutant is one *semantic* change to the theory (the sympy source of
+Theorem 1's constants, its numeric module regenerated), the prover (a solver
+give-up, the exit code, the gap split), the evidence vocabulary, the audit
+(proof steps, residual bound, settling claims), the checker (the verdict
+ladder's rules), fidelity's agreement tolerances, tune's target, or the
+lemma verifier — a wrong constant, a flipped comparison, a tolerance made
+10× or 10⁶× looser, a check hard-wired to pass — the kinds of mistakes a
+reviewer worries about (mutmut-style operator mutants of every token would
+be thousands of runs on a 2-core machine; these are the ones whose survival
+would let a verdict lie). For each mutant the script copies the repository
+to a scratch folder, applies the change (its text must occur exactly once),
+runs the quick-loop tests (``-m "not slow"``) of the area that owns the
+mutated module and, when they all pass, the whole quick loop, and records
+*killed* (a test failed), *survived* (the quick loop passed) or *not
+applicable* (the source no longer contains the text: the mutant must be
+updated). ``tests/test_mutation_benchmark.py`` applies every mutant (no
+test run) in the quick loop, so a stale mutant fails the suite.
 
 Usage::
 
-    python benchmarks/mutation.py [--only SUBSTRING] [--jobs N] [--json OUT]
+    python benchmarks/mutation.py [--only SUBSTRING] [--jobs N] [--json OUT] [--check] [--strict]
 
-The score is ``killed / (killed + survived)``; the run prints each survivor.
-Survivors are either killed by a new test or argued equivalent in the
-project's notes. Time: about 20-40 s per mutant on a quiet 2-core machine.
+The score is ``killed / (killed + survived)``; the run prints each survivor
+and exits 1 when a mutant no longer applies (``--check`` only checks that).
 """
 
 import argparse
@@ -32,49 +37,115 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-__all__ = ["MUTANTS", "TESTS", "run_mutant", "main"]
+__all__ = ["MUTANTS", "TESTS", "QUICK_LOOP", "REGENERATE", "apply_mutant", "stale_mutants", "run_mutant", "main"]
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Test files run for the mutants of each area (those that own the mutated modules).
+#: Test files run for the mutants of each area (those that own the mutated modules), always with
+#: ``-m "not slow"``: a subset of the quick loop, so a mutant killed here is killed by the quick loop.
 TESTS = {
     "theory": ["tests/pptnc_proof/theory", "tests/pptnc_proof/analysis/checker/test_hypotheses.py"],
-    "audit": ["tests/pptnc_proof/analysis/audit"],
+    "prover": ["tests/pptnc_proof/theory/proof", "tests/pptnc_proof/cli/test_prove_cmd.py"],
+    "audit": ["tests/pptnc_proof/analysis/audit", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
     "checker": ["tests/pptnc_proof/analysis/checker", "tests/pptnc_proof/cli/test_check_cmd.py"],
     "lemmas": ["tests/lemmas"],
+    "fidelity": ["tests/pptnc_proof/analysis/test_fidelity.py", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
+    "tune": ["tests/pptnc_proof/analysis/tune", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
+    "evidence": ["tests/pptnc_proof/test_evidence.py", "tests/test_json_schemas.py",
+                 "tests/pptnc_proof/analysis/checker/test_report.py"],
 }
 
+#: The whole quick loop: what a survivor of its area's tests is run against before it is called a survivor.
+QUICK_LOOP = ["tests"]
+
 _P = "pptnc_proof/"
+_C = _P + "theory/constants.py"
+#: Files generated from another one: after a mutant of the key, the value is regenerated in the scratch copy
+#: (a wrong formula in the sympy source reaches the printed numeric code, as an edit and a regeneration would).
+REGENERATE = {_C: "from pptnc_proof.theory.constants import write_source; write_source()"}
 #: ``(area, file, old text, new text, what the mutant does)``.
 MUTANTS = [
-    # ---------------------------------------------------------------- theory
-    ("theory", _P + "theory/theorem.py", "return min(2.0 ** 0.75 * k_min(controller), controller.r1)",
-     "return min(2.0 ** 0.5 * k_min(controller), controller.r1)", "alpha with 2^(1/2) instead of 2^(3/4)"),
-    ("theory", _P + "theory/theorem.py", "return 2.0 * r2 - 4.5 * rho ** (4.0 / 3.0) * r2",
-     "return 2.0 * r2 - 4.0 * rho ** (4.0 / 3.0) * r2", "beta with 4 instead of 9/2"),
-    ("theory", _P + "theory/theorem.py", "return min(2.0 * c_min(controller), beta_leakage_term(controller.r2, "
-     "controller.rho))", "return min(2.0 * c_min(controller), 2.0 * beta_leakage_term(controller.r2, "
-     "controller.rho))", "beta's leakage branch doubled"),
-    ("theory", _P + "theory/theorem.py", "return gamma_bar(alpha(c), beta(c) / 3.0, P62, Q62, c.phi)",
-     "return gamma_bar(alpha(c), beta(c), P62, Q62, c.phi)", "gamma_required without beta/3"),
-    ("theory", _P + "theory/theorem.py", "return Tc * gamma_required_value / gamma_value",
-     "return Tc * gamma_value / gamma_required_value", "guaranteed time ratio inverted"),
-    ("theory", _P + "theory/theorem.py", "+ s / 4.0 * c.r1 * 0.75 ** 3", "+ s / 4.0 * c.r1 * 0.75 ** 2",
-     "Lambda2's (3/4)^3 term with (3/4)^2"),
-    ("theory", _P + "theory/theorem.py", "+ s / 12.0 * (c.r2 / c.lam ** 2) * sigma ** 4",
-     "+ s / 12.0 * (c.r1 / c.lam ** 2) * sigma ** 4", "Lambda2 uses r1 for r2"),
-    ("theory", _P + "theory/theorem.py", "+ 3.0 * s / 4.0 * c.r2 / (c.lam ** 2 * c.rho ** 4) * sigma ** 4",
-     "+ 3.0 * s / 4.0 * c.r2 / (c.lam ** 2 * c.rho ** 3) * sigma ** 4", "Lambda2's rho^-4 as rho^-3"),
-    ("theory", _P + "theory/theorem.py", "return controller.l1 + controller.l2 + 0.5 * (a ** 2 + gap2 + d_bar ** 2 "
-     "+ delta ** 2)", "return controller.l1 + controller.l1 + 0.5 * (a ** 2 + gap2 + d_bar ** 2 + delta ** 2)",
+    # ---------------------------------------------------------------- theory (the sympy source of the constants)
+    ("theory", _C, 'return _r(2) ** _r(P62) * S["k_min"]', 'return _r(2) ** _r(Fraction(1, 2)) * S["k_min"]',
+     "alpha with 2^(1/2) instead of 2^(3/4)"),
+    ("theory", _C, 'return sp.expand(2 * S["r2"] * (1 - k["sigma_tilde4_rho_coefficient"] * S["rho"]',
+     'return sp.expand(2 * S["r2"] * (1 - 2 * S["rho"]', "beta with 4 instead of 9/2"),
+    ("theory", _C, 'lambda S, E: _sympy().Min(E["beta_c"], E["beta_r"])',
+     'lambda S, E: _sympy().Min(E["beta_c"], 2 * E["beta_r"])', "beta's leakage branch doubled"),
+    ("theory", _C, 'return gamma_bar_expr(S["alpha"], S["beta"] * _r(BETA_SHARE_62), _r(P62), _r(Q62), S["phi"])',
+     'return gamma_bar_expr(S["alpha"], S["beta"], _r(P62), _r(Q62), S["phi"])', "gamma_required without beta/3"),
+    ("theory", _C, 'lambda S, E: S["Tc"] * S["gamma_required"] / S["gamma"]',
+     'lambda S, E: S["Tc"] * S["gamma"] / S["gamma_required"]', "guaranteed time ratio inverted"),
+    ("theory", _C, '+ s * _r(POWER_BOUND_CONSTANT) * S["r1"]',
+     '+ s * _r(POWER_BOUND_CONSTANT) * _r(Fraction(4, 3)) * S["r1"]', "Lambda2's (3/4)^3 term with (3/4)^2"),
+    ("theory", _C, '+ s * k["sigma4_constant"] * (S["r2"] / S["lam"] ** 2)',
+     '+ s * k["sigma4_constant"] * (S["r1"] / S["lam"] ** 2)', "Lambda2 uses r1 for r2"),
+    ("theory", _C, '* S["rho"] ** k["sigma4_rho_power"] * S["sigma"] ** 4',
+     '* S["rho"] ** (k["sigma4_rho_power"] + 1) * S["sigma"] ** 4', "Lambda2's rho^-4 as rho^-3"),
+    ("theory", _C, 'lambda S, E: S["l1"] + S["l2"] + _r(Fraction(1, 2)) * (\n                 S["a"] ** 2 + S["Delta_bar"]',
+     'lambda S, E: S["l1"] + S["l1"] + _r(Fraction(1, 2)) * (\n                 S["a"] ** 2 + S["Delta_bar"]',
      "Lambda1 with l1 for l2"),
-    ("theory", _P + "theory/theorem.py", "TANH_GAP = 1.0 - math.tanh(1.0)", "TANH_GAP = 1.0 - math.tanh(2.0)",
-     "Delta_bar with tanh 2"),
+    ("theory", _C, 'lambda S, E: S["tau_max"] * (1 - _sympy().tanh(1))',
+     'lambda S, E: S["tau_max"] * (1 - _sympy().tanh(2))', "Delta_bar with tanh 2"),
+    # ---------------------------------------------------------------- prover (give-ups, exit code, the gap split)
+    ("prover", _P + "theory/proof/solver.py", 'return {"verdict": "unknown", "seconds": time.perf_counter() - start,\n'
+     '                "detail": f"solver gave up', 'return {"verdict": "proved", "seconds": time.perf_counter() - start,\n'
+     '                "detail": f"solver gave up', "a solver timeout (z3 unknown) reported proved"),
+    ("prover", _P + "theory/proof/solver.py", 'out = {"verdict": "unknown", "seconds": time.perf_counter() - start,\n'
+     '                   "detail": f"solver error', 'out = {"verdict": "proved", "seconds": time.perf_counter() - start,\n'
+     '                   "detail": f"solver error', "a crashing solver reported proved"),
+    ("prover", _P + "theory/proof/solver.py", 'return {"verdict": "unknown", "seconds": time.perf_counter() - start,\n'
+     '                "detail": f"not encodable', 'return {"verdict": "proved", "seconds": time.perf_counter() - start,\n'
+     '                "detail": f"not encodable', "an unencodable goal reported proved"),
+    ("prover", _P + "theory/proof/prover.py", "return evidence.exit_code(ob.verdict for ob in obligations)",
+     'return evidence.exit_code(ob.verdict for ob in obligations if ob.verdict != "unknown")',
+     "pptnc prove's exit code treats unknown as proved"),
+    ("prover", _P + "theory/proof/prover.py", 'verdict="proved" if ok else "unknown",', 'verdict="proved",',
+     "the derivative obligation hard-wired to proved"),
+    ("prover", _P + "theory/proof/model.py", "        for term in sp.Add.make_args(at_unit_gain):\n            if term == 0:",
+     "        for term in sp.Add.make_args(at_unit_gain):\n            if term == 0 or term.has(S.eta):",
+     "the e1*eta gap silently dropped from the split"),
+    ("prover", _P + "theory/proof/gaps.py", '                      verdict=res["verdict"], counterexample=res["counterexample"], '
+     'assumptions=assumptions,', '                      verdict="proved", counterexample=res["counterexample"], '
+     'assumptions=assumptions,', "every gap obligation proved (refuted gaps hidden)"),
+    ("prover", _P + "theory/proof/obligation.py", "    return Verdict.PROVED if not verdicts else combine(verdicts)",
+     "    return Verdict.PROVED", "a conjunction of proof verdicts always proved"),
+    # ---------------------------------------------------------------- evidence (the vocabulary's rules)
+    ("evidence", _P + "evidence.py", "PASSING = frozenset({Verdict.PROVED, Verdict.HOLDS, Verdict.NOT_FALSIFIED, Verdict.ASSUMED})",
+     "PASSING = frozenset({Verdict.PROVED, Verdict.HOLDS, Verdict.NOT_FALSIFIED, Verdict.ASSUMED, Verdict.UNKNOWN})",
+     "unknown counted as passing"),
+    ("evidence", _P + "evidence.py", "    for worst in (Verdict.REFUTED, Verdict.FAILS, Verdict.UNKNOWN, Verdict.CANNOT_TELL,",
+     "    for worst in (Verdict.REFUTED, Verdict.FAILS, Verdict.CANNOT_TELL,", "a conjunction ignores unknown parts"),
+    ("evidence", _P + "evidence.py", '_STEP = {"holds": Verdict.HOLDS, "holds-loose": Verdict.HOLDS, "fails": Verdict.FAILS}',
+     '_STEP = {"holds": Verdict.HOLDS, "holds-loose": Verdict.HOLDS, "fails": Verdict.HOLDS}',
+     "a failing audit step mapped to holds"),
+    ("evidence", _P + "evidence.py", '"not covered": Verdict.CANNOT_TELL, "no counterexample": Verdict.NOT_FALSIFIED,',
+     '"not covered": Verdict.HOLDS, "no counterexample": Verdict.PROVED,',
+     "coverage gaps and falsification passes worded as holds/proved"),
+    ("evidence", _P + "evidence.py", "    return m, (Verdict.PROVED if m.for_all_states else Verdict.HOLDS)",
+     "    return m, Verdict.PROVED", "a sampled lemma check worded proved"),
+    # ---------------------------------------------------------------- fidelity (agreement tolerances)
+    ("fidelity", _P + "analysis/fidelity.py", "    settling_atol: float = 0.02", "    settling_atol: float = 2.0",
+     "settling-time agreement loosened from 0.02 s to 2 s"),
+    ("fidelity", _P + "analysis/fidelity.py", "    error_rtol: float = 0.05", "    error_rtol: float = 0.5",
+     "error agreement rtol 10x looser"),
+    ("fidelity", _P + "analysis/fidelity.py", "    saturation_atol: float = 0.01", "    saturation_atol: float = 0.1",
+     "saturation agreement 10x looser"),
+    ("fidelity", _P + "analysis/fidelity.py", "            close = np.abs(mine.error_after_Tc - ref.error_after_Tc) <= self.tol",
+     "            close = np.abs(mine.error_after_Tc - ref.error_after_Tc) <= 10 * self.tol",
+     "a scheme agrees with the law's reference within 10 tol"),
+    # ---------------------------------------------------------------- tune (the target)
+    ("tune", _P + "analysis/tune/verify.py", 'scores["error"] <= target.value)', 'scores["error"] <= 10 * target.value)',
+     "tune counts a target met at 10x the target"),
+    ("tune", _P + "analysis/tune/verify.py", "        return self.passed and self.target_met", "        return self.target_met",
+     "a design the checker fails counted ok"),
+    ("evidence", _P + "analysis/checker/report.py", "        return level_verdict(self.status) if self.ran else None",
+     '        return level_verdict("hold") if self.ran else None', "every checker level that ran worded holds"),
     # ---------------------------------------------------------------- audit
-    ("audit", _P + "analysis/audit/residual.py", "return s * (alpha * V**0.75 + beta / 3 * V**2)",
-     "return s * (alpha * V**0.75 + beta * V**2)", "(62) decay with beta V^2 (no 1/3)"),
-    ("audit", _P + "analysis/audit/residual.py", "return s * (alpha * V**0.75 + beta / 3 * V**2)",
-     "return s * (alpha * V**0.5 + beta / 3 * V**2)", "(62) decay with V^(1/2)"),
+    ("audit", _P + "analysis/audit/residual.py", "beta * share.numerator / share.denominator * V ** int(Q62)",
+     "beta * V ** int(Q62)", "(62) decay with beta V^2 (no 1/3)"),
+    ("audit", _P + "analysis/audit/residual.py", "alpha * V ** float(P62)", "alpha * V ** 0.5",
+     "(62) decay with V^(1/2)"),
     ("audit", _P + "analysis/audit/residual.py", "return e1**2 / 2, s2**2 / 2, sigma_tilde**2 / (2 * lam)",
      "return e1**2 / 2, s2**2 / 2, sigma_tilde**2 / lam", "V with the weight of sigma_tilde^2 doubled"),
     ("audit", _P + "analysis/audit/__init__.py", "steps.step_62(t, Vdot, V, consts.s, consts.alpha, consts.beta, "
@@ -87,10 +158,14 @@ MUTANTS = [
      "constant = a**2 + np.asarray(delta, dtype=float) ** 2", "Young constants of (45) loosened"),
     ("audit", _P + "analysis/audit/steps.py", "constant = np.asarray(d_bar, dtype=float) ** 2 / 2",
      "constant = np.asarray(d_bar, dtype=float) ** 2", "Young constant of (47) loosened"),
-    ("audit", _P + "analysis/audit/steps.py", "lhs, np.zeros_like(lhs), sigma**4 / 12)",
-     "lhs, np.zeros_like(lhs), sigma**4 / 6)", "AM-GM constant 1/12 loosened to 1/6"),
-    ("audit", _P + "analysis/audit/steps.py", "variable = 2.25 * rho ** (4 / 3) * sigma_tilde**4",
-     "variable = 4.5 * rho ** (4 / 3) * sigma_tilde**4", "Lemma 5 coefficient doubled"),
+    ("audit", _P + "analysis/audit/steps.py", "lhs, np.zeros_like(lhs), cubic_split_bound_rhs(sigma))",
+     "lhs, np.zeros_like(lhs), 2 * cubic_split_bound_rhs(sigma))", "AM-GM constant 1/12 loosened to 1/6"),
+    ("audit", _P + "analysis/audit/steps.py", "variable = float(inst.x_coefficient) * rho",
+     "variable = 2 * float(inst.x_coefficient) * rho", "Lemma 5 coefficient doubled"),
+    ("audit", _P + "analysis/audit/settling.py", "return float(np.mean(self.member_settling() <= self.Tc))",
+     "return float(np.mean(self.member_settling() <= 2 * self.Tc))", "fraction_meeting_Tc counts members settled by 2 Tc"),
+    ("audit", _P + "analysis/audit/steps.py", '            object.__setattr__(self, "loose", True)',
+     '            object.__setattr__(self, "loose", False)', "a loose step no longer flagged"),
     ("audit", _P + "analysis/audit/steps.py", "LOOSE_FACTOR = 1e3", "LOOSE_FACTOR = 1e30",
      "holds-loose never reported"),
     ("audit", _P + "analysis/audit/steps.py", "    if not holds_all:\n        return \"fails\"",
@@ -157,7 +232,8 @@ MUTANTS = [
     # ---------------------------------------------------------------- lemmas
     ("lemmas", "lemmas/lemma3.py", "    bad = (gap < 0) | (gap > kappa * vs)", "    bad = (gap < 0) & (gap > kappa * vs)",
      "Lemma 3 sampled comparison always passes"),
-    ("lemmas", "lemmas/lemma3.py", "KAPPA = 0.2785", "KAPPA = 0.27", "kappa below W(1/e)"),
+    ("lemmas", "lemmas/lemma3.py", "KAPPA_RATIONAL = Fraction(2785, 10000)", "KAPPA_RATIONAL = Fraction(2700, 10000)",
+     "kappa below W(1/e)"),
     ("lemmas", "lemmas/lemma3.py", "    ok = all((derivative_ok, decreasing, ends, h_form, value_ok, fixed, lambert, "
      "check_w))", "    ok = True", "Lemma 3 symbolic obligation hard-wired ok"),
     ("lemmas", "lemmas/lemma1.py", "        if err > 1e-7:", "        if err > 1e7:", "Lemma 1 sampled tolerance 1e7"),
@@ -194,7 +270,8 @@ MUTANTS = [
 
 def _copy(dst):
     """A scratch copy of what the tests import and read (the package, the lemmas, the tests, the data)."""
-    for name in ("pptnc_proof", "lemmas", "tests", "pyproject.toml", "docs", "README.md", "examples", "benchmarks"):
+    for name in ("pptnc_proof", "lemmas", "tests", "pyproject.toml", "docs", "README.md", "examples", "benchmarks",
+                 "notebooks", "reports"):
         src = ROOT / name
         if src.is_dir():
             shutil.copytree(src, dst / name, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
@@ -202,42 +279,110 @@ def _copy(dst):
             shutil.copy2(src, dst / name)
 
 
-def run_mutant(mutant, timeout=1800):
-    """Apply one mutant in a scratch copy and run its area's tests.
+def apply_mutant(mutant, root=ROOT):
+    """The mutated text of the mutant's file, or why the mutant no longer applies.
+
+    Parameters
+    ----------
+    mutant : tuple
+        An entry of :data:`MUTANTS`.
+    root : pathlib.Path, optional
+        The repository whose file is mutated (read only).
+
+    Returns
+    -------
+    tuple of (str or None, str)
+        ``(mutated text, "")``, or ``(None, reason)`` when the old text does not occur exactly once, the
+        file is missing, or the mutant changes nothing.
+    """
+    area, rel, old, new, what = mutant
+    path = Path(root) / rel
+    if area not in TESTS:
+        return None, f"unknown area {area!r}"
+    if not path.exists():
+        return None, "the file does not exist"
+    if old == new:
+        return None, "the mutant changes nothing"
+    text = path.read_text()
+    count = text.count(old)
+    if count != 1:
+        return None, f"the text occurs {count} times"
+    return text.replace(old, new), ""
+
+
+def stale_mutants(root=ROOT):
+    """Every mutant that no longer applies to the sources, with the reason.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+
+    Returns
+    -------
+    list of tuple
+        ``(mutant description, file, reason)``.
+    """
+    out = []
+    for mutant in MUTANTS:
+        text, why = apply_mutant(mutant, root)
+        if text is None:
+            out.append((mutant[4], mutant[1], why))
+    return out
+
+
+def _pytest(dst, paths, timeout):
+    """Run the quick loop on ``paths`` in the scratch copy; ``(return code, stdout)``."""
+    env = dict(os.environ, PYTHONPATH=str(dst), PYTHONDONTWRITEBYTECODE="1")
+    args = [sys.executable, "-m", "pytest", "-x", "-q", "-m", "not slow", "-p", "no:cacheprovider", "-p", "no:xdist",
+            "-o", "addopts=-ra --import-mode=importlib", *paths]
+    try:
+        done = subprocess.run(args, cwd=dst, env=env, capture_output=True, text=True, timeout=timeout)
+        return done.returncode, done.stdout
+    except subprocess.TimeoutExpired:
+        return -1, "timeout"
+
+
+def run_mutant(mutant, timeout=1800, confirm=True):
+    """Apply one mutant in a scratch copy and run the quick loop's tests of its area (then, for a survivor,
+    the whole quick loop).
 
     Parameters
     ----------
     mutant : tuple
         An entry of :data:`MUTANTS`.
     timeout : float, optional
-        Seconds for the test run.
+        Seconds for each test run.
+    confirm : bool, optional
+        Run a survivor of its area's tests against the whole quick loop before calling it a survivor.
 
     Returns
     -------
     dict
-        ``{"mutant", "area", "file", "status" ("killed"|"survived"|"not applicable"), "seconds", "failed"}``.
+        ``{"mutant", "area", "file", "status" ("killed"|"survived"|"not applicable"), "by", "seconds",
+        "failed"}``; ``by`` is ``"area"`` or ``"quick loop"`` for a killed mutant.
     """
     area, rel, old, new, what = mutant
     start = time.perf_counter()
+    text, why = apply_mutant(mutant)
+    if text is None:
+        return {"mutant": what, "area": area, "file": rel, "status": "not applicable", "by": None,
+                "seconds": 0.0, "failed": why}
     with tempfile.TemporaryDirectory(prefix="pptnc-mutant-") as tmp:
         dst = Path(tmp)
         _copy(dst)
-        path = dst / rel
-        text = path.read_text()
-        if text.count(old) != 1:
-            return {"mutant": what, "area": area, "file": rel, "status": "not applicable",
-                    "seconds": 0.0, "failed": f"the text occurs {text.count(old)} times"}
-        path.write_text(text.replace(old, new))
-        env = dict(os.environ, PYTHONPATH=str(dst), PYTHONDONTWRITEBYTECODE="1")
-        args = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *TESTS[area]]
-        try:
-            done = subprocess.run(args, cwd=dst, env=env, capture_output=True, text=True, timeout=timeout)
-            code, out = done.returncode, done.stdout
-        except subprocess.TimeoutExpired:
-            code, out = -1, "timeout"
-    failed = [line for line in out.splitlines() if line.startswith("FAILED")][:1]
+        (dst / rel).write_text(text)
+        if rel in REGENERATE:
+            env = dict(os.environ, PYTHONPATH=str(dst), PYTHONDONTWRITEBYTECODE="1")
+            subprocess.run([sys.executable, "-c", REGENERATE[rel]], cwd=dst, env=env, capture_output=True,
+                           timeout=timeout, check=False)
+        code, out = _pytest(dst, TESTS[area], timeout)
+        by = "area"
+        if code == 0 and confirm:
+            code, out = _pytest(dst, QUICK_LOOP, timeout)
+            by = "quick loop"
+    failed = [line for line in out.splitlines() if line.startswith(("FAILED", "ERROR"))][:1]
     status = "survived" if code == 0 else "killed"
-    return {"mutant": what, "area": area, "file": rel, "status": status,
+    return {"mutant": what, "area": area, "file": rel, "status": status, "by": by if status == "killed" else None,
             "seconds": round(time.perf_counter() - start, 1), "failed": failed[0] if failed else out[-200:]}
 
 
@@ -251,33 +396,44 @@ def main(argv=None):
     Returns
     -------
     int
-        0 (the score is a measurement, not a pass/fail).
+        1 when a mutant no longer applies to the sources (the list must be updated) or, with ``--strict``,
+        when one survives; else 0.
     """
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--only", default="", help="Run the mutants whose description or file contains this.")
+    parser.add_argument("--only", default="", help="Run the mutants whose description, file or area contains this.")
     parser.add_argument("--jobs", type=int, default=1, help="Mutants run at once.")
     parser.add_argument("--json", default=None, help="Write the results to this file.")
+    parser.add_argument("--check", action="store_true", help="Only check that every mutant applies (no tests run).")
+    parser.add_argument("--no-confirm", action="store_true",
+                        help="Do not run a survivor of its area's tests against the whole quick loop.")
+    parser.add_argument("--strict", action="store_true", help="Exit 1 when a mutant survives.")
     args = parser.parse_args(argv)
-    chosen = [m for m in MUTANTS if args.only in m[4] or args.only in m[1]]
+    stale = stale_mutants()
+    if args.check:
+        for what, rel, why in stale:
+            print(f"  STALE: {what} ({rel}): {why}")
+        print(f"{len(MUTANTS) - len(stale)}/{len(MUTANTS)} mutants apply")
+        return 1 if stale else 0
+    chosen = [m for m in MUTANTS if args.only in m[4] or args.only in m[1] or args.only == m[0]]
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         results = []
-        for result in pool.map(run_mutant, chosen):
+        for result in pool.map(lambda m: run_mutant(m, confirm=not args.no_confirm), chosen):
             results.append(result)
-            print(f"{result['status']:>14}  {result['seconds']:6.1f}s  [{result['area']}] {result['mutant']}",
-                  flush=True)
+            print(f"{result['status']:>14}  {result['seconds']:6.1f}s  [{result['area']}] {result['mutant']}"
+                  + (f"  (by {result['by']})" if result["by"] else ""), flush=True)
     killed = sum(r["status"] == "killed" for r in results)
     survived = [r for r in results if r["status"] == "survived"]
-    stale = [r for r in results if r["status"] == "not applicable"]
+    not_applicable = [r for r in results if r["status"] == "not applicable"]
     scored = killed + len(survived)
-    print(f"\nscore: {killed}/{scored} killed ({100 * killed / max(1, scored):.0f} %); "
-          f"{len(stale)} not applicable")
+    print(f"\nscore: {killed}/{scored} killed by the quick loop ({100 * killed / max(1, scored):.0f} %); "
+          f"{len(not_applicable)} not applicable")
     for r in survived:
         print(f"  SURVIVED: [{r['area']}] {r['mutant']} ({r['file']})")
-    for r in stale:
+    for r in not_applicable:
         print(f"  STALE: [{r['area']}] {r['mutant']} ({r['file']}): {r['failed']}")
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2))
-    return 0
+    return 1 if stale or (args.strict and survived) else 0
 
 
 if __name__ == "__main__":
