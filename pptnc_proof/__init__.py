@@ -10,11 +10,21 @@ that ``import pptnc_proof`` and ``pptnc --help`` stay fast::
     import pptnc_proof as pp
     k = pp.theorem_constants("paper-2dof-tuned")
     record = pp.simulate("paper-2dof-tuned", duration=5.0)
+    proof = pp.prove("paper-2dof-tuned")
+
+``__version__`` comes from the installed package's metadata (written once,
+in ``pyproject.toml``).
 """
 
-__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit"]
+from importlib.metadata import PackageNotFoundError, version as _version
 
-__version__ = "0.1.0"
+__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit",
+           "prove", "fidelity", "compare", "tune", "sweep", "report"]
+
+try:  # the version is written once, in pyproject.toml; the installed metadata carries it
+    __version__ = _version("pptnc-proof")
+except PackageNotFoundError:  # pragma: no cover - a source tree that was never installed
+    __version__ = "0+unknown"
 
 _API = frozenset(__all__) - {"__version__"}
 

@@ -7,20 +7,60 @@
     k = pp.theorem_constants(scenario)                   # Theorem 1's constants: γ, γ_required, ...
     report = pp.check(scenario)                          # the checker's verdict ladder
     record = pp.simulate(scenario, duration=5.0)         # a SimulationRecord, (T, B, n) signals
+    proof = pp.prove(scenario)                           # the proof of Theorem 1, step by step
 
-Every function accepts a scenario name (``"paper-2dof"``), a path to a TOML
-file, a :class:`~pptnc_proof.input.params.Scenario` or a
-:class:`~pptnc_proof.dynamics.plant.ResolvedScenario`. Errors are the
-exceptions of :mod:`pptnc_proof.errors` (``InputError``,
-``ConditionViolation``, ``DivergenceError``). What each result establishes
-differs: Theorem 1's constants are computed from their formulas (floating
-point; ``certified_constants`` in :mod:`pptnc_proof.theory.theorem` gives
-arb enclosures), ``check`` tests the theorem's hypotheses and sampled
-practical conditions, ``simulate`` and ``audit`` are simulation evidence
-(one discretization, a finite set of trajectories) — never a proof.
+One function per command: :func:`check`, :func:`simulate`, :func:`audit`,
+:func:`prove`, :func:`fidelity`, :func:`compare`, :func:`tune`,
+:func:`sweep`, :func:`report`, plus the loaders :func:`load_scenario` (read
+and validate a file) and :func:`resolve_scenario` (resolve its plant: arm,
+events, torque limits, reference). Every function accepts a scenario name
+(``"paper-2dof"``), a path to a TOML file, a
+:class:`~pptnc_proof.input.params.Scenario` or a
+:class:`~pptnc_proof.dynamics.plant.ResolvedScenario`; its options are
+written out in its signature, and an unknown keyword is an
+:class:`~pptnc_proof.errors.InputError` naming the nearest valid one (never
+a bare ``TypeError``). Errors are the exceptions of :mod:`pptnc_proof.errors`
+(``InputError``, ``ConditionViolation``, ``DivergenceError``).
+
+What each result establishes differs, and each says so in the words of
+:mod:`pptnc_proof.evidence`: Theorem 1's constants are computed from their
+formulas (floating point); ``prove`` proves or refutes each step for every
+state (a solver give-up is ``unknown``); ``check`` tests the theorem's
+hypotheses and sampled practical conditions; ``simulate``, ``audit``,
+``fidelity``, ``compare``, ``tune`` and ``sweep`` are simulation evidence
+about one named system — never a proof.
 """
 
-__all__ = ["load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit"]
+import difflib
+import functools
+import inspect
+
+from pptnc_proof.errors import InputError
+
+__all__ = ["load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit", "prove",
+           "fidelity", "compare", "tune", "sweep", "report"]
+
+
+def _public(func):
+    """Make an unknown or misspelt keyword an InputError naming the nearest valid one (not a TypeError)."""
+    signature = inspect.signature(func)
+    names = [p.name for p in signature.parameters.values() if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        unknown = [key for key in kwargs if key not in names]
+        if unknown:
+            key = unknown[0]
+            close = difflib.get_close_matches(key, names, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(names)}"
+            raise InputError(f"{func.__name__}() has no option {key!r}{hint}", code="unknown-option")
+        try:
+            signature.bind(*args, **kwargs)
+        except TypeError as error:
+            raise InputError(f"{func.__name__}(): {error}", code="bad-arguments") from None
+        return func(*args, **kwargs)
+
+    return wrapper
 
 
 def _scenario(scenario):
@@ -35,6 +75,14 @@ def _scenario(scenario):
     return load_scenario(scenario)
 
 
+def _overridden(scenario, **simulation):
+    """The scenario with the ``[simulation]`` fields that are not None replaced (validated once, in input/)."""
+    scenario = _scenario(scenario)
+    changes = {key: value for key, value in simulation.items() if value is not None}
+    return scenario.with_simulation(**changes) if changes else scenario
+
+
+@_public
 def load_scenario(name_or_path):
     """Load and validate a scenario: a bundled name (``pptnc scenarios``) or a path to a TOML file.
 
@@ -51,14 +99,22 @@ def load_scenario(name_or_path):
     ------
     pptnc_proof.errors.InputError
         Unknown name, unreadable or invalid file.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> scenario = pp.load_scenario("paper-2dof-tuned")
+    >>> scenario.name, scenario.controller.Tc
+    ('paper-2dof-tuned', 4.0)
     """
-    from pptnc_proof.input.scenarios import resolve_scenario as load
+    from pptnc_proof.input.scenarios import load_scenario as load
 
     return load(name_or_path)
 
 
+@_public
 def resolve_scenario(scenario):
-    """Resolve a scenario once: its arm, events, torque limits, ``s = γ/T_c``, reference and start.
+    """Resolve a scenario's plant once: its arm, events, torque limits, ``s = γ/T_c``, reference and start.
 
     Parameters
     ----------
@@ -72,22 +128,31 @@ def resolve_scenario(scenario):
     ------
     pptnc_proof.errors.InputError
         No ``[arm]``, or an arm the builder rejects.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> resolved = pp.resolve_scenario("paper-2dof-tuned")
+    >>> resolved.scenario.n_joints
+    2
     """
     from pptnc_proof.dynamics.plant import ResolvedScenario, resolve
 
     return scenario if isinstance(scenario, ResolvedScenario) else resolve(_scenario(scenario))
 
 
-def theorem_constants(scenario, **bounds):
+@_public
+def theorem_constants(scenario, *, tau_max=None, d_bar=None, sigma=None, delta=None, a=None):
     """Theorem 1's constants (α, β, γ (28), γ_required, the guaranteed time, Δ̄, Λ1, Λ2, the residual set).
 
     Parameters
     ----------
     scenario : str, pathlib.Path, Scenario, ResolvedScenario or ControllerParams
         With a scenario its ``[arm]`` limits and ``[bounds]`` are used; with
-        bare controller parameters only what ``bounds`` gives.
-    **bounds
-        ``tau_max``, ``d_bar``, ``sigma``, ``delta``, ``a``: override the scenario's.
+        bare controller parameters only what the options give.
+    tau_max, d_bar, sigma, delta, a : float or sequence of float, optional
+        Override the scenario's torque limit, disturbance bound, network
+        bounds σ and δ, and the bound ``a``.
 
     Returns
     -------
@@ -99,10 +164,19 @@ def theorem_constants(scenario, **bounds):
     ------
     pptnc_proof.errors.ConditionViolation
         A hypothesis needed for γ fails.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> k = pp.theorem_constants("paper-2dof-tuned")
+    >>> round(k.gamma, 3), k.guaranteed_settling_time < 4.0
+    (175.303, True)
     """
     from pptnc_proof.input.params import ControllerParams
     from pptnc_proof.theory.theorem import theorem_constants as constants
 
+    bounds = {key: value for key, value in dict(tau_max=tau_max, d_bar=d_bar, sigma=sigma, delta=delta,
+                                                a=a).items() if value is not None}
     if isinstance(scenario, ControllerParams):
         return constants(scenario, **bounds)
     from pptnc_proof.dynamics.plant import scenario_bounds
@@ -111,36 +185,54 @@ def theorem_constants(scenario, **bounds):
     return constants(file.controller, **{**scenario_bounds(file), **bounds})
 
 
-def check(scenario, **options):
+@_public
+def check(scenario, *, arm=None, tol=0.01, samples=1000, seed=0, simulate=True, budget=None, strict=False,
+          replay=False):
     """Check Theorem 1's hypotheses and the practical conditions of a scenario (``pptnc check``).
 
     Parameters
     ----------
     scenario : str, pathlib.Path, Scenario or ResolvedScenario
-    **options
-        Keyword options of :func:`pptnc_proof.analysis.checker.check` (``tol``, ``samples``, ``seed``,
-        ``simulate=False`` to skip the empirical level, ...).
+    arm : pptnc_proof.dynamics.arms.base.Arm, optional
+        Check against this arm instead of the scenario's.
+    tol : float, optional
+        Settling tolerance on ``|e1|`` (rad): the chattering floor and the empirical level's criterion.
+    samples : int, optional
+        Sampled poses of the practical and coverage checks.
+    seed : int, optional
+    simulate : bool, optional
+        Run the empirical level (False: it is reported not simulated).
+    budget : pptnc_proof.analysis.checker.empirical.Budget, optional
+        The falsification budget of the empirical level (default: the checker's).
+    strict : bool, optional
+        ``not covered`` fails the report.
+    replay : bool, optional
+        Re-run each counterexample found.
 
     Returns
     -------
     pptnc_proof.analysis.checker.CheckReport
         The verdict ladder (hypotheses, coverage, practical, empirical), each
-        level with its evidence; ``passed`` only when every level that ran
-        holds — and an empirical pass is "no counterexample found", not a proof.
+        level with its verdict; ``passed`` only when every level that ran
+        holds — and an empirical pass is "not-falsified", never a proof.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> report = pp.check("paper-2dof-tuned", simulate=False)
+    >>> report.passed, str(report.level("practical").verdict), report.level("empirical").verdict
+    (True, 'holds', None)
     """
     from pptnc_proof.analysis.checker import check as run
 
-    return run(_scenario(scenario), **options)
+    extra = {} if budget is None else {"budget": budget}
+    return run(_scenario(scenario), arm=arm, tol=tol, samples=samples, seed=seed, simulate=simulate,
+               strict=strict, replay=replay, **extra)
 
 
-def _resolved_type():
-    """The ResolvedScenario class (imported on first use)."""
-    from pptnc_proof.dynamics.plant import ResolvedScenario
-
-    return ResolvedScenario
-
-
-def simulate(scenario, controller=None, batch_initial=None, *, keep=None, progress=None, **simulation):
+@_public
+def simulate(scenario, controller=None, batch_initial=None, *, keep=None, progress=None, dt=None, duration=None,
+             mode=None, substeps=None, dq_max=None, eta_update=None, sigma_update=None):
     """Simulate a scenario (``pptnc simulate`` without the files).
 
     Parameters
@@ -155,30 +247,40 @@ def simulate(scenario, controller=None, batch_initial=None, *, keep=None, progre
         Signals to record (default all).
     progress : callable, optional
         ``progress(k, N)``.
-    **simulation
-        ``[simulation]`` overrides: ``dt``, ``duration``, ``mode``, ``substeps``, ``dq_max``.
+    dt, duration, mode, substeps, dq_max, eta_update, sigma_update : optional
+        ``[simulation]`` overrides (validated like the file's own values).
 
     Returns
     -------
     pptnc_proof.dynamics.record.SimulationRecord
-        Signals ``(T, B, n)`` at every control step: one run of one
-        discretization (simulation evidence).
+        Signals ``(T, B, n)`` at every control step: one run of one named
+        system (``record.system``; simulation evidence).
 
     Raises
     ------
     pptnc_proof.errors.DivergenceError
         The run diverged (``.partial`` holds the record so far).
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> record = pp.simulate("paper-2dof-tuned", duration=0.1)
+    >>> record.system
+    'the 5 ms implementation, scheme implicit'
     """
+    from pptnc_proof.dynamics.plant import ResolvedScenario
     from pptnc_proof.dynamics.simulate import simulate as run
 
-    if simulation:
-        scenario = _scenario(scenario).with_simulation(**simulation)
-    elif not isinstance(scenario, _resolved_type()):
-        scenario = _scenario(scenario)
+    overrides = dict(dt=dt, duration=duration, mode=mode, substeps=substeps, dq_max=dq_max, eta_update=eta_update,
+                     sigma_update=sigma_update)
+    if any(value is not None for value in overrides.values()) or not isinstance(scenario, ResolvedScenario):
+        scenario = _overridden(scenario, **overrides)
     return run(scenario, controller=controller, batch_initial=batch_initial, progress=progress, keep=keep)
 
 
-def audit(scenario, samples=200, seed=0, **options):
+@_public
+def audit(scenario, samples=200, seed=0, *, tol=0.01, max_fit_samples=1000, sigma_grid=None, subset_sizes=(),
+          progress=None, settling_claims=True, proof=False):
     """Audit the proof of Theorem 1 on simulated trajectories (``pptnc audit``).
 
     Parameters
@@ -187,16 +289,341 @@ def audit(scenario, samples=200, seed=0, **options):
     samples : int, optional
         Monte Carlo initial states.
     seed : int, optional
-    **options
-        ``tol``, ``max_fit_samples``, ``sigma_grid``, ``subset_sizes``,
-        ``progress`` of :func:`pptnc_proof.analysis.audit.audit`.
+    tol : float, optional
+        Settling tolerance (rad).
+    max_fit_samples : int, optional
+        Samples of each network fit.
+    sigma_grid : array_like, optional
+        The σ grid of the σ–δ trade-off.
+    subset_sizes : sequence of int, optional
+        Fit-subset sizes of the stability study.
+    progress : callable, optional
+    settling_claims : bool, optional
+        Add the settling claims over the runs to the verdict.
+    proof : bool, optional
+        Fill each step's verdict for all states from the prover.
 
     Returns
     -------
     pptnc_proof.analysis.audit.AuditResult
         Each proof step evaluated at the recorded samples (sampled evidence:
-        "not falsified on these runs", never "proved").
+        "holds" means not falsified on these runs, never "proved").
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> result = pp.audit("paper-2dof-tuned", samples=2)
+    >>> str(result.step_results[0].verdict), result.system
+    ('holds', 'the 5 ms implementation, scheme implicit')
     """
     from pptnc_proof.analysis.audit import audit as run
 
-    return run(_scenario(scenario), samples=samples, seed=seed, **options)
+    return run(_scenario(scenario), samples=samples, seed=seed, tol=tol, max_fit_samples=max_fit_samples,
+               sigma_grid=sigma_grid, subset_sizes=subset_sizes, progress=progress, settling_claims=settling_claims,
+               proof=proof)
+
+
+@_public
+def prove(scenario=None, *, general=False, eta_drive="g", timeout=10.0, cross_check=False, progress=None):
+    """Prove or refute Theorem 1's proof step by step, for every state (``pptnc prove``).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path, Scenario or ResolvedScenario, optional
+        The scenario whose numbers are used (omit with ``general=True``).
+    general : bool, optional
+        Prove for every parameter satisfying Theorem 1's hypotheses.
+    eta_drive : {"g", "sat"}, optional
+        With ``general``: the drive of (34).
+    timeout : float, optional
+        Seconds allowed to each solver query (> 0).
+    cross_check : bool, optional
+        Re-check every solver verdict with cvc5.
+    progress : callable, optional
+        ``progress(obligation)`` after each obligation.
+
+    Returns
+    -------
+    pptnc_proof.analysis.proof_check.ScenarioProof
+        Every obligation with its method and verdict (``proved``, ``refuted``
+        with a replayed counterexample, ``unknown`` when the solver gave up —
+        never counted as proved — or ``assumed``); ``exit_code`` 0 only when
+        every obligation is proved or assumed.
+
+    Raises
+    ------
+    pptnc_proof.errors.InputError
+        Neither or both of a scenario and ``general``; a bad timeout or drive.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> proof = pp.prove("paper-2dof-tuned", timeout=2.0)
+    >>> proof.counts()                 # the refuted ones are the gaps of the actual loop (b != 1, e1*eta)
+    {'proved': 28, 'refuted': 8, 'unknown': 0, 'assumed': 3}
+    >>> proof.exit_code
+    1
+    """
+    import math
+
+    from pptnc_proof.analysis.proof_check import prove_general, prove_scenario
+    from pptnc_proof.theory.proof import Options
+
+    if general == (scenario is not None):
+        raise InputError("give a scenario or general=True (not both)", code="bad-arguments")
+    if not (isinstance(timeout, (int, float)) and math.isfinite(timeout) and timeout > 0):
+        raise InputError(f"timeout must be a finite number of seconds > 0, got {timeout!r}", code="out-of-range")
+    if eta_drive not in ("g", "sat"):
+        raise InputError(f"eta_drive must be 'g' or 'sat', got {eta_drive!r}", code="out-of-range")
+    options = Options(timeout=timeout, cross_check=cross_check)
+    if general:
+        return prove_general(eta_drive=eta_drive, options=options, progress=progress)
+    return prove_scenario(_scenario(scenario), options=options, progress=progress)
+
+
+@_public
+def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0.005, 0.002, 0.001, 0.0005),
+             duration=None, h_min=None, max_seconds=None, progress=None):
+    """Compare the digital implementations with the law's converged reference (``pptnc fidelity``).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path, Scenario or ResolvedScenario
+    samples : int, optional
+        Draws from the ``[initial]`` box besides the nominal start.
+    seed : int, optional
+    tol : float, optional
+        Settling tolerance on ``|e1|`` (rad).
+    schemes : sequence of str, optional
+        Digital schemes of η (and σ̂) to compare (default every scheme).
+    periods : sequence of float, optional
+        Control periods (s) of the period study (empty: none).
+    duration : float, optional
+        Simulated time (s, at least T_c).
+    h_min : float, optional
+        Smallest RK4 step of the reference (s).
+    max_seconds : float, optional
+        Wall-time budget of the reference (s).
+    progress : callable, optional
+
+    Returns
+    -------
+    pptnc_proof.analysis.fidelity.FidelityStudy
+        The reference (the law, converged at h, checked against h/2) and each
+        scheme's agreement with it, start by start (simulation evidence).
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> study = pp.fidelity("paper-2dof-tuned", samples=1, duration=4.2, periods=(),
+    ...                     schemes=("implicit",))                  # doctest: +SKIP
+    >>> study.reference.system                                       # doctest: +SKIP
+    'the law (continuous, converged at h = 0.00015625 s, checked against 0.0003125 s)'
+    """
+    from pptnc_proof.analysis.fidelity import fidelity_study
+    from pptnc_proof.input.params import UPDATE_SCHEMES
+
+    names = tuple(schemes) if schemes is not None else None
+    if names is not None:
+        unknown = [name for name in names if name not in UPDATE_SCHEMES]
+        if unknown or not names:
+            raise InputError(f"schemes: {', '.join(unknown) or 'nothing'} given; choose from "
+                             f"{', '.join(UPDATE_SCHEMES)}", code="out-of-range")
+    return fidelity_study(_overridden(scenario, duration=duration), samples=samples, seed=seed, tol=tol,
+                          schemes=names, periods=tuple(periods), h_min=h_min, max_seconds=max_seconds,
+                          progress=progress)
+
+
+@_public
+def compare(scenario, controllers=None, *, tol=0.01, dt=None, duration=None, mode=None, eta_update=None,
+            sigma_update=None, progress=None):
+    """Run PPTNC and the comparator controllers on one scenario (``pptnc compare`` without the files).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path, Scenario or ResolvedScenario
+    controllers : str or sequence of str, optional
+        Controller names (``"sopsmc,dafc"`` or a list; default all).
+    tol : float, optional
+        Settling tolerance (rad).
+    dt, duration, mode, eta_update, sigma_update : optional
+        ``[simulation]`` overrides.
+    progress : callable, optional
+
+    Returns
+    -------
+    pptnc_proof.analysis.compare.Comparison
+        One run per controller on the same plant and reference (simulation evidence), with the guarantee each
+        controller's paper claims.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> comparison = pp.compare("paper-2dof-tuned", "sfsmc", duration=0.5)
+    >>> [run.name for run in comparison.runs]
+    ['pptnc', 'sfsmc']
+    """
+    from pptnc_proof.analysis.compare import resolve_controller_names, run_comparison
+
+    text = controllers if controllers is None or isinstance(controllers, str) else ",".join(controllers)
+    names = resolve_controller_names(text)
+    file = _overridden(scenario, dt=dt, duration=duration, mode=mode, eta_update=eta_update,
+                       sigma_update=sigma_update)
+    return run_comparison(file, names, tol=tol, progress=progress)
+
+
+@_public
+def tune(scenario, target, *, free=None, keep=None, per_joint=False, dt=None, eta_update=None, sigma_update=None,
+         budget=200, rounds=1, seed=0, starts=8, popsize=None, tol=0.01, saturation_weight=1.0, name=None,
+         out=None, progress=None):
+    """Search controller gains for a target and check the design found (``pptnc tune``, in process).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path, Scenario or ResolvedScenario
+    target : str
+        ``"max-error-after-Tc=0.1deg"`` (see :func:`pptnc_proof.analysis.tune.parse_target`).
+    free, keep : sequence of str, optional
+        Controller parameters searched; Theorem constants held fixed.
+    per_joint : bool, optional
+        One variable per joint for each free gain.
+    dt, eta_update, sigma_update : optional
+        The implementation tuned for (control period, digital scheme).
+    budget, rounds, seed, starts, popsize : optional
+        Candidates simulated per round, search rounds, seed, Sobol starts, CMA-ES population.
+    tol : float, optional
+        The checker's tolerance (rad).
+    saturation_weight : float, optional
+        Weight of the saturated fraction in the objective.
+    name : str, optional
+        Scenario name of the tuned file.
+    out : str or pathlib.Path, optional
+        Directory of the resumable search store (default none: nothing written).
+    progress : callable, optional
+
+    Returns
+    -------
+    pptnc_proof.analysis.tune.TuneResult
+        ``ok`` when a design meets the target and passes the checker — the
+        empirical level of that check is "not-falsified", never a proof.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> result = pp.tune("paper-2dof-tuned", "max-error-after-Tc=0.1deg", budget=4, popsize=4,
+    ...                  starts=1)                                   # doctest: +SKIP
+    >>> result.ok                                                    # doctest: +SKIP
+    True
+    """
+    from pptnc_proof.analysis.tune.driver import prepare, tune as run
+    from pptnc_proof.analysis.tune.space import FREE_PARAMETERS, KEEP_CONSTANTS, parse_names
+    from pptnc_proof.analysis.tune.target import parse_target
+
+    join = lambda v: v if v is None or isinstance(v, str) else ",".join(v)  # noqa: E731
+    file = _overridden(scenario, eta_update=eta_update, sigma_update=sigma_update)
+    setup = prepare(file, parse_target(target),
+                    free=None if free is None else parse_names(join(free), FREE_PARAMETERS, "free"),
+                    keep=None if keep is None else parse_names(join(keep), KEEP_CONSTANTS, "keep"),
+                    per_joint=per_joint, dt=dt,
+                    budget=budget, seed=seed, starts=starts, popsize=popsize, tol=tol,
+                    saturation_weight=saturation_weight, name=name)
+    store = None
+    if out is not None:
+        from pptnc_proof.analysis.sweep.store import FragmentStore
+
+        store = FragmentStore(out)
+    return run(setup, store=store, on_progress=progress, rounds=rounds)
+
+
+@_public
+def sweep(scenario, grid, *, samples=8, seed=0, batch_size=64, tol=0.01, include_invalid=False, audit=True,
+          duration=None, out=None, scheduler=None, workers=2, progress=None):
+    """Run the checker and simulations over a parameter grid on Dask (``pptnc sweep`` without the plots).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path, Scenario or ResolvedScenario
+    grid : str or sequence of str
+        ``NAME=SPEC`` entries: a list ``a,b,c``, a range ``lo:hi:n``, ...
+    samples, seed, batch_size : optional
+        Initial states per point, root seed, states per task.
+    tol : float, optional
+        Settling tolerance (rad).
+    include_invalid : bool, optional
+        Also simulate points whose hypotheses fail.
+    audit : bool, optional
+        One audit task per simulated point.
+    duration : float, optional
+        ``[simulation] duration`` override (s).
+    out : str or pathlib.Path, optional
+        Directory of the resumable task store (default ``pptnc-runs/sweep/<scenario>``).
+    scheduler : str, optional
+        Address of a running Dask scheduler (default a LocalCluster of ``workers``).
+    workers : int, optional
+    progress : callable, optional
+
+    Returns
+    -------
+    tuple of (CampaignOutcome, tuple of dict)
+        The task counts and the tables ``(points, samples)`` (column name to
+        array) of :func:`pptnc_proof.analysis.sweep.campaign.gather_tables`.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> outcome, (points, samples) = pp.sweep("paper-2dof-tuned", ["Tc=4", "rho=0.5,0.7"], samples=1,
+    ...                                       batch_size=1, duration=0.5, audit=False, workers=1)
+    >>> outcome.total, list(points["status"])
+    (1, ['simulated', 'not simulated (hypotheses violated)'])
+    """
+    from pptnc_proof.analysis.sweep.campaign import (CampaignSpec, check_scheduler_address, gather_tables,
+                                                     local_client, plan_campaign, run_campaign)
+    from pptnc_proof.analysis.sweep.grid import parse_grid
+    from pptnc_proof.analysis.sweep.store import FragmentStore
+    from pptnc_proof.output import output_dir, safe_stem
+
+    if scheduler:
+        check_scheduler_address(scheduler)
+    file = _overridden(scenario, duration=duration)
+    spec = CampaignSpec(scenario=file, axes=parse_grid([grid] if isinstance(grid, str) else list(grid)),
+                        samples=samples, seed=seed, batch_size=batch_size, tol=tol, include_invalid=include_invalid,
+                        audit=audit)
+    plan = plan_campaign(spec)
+    store = FragmentStore(output_dir(out, "sweep", safe_stem(file.name)))
+    with store.lock(), local_client(scheduler, workers) as client:
+        outcome = run_campaign(plan, client, store, progress)
+    return outcome, gather_tables(plan, store)
+
+
+@_public
+def report(scenario, *, out=None, samples=50, seed=0, pdf=True, timeout=300.0, progress=None):
+    """Build the LaTeX/PDF report of a scenario (``pptnc report``).
+
+    Parameters
+    ----------
+    scenario : str or pathlib.Path
+        A bundled name or a path to a TOML file.
+    out : str or pathlib.Path, optional
+        Output directory (default ``pptnc-runs/report/<scenario>``).
+    samples : int, optional
+        Monte Carlo initial states of each audit (0: none).
+    seed : int, optional
+    pdf : bool, optional
+        Run latexmk (False: the .tex and the figures only).
+    timeout : float, optional
+        Seconds allowed for latexmk.
+    progress : callable, optional
+
+    Returns
+    -------
+    pptnc_proof.presentation.report.ReportResult
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> result = pp.report("paper-2dof", samples=0, pdf=False)    # doctest: +SKIP
+    """
+    from pptnc_proof.presentation.report import build_report
+
+    return build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=pdf, timeout=timeout,
+                        progress=progress)

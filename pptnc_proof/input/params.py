@@ -36,10 +36,11 @@ Sections (see ``examples/paper_2dof.toml``)::
 """
 
 import difflib
+import enum
 import hashlib
 import math
 import tomllib
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 from pptnc_proof.errors import InputError
@@ -69,6 +70,10 @@ __all__ = [
     "per_joint",
     "UPDATE_SCHEMES",
     "DEFAULT_ETA_UPDATE",
+    "Update",
+    "Mode",
+    "EtaDrive",
+    "DigitalScheme",
 ]
 
 #: Required keys of ``[controller]``, in the paper's order.
@@ -78,14 +83,133 @@ _PER_JOINT_GAINS = ("k1", "k2", "c1", "c2")
 #: Joint counts of the built-in arm models.
 MODEL_JOINTS = {"two_link": 2, "two_link_pinocchio": 2, "nine_link": 9}
 _ARM_PARAMETER_KEYS = ("lengths", "masses", "inertias", "gravity", "armature")
-_MODES = ("continuous", "digital")
-_ETA_DRIVES = ("g", "sat")
-#: The digital update schemes of η (34) and σ̂ (30) (see :mod:`pptnc_proof.dynamics.controller`).
-UPDATE_SCHEMES = ("held", "implicit", "explicit")
+
+
+class Update(enum.StrEnum):
+    """How the digital implementation updates η (34) or σ̂ (30) over one control period
+    (see :mod:`pptnc_proof.dynamics.controller`)."""
+
+    HELD = "held"
+    IMPLICIT = "implicit"
+    EXPLICIT = "explicit"
+
+
+class Mode(enum.StrEnum):
+    """``[simulation] mode``: the continuous-time law (RK4 at ``dt``) or the digital implementation at ``dt``."""
+
+    CONTINUOUS = "continuous"
+    DIGITAL = "digital"
+
+
+class EtaDrive(enum.StrEnum):
+    """``[controller] eta_drive``: the drive of (34), ``g`` (the paper's) or ``sat`` (the variant)."""
+
+    G = "g"
+    SAT = "sat"
+
+
+_MODES = tuple(m.value for m in Mode)
+_ETA_DRIVES = tuple(d.value for d in EtaDrive)
+#: The digital update schemes of η (34) and σ̂ (30), as the strings the files and the simulator use.
+UPDATE_SCHEMES = tuple(u.value for u in Update)
 #: The digital scheme of a ``[simulation]`` table without ``eta_update``: the one whose results agree
 #: with the law's converged reference at the paper's 5 ms (``pptnc fidelity``; README, "The law and its
 #: implementation").
-DEFAULT_ETA_UPDATE = "implicit"
+DEFAULT_ETA_UPDATE = Update.IMPLICIT.value
+
+
+@dataclass(frozen=True)
+class DigitalScheme:
+    """The digital scheme of the implementation: the η update and the σ̂ update, parsed and validated once.
+
+    Parameters
+    ----------
+    eta : Update
+    sigma : Update
+
+    Examples
+    --------
+    >>> DigitalScheme.parse("implicit").name
+    'implicit'
+    >>> DigitalScheme.parse("implicit", "held").name
+    'eta=implicit,sigma=held'
+    >>> DigitalScheme.from_name("eta=implicit,sigma=held") == DigitalScheme.parse("implicit", "held")
+    True
+    """
+
+    eta: Update
+    sigma: Update
+
+    @classmethod
+    def parse(cls, eta_update=DEFAULT_ETA_UPDATE, sigma_update=None, where="[simulation]"):
+        """Validate an η update and an optional σ̂ update (default: the η one).
+
+        Parameters
+        ----------
+        eta_update : str
+        sigma_update : str or None, optional
+        where : str, optional
+            The table or option named in an error (``"[simulation]"``, ``"--eta-update"``).
+
+        Returns
+        -------
+        DigitalScheme
+
+        Raises
+        ------
+        InputError
+            A value that is not one of :data:`UPDATE_SCHEMES` (the nearest one suggested).
+        """
+        eta = Update(_choice(eta_update, UPDATE_SCHEMES, _where(where, "eta_update")))
+        sigma = eta if sigma_update is None else Update(_choice(sigma_update, UPDATE_SCHEMES,
+                                                                _where(where, "sigma_update")))
+        return cls(eta, sigma)
+
+    @classmethod
+    def from_name(cls, name):
+        """The scheme a :attr:`name` stands for (``"held"`` or ``"eta=implicit,sigma=held"``).
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        DigitalScheme
+
+        Raises
+        ------
+        InputError
+            A name of neither form, or an unknown update.
+        """
+        text = _string(name, "scheme")
+        if "," not in text and "=" not in text:
+            return cls.parse(text, where="scheme")
+        parts = dict(part.split("=", 1) for part in text.split(",") if "=" in part)
+        if set(parts) != {"eta", "sigma"} or text.count(",") != 1:
+            raise InputError(f"scheme: {text!r} is neither an update ({', '.join(UPDATE_SCHEMES)}) nor "
+                             "'eta=<update>,sigma=<update>'", code="out-of-range")
+        return cls.parse(parts["eta"], parts["sigma"], where="scheme")
+
+    @property
+    def name(self):
+        """``"<update>"`` when η and σ̂ share it, else ``"eta=<..>,sigma=<..>"`` (the words every output prints)."""
+        return self.eta.value if self.sigma == self.eta else f"eta={self.eta.value},sigma={self.sigma.value}"
+
+    def as_fields(self):
+        """The ``[simulation]`` fields of this scheme (plain strings, what the simulator reads).
+
+        Returns
+        -------
+        dict
+            ``{"eta_update", "sigma_update"}``; ``sigma_update`` is None when it equals the η update.
+        """
+        return {"eta_update": self.eta.value, "sigma_update": None if self.sigma == self.eta else self.sigma.value}
+
+
+def _where(where, key):
+    """``"[simulation] eta_update"`` for a table, the option itself for a command-line option."""
+    return where if where.startswith("-") else f"{where} {key}"
 
 
 @dataclass(frozen=True)
@@ -201,11 +325,14 @@ class SimulationSpec:
         return self.sigma_update if self.sigma_update is not None else self.eta_update
 
     @property
+    def digital_scheme(self):
+        """The typed :class:`DigitalScheme` of these fields (validated when the file was read)."""
+        return DigitalScheme.parse(self.eta_update, self.sigma_update)
+
+    @property
     def scheme(self):
         """The digital scheme's name, ``"<eta_update>"`` or ``"eta=<..>,sigma=<..>"`` when they differ."""
-        if self.sigma_scheme == self.eta_update:
-            return self.eta_update
-        return f"eta={self.eta_update},sigma={self.sigma_scheme}"
+        return self.digital_scheme.name
 
 
 @dataclass(frozen=True)
@@ -247,7 +374,13 @@ class Scenario:
         -------
         Scenario
         """
-        merged = {k: v for k, v in changes.items() if v is not None}
+        valid = [f.name for f in fields(SimulationSpec)]
+        for key in changes:
+            if key not in valid:
+                close = difflib.get_close_matches(key, valid, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise InputError(f"[simulation] has no key {key!r}{hint}", code="unknown-key")
+        merged = {k: (v.value if isinstance(v, enum.Enum) else v) for k, v in changes.items() if v is not None}
         simulation = replace(self.simulation, **merged)
         _check_simulation(simulation)
         changed = replace(self, simulation=simulation)
@@ -600,12 +733,17 @@ def _parse_simulation(table):
         duration=_number(table.get("duration", 10.0), f"{where} duration"),
         substeps=substeps,
         dq_max=_number(table.get("dq_max", 1.0e3), f"{where} dq_max"),
-        eta_update=_choice(table.get("eta_update", DEFAULT_ETA_UPDATE), UPDATE_SCHEMES, f"{where} eta_update"),
-        sigma_update=(None if "sigma_update" not in table else
-                      _choice(table["sigma_update"], UPDATE_SCHEMES, f"{where} sigma_update")),
+        **_scheme_fields(table.get("eta_update", DEFAULT_ETA_UPDATE), table.get("sigma_update"), where),
     )
     _check_simulation(simulation)
     return simulation
+
+
+def _scheme_fields(eta_update, sigma_update, where):
+    """``eta_update`` and ``sigma_update`` validated by :meth:`DigitalScheme.parse`, as the plain strings stored
+    (``sigma_update`` stays None when not given)."""
+    scheme = DigitalScheme.parse(eta_update, sigma_update, where)
+    return {"eta_update": scheme.eta.value, "sigma_update": None if sigma_update is None else scheme.sigma.value}
 
 
 def _check_simulation(simulation):
@@ -614,11 +752,7 @@ def _check_simulation(simulation):
     if simulation.mode not in _MODES:
         raise InputError(f"{where} mode: expected one of {', '.join(_MODES)}, got {simulation.mode!r}",
                          code="out-of-range")
-    for key in ("eta_update", "sigma_update"):
-        value = getattr(simulation, key)
-        if value is not None and value not in UPDATE_SCHEMES:
-            raise InputError(f"{where} {key}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
-                             code="out-of-range")
+    DigitalScheme.parse(simulation.eta_update, simulation.sigma_update, where)
     for key in ("dt", "duration", "dq_max"):
         value = getattr(simulation, key)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):

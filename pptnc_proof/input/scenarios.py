@@ -1,6 +1,12 @@
 """Bundled scenarios: ``paper-2dof`` is the file ``examples/paper_2dof.toml``.
 
 Wherever a scenario name is accepted, a path to any TOML file works too.
+The loader names: :func:`find_scenario` gives the *file* behind a name,
+:func:`load_scenario` reads and validates it into a
+:class:`~pptnc_proof.input.params.Scenario`; *resolving* a scenario (its arm,
+reference, torque limits: the plant) is :func:`pptnc_proof.dynamics.plant.resolve`
+(``pp.resolve_scenario``). ``scenario_path`` and ``resolve_scenario`` are the
+older names of the first two, kept for existing callers.
 """
 
 import difflib
@@ -9,10 +15,10 @@ import tomllib
 from pathlib import Path
 
 from pptnc_proof.errors import InputError
-from pptnc_proof.input.params import load_scenario
+from pptnc_proof.input.params import load_scenario as _load_file
 from pptnc_proof.paths import EXAMPLES_DIR as _EXAMPLES_DIR
 
-__all__ = ["EXAMPLES_DIR", "list_scenarios", "scenario_path", "resolve_scenario"]
+__all__ = ["EXAMPLES_DIR", "list_scenarios", "find_scenario", "load_scenario", "scenario_path", "resolve_scenario"]
 
 #: Directory of the bundled example files (``examples/`` at the repository root links here).
 EXAMPLES_DIR = _EXAMPLES_DIR
@@ -37,7 +43,7 @@ def list_scenarios():
     return rows
 
 
-def scenario_path(name_or_path):
+def find_scenario(name_or_path):
     """The file behind a scenario name or path.
 
     Parameters
@@ -68,8 +74,8 @@ def scenario_path(name_or_path):
                      code="unknown-scenario")
 
 
-def resolve_scenario(name_or_path):
-    """Load a scenario by name or path.
+def load_scenario(name_or_path):
+    """Load and validate a scenario by name or path.
 
     Parameters
     ----------
@@ -78,8 +84,19 @@ def resolve_scenario(name_or_path):
     Returns
     -------
     pptnc_proof.input.params.Scenario
+
+    Raises
+    ------
+    InputError
+        Unknown name, unreadable or invalid file (one line naming the key or value).
     """
-    path = scenario_path(name_or_path)
+    path = find_scenario(name_or_path)
     text = str(name_or_path)
     name = text if path.parent == EXAMPLES_DIR and not text.endswith(".toml") else None
-    return load_scenario(path, name=name)
+    return _load_file(path, name=name)
+
+
+#: The older name of :func:`find_scenario`.
+scenario_path = find_scenario
+#: The older name of :func:`load_scenario` (it loads a file; resolving the plant is ``dynamics.plant.resolve``).
+resolve_scenario = load_scenario

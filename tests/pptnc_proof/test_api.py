@@ -65,3 +65,94 @@ def test_check_simulate_audit_return_their_documented_types():
     short = pp.simulate("paper-2dof-tuned", duration=0.1, mode="continuous", dt=0.001)
     assert isinstance(record, SimulationRecord) and record.duration == 0.5
     assert short.mode == "continuous" and short.t.size == 101
+
+
+# ------------------------------------------------------------------ house rules of the API (every public function)
+
+import doctest  # noqa: E402
+import inspect  # noqa: E402
+
+from pptnc_proof import api  # noqa: E402
+
+#: Positional arguments that get each function past binding (nothing runs: the keyword is refused first).
+_REQUIRED = {"load_scenario": ("paper-2dof-tuned",), "tune": ("paper-2dof-tuned", "max-error-after-Tc=0.1deg"),
+             "sweep": ("paper-2dof-tuned", ["Tc=4"]), "prove": ()}
+#: Examples that simulate or solve for more than a second or two: run in the slow suite.
+_SLOW_EXAMPLES = {"audit", "prove", "fidelity", "tune", "sweep", "report"}
+
+
+def test_the_api_covers_every_command():
+    """One function per command (report included), all exported by the package."""
+    assert set(api.__all__) == {"load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate",
+                                "audit", "prove", "fidelity", "compare", "tune", "sweep", "report"}
+    assert set(pp.__all__) == set(api.__all__) | {"__version__"}
+
+
+@pytest.mark.parametrize("name", api.__all__)
+def test_options_are_spelled_out(name):
+    """No ``**options``: every keyword is in the signature (so help() and an IDE show it)."""
+    params = inspect.signature(getattr(api, name)).parameters.values()
+    assert not [p for p in params if p.kind in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]
+
+
+@pytest.mark.parametrize("name", api.__all__)
+def test_an_unknown_keyword_is_an_input_error(name):
+    """A typo is an InputError naming the function and the option (and the nearest one), not a TypeError."""
+    func = getattr(api, name)
+    args = _REQUIRED.get(name, ("paper-2dof-tuned",))
+    with pytest.raises(InputError, match=rf"{name}\(\) has no option 'no_such_option'"):
+        func(*args, no_such_option=1)
+    keywords = [p.name for p in inspect.signature(func).parameters.values() if p.default is not p.empty]
+    if keywords:
+        typo = keywords[0][:-1] + "x" if len(keywords[0]) > 3 else keywords[0] + "x"
+        with pytest.raises(InputError, match=f"did you mean '{keywords[0]}'"):
+            func(*args, **{typo: 1})
+    with pytest.raises(InputError):
+        func(*args, *range(20))                       # too many positional arguments
+
+
+def test_a_valid_keyword_still_reaches_the_function():
+    """The guard passes valid calls through unchanged."""
+    assert pp.check("paper-2dof-tuned", simulate=False, tol=0.05).settings["tol"] == 0.05
+
+
+def _examples(name):
+    """The doctest examples of one API function."""
+    func = getattr(api, name)
+    return doctest.DocTestParser().get_examples(inspect.getdoc(func))
+
+
+@pytest.mark.parametrize("name", api.__all__)
+def test_every_function_has_examples(name):
+    """A numpydoc Examples section with at least one example that checks an output."""
+    doc = inspect.getdoc(getattr(api, name))
+    assert "\nExamples\n--------\n" in doc
+    examples = _examples(name)
+    assert examples and any(ex.want for ex in examples)
+    assert all("+SKIP" not in ex.source and not ex.options for ex in examples), "examples run; none is skipped"
+
+
+def _run_doctest(name):
+    """Run one function's examples; the failures as text."""
+    func = getattr(api, name)
+    test = doctest.DocTestParser().get_doctest(inspect.getdoc(func), {}, f"pptnc_proof.api.{name}", None, 0)
+    out = []
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    runner.run(test, out=out.append)
+    return runner.failures, "".join(out)
+
+
+@pytest.mark.parametrize("name", [n for n in api.__all__ if n not in _SLOW_EXAMPLES])
+def test_examples_run(name):
+    """The cheap examples, as doctests, in the quick loop."""
+    failures, text = _run_doctest(name)
+    assert failures == 0, text
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(_SLOW_EXAMPLES))
+def test_slow_examples_run(name, tmp_path, monkeypatch):
+    """The examples that simulate or solve (seconds to a minute each), as doctests."""
+    monkeypatch.chdir(tmp_path)                                  # report and sweep write under ./pptnc-runs
+    failures, text = _run_doctest(name)
+    assert failures == 0, text

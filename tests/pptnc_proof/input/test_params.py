@@ -271,3 +271,63 @@ def test_update_schemes_parse_and_sigma_follows_eta(tmp_path):
     assert mixed.sigma_update == "held" and mixed.scheme == "eta=implicit,sigma=held"
     plain = load_scenario(write(tmp_path, TUNED.replace('eta_update = "implicit"\n', ""), "plain.toml")).simulation
     assert plain.eta_update == DEFAULT_ETA_UPDATE == "implicit" and plain.sigma_update is None
+
+
+# ------------------------------------------------------------------ the typed digital scheme (parsed once)
+
+def test_digital_scheme_parses_once_with_the_same_strings():
+    """The Enum values are the strings files, outputs and the simulator use; σ̂ defaults to η's update."""
+    from pptnc_proof.input.params import UPDATE_SCHEMES, DigitalScheme, EtaDrive, Mode, Update
+
+    assert UPDATE_SCHEMES == ("held", "implicit", "explicit") == tuple(Update)
+    assert tuple(Mode) == ("continuous", "digital") and tuple(EtaDrive) == ("g", "sat")
+    same = DigitalScheme.parse("held")
+    assert same.eta is Update.HELD and same.sigma is Update.HELD and same.name == "held"
+    mixed = DigitalScheme.parse("implicit", "held")
+    assert mixed.name == "eta=implicit,sigma=held"
+    assert mixed.as_fields() == {"eta_update": "implicit", "sigma_update": "held"}
+    assert same.as_fields() == {"eta_update": "held", "sigma_update": None}
+    for name in ("held", "explicit", "eta=implicit,sigma=held", "eta=held,sigma=explicit"):
+        assert DigitalScheme.from_name(name).name == name
+
+
+@pytest.mark.parametrize("args, message", [
+    (("backward",), "[simulation] eta_update: 'backward' is not one of held, implicit, explicit"),
+    (("held", "Held"), "[simulation] sigma_update: 'Held' is not one of held, implicit, explicit"),
+    (("implicit", "implict"), "did you mean 'implicit'"),
+])
+def test_digital_scheme_rejects_what_is_not_a_scheme(args, message):
+    """One validator, one message naming the key and the nearest valid value."""
+    from pptnc_proof.input.params import DigitalScheme
+
+    with pytest.raises(InputError) as error:
+        DigitalScheme.parse(*args)
+    assert message in error.value.message
+
+
+def test_digital_scheme_names_an_option_and_rejects_bad_names():
+    """With an option as ``where`` the message names the option; a malformed name is refused."""
+    from pptnc_proof.input.params import DigitalScheme
+
+    with pytest.raises(InputError, match="^--eta-update: 'exact'"):
+        DigitalScheme.parse("exact", where="--eta-update")
+    for bad in ("eta=held", "eta=held,sigma=held,x=1", "sigma=held,tau=held", "eta=held,sigma=exact"):
+        with pytest.raises(InputError):
+            DigitalScheme.from_name(bad)
+
+
+def test_the_scenario_stores_plain_strings_and_offers_the_typed_scheme():
+    """[simulation] keeps str fields (the simulator compares strings); digital_scheme is the typed view;
+    with_simulation validates through the same parser and refuses an unknown key with a suggestion."""
+    from pptnc_proof.input.params import DigitalScheme, Update
+    from pptnc_proof.input.scenarios import load_scenario
+
+    scenario = load_scenario("paper-2dof-tuned")
+    sim = scenario.simulation
+    assert type(sim.eta_update) is str and sim.digital_scheme == DigitalScheme.parse("implicit")
+    held = scenario.with_simulation(eta_update=Update.HELD, sigma_update="implicit").simulation
+    assert type(held.eta_update) is str and held.scheme == "eta=held,sigma=implicit"
+    with pytest.raises(InputError, match="eta_update"):
+        scenario.with_simulation(eta_update="exact")
+    with pytest.raises(InputError, match="did you mean 'duration'"):
+        scenario.with_simulation(duraton=5.0)
