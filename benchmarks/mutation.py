@@ -20,7 +20,7 @@ test run) in the quick loop, so a stale mutant fails the suite.
 
 Usage::
 
-    python benchmarks/mutation.py [--only SUBSTRING] [--jobs N] [--json OUT] [--check] [--strict]
+    python benchmarks/mutation.py [--only SUBSTRING] [--area AREA ...] [--jobs N] [--json OUT] [--check] [--strict]
 
 The score is ``killed / (killed + survived)``; the run prints each survivor
 and exits 1 when a mutant no longer applies (``--check`` only checks that).
@@ -44,13 +44,16 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Test files run for the mutants of each area (those that own the mutated modules), always with
 #: ``-m "not slow"``: a subset of the quick loop, so a mutant killed here is killed by the quick loop.
 TESTS = {
-    "theory": ["tests/pptnc_proof/theory", "tests/pptnc_proof/analysis/checker/test_hypotheses.py"],
-    "prover": ["tests/pptnc_proof/theory/proof", "tests/pptnc_proof/cli/test_prove_cmd.py"],
-    "audit": ["tests/pptnc_proof/analysis/audit", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
+    "theory": ["tests/pptnc_proof/theory/test_theorem.py", "tests/pptnc_proof/theory/test_constants.py",
+               "tests/pptnc_proof/analysis/checker/test_hypotheses.py", "tests/pptnc_proof/theory"],
+    "prover": ["tests/pptnc_proof/theory/proof/test_give_up.py", "tests/pptnc_proof/theory/proof/test_broken_split.py",
+               "tests/pptnc_proof/theory/proof/test_obligation.py", "tests/pptnc_proof/theory/proof",
+               "tests/pptnc_proof/cli/test_prove_cmd.py"],
+    "audit": ["tests/pptnc_proof/analysis/test_verdict_thresholds.py", "tests/pptnc_proof/analysis/audit"],
     "checker": ["tests/pptnc_proof/analysis/checker", "tests/pptnc_proof/cli/test_check_cmd.py"],
     "lemmas": ["tests/lemmas"],
-    "fidelity": ["tests/pptnc_proof/analysis/test_fidelity.py", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
-    "tune": ["tests/pptnc_proof/analysis/tune", "tests/pptnc_proof/analysis/test_verdict_thresholds.py"],
+    "fidelity": ["tests/pptnc_proof/analysis/test_verdict_thresholds.py", "tests/pptnc_proof/analysis/test_fidelity.py"],
+    "tune": ["tests/pptnc_proof/analysis/test_verdict_thresholds.py", "tests/pptnc_proof/analysis/tune"],
     "evidence": ["tests/pptnc_proof/test_evidence.py", "tests/test_json_schemas.py",
                  "tests/pptnc_proof/analysis/checker/test_report.py"],
 }
@@ -400,7 +403,8 @@ def main(argv=None):
         when one survives; else 0.
     """
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--only", default="", help="Run the mutants whose description, file or area contains this.")
+    parser.add_argument("--only", default="", help="Run the mutants whose description or file contains this.")
+    parser.add_argument("--area", action="append", default=[], help="Run only the mutants of this area (repeatable).")
     parser.add_argument("--jobs", type=int, default=1, help="Mutants run at once.")
     parser.add_argument("--json", default=None, help="Write the results to this file.")
     parser.add_argument("--check", action="store_true", help="Only check that every mutant applies (no tests run).")
@@ -414,7 +418,7 @@ def main(argv=None):
             print(f"  STALE: {what} ({rel}): {why}")
         print(f"{len(MUTANTS) - len(stale)}/{len(MUTANTS)} mutants apply")
         return 1 if stale else 0
-    chosen = [m for m in MUTANTS if args.only in m[4] or args.only in m[1] or args.only == m[0]]
+    chosen = [m for m in MUTANTS if (args.only in m[4] or args.only in m[1]) and (not args.area or m[0] in args.area)]
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         results = []
         for result in pool.map(lambda m: run_mutant(m, confirm=not args.no_confirm), chosen):

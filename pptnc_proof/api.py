@@ -312,7 +312,7 @@ def audit(scenario, samples=200, seed=0, *, tol=0.01, max_fit_samples=1000, sigm
     Examples
     --------
     >>> import pptnc_proof as pp
-    >>> result = pp.audit("paper-2dof-tuned", samples=2)
+    >>> result = pp.audit("paper-2dof-tuned", samples=0, max_fit_samples=200)
     >>> str(result.step_results[0].verdict), result.system
     ('holds', 'the 5 ms implementation, scheme implicit')
     """
@@ -415,10 +415,11 @@ def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0
     Examples
     --------
     >>> import pptnc_proof as pp
-    >>> study = pp.fidelity("paper-2dof-tuned", samples=1, duration=4.2, periods=(),
-    ...                     schemes=("implicit",))                  # doctest: +SKIP
-    >>> study.reference.system                                       # doctest: +SKIP
+    >>> study = pp.fidelity("paper-2dof-tuned", samples=0, duration=4.2, periods=(), schemes=("implicit",))
+    >>> study.reference.system
     'the law (continuous, converged at h = 0.00015625 s, checked against 0.0003125 s)'
+    >>> [int(study.agrees(run).sum()) for run in study.schemes]    # starts agreeing with the law's reference
+    [1]
     """
     from pptnc_proof.analysis.fidelity import fidelity_study
     from pptnc_proof.input.params import UPDATE_SCHEMES
@@ -510,10 +511,9 @@ def tune(scenario, target, *, free=None, keep=None, per_joint=False, dt=None, et
     Examples
     --------
     >>> import pptnc_proof as pp
-    >>> result = pp.tune("paper-2dof-tuned", "max-error-after-Tc=0.1deg", budget=4, popsize=4,
-    ...                  starts=1)                                   # doctest: +SKIP
-    >>> result.ok                                                    # doctest: +SKIP
-    True
+    >>> result = pp.tune("paper-2dof-tuned", "max-error-after-Tc=0.1deg", budget=4, popsize=4, starts=1)
+    >>> result.ok, result.result.target_met
+    (True, True)
     """
     from pptnc_proof.analysis.tune.driver import prepare, tune as run
     from pptnc_proof.analysis.tune.space import FREE_PARAMETERS, KEEP_CONSTANTS, parse_names
@@ -573,7 +573,7 @@ def sweep(scenario, grid, *, samples=8, seed=0, batch_size=64, tol=0.01, include
     >>> import pptnc_proof as pp
     >>> outcome, (points, samples) = pp.sweep("paper-2dof-tuned", ["Tc=4", "rho=0.5,0.7"], samples=1,
     ...                                       batch_size=1, duration=0.5, audit=False, workers=1)
-    >>> outcome.total, list(points["status"])
+    >>> outcome.total, [str(status) for status in points["status"]]
     (1, ['simulated', 'not simulated (hypotheses violated)'])
     """
     from pptnc_proof.analysis.sweep.campaign import (CampaignSpec, check_scheduler_address, gather_tables,

@@ -104,7 +104,8 @@ def test_an_unknown_keyword_is_an_input_error(name):
         func(*args, no_such_option=1)
     keywords = [p.name for p in inspect.signature(func).parameters.values() if p.default is not p.empty]
     if keywords:
-        typo = keywords[0][:-1] + "x" if len(keywords[0]) > 3 else keywords[0] + "x"
+        word = keywords[0]
+        typo = word[:-1] + ("q" if word[-1] != "q" else "z") if len(word) > 3 else word + "q"
         with pytest.raises(InputError, match=f"did you mean '{keywords[0]}'"):
             func(*args, **{typo: 1})
     with pytest.raises(InputError):
