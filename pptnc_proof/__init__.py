@@ -16,15 +16,10 @@ that ``import pptnc_proof`` and ``pptnc --help`` stay fast::
 in ``pyproject.toml``).
 """
 
-from importlib.metadata import PackageNotFoundError, version as _version
+from pptnc_proof.version import __version__
 
 __all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit",
            "prove", "fidelity", "compare", "tune", "sweep", "report"]
-
-try:  # the version is written once, in pyproject.toml; the installed metadata carries it
-    __version__ = _version("pptnc-proof")
-except PackageNotFoundError:  # pragma: no cover - a source tree that was never installed
-    __version__ = "0+unknown"
 
 _API = frozenset(__all__) - {"__version__"}
 

@@ -80,3 +80,92 @@ def _cli_help(param):
     """The ``help=`` text of a typer parameter (its documentation in ``--help``)."""
     info = _typer_info(param)
     return bool(info is not None and info.help and info.help.strip())
+
+
+def _numpydoc_parameters(doc):
+    """The names a numpydoc ``Parameters`` section documents (``a, b : float`` documents both), or None."""
+    import re
+
+    found = re.search(r"^Parameters\n-+\n(.*?)(?=^\S[^\n]*\n-{3,}\n|\Z)", doc, re.S | re.M)
+    if found is None:
+        return None
+    names = set()
+    for line in found.group(1).splitlines():
+        if line and not line.startswith(" "):
+            names |= {part.strip().lstrip("*") for part in line.split(" : ")[0].split(",")}
+    return names
+
+
+def _returns_a_value(func):
+    """True when the function's own body (not a nested def) has ``return <value>``."""
+    import ast
+    import textwrap
+
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(func)))
+    except (OSError, TypeError, SyntaxError):
+        return False
+    stack = list(tree.body[0].body)
+    while stack:
+        node = stack.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)):
+            continue
+        if isinstance(node, ast.Return) and node.value is not None and not (
+                isinstance(node.value, ast.Constant) and node.value.value is None):
+            return True
+        stack.extend(ast.iter_child_nodes(node))
+    return False
+
+
+@pytest.mark.parametrize("module_name", MODULES)
+def test_public_functions_have_full_numpydoc(module_name):
+    """Full numpydoc for public functions: every parameter named in ``Parameters`` (``*args``/``**kwargs``
+    by their names), and a ``Returns`` (or ``Yields``) section when the function returns a value. Typer
+    commands are documented by their options' ``help=`` texts instead (checked above)."""
+    import re
+
+    module = importlib.import_module(module_name)
+    for name in getattr(module, "__all__", []):
+        obj = getattr(module, name)
+        if not inspect.isfunction(obj) or getattr(obj, "__module__", module_name) != module_name:
+            continue
+        params = list(inspect.signature(obj).parameters.values())
+        if params and _is_cli_command([p for p in params if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]):
+            continue
+        doc = inspect.getdoc(obj) or ""
+        documented = _numpydoc_parameters(doc)
+        if params:
+            assert documented is not None, f"{module_name}.{name} has no Parameters section"
+            missing = [p.name for p in params if p.name not in documented]
+            assert not missing, f"{module_name}.{name}: parameters {missing} are not documented"
+        if _returns_a_value(inspect.unwrap(obj)):
+            assert re.search(r"^(Returns|Yields)\n-+", doc, re.M), f"{module_name}.{name} has no Returns section"
+
+
+def test_the_numpydoc_rule_has_teeth():
+    """The parser sees a missing parameter and a missing Returns section."""
+    def documented(a, b):
+        """Do it.
+
+        Parameters
+        ----------
+        a, b : int
+
+        Returns
+        -------
+        int
+        """
+        return a + b
+
+    def half(a, b):
+        """Do it.
+
+        Parameters
+        ----------
+        a : int
+        """
+        return a
+
+    assert _numpydoc_parameters(inspect.getdoc(documented)) == {"a", "b"}
+    assert _numpydoc_parameters(inspect.getdoc(half)) == {"a"}
+    assert _returns_a_value(half) and not _returns_a_value(test_the_numpydoc_rule_has_teeth)

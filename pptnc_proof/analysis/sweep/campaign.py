@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pptnc_proof import __version__
+from pptnc_proof.version import __version__
 from pptnc_proof.errors import InputError, PPTNCError
 from pptnc_proof.analysis.sweep.grid import apply_point, grid_points
 from pptnc_proof.analysis.sweep.summary import point_summary

@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pptnc_proof import __version__
+from pptnc_proof.version import __version__
 from pptnc_proof.output import OutputError, atomic_write, check_writable, parquet_writer, source_fingerprint
 
 __all__ = [

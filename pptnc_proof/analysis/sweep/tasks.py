@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pptnc_proof import __version__
+from pptnc_proof.version import __version__
 from pptnc_proof.errors import PPTNCError
 from pptnc_proof.analysis.sweep.grid import apply_point, point_hash, point_label
 from pptnc_proof.analysis.sweep.summary import sample_columns

@@ -251,7 +251,7 @@ def run_fingerprint(spec, starts, x0=None):
     -------
     str
     """
-    from pptnc_proof import __version__
+    from pptnc_proof.version import __version__
     from pptnc_proof.analysis.sweep.tasks import scenario_fingerprint
 
     text = json.dumps({"version": __version__, "scenario": scenario_fingerprint(spec.scenario),
