@@ -224,7 +224,7 @@ def ladder(report):
     codes = [f.code for f in report.violations]
     levels = getattr(report, "levels", None)
     if levels is not None:
-        out = [{"name": lv.name, "status": lv.status, "verdict": lv.verdict, "ran": bool(lv.ran),
+        out = [{"name": lv.name, "status": lv.status, "verdict": getattr(lv, "verdict", None), "ran": bool(lv.ran),
                 "fails": bool(lv.fails), "words": lv.words, "evidence": getattr(lv, "evidence", "")} for lv in levels]
         return {"levels": out, "passed": bool(report.passed), "violations": codes}
     hyp = [c for c in codes if c in _HYPOTHESIS_CODES]
