@@ -415,11 +415,19 @@ def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0
     Examples
     --------
     >>> import pptnc_proof as pp
-    >>> study = pp.fidelity("paper-2dof-tuned", samples=0, duration=4.2, periods=(), schemes=("implicit",))
+    The law's reference is integrated until two successive RK4 steps agree;
+    stopped early (``h_min``), it says so, and no scheme can be said to agree
+    with it (a scheme agrees only with a converged reference):
+
+    >>> study = pp.fidelity("paper-2dof-tuned", samples=0, duration=4.2, periods=(), schemes=("implicit",),
+    ...                     h_min=0.000625)
     >>> study.reference.system
-    'the law (continuous, converged at h = 0.00015625 s, checked against 0.0003125 s)'
-    >>> [int(study.agrees(run).sum()) for run in study.schemes]    # starts agreeing with the law's reference
-    [1]
+    'the law (continuous, RK4 at h = 0.000625 s; 1 of 1 starts not converged against 0.00125 s)'
+    >>> [int(study.agrees(run).sum()) for run in study.schemes]
+    [0]
+
+    Without ``h_min`` the reference of this scenario converges at h = 0.00015625 s (checked against
+    0.0003125 s), and the implicit scheme at 5 ms agrees with it.
     """
     from pptnc_proof.analysis.fidelity import fidelity_study
     from pptnc_proof.input.params import UPDATE_SCHEMES
@@ -621,7 +629,9 @@ def report(scenario, *, out=None, samples=50, seed=0, pdf=True, timeout=300.0, p
     Examples
     --------
     >>> import pptnc_proof as pp
-    >>> result = pp.report("paper-2dof", samples=0, pdf=False)    # doctest: +SKIP
+    >>> result = pp.report("paper-2dof", samples=0, pdf=False)
+    >>> result.tex.name, result.pdf
+    ('paper-2dof.tex', None)
     """
     from pptnc_proof.presentation.report import build_report
 
