@@ -582,7 +582,8 @@ def _step_row(step):
     return {"equation": step["equation"], "description": step["description"], "method": step["method"],
             **{key: format_number(step.get(key)) for key in _STEP_KEYS},
             "worst_joint": format_number(None if joint is None else joint + 1),
-            "verdict": step.get("verdict", ""), "proof": (proof or "—").replace(", for all states", "")}
+            "verdict": step.get("verdict", "") + (" (loose)" if step.get("loose") else ""),
+            "proof": (proof or "—").replace(", for all states", "")}
 
 
 def _counterexample_text(ob):
