@@ -415,6 +415,7 @@ def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0
     Examples
     --------
     >>> import pptnc_proof as pp
+
     The law's reference is integrated until two successive RK4 steps agree;
     stopped early (``h_min``), it says so, and no scheme can be said to agree
     with it (a scheme agrees only with a converged reference):
