@@ -195,8 +195,14 @@ def test_obligation_holds_and_fails_when_its_claim_is_wrong(ob_id):
     assert _verdict(perturbed) is False, ob_id
 
 
-@pytest.mark.parametrize("ob_id", ["lemma3.sampled.bounds", "lemma4.sampled.general_n_p", "bounds.B2.symbolic.square",
-                                   "lemma5.symbolic.instance_3_1_rho43", "lemma3.certified.kappa_star_le_0.2785"])
-def test_quick_sample_of_the_negative_cases(ob_id):
-    """A fast sample of the table for the quick loop (the whole table is marked slow)."""
+#: Negative cases whose wrong claim takes over a second and a half to refute (sympy simplification of a general
+#: statement): the slow table runs them; every other one runs in the quick loop too.
+SLOW_NEGATIVES = {"lemma5.symbolic.weighted_am_gm", "lemma2.symbolic.gamma_bar_is_lemma1_phi_share",
+                  "bounds.B1.symbolic.general_max"}
+
+
+@pytest.mark.parametrize("ob_id", sorted(set(CASES) - SLOW_NEGATIVES))
+def test_the_negative_cases_in_the_quick_loop(ob_id):
+    """Every obligation but the three slowest fails when fed the wrong claim, in the quick loop: a check
+    hard-wired to pass, or a tolerance made a million times looser, is caught without the slow suite."""
     assert _verdict(CASES[ob_id][1]) is False
