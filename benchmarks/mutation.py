@@ -37,7 +37,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-__all__ = ["MUTANTS", "TESTS", "QUICK_LOOP", "REGENERATE", "apply_mutant", "stale_mutants", "run_mutant", "main"]
+__all__ = ["MUTANTS", "TESTS", "QUICK_LOOP", "REGENERATE", "apply_mutant", "stale_mutants", "run_mutant", "baseline", "main"]
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -389,6 +389,35 @@ def run_mutant(mutant, timeout=1800, confirm=True):
             "seconds": round(time.perf_counter() - start, 1), "failed": failed[0] if failed else out[-200:]}
 
 
+def baseline(areas, jobs=1, timeout=1800):
+    """Run each area's tests on an unmutated scratch copy; a failing area makes its kills meaningless.
+
+    Parameters
+    ----------
+    areas : sequence of str
+    jobs : int, optional
+    timeout : float, optional
+
+    Returns
+    -------
+    int
+        0 when every area's tests pass, else 1.
+    """
+    def one(area):
+        with tempfile.TemporaryDirectory(prefix="pptnc-mutant-") as tmp:
+            _copy(Path(tmp))
+            code, out = _pytest(Path(tmp), TESTS[area], timeout)
+        return area, code, out
+
+    failed = 0
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for area, code, out in pool.map(one, areas):
+            print(f"{'passes' if code == 0 else 'FAILS':>8}  [{area}] {out.strip().splitlines()[-1] if out.strip() else ''}",
+                  flush=True)
+            failed += code != 0
+    return 1 if failed else 0
+
+
 def main(argv=None):
     """Run the mutants (see the module docstring) and print the score.
 
@@ -411,7 +440,11 @@ def main(argv=None):
     parser.add_argument("--no-confirm", action="store_true",
                         help="Do not run a survivor of its area's tests against the whole quick loop.")
     parser.add_argument("--strict", action="store_true", help="Exit 1 when a mutant survives.")
+    parser.add_argument("--baseline", action="store_true",
+                        help="Run each area's tests on the unmutated sources (they must pass for a kill to count).")
     args = parser.parse_args(argv)
+    if args.baseline:
+        return baseline(args.area or list(TESTS), args.jobs)
     stale = stale_mutants()
     if args.check:
         for what, rel, why in stale:
