@@ -179,8 +179,8 @@ MUTANTS = [
      "< VACUOUS_E1)", "return False", "a residual bound that is never vacuous"),
     ("audit", _P + "analysis/audit/__init__.py", "    ok = np.all(flat >= 0, axis=1)",
      "    ok = np.ones(flat.shape[0], dtype=bool)", "a settling claim that cannot fail"),
-    ("audit", _P + "analysis/audit/__init__.py", "    step_results = tuple(step_results) + (claims if settling_claims "
-     "else ())", "    step_results = tuple(step_results)", "settling claims dropped from the verdict"),
+    ("audit", _P + "analysis/audit/__init__.py", "    return tuple(step_results) + (tuple(claims) if settling_claims "
+     "else ())", "    return tuple(step_results)", "settling claims dropped from the verdict"),
     ("audit", _P + "analysis/audit/__init__.py", "    if settling_claims and not scenario.simulation.duration > "
      "scenario.controller.Tc:", "    if False:", "duration < Tc accepted"),
     # ---------------------------------------------------------------- checker

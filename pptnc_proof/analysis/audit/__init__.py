@@ -22,7 +22,7 @@ from pptnc_proof.analysis.audit import approximation, features, residual, settli
 from pptnc_proof.analysis.audit.features import closed_loop
 
 __all__ = ["VACUOUS_E1", "DEFAULT_TOL", "DEFAULT_FIT_SAMPLES", "AuditResult", "audit", "is_vacuous", "first_failure",
-           "fit_status",
+           "with_settling_claims", "fit_status",
            "approximation", "residual", "settling", "steps", "features"]
 
 #: A residual bound on |e1| at or above this (rad) says nothing about tracking.
@@ -272,6 +272,24 @@ def is_vacuous(bound_e1):
     return not (np.all(np.isfinite(bound)) and float(np.max(bound)) < VACUOUS_E1)
 
 
+def with_settling_claims(step_results, claims, settling_claims=True):
+    """The steps the audit's verdict rests on: the proof's steps, then the settling claims (unless left out).
+
+    Parameters
+    ----------
+    step_results : sequence of steps.StepResult
+    claims : sequence of steps.StepResult
+        The residual-bound and settling-within-tol claims over the runs.
+    settling_claims : bool, optional
+        False leaves the claims out (short runs audited for the proof steps only).
+
+    Returns
+    -------
+    tuple of steps.StepResult
+    """
+    return tuple(step_results) + (tuple(claims) if settling_claims else ())
+
+
 def first_failure(step_results, bound_e1):
     """The audit's first failing claim: the first step or claim that fails, else the vacuity note, else None.
 
@@ -467,7 +485,7 @@ def audit(scenario, samples=200, seed=0, tol=DEFAULT_TOL, max_fit_samples=DEFAUL
     nominal_res, nominal_tol, physical, mc, claims, system = _settling_stage(scenario, loop, arm, bound_e1, tol,
                                                                             samples, seed, notes)
     clock["monte_carlo"] = time.perf_counter() - mark
-    step_results = tuple(step_results) + (claims if settling_claims else ())
+    step_results = with_settling_claims(step_results, claims, settling_claims)
     if proof:
         say("proof check")
         mark = time.perf_counter()

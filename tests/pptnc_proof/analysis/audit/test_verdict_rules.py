@@ -188,3 +188,14 @@ def test_a_run_not_longer_than_tc_is_an_input_error():
     result = audit_pkg.audit(short.with_simulation(duration=0.5), samples=0, settling_claims=False,
                              max_fit_samples=50, sigma_grid=[1.0])
     assert not any(s.equation in ("residual bound by Tc", "settling within tol by Tc") for s in result.step_results)
+
+
+def test_the_settling_claims_enter_the_verdict():
+    """The claims follow the proof's steps and decide the verdict; left out only on request (short runs)."""
+    from pptnc_proof.analysis.audit import with_settling_claims
+
+    steps_, claims = [_result("holds")], [_result("holds"), _result("fails")]
+    combined = with_settling_claims(steps_, claims)
+    assert len(combined) == 3 and combined[-1] is claims[-1]
+    assert not all(s.holds for s in combined)                    # a failing claim fails the audit
+    assert with_settling_claims(steps_, claims, settling_claims=False) == tuple(steps_)

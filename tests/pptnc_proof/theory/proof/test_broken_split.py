@@ -59,3 +59,25 @@ def test_a_broken_split_is_not_proved(intact, broken):
     ob = derivative_obligation(bad, setting)
     assert ob.verdict != Verdict.PROVED and not ob.proved
     assert "did not reduce to 0" in ob.detail and exit_code([ob]) == 1
+
+
+@pytest.mark.parametrize("verdict", ["refuted", "unknown", "proved"])
+def test_a_gap_obligation_keeps_the_solvers_verdict(verdict):
+    """A gap's obligation carries what the solver answered: a refuted gap is never reported proved."""
+    import sympy as sp
+
+    from pptnc_proof.theory.proof.gaps import _obligation
+
+    x = sp.Symbol("x", real=True)
+    res = {"method": "smt", "verdict": verdict, "counterexample": None, "solver": "z3", "seconds": 0.0,
+           "detail": "", "cross_check": None}
+    setting = ProofSetting.general(_symbols())
+    ob = _obligation("gap.x", "(38)-(42)", "gap", x, sp.Integer(0), res, setting, [], "")
+    assert ob.verdict == verdict
+
+
+def _symbols():
+    """The proof's symbols (no model built)."""
+    from pptnc_proof.theory.proof.model import ProofSymbols
+
+    return ProofSymbols.make()
