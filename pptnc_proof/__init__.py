@@ -10,13 +10,18 @@ that ``import pptnc_proof`` and ``pptnc --help`` stay fast::
     import pptnc_proof as pp
     k = pp.theorem_constants("paper-2dof-tuned")
     record = pp.simulate("paper-2dof-tuned", duration=5.0)
+    proof = pp.prove("paper-2dof-tuned")
+
+``__version__`` comes from the installed package's metadata (written once,
+in ``pyproject.toml``).
 """
 
-__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit",
-           "scenario_bounds", "certified_constants", "theorem_formulas", "metrics", "end_effector_errors", "suggest",
-           "prove", "error_figure", "end_effector_figure", "simulation_figures", "audit_figures", "lemmas", "theory"]
+from pptnc_proof.version import __version__
 
-__version__ = "0.1.0"
+__all__ = ["__version__", "load_scenario", "resolve_scenario", "theorem_constants", "check", "simulate", "audit",
+           "prove", "fidelity", "compare", "tune", "sweep", "report", "scenario_bounds", "certified_constants",
+           "theorem_formulas", "metrics", "end_effector_errors", "suggest", "error_figure", "end_effector_figure",
+           "simulation_figures", "audit_figures", "lemmas", "theory"]
 
 #: Packages reachable as ``pp.lemmas`` (the verified lemmas) and ``pp.theory`` (the formulas and the proof
 #: checker, for the derivation notebooks), imported when first used.
