@@ -648,6 +648,7 @@ def report(scenario, *, out=None, samples=50, seed=0, pdf=True, timeout=300.0, p
                         progress=progress)
 
 
+@_public
 def scenario_bounds(scenario):
     """The bounds of a scenario that Λ1 and Λ2 need: ``tau_max``, ``d_bar``, ``sigma``, ``delta``.
 
@@ -659,12 +660,19 @@ def scenario_bounds(scenario):
     -------
     dict
         Keyword arguments of :func:`theorem_constants` (None where the file gives none).
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> sorted(pp.scenario_bounds("paper-2dof-tuned"))
+    ['d_bar', 'delta', 'sigma', 'tau_max']
     """
     from pptnc_proof.dynamics.plant import scenario_bounds as bounds
 
     return bounds(_scenario(scenario))
 
 
+@_public
 def certified_constants(scenario, prec=128):
     """Certified ball (arb) enclosures of α, β, γ, γ_required and Theorem 1's settling bound.
 
@@ -683,6 +691,13 @@ def certified_constants(scenario, prec=128):
         ``{name: {"arb", "lower", "upper", "mid"}}``: certified enclosures of
         the formulas' values (a statement about the arithmetic, not about a
         plant); ``settling_bound`` is Theorem 1's bound ``T_c·γ_required/γ``.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> balls = pp.certified_constants("paper-2dof-tuned", prec=64)
+    >>> "gamma" in balls
+    True
     """
     from pptnc_proof.input.params import ControllerParams
     from pptnc_proof.theory.theorem import certified_constants as certified
@@ -694,6 +709,7 @@ def certified_constants(scenario, prec=128):
     return balls
 
 
+@_public
 def theorem_formulas(eta_drive="g"):
     """Theorem 1's formulas for display: ``[(lhs_latex, note, sympy_expr)]`` (α, β, γ (28), γ_required, ...).
 
@@ -704,12 +720,19 @@ def theorem_formulas(eta_drive="g"):
     Returns
     -------
     list of tuple
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> len(pp.theorem_formulas()) > 0
+    True
     """
     from pptnc_proof.presentation.report.formulas import theorem_formulas as formulas
 
     return formulas(eta_drive=eta_drive)
 
 
+@_public
 def metrics(record, tol=0.01, b=0):
     """Per-joint tracking metrics of one trajectory of a record (``pptnc simulate``'s table).
 
@@ -725,12 +748,21 @@ def metrics(record, tol=0.01, b=0):
     -------
     list of dict
         Per joint: ``max_abs_error_after_Tc``, ``settling_time``, ``saturated_fraction``, ... (simulation evidence).
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> record = pp.simulate("paper-2dof-tuned", duration=4.5)
+    >>> m = pp.metrics(record)
+    >>> m is not None
+    True
     """
     from pptnc_proof.dynamics.metrics import metrics as run
 
     return run(record, tol, b=b)
 
 
+@_public
 def end_effector_errors(record, scenario, after=None, b=0):
     """End-effector position and attitude errors of a run against the pose of the reference.
 
@@ -747,6 +779,14 @@ def end_effector_errors(record, scenario, after=None, b=0):
     -------
     dict
         ``max_position_error`` (m, x y z), ``max_attitude_error_deg``, ...
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> record = pp.simulate("paper-2dof-tuned", duration=4.5)
+    >>> errors = pp.end_effector_errors(record, "paper-2dof-tuned")
+    >>> errors is not None
+    True
     """
     from pptnc_proof.dynamics.metrics import end_effector_errors as errors
     from pptnc_proof.dynamics.plant import build_plant
@@ -755,26 +795,36 @@ def end_effector_errors(record, scenario, after=None, b=0):
     return errors(record, arm, after=after, b=b)
 
 
-def suggest(scenario, **options):
+@_public
+def suggest(scenario, *, tol=0.01, samples=1000, seed=0, ladder=True, simulate=True, budget=None):
     """The nearest parameter set that satisfies the conditions of ``pptnc check`` (``pptnc check --suggest``).
 
     Parameters
     ----------
     scenario : str, pathlib.Path, Scenario or ResolvedScenario
-    **options
-        ``tol``, ``samples``, ``seed``, ``ladder``, ``simulate``, ``budget`` of
-        :func:`pptnc_proof.analysis.suggest.suggest_parameters`.
+    tol, samples, seed, ladder, simulate, budget
+        As :func:`pptnc_proof.analysis.suggest.suggest_parameters` (the ladder run on the proposal, and the
+        empirical level with its budget, when ``ladder`` and ``simulate``).
 
     Returns
     -------
     pptnc_proof.analysis.suggest.Suggestion
         ``.toml`` (the proposed file), ``.notes``; checked by the whole ladder when ``ladder`` is True.
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> proposal = pp.suggest("paper-2dof", simulate=False, ladder=False)
+    >>> "[controller]" in proposal.toml
+    True
     """
     from pptnc_proof.analysis.suggest import suggest_parameters
 
-    return suggest_parameters(_scenario(scenario), **options)
+    return suggest_parameters(_scenario(scenario), tol=tol, samples=samples, seed=seed, ladder=ladder,
+                              simulate=simulate, budget=budget)
 
 
+@_public
 def error_figure(record, b=0):
     """The tracking error of each joint over time (a figure that displays itself in Jupyter).
 
@@ -786,12 +836,20 @@ def error_figure(record, b=0):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> figure = pp.error_figure(pp.simulate("paper-2dof-tuned", duration=4.5))
+    >>> type(figure).__name__
+    'Figure'
     """
     from pptnc_proof.presentation.figures import error_figure as figure
 
     return figure(record, b=b)
 
 
+@_public
 def end_effector_figure(record, errors):
     """The end-effector position and attitude errors of a nine-joint run (displays itself in Jupyter).
 
@@ -804,12 +862,21 @@ def end_effector_figure(record, errors):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> record = pp.simulate("paper-2dof-tuned", duration=4.5)
+    >>> figure = pp.end_effector_figure(record, pp.end_effector_errors(record, "paper-2dof-tuned"))
+    >>> type(figure).__name__
+    'Figure'
     """
     from pptnc_proof.presentation.figures import end_effector_figure as figure
 
     return figure(record, errors)
 
 
+@_public
 def simulation_figures(record, scenario, b=0):
     """Every figure ``pptnc simulate`` writes, by name (each displays itself in Jupyter).
 
@@ -823,6 +890,14 @@ def simulation_figures(record, scenario, b=0):
     Returns
     -------
     dict of str to matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> record = pp.simulate("paper-2dof-tuned", duration=4.5)
+    >>> figures = pp.simulation_figures(record, "paper-2dof-tuned")
+    >>> len(figures) > 0
+    True
     """
     from pptnc_proof.dynamics.metrics import end_effector_errors as errors
     from pptnc_proof.dynamics.plant import build_plant
@@ -832,6 +907,7 @@ def simulation_figures(record, scenario, b=0):
     return figures(record, arm, events, errors(record, arm, b=b) if arm.n > 2 else None, b=b)
 
 
+@_public
 def audit_figures(result):
     """The figures of an audit (``pptnc audit``'s PNGs), by name (each displays itself in Jupyter).
 
@@ -844,6 +920,13 @@ def audit_figures(result):
     dict of str to matplotlib.figure.Figure
         ``tradeoff`` (the σ–δ trade-off of the network fit) and ``residual``
         (|e1| against Theorem 1's residual bound).
+
+    Examples
+    --------
+    >>> import pptnc_proof as pp
+    >>> result = pp.audit("paper-2dof-tuned", samples=0, max_fit_samples=200)
+    >>> sorted(pp.audit_figures(result))
+    ['residual', 'tradeoff']
     """
     from pptnc_proof.presentation import audit_figures as figures
 

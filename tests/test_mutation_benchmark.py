@@ -43,7 +43,7 @@ def test_descriptions_are_unique_and_areas_have_tests(mutation):
     names = [m[4] for m in mutation.MUTANTS]
     assert len(names) == len(set(names))
     for area, paths in mutation.TESTS.items():
-        assert all((ROOT / p).exists() for p in paths), area
+        assert all((ROOT / p.split("::")[0]).exists() for p in paths), area  # a path or a test node id
     assert {m[0] for m in mutation.MUTANTS} <= set(mutation.TESTS)
 
 
