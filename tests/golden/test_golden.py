@@ -30,8 +30,10 @@ __all__ = []
 HERE = Path(__file__).resolve().parent
 BEFORE = HERE / "before"
 RTOL = 1e-8
-#: Absolute floor of the comparison (margins at rounding level, e.g. -9e-13 against -1.8e-12, agree).
-ATOL = 1e-10
+#: Absolute floor of the comparison, in the outputs' units (rad, rad·s, N·m): differences below it are rounding
+#: level for trajectories that agree to ~1e-9 rad (margins at rounding level, -9e-13 against -1.8e-12; an IAE
+#: of 0.02 changing by 4e-9 where the implicit η update's last bit differs at every period).
+ATOL = 1e-8
 #: Key path fragments of quantities that are ill-posed by construction: the minimax fit of the network's
 #: rank-deficient basis (condition number ~1e16, README "What the paper's own parameters give") moves σ = ‖W*‖²
 #: and everything derived from it by orders of magnitude under rounding-level changes of the data.
@@ -67,6 +69,9 @@ DELIBERATE = {
     ("check", "*", ".valid"): _LADDER,
     ("audit", "*", ".first_failure"): _TOL_CLAIM,
     ("audit", "*", ".holds"): _TOL_CLAIM,
+    ("audit", "paper-2dof-tuned", ".steps[12].worst_joint"): "the worst joint of a step whose margin is at rounding "
+                                                           "level on both joints (|margin| ~ 1e-12) is decided by "
+                                                           "rounding",
     ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
                                             "'residual bound by Tc' (|e1| enters the residual bound by T_c)",
     **{("audit", "*", f".steps[{i}].verdict"): _LOOSE for i in (13, 14)},
