@@ -510,7 +510,7 @@ def _formula_latex(text):
             out.append(r"\sqrt{" + _formula_latex(text[i + 5:j]) + "}")
             i = j + 1
         elif rest[0].isalpha():
-            match = re.match(r"[A-Za-z]+(?:_[A-Za-z]+)*\d*", rest)
+            match = re.match(r"[A-Za-z]+\d*(?:_[A-Za-z]+)*\d*", rest)
             name = match.group(0)
             if name.endswith("_dot") or name == "V_dot":
                 out.append(r"\dot{" + _identifier_latex(name[:-4]) + "}")
@@ -581,14 +581,44 @@ def prose_latex(value):
         hi = starts.get(k, k)
         joined = " ".join(spelled[k:hi + 1])
         lead, core, trail = _balance(*_bare(joined))
-        if k in starts and core and set(core.replace(" ", "")) <= _MATH_SAFE and _balanced(core):
-            out.append(escape_latex(lead) + "$" + _formula_latex(core) + "$" + escape_latex(trail))
-        else:
+        math = _formula_latex(core) if (k in starts and core and set(core.replace(" ", "")) <= _MATH_SAFE
+                                         and _balanced(core)) else None
+        if math is not None and not _double_script(math):
+            out.append(escape_latex(lead) + "$" + math + "$" + escape_latex(trail))
+        else:  # not a formula, or one the converter cannot typeset (a double sub- or superscript): plain text
             out.append(escape_latex("".join(tokens[2 * k:2 * hi + 1])))
         if 2 * hi + 1 < len(tokens):
             out.append(" ")
         k = hi + 1
     return LatexSafe("".join(out))
+
+
+def _double_script(math):
+    """True when TeX would reject ``math``: a sub- or superscript directly after another of the same kind."""
+    i = 0
+    while i < len(math):
+        char = math[i]
+        if char in "^_" and (i == 0 or math[i - 1] != "\\"):
+            j = i + 1
+            if j < len(math) and math[j] == "{":  # a braced argument, nested braces skipped
+                depth = 0
+                while j < len(math):
+                    depth += {"{": 1, "}": -1}.get(math[j], 0)
+                    j += 1
+                    if depth == 0:
+                        break
+            elif j < len(math) and math[j] == "\\":  # a control word
+                j += 1
+                while j < len(math) and math[j].isalpha():
+                    j += 1
+            else:
+                j += 1
+            if j < len(math) and math[j] == char:
+                return True
+        i += 1
+    return False
+
+
 
 
 def _balanced_span(spelled, lo, k, hi):

@@ -110,3 +110,13 @@ def test_prose_latex_leaves_names_files_and_hostile_text_alone():
     assert "$k_{\\min} \\ge  1$" in hostile and r"\$x" in hostile and r"\%" in hostile and r"\#" in hostile
     math = re.findall(r"(?<!\\)\$(.*?)(?<!\\)\$", hostile)
     assert all("\\input" not in m and "%" not in m and "#" not in m for m in math)
+
+
+def test_a_formula_tex_would_reject_stays_text():
+    """A converted formula with a double superscript or subscript is printed as escaped text, not as math
+    (it would stop the PDF build); a nested one is math."""
+    from pptnc_proof.presentation.report.latex import _double_script, prose_latex
+
+    assert _double_script(r"A^{\mathrm{wB}}^{1-w}") and _double_script(r"V_{1}_\mathrm{dot}")
+    assert not _double_script(r"x^{a^{b}}") and not _double_script(r"x^{2}_{1}")
+    assert str(prose_latex("V1-dot")) == r"$\dot{V_{1}}$"
