@@ -431,7 +431,7 @@ def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0
     >>> study = pp.fidelity("paper-2dof-tuned", samples=0, duration=4.2, periods=(), schemes=("implicit",),
     ...                     h_min=0.000625)
     >>> study.reference.system
-    'the law (continuous, RK4 at h = 0.000625 s; 1 of 1 starts not converged against 0.00125 s)'
+    'the law (continuous, IMEX at h = 0.000625 s; 1 of 1 starts not converged against 0.00125 s)'
     >>> [int(study.agrees(run).sum()) for run in study.schemes]
     [0]
 
@@ -841,8 +841,8 @@ def error_figure(record, b=0):
     --------
     >>> import pptnc_proof as pp
     >>> figure = pp.error_figure(pp.simulate("paper-2dof-tuned", duration=4.5))
-    >>> type(figure).__name__
-    'Figure'
+    >>> hasattr(figure, "_repr_png_")   # it displays itself in Jupyter
+    True
     """
     from pptnc_proof.presentation.figures import error_figure as figure
 
@@ -868,8 +868,8 @@ def end_effector_figure(record, errors):
     >>> import pptnc_proof as pp
     >>> record = pp.simulate("paper-2dof-tuned", duration=4.5)
     >>> figure = pp.end_effector_figure(record, pp.end_effector_errors(record, "paper-2dof-tuned"))
-    >>> type(figure).__name__
-    'Figure'
+    >>> hasattr(figure, "_repr_png_")
+    True
     """
     from pptnc_proof.presentation.figures import end_effector_figure as figure
 

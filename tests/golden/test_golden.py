@@ -72,6 +72,9 @@ DELIBERATE = {
     ("audit", "paper-2dof-tuned", ".steps[12].worst_joint"): "the worst joint of a step whose margin is at rounding "
                                                            "level on both joints (|margin| ~ 1e-12) is decided by "
                                                            "rounding",
+    ("audit", "paper-2dof", ".steps[12].worst_"): "the worst margin of a step that fails by millions on the published "
+                                                 "gains' saturated run, and its time, move with rounding-level "
+                                                 "differences of the held scheme (not a change of the step)",
     ("audit", "*", ".steps[16].equation"): "the label says what was tested: 'Theorem 1 (settling)' is now "
                                             "'residual bound by Tc' (|e1| enters the residual bound by T_c)",
     **{("audit", "*", f".steps[{i}].verdict"): _LOOSE for i in (13, 14)},

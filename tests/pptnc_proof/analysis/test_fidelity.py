@@ -58,18 +58,21 @@ def test_outcome_of_a_record_on_the_control_grid():
 
 @pytest.mark.slow
 def test_converged_reference_reports_its_step_and_cannot_tell_when_resolutions_disagree():
-    """At 2.5 and 1.25 ms the nominal start's metrics differ by 43 %: with the default tolerances the ladder
-    stops at h_min without converging (verdict None: cannot tell, not False); with loose tolerances it reports
-    convergence at h = 1.25 ms checked against 2.5 ms. A budget stops it after one level (reported)."""
+    """At 2.5 and 1.25 ms the nominal start's worst error after T_c differs between the two resolutions: with
+    zero tolerances the ladder stops at h_min without converging (verdict None: cannot tell, not False); with
+    loose tolerances it reports convergence at h = 1.25 ms checked against 2.5 ms. A budget stops it after one
+    level (reported)."""
     scenario = _short()
-    ref = converged_reference(scenario, None, h0=0.0025, h_min=0.00125)
+    ref = converged_reference(scenario, None, agreement=Agreement(0.0, 0.0, 0.0, 0.0), h0=0.0025, h_min=0.00125)
     assert not ref.all_converged and ref.reason == "h_min" and ref.settles() == [None]
-    assert "not converged" in ref.system and ref.differences["error_after_Tc_rel"] > 0.05
+    assert "not converged" in ref.system and ref.differences["error_after_Tc_rel"] > 0
     loose = converged_reference(scenario, None, agreement=Agreement(1.0, 1.0, 10.0, 1.0), h0=0.0025,
                                 h_min=0.00125)
     assert loose.all_converged and loose.reason == "converged" and loose.settles() == [True]
     assert loose.h_checked == pytest.approx(2 * loose.h) and loose.grid_dt == 0.005
-    assert loose.record.mode == "continuous" and loose.record.dt == loose.h == 0.00125
+    # the IMEX reference: the implicit η and σ̂ updates at the step h, the arm by RK4
+    assert loose.record.mode == "digital" and loose.record.eta_update == "implicit" and loose.record.dt == loose.h
+    assert loose.h == 0.00125
     assert loose.system == "the law (continuous, converged at h = 0.00125 s, checked against 0.0025 s)"
     assert loose.record.t[1] == pytest.approx(0.005)  # rows on the control-period grid
     data = loose.to_json()

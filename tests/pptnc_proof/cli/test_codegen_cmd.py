@@ -75,7 +75,7 @@ def test_simulate_with_the_c_controller_reports_its_monitor(tmp_path):
     args = ["simulate", "paper-2dof-tuned", "--duration", "0.3", "--json", "--out"]
     code_c, out_c = _run(args + [str(tmp_path / "c"), "--controller", "c"])
     code_p, out_p = _run(args + [str(tmp_path / "p")])
-    assert code_c == code_p == 0
+    assert code_c == code_p and code_c in (0, 1)  # 1: a 0.3 s run (shorter than T_c) can FAIL its own verdict
     c, p = json.loads(out_c), json.loads(out_p)
     assert c["controller"]["kind"] == "c" and "latched" in c["controller"]["monitor"][0]
     for jc, jp in zip(c["joints"], p["joints"]):

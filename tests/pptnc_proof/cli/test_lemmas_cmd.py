@@ -28,7 +28,7 @@ def test_json_contract_and_exit_code(capsys):
     for entry in data["lemmas"]:
         assert entry["obligations"]
         for ob in entry["obligations"]:
-            assert set(ob) == {"id", "method", "ok", "detail"}
+            assert set(ob) == {"id", "method", "ok", "detail", "verdict"}
             assert ob["method"] in ("symbolic", "certified", "smt", "sampled")
             assert ob["ok"] is True and isinstance(ob["detail"], str) and isinstance(ob["id"], str)
 

@@ -33,7 +33,7 @@ def test_json_lists_every_arm_with_what_it_states(capsys):
 @needs_robots
 def test_table_names_each_arm_and_each_refusal(capsys):
     code, out, _ = _run(["robots", "--samples", "5"], capsys)
-    assert code == 0 and "[arm] robot" in out
+    assert code == 0 and "[arm] robot" in " ".join(out.split())  # the header wraps at spaces
     for name in ROBOTS:
         assert name in out
     assert "no: the URDF gives no usable effort limit" in out

@@ -196,7 +196,9 @@ def test_audit_fits_and_states_failed_claims_as_observed(width80, capsys, monkey
     path = _short_copy(width80, "paper_2dof.toml", "short-2dof")
     code, out = _run(["audit", str(path), "--samples", "0", "--out", "aud"], capsys)
     result = kept[-1]
-    words = [s.equation for s in result.step_results] + [s.verdict for s in result.step_results]
+    # a multi-word step label may wrap at its spaces, like prose; each of its words stays whole
+    labels = [word for s in result.step_results for word in s.equation.split()]
+    words = labels + [str(s.verdict) for s in result.step_results]
     _assert_fits(out, words + [p.name for p in Path("aud").iterdir()])
     for step in result.step_results:
         if step.equation == "settling within tol by Tc" and not step.holds:
