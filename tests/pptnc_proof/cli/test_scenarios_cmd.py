@@ -26,7 +26,9 @@ def test_json_lists_every_bundled_scenario_with_its_description(capsys):
     rows = json.loads(out)
     assert code == 0 and [(r["name"], r["description"]) for r in rows] == list_scenarios()
     for row in rows:
-        assert Path(row["path"]).is_file() and load_scenario(row["path"]).name == row["name"]
+        assert Path(row["path"]).is_file()
+        if not unavailable_reason(row["name"]):  # a robot scenario loads only with the optional extra [robots]
+            assert load_scenario(row["path"]).name == row["name"]
     assert not any(row["name"].startswith("broken") for row in rows)
     for row in rows:
         if not unavailable_reason(row["name"]):  # a robot scenario needs the optional extra [robots]

@@ -15,7 +15,7 @@ from pptnc_proof.analysis.checker.practical import DEFAULT_SAMPLES, LAW_RANGE, L
 from pptnc_proof.analysis.codegen.generate import FLAGS, accuracy_lines, c_number, generate, write
 from pptnc_proof.analysis.codegen.sil import STRICT_FLAGS
 from pptnc_proof.errors import InputError
-from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario
+from pptnc_proof.input.scenarios import list_scenarios, resolve_scenario, unavailable_reason
 
 BUNDLED = [name for name, _ in list_scenarios()]
 QUICK = ("paper-2dof-tuned", "paper-9dof-tuned")
@@ -33,7 +33,10 @@ def _compile(generated, tmp_path):
 @pytest.mark.parametrize("name", [pytest.param(name, marks=() if name in QUICK else pytest.mark.slow)
                                   for name in BUNDLED])
 def test_every_bundled_scenario_compiles_under_the_strict_flags(name, tmp_path):
-    """cc -std=c99 -O2 -Wall -Wextra -Werror -pedantic accepts the controller of every bundled scenario."""
+    """cc -std=c99 -O2 -Wall -Wextra -Werror -pedantic accepts the controller of every bundled scenario (a robot
+    scenario where the optional extra [robots] is installed)."""
+    if unavailable_reason(name):
+        pytest.skip(unavailable_reason(name))
     done = _compile(generate(resolve_scenario(name)), tmp_path)
     assert done.returncode == 0, done.stderr
 
