@@ -127,8 +127,8 @@ class PPTNCController:
         self.rbf = (float(alpha), np.ascontiguousarray(beta, dtype=float), np.ascontiguousarray(gamma, dtype=float))
         #: The law variant of the kernel: 0 g, 1 sat, 2 g with (64), 3 sat with (64).
         self.variant = (0 if controller_params.eta_drive == "g" else 1) + (2 if float(controller_params.s0) > 0 else 0)
-        self._codes = ({"held": 0, "implicit": 1, "explicit": 2}[eta_update],
-                       {"held": 0, "implicit": 1, "explicit": 2}[sigma_update])
+        # the kernel's scheme codes are the positions in UPDATE_SCHEMES (pptnc_proof.dynamics.kernel.SCHEMES)
+        self._codes = (UPDATE_SCHEMES.index(eta_update), UPDATE_SCHEMES.index(sigma_update))
         if members is not None:
             self._set_members(members)
         self._build_parameters()

@@ -196,12 +196,12 @@ def _simulate_compiled(models, controller, scenario, arm, events, q, dq, c, grid
         metadata["divergence_time"] = np.where(failed, fail[:, 0], np.nan)
     if error_member is not None:
         when, joint, reason = fail[error_member, :3]
-        blowup = Blowup(error_member, int(joint), _reason(int(reason), outs, error_member, int(joint), sim.dq_max))
+        blowup = Blowup(error_member, int(joint), _reason(int(reason), sim.dq_max))
         raise _divergence(recorder, metadata, blowup, float(when), sim.mode, h) from None
     return recorder.record(**metadata)
 
 
-def _reason(code, outs, member, joint, dq_max):
+def _reason(code, dq_max):
     """The divergence message of a kernel reason code (:data:`pptnc_proof.dynamics.kernel.REASONS`)."""
     from pptnc_proof.dynamics.kernel import REASONS
 

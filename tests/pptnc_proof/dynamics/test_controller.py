@@ -186,3 +186,14 @@ def test_per_member_rows_follow_dropped_members_and_shapes_are_checked():
     with pytest.raises(InputError):
         PPTNCController(scenario.controller, scenario.network, plant.arm.tau_max, 2, s=plant.s,
                         members={"k1": np.ones(3)}).initial_state(4)
+
+
+def test_scheme_codes_are_the_kernels():
+    """The controller hands the kernel the codes of its own SCHEMES table, for η and σ̂ separately."""
+    from pptnc_proof.dynamics.kernel import SCHEMES
+
+    scenario = resolve_scenario("paper-2dof-tuned")
+    for eta, sigma in (("held", "explicit"), ("implicit", "held"), ("explicit", "implicit")):
+        ctrl = PPTNCController(scenario.controller, scenario.network, [300.0, 250.0], 2, s=S, eta_update=eta,
+                               sigma_update=sigma)
+        assert ctrl.scheme_codes == (SCHEMES[eta], SCHEMES[sigma])
