@@ -59,6 +59,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "figure_writer",
+    "freeze_layout",
     "npz_writer",
     "csv_writer",
     "parquet_writer",
@@ -67,6 +68,8 @@ __all__ = [
     "commit_count",
     "committed_files",
     "source_fingerprint",
+    "cache_root",
+    "cached_json",
 ]
 
 #: Default output root of every command (``pptnc-runs/<command>/<stem>/``).
@@ -78,6 +81,8 @@ _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 _SAFE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]{0,199}")
 _COMMITTED = []
 _TEMP_SUFFIX = ".tmp"
+#: Environment variable naming the folder of the result cache (:func:`cached_json`); ``off`` disables it.
+CACHE_ENV = "PPTNC_CACHE_DIR"
 
 
 class OutputError(InputError):
@@ -400,10 +405,26 @@ def figure_writer(figure, fmt, **options):
     callable
     """
     def write(handle):
-        """Save the figure into ``handle``."""
+        """Save the figure into ``handle``; its layout, now computed, is kept for the next format."""
         figure.savefig(handle, format=fmt, **options)
+        freeze_layout(figure)
 
     return write
+
+
+def freeze_layout(figure):
+    """Keep a drawn figure's layout (constrained or tight) instead of recomputing it at every save.
+
+    The layout engine places the axes from the extents of every tick label, which is most of the cost of a
+    save; once one save has placed them, the next format (PNG after PDF) reuses the positions.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    """
+    engine = figure.get_layout_engine()
+    if engine is not None and type(engine).__name__ != "PlaceHolderLayoutEngine":
+        figure.set_layout_engine("none")
 
 
 def npz_writer(arrays):
@@ -682,3 +703,73 @@ def source_fingerprint():
             digest.update(f"{package}/{path.relative_to(root).as_posix()}".encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()
+
+
+def cache_root():
+    """The folder of the toolkit's result cache, or None when it is switched off.
+
+    ``$PPTNC_CACHE_DIR`` if set (``off``: no cache), else ``$XDG_CACHE_HOME/pptnc-proof``, else
+    ``~/.cache/pptnc-proof``.
+
+    Returns
+    -------
+    pathlib.Path or None
+    """
+    chosen = os.environ.get(CACHE_ENV)
+    if chosen is not None:
+        return None if chosen.strip().lower() in ("", "off", "0", "no") else Path(chosen)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "pptnc-proof"
+
+
+def _digest(value):
+    return hashlib.sha256(json.dumps(value, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def cached_json(kind, inputs, compute, store=None):
+    """A JSON-serialisable result, reused from the cache when every input and the code are unchanged.
+
+    The key is the SHA-256 of ``kind``, ``inputs`` and :func:`source_fingerprint` (the bytes of every source
+    file of the toolkit); the entry stores that whole record and the digest of the value, and is reused only
+    when both match what is asked now (a truncated, edited or colliding entry is recomputed and replaced).
+    Entries are written atomically; a cache that cannot be written is not an error (the value is returned,
+    nothing is stored), and cache files are not listed among a command's outputs.
+
+    Parameters
+    ----------
+    kind : str
+        A safe stem naming the kind of result (its subfolder).
+    inputs : dict
+        JSON-serialisable: everything besides the code that the result depends on (options, library versions).
+    compute : callable
+        ``compute()`` returns the JSON-serialisable value when it is not cached.
+    store : callable, optional
+        ``store(value)`` False keeps a computed value out of the cache (a result that is not final, such
+        as one a time limit left undecided).
+
+    Returns
+    -------
+    value : object
+        As ``compute()`` returns it (after a JSON round trip when reused).
+    reused : bool
+        True when it came from the cache.
+    """
+    record = {"kind": kind, "inputs": inputs, "code": source_fingerprint()}
+    key = _digest(record)
+    root = cache_root()
+    path = None if root is None else root / safe_stem(kind) / f"{key}.json"
+    if path is not None:
+        try:
+            entry = json.loads(path.read_text(encoding="utf-8"))
+            if entry["record"] == json.loads(json.dumps(record)) and entry["digest"] == _digest(entry["value"]):
+                return entry["value"], True
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    value = compute()
+    if path is not None and (store is None or store(value)):
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            text = json.dumps({"record": record, "digest": _digest(value), "value": value}, sort_keys=True)
+            os.replace(_stage(path, lambda handle: handle.write(text.encode("utf-8"))), path)
+        except (OSError, OutputError):
+            pass
+    return value, False

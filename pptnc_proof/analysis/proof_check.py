@@ -25,6 +25,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from pptnc_proof.output import cached_json
+
 __all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
            "proof_verdicts", "AUDIT_KEYS"]
 
@@ -291,6 +293,11 @@ def proof_verdicts(eta_drive="g", nonsingular=False):
         Audit label (:data:`AUDIT_KEYS`) → ``{"verdict", "method", "obligations", "mode"}``;
         verdict ``proved`` only when every obligation behind the label is.
     """
+    return _cached_verdicts(eta_drive, nonsingular)[0]
+
+
+def _general_verdicts(eta_drive, nonsingular):
+    """:func:`proof_verdicts` computed (the general proof run), and whether every obligation was decided."""
     from pptnc_proof.theory.proof.obligation import combine_verdicts
 
     proof = prove_general(eta_drive, nonsingular)
@@ -303,4 +310,27 @@ def proof_verdicts(eta_drive="g", nonsingular=False):
         methods = sorted({ob.method for ob in obs})
         out[label] = {"verdict": combine_verdicts(ob.verdict for ob in obs), "method": "+".join(methods),
                       "obligations": list(ids), "mode": "general"}
-    return out
+    return out, all(ob.verdict != "unknown" for ob in proof.obligations)
+
+
+def _cached_verdicts(eta_drive, nonsingular):
+    """``(verdicts, reused)``: :func:`proof_verdicts` from the result cache (:func:`pptnc_proof.output.cached_json`).
+
+    The key holds the toolkit's sources, the options and the versions of sympy, z3 and cvc5. Only a run that
+    decided every obligation is stored: an ``unknown`` (a solver's time limit under load) is recomputed next
+    time rather than reused.
+    """
+    import sympy
+
+    from pptnc_proof.theory.proof.solver import solver_version
+
+    inputs = {"eta_drive": eta_drive, "nonsingular": bool(nonsingular), "sympy": sympy.__version__,
+              "solvers": [solver_version("z3"), solver_version("cvc5")]}
+    decided = {}
+
+    def compute():
+        verdicts, decided["all"] = _general_verdicts(eta_drive, nonsingular)
+        return verdicts
+
+    verdicts, reused = cached_json("general-proof", inputs, compute, store=lambda value: decided.get("all", True))
+    return verdicts, reused

@@ -183,6 +183,7 @@ def audit_command(
                                         "law's converged reference: discretization, law, or cannot tell."),
     attribute_budget: float = typer.Option(300.0, "--attribute-budget",
                                            help="Wall-time budget of the reference of --attribute in s."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the PNG figures."),
 ):
     """Audit Theorem 1: every proof step pointwise, the constants, the settling claims.
 
@@ -217,10 +218,11 @@ def audit_command(
         if attribute:
             progress("replaying the starts that do not settle on the law's converged reference")
             document["attribution"] = attribution(resolved, result, tol, attribute_budget)
-        progress("writing tables and figures")
+        progress("writing tables and figures" if figures else "writing tables")
         with RunOutputs(out_dir, "audit", "audit") as run:
             write_tables(result, run)
-            write_figures(result, run)
+            if figures:
+                write_figures(result, run)
             files = run.commit()
     if as_json:
         typer.echo(json.dumps(dict(document, files=files)))

@@ -441,6 +441,7 @@ def simulate_command(
                                         "(`pptnc codegen`) compiled with cc and run in the loop."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
     as_json: bool = typer.Option(False, "--json", help="Print the results as JSON (implies --quiet)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures (PDF and PNG)."),
 ):
     """Simulate a scenario: write the record (.npz, .csv) and figures, print per-joint metrics.
 
@@ -486,7 +487,8 @@ def simulate_command(
         joint_metrics = metrics(record, tol)
         ee_errors = end_effector_errors(record, arm) if arm.n > 2 else None
         _stage_record(run, record, name)
-        _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
+        if figures:
+            _stage_figures(run, simulation_figures(record, arm, events, ee_errors), name)
         files = run.commit()
     result = summary(scenario, record, joint_metrics, ee_errors, files, tol, arm)
     if law is not None:

@@ -25,8 +25,10 @@ What the kernel holds:
   ``[A, η_L]``, to rounding (:func:`eta_implicit`);
 - **the loops** — digital (ZOH, ``m`` RK4 sub-steps per period) and
   continuous (classical RK4 with σ̂, η in the ODE), one trajectory per
-  member, the batch run in parallel over members (``prange``); arm events
-  switch model arrays at given steps.
+  member, the batch split over threads (the loops release the GIL; a plain
+  loop over members compiles in half the time of numba's ``prange``, which
+  also compiled the member function twice, for a signed and an unsigned
+  index); arm events switch model arrays at given steps.
 
 Every caller reaches it through :func:`pptnc_proof.dynamics.simulate.simulate`
 or the controller's batch functions (:func:`law_rows`, :func:`digital_rows`,
@@ -35,6 +37,7 @@ or the controller's batch functions (:func:`law_rows`, :func:`digital_rows`,
 
 import math
 import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -105,7 +108,7 @@ def numba_cache_dir():
 
 
 import numba  # noqa: E402  (heavy; this module is imported only where simulation happens)
-from numba import njit, prange  # noqa: E402
+from numba import njit  # noqa: E402
 
 if LAW.__name__ == "pptnc_proof.dynamics.law_generated" and not os.environ.get("NUMBA_CACHE_DIR"):
     numba.config.CACHE_DIR = str(numba_cache_dir())
@@ -679,14 +682,16 @@ def _mass_and_bias(parent, kind, axis, rotation, translation, mass, com, inertia
                    bias_out, work, unit, col):
     """``M(q)`` column by column (RNEA with q̇ = 0, no gravity, q̈ = e_j) and the bias (RNEA with q̈ = 0)."""
     n = q.shape[0]
+    yes = n >= 0  # run-time flags: literal True/False would compile rnea once for each
+    no = not yes
     for j in range(n):
         unit[j] = 0.0
-    rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, unit, True, True,
+    rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, unit, yes, yes,
          bias_out, work)
     for j in range(n):
         unit[j] = 1.0
-        rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, unit, False,
-             False, col, work)
+        rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, unit, no, no,
+             col, work)
         unit[j] = 0.0
         for r in range(n):
             M[r, j] = col[r]
@@ -1008,21 +1013,21 @@ def _member_continuous(parent, kind, axis, rotation, translation, mass, com, ine
                 return
 
 
-@njit(cache=_CACHE, error_model="numpy", parallel=True)
+@njit(cache=_CACHE, error_model="numpy", nogil=True)
 def _run_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_scheme, rbf_alpha, rbf_beta, rbf_gamma,
                  qd, dqd, ddqd, tau_d, h, m, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat,
-                 out_state, fail):
-    for b in prange(q0.shape[0]):
+                 out_state, fail, first, stride):
+    for b in range(first, q0.shape[0], stride):
         _member_digital(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed,
                         switch, q0[b], dq0[b], c0[b], P[b], variant, eta_scheme, sigma_scheme, rbf_alpha,
                         rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d, h, m, steps, every, dq_max, out_q, out_dq, out_ddq,
                         out_tau, out_tau_sat, out_state, b, fail[b])
 
 
-@njit(cache=_CACHE, error_model="numpy", parallel=True)
+@njit(cache=_CACHE, error_model="numpy", nogil=True)
 def _run_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed, switch, q0, dq0, c0, P, variant, rbf_alpha, rbf_beta, rbf_gamma, qd, dqd, ddqd, tau_d, h,
-                    steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat, out_state, fail):
-    for b in prange(q0.shape[0]):
+                    steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat, out_state, fail, first, stride):
+    for b in range(first, q0.shape[0], stride):
         _member_continuous(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, closed,
                            switch, q0[b], dq0[b], c0[b], P[b], variant, rbf_alpha, rbf_beta, rbf_gamma, qd,
                            dqd, ddqd, tau_d, h, steps, every, dq_max, out_q, out_dq, out_ddq, out_tau, out_tau_sat,
@@ -1091,9 +1096,10 @@ def run_digital(models, switch, q0, dq0, c0, P, variant, eta_scheme, sigma_schem
     """
     B, n = q0.shape
     outs, fail = _outputs(steps // every + 1, B, n, keep)
-    _run_digital(*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0), _c(P), int(variant),
-                 int(eta_scheme), int(sigma_scheme), float(rbf[0]), _c(rbf[1]), _c(rbf[2]), _c(grid[0]), _c(grid[1]),
-                 _c(grid[2]), _c(tau_d), float(h), int(m), int(steps), int(every), float(dq_max or 0.0), *outs, fail)
+    _in_threads(_run_digital, B, (*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0),
+                                  _c(P), int(variant), int(eta_scheme), int(sigma_scheme), float(rbf[0]), _c(rbf[1]),
+                                  _c(rbf[2]), _c(grid[0]), _c(grid[1]), _c(grid[2]), _c(tau_d), float(h), int(m),
+                                  int(steps), int(every), float(dq_max or 0.0), *outs, fail))
     return outs, fail
 
 
@@ -1112,10 +1118,39 @@ def run_continuous(models, switch, q0, dq0, c0, P, variant, rbf, grid, tau_d, h,
     """
     B, n = q0.shape
     outs, fail = _outputs(steps // every + 1, B, n, keep)
-    _run_continuous(*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0), _c(P), int(variant),
-                    float(rbf[0]), _c(rbf[1]), _c(rbf[2]), _c(grid[0]), _c(grid[1]), _c(grid[2]), _c(tau_d), float(h),
-                    int(steps), int(every), float(dq_max or 0.0), *outs, fail)
+    _in_threads(_run_continuous, B, (*_stack(models), np.asarray(switch, dtype=np.int64), _c(q0), _c(dq0), _c(c0),
+                                     _c(P), int(variant), float(rbf[0]), _c(rbf[1]), _c(rbf[2]), _c(grid[0]),
+                                     _c(grid[1]), _c(grid[2]), _c(tau_d), float(h), int(steps), int(every),
+                                     float(dq_max or 0.0), *outs, fail))
     return outs, fail
+
+
+def threads():
+    """How many threads a batch is split over: ``NUMBA_NUM_THREADS`` if set, else the usable cores.
+
+    Returns
+    -------
+    int
+    """
+    if os.environ.get("NUMBA_NUM_THREADS"):
+        return max(1, numba.config.NUMBA_NUM_THREADS)
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+
+
+def _in_threads(loop, B, args):
+    """Run ``loop(*args, first, stride)`` over members ``first, first + stride, …`` in ``stride`` threads.
+
+    The members are interleaved (member b on thread ``b mod stride``), so a thread whose members diverge early
+    does not leave the other with the rest; each member writes only its own rows, so the result does not depend
+    on the split.
+    """
+    workers = min(B, threads())
+    if workers <= 1:
+        loop(*args, 0, 1)
+        return
+    with ThreadPoolExecutor(workers) as pool:
+        for done in [pool.submit(loop, *args, first, workers) for first in range(workers)]:
+            done.result()
 
 
 def _c(x):

@@ -233,3 +233,79 @@ def test_committed_files_since_a_mark_lists_each_file_once(tmp_path):
     assert output.commit_count() == mark + 3
     assert output.committed_files(mark) == [str(tmp_path / "a.pdf"), str(tmp_path / "b.tex")]
     assert str(tmp_path / "before.txt") in output.committed_files()
+
+
+def _counting(value):
+    """A compute function returning ``value`` and counting its calls."""
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return value
+    return compute, calls
+
+
+def test_cached_json_reuses_only_an_entry_with_the_same_inputs_and_code(tmp_path, monkeypatch):
+    """Computed once, then reused; other inputs or other code miss; an edited or truncated entry is
+    recomputed and replaced; store=False keeps a value out; the cache is not listed among the outputs."""
+    monkeypatch.setenv(output.CACHE_ENV, str(tmp_path))
+    compute, calls = _counting({"verdict": "proved", "x": [1, 2.5]})
+    mark = output.commit_count()
+    assert output.cached_json("proof", {"a": 1}, compute) == ({"verdict": "proved", "x": [1, 2.5]}, False)
+    assert output.cached_json("proof", {"a": 1}, compute) == ({"verdict": "proved", "x": [1, 2.5]}, True)
+    assert len(calls) == 1 and output.committed_files(mark) == []
+    assert output.cached_json("proof", {"a": 2}, compute)[1] is False and len(calls) == 2
+    (entry,) = [p for p in (tmp_path / "proof").iterdir() if json.loads(p.read_text())["record"]["inputs"] == {"a": 1}]
+    edited = json.loads(entry.read_text())
+    edited["value"]["verdict"] = "refuted"
+    entry.write_text(json.dumps(edited))
+    assert output.cached_json("proof", {"a": 1}, compute) == ({"verdict": "proved", "x": [1, 2.5]}, False)
+    entry.write_text(entry.read_text()[:20])
+    assert output.cached_json("proof", {"a": 1}, compute)[1] is False and len(calls) == 4
+    assert output.cached_json("proof", {"a": 1}, compute)[1] is True
+    monkeypatch.setattr(output, "source_fingerprint", lambda: "other code")
+    assert output.cached_json("proof", {"a": 1}, compute)[1] is False and len(calls) == 5
+    unknown, _ = _counting({"verdict": "unknown"})
+    assert output.cached_json("proof", {"b": 1}, unknown, store=lambda value: False)[1] is False
+    assert output.cached_json("proof", {"b": 1}, unknown, store=lambda value: False)[1] is False
+
+
+def test_cache_root_follows_the_environment_and_can_be_switched_off(tmp_path, monkeypatch):
+    """PPTNC_CACHE_DIR names the folder, ``off`` disables (nothing is written, every call computes);
+    without it the XDG cache folder is used."""
+    monkeypatch.setenv(output.CACHE_ENV, "off")
+    assert output.cache_root() is None
+    compute, calls = _counting(3)
+    assert output.cached_json("k", {}, compute) == (3, False) and output.cached_json("k", {}, compute) == (3, False)
+    assert len(calls) == 2
+    monkeypatch.delenv(output.CACHE_ENV)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert output.cache_root() == tmp_path / "pptnc-proof"
+    monkeypatch.setenv(output.CACHE_ENV, str(tmp_path / "mine"))
+    assert output.cache_root() == tmp_path / "mine"
+
+
+def test_an_unwritable_cache_is_not_an_error(tmp_path, monkeypatch):
+    """A cache folder that cannot be created leaves the value computed and returned, nothing raised."""
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.setenv(output.CACHE_ENV, str(blocker / "cache"))
+    compute, calls = _counting([1])
+    assert output.cached_json("k", {}, compute) == ([1], False) and output.cached_json("k", {}, compute)[1] is False
+
+
+def test_figure_writer_keeps_the_layout_of_the_first_save_for_the_next_format(tmp_path):
+    """The constrained layout is computed by the first save and reused: the axes do not move between the PDF
+    and the PNG, and the second save no longer runs the layout engine."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(4, 3), layout="constrained")
+    axes = figure.subplots(2, 1)
+    axes[0].set_ylabel("a long label\nover two lines")
+    output.atomic_write(tmp_path / "f.pdf", output.figure_writer(figure, "pdf"))
+    placed = [ax.get_position().bounds for ax in axes]
+    assert placed != [ax.get_position().bounds for ax in Figure(figsize=(4, 3)).subplots(2, 1)]  # it moved them
+    assert type(figure.get_layout_engine()).__name__ == "PlaceHolderLayoutEngine"
+    output.atomic_write(tmp_path / "f.png", output.figure_writer(figure, "png", dpi=50))
+    assert [ax.get_position().bounds for ax in axes] == placed
+    assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"

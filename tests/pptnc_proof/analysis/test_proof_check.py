@@ -1,11 +1,13 @@
 """A scenario's numbers for the prover: the arm's input gain, the joint groups, the audit's verdict table."""
 
+import json
 import math
 
 import numpy as np
 import pytest
 
-from pptnc_proof.analysis.proof_check import AUDIT_KEYS, input_gain_range, proof_verdicts, scenario_settings
+from pptnc_proof.analysis import proof_check
+from pptnc_proof.analysis.proof_check import AUDIT_KEYS, input_gain_range, scenario_settings
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
@@ -36,9 +38,34 @@ def test_joint_groups_and_numbers():
 
 @pytest.mark.slow
 def test_proof_verdicts_for_the_audit():
-    """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted."""
-    verdicts = proof_verdicts("g")
+    """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted (the prover run
+    itself, not the result cache)."""
+    verdicts, decided = proof_check._general_verdicts("g", False)
+    assert decided
     assert set(verdicts) == set(AUDIT_KEYS)
     assert verdicts["(43)"]["verdict"] == "proved" and verdicts["(52)-(57)"]["verdict"] == "proved"
     assert verdicts["(62) proof model"]["verdict"] == "proved" and verdicts["(62)"]["verdict"] == "refuted"
     assert all(v["mode"] == "general" for v in verdicts.values())
+
+
+def test_general_verdicts_are_cached_only_when_every_obligation_was_decided(tmp_path, monkeypatch):
+    """A general proof that decided everything is reused by the next process-level call; one with an unknown
+    (a solver's time limit) is computed again; the key holds the drive and the solver versions."""
+    monkeypatch.setenv("PPTNC_CACHE_DIR", str(tmp_path))
+    runs = []
+
+    def fake(eta_drive, nonsingular, decided):
+        runs.append((eta_drive, nonsingular))
+        return {"(43)": {"verdict": "proved" if decided else "unknown", "method": "lemma", "obligations": ["step.43"],
+                         "mode": "general"}}, decided
+
+    monkeypatch.setattr(proof_check, "_general_verdicts", lambda e, n: fake(e, n, decided=False))
+    assert proof_check._cached_verdicts("g", False)[0]["(43)"]["verdict"] == "unknown"
+    assert proof_check._cached_verdicts("g", False)[1] is False and len(runs) == 2
+    monkeypatch.setattr(proof_check, "_general_verdicts", lambda e, n: fake(e, n, decided=True))
+    assert proof_check._cached_verdicts("g", False) == (fake("g", False, True)[0], False)
+    assert proof_check._cached_verdicts("g", False) == (fake("g", False, True)[0], True)
+    assert proof_check._cached_verdicts("sat", False)[1] is False and runs[-1] == ("sat", False)
+    assert proof_check._cached_verdicts("g", True)[1] is False
+    entry = json.loads(next((tmp_path / "general-proof").iterdir()).read_text())
+    assert {"eta_drive", "nonsingular", "sympy", "solvers"} <= set(entry["record"]["inputs"])
