@@ -8,7 +8,9 @@ Pipeline of :func:`build_report`:
 2. for each variant, run — or reuse from the output directory's cache,
    keyed by the content of every input and verified on reuse
    (:mod:`pptnc_proof.presentation.report.cache`) — the checker, the
-   certified constants, the nominal simulation, the audit (the same
+   certified constants, the nominal simulation (for more than two joints
+   with the nine-joint study of Sect. 4.2 on its run: convergence,
+   saturation time, end-effector error), the audit (the same
    computation as ``pptnc audit --json`` with the same samples and seed) and,
    when the checker finds a violation, ``pptnc check --suggest``
    (:mod:`pptnc_proof.presentation.report.collect`, :mod:`pptnc_proof.presentation.report.cache`);
@@ -258,7 +260,8 @@ def _variant(label, scenario, out_dir, samples, seed, recompute=False, columns=1
                             check=data["check"], certified=data["certified"], audit=data["audit"],
                             metrics=data["metrics"], figures=data["figures"], suggestion=data["suggestion"],
                             failure=data["failure"], reused=status == "reused", proof=data.get("proof"),
-                            fidelity=data.get("fidelity"), compute_seconds=data.get("compute_seconds"))
+                            fidelity=data.get("fidelity"), compute_seconds=data.get("compute_seconds"),
+                            arm_study=data.get("arm_study"))
     return variant, status
 
 

@@ -19,13 +19,18 @@ a 5 ms control period) with the bundled ``paper-experiment`` and
 ``paper-experiment-tuned`` files at several control periods, each file with
 its own digital scheme, next to the checker's Theorem 1 constants and
 sampled-loop numbers at each period.
+
+For an arm of more than two joints, :func:`arm_study` repeats the paper's
+nine-joint study (Sect. 4.2: convergence, saturation time, end-effector
+error) on the nominal run of the report's own arm.
 """
 
 from dataclasses import dataclass, field
 
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
-__all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "run_audit",
+__all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "ARM_STUDY_AFTER",
+           "ARM_STUDY_EVIDENCE", "arm_study", "run_audit",
            "run_suggest", "run_proof", "run_fidelity", "fidelity_samples", "compute_variant",
            "EXPERIMENT_SCENARIOS", "EXPERIMENT_PERIODS", "EXPERIMENT_TARGET_DEG", "EXPERIMENT_AFTER",
            "EXPERIMENT_EVIDENCE", "run_experiment_study"]
@@ -38,7 +43,8 @@ class VariantComputation:
     Attributes
     ----------
     results : dict
-        ``{"check", "certified", "metrics", "audit", "suggestion", "failure", "proof", "fidelity"}``.
+        ``{"check", "certified", "metrics", "arm_study", "audit", "suggestion", "failure", "proof",
+        "fidelity"}``.
     figures : dict
         Figure kind -> matplotlib figure.
     """
@@ -99,7 +105,7 @@ def _divergence_text(error):
 
 
 def run_simulation(scenario):
-    """Simulate the nominal initial state; metrics and figures of the run.
+    """Simulate the nominal initial state; metrics, figures and the Sect. 4.2 study of the run.
 
     Parameters
     ----------
@@ -107,9 +113,10 @@ def run_simulation(scenario):
 
     Returns
     -------
-    tuple (list of dict or None, dict, str or None)
-        Per-joint metrics, figure kind -> matplotlib figure, and the
-        divergence sentence (None when the run finished).
+    tuple (list of dict or None, dict, str or None, dict or None)
+        Per-joint metrics, figure kind -> matplotlib figure, the divergence
+        sentence (None when the run finished), and :func:`arm_study` of the
+        run (None for two joints or without a finished run).
     """
     from pptnc_proof.presentation.figures import simulation_figures
     from pptnc_proof.dynamics.metrics import end_effector_errors, metrics
@@ -124,11 +131,106 @@ def run_simulation(scenario):
     except DivergenceError as error:
         record, failure = error.partial, _divergence_text(error)
     if record is None or record.t.size < 2:
-        return None, {}, failure
+        return None, {}, failure, None
     ee = end_effector_errors(record, arm) if arm.n > 2 else None
     figures = simulation_figures(record, arm=arm, events=events, ee_errors=ee)
     figures.pop("psi_norm", None)
-    return metrics(record), figures, failure
+    study = arm_study(record, arm) if arm.n > 2 and failure is None else None
+    return metrics(record), figures, failure, study
+
+
+#: Sect. 4.2 reports its nine-joint arm's tracking errors from this time on [s].
+ARM_STUDY_AFTER = 4.0
+#: What kind of evidence that study is.
+ARM_STUDY_EVIDENCE = "simulated, nominal start, not a proof"
+
+
+def _saturation_times(t, saturated):
+    """Time at the torque limit (each saturated sample's period, the torque being held over it), first and last
+    saturated sample times; ``(0.0, None, None)`` when no sample is saturated."""
+    import numpy as np
+
+    periods = np.diff(t, append=t[-1] + (t[-1] - t[-2]))
+    hits = np.flatnonzero(saturated)
+    if hits.size == 0:
+        return 0.0, None, None
+    return float(np.sum(periods[hits])), float(t[hits[0]]), float(t[hits[-1]])
+
+
+def arm_study(record, arm, after=ARM_STUDY_AFTER, tol=None, b=0):
+    """The paper's nine-joint study (Sect. 4.2) on one run: convergence, saturation time, end-effector error.
+
+    Per joint: ``max |e1(t_k)|`` over the samples ``t_k >= after`` and over
+    ``t_k >= T_c``, the settling time (:func:`pptnc_proof.dynamics.metrics.settling_time`,
+    band ``tol``), and the time the commanded torque spends at its limit
+    (``|tau| >= tau_max`` at a sample counts that sample's period, the torque
+    being held over it) with the first and last saturated sample. The
+    end-effector error is :func:`pptnc_proof.dynamics.metrics.end_effector_errors`
+    (the arm's forward kinematics of ``q`` against that of ``q_d``; Pinocchio
+    for a loaded URDF): its largest absolute components and norm, and the
+    attitude error, over ``t_k >= after`` and ``t_k >= T_c``.
+
+    Parameters
+    ----------
+    record : pptnc_proof.dynamics.simulate.SimulationRecord
+        Needs ``t``, ``e1``, ``tau``, ``q`` and ``q_d``.
+    arm : pptnc_proof.dynamics.arms.Arm
+        Provides ``end_effector`` (and ``joint_names``, ``end_effector_frame`` when it has them).
+    after : float, optional
+        Start of the convergence window [s] (Sect. 4.2: 4 s).
+    tol : float, optional
+        Settling band on ``|e1|`` [rad] (default :data:`pptnc_proof.dynamics.metrics.DEFAULT_TOL`).
+    b : int, optional
+        Batch member.
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``{"after_s", "Tc", "tol", "duration", "evidence", "frame",
+        "joints", "end_effector"}``; each joint ``{"name",
+        "max_abs_error_after_rad", "max_abs_error_after_Tc_rad",
+        "settling_time", "saturated_time_s", "first_saturated_s",
+        "last_saturated_s"}`` (None where the run ends before the window or
+        never settles / never saturates); ``end_effector`` maps ``"after"``
+        and ``"after_Tc"`` to ``{"from_s", "max_position_error_m" (x, y, z),
+        "max_position_norm_m", "max_attitude_error_deg" (roll, pitch, yaw)}``
+        (values None when the run ends first).
+    """
+    import numpy as np
+
+    from pptnc_proof.dynamics.metrics import DEFAULT_TOL, end_effector_errors, settling_time
+
+    tol = DEFAULT_TOL if tol is None else float(tol)
+    after = float(after)
+    t = np.asarray(record.t)
+    names = list(getattr(arm, "joint_names", None) or [f"joint {i + 1}" for i in range(record.n)])
+    joints = []
+    for i in range(record.n):
+        error = np.abs(record.e1[:, b, i])
+        window, window_Tc = t >= after, t >= record.Tc
+        saturated_time, first, last = _saturation_times(t, np.abs(record.tau[:, b, i]) >= record.tau_max[i])
+        joints.append({"name": str(names[i]),
+                       "max_abs_error_after_rad": float(error[window].max()) if window.any() else None,
+                       "max_abs_error_after_Tc_rad": float(error[window_Tc].max()) if window_Tc.any() else None,
+                       "settling_time": settling_time(t, record.e1[:, b, i], tol),
+                       "saturated_time_s": saturated_time, "first_saturated_s": first, "last_saturated_s": last})
+    ee = end_effector_errors(record, arm, after=after, b=b)
+    norm = np.linalg.norm(ee["position_error"], axis=-1)
+
+    def window_errors(start):
+        mask = t >= start
+        if not mask.any():
+            return {"from_s": float(start), "max_position_error_m": None, "max_position_norm_m": None,
+                    "max_attitude_error_deg": None}
+        return {"from_s": float(start),
+                "max_position_error_m": np.abs(ee["position_error"][mask]).max(axis=0).tolist(),
+                "max_position_norm_m": float(norm[mask].max()),
+                "max_attitude_error_deg": np.abs(ee["attitude_error_deg"][mask]).max(axis=0).tolist()}
+
+    frame = getattr(arm, "end_effector_frame", None)
+    return {"after_s": after, "Tc": float(record.Tc), "tol": tol, "duration": float(t[-1]),
+            "evidence": ARM_STUDY_EVIDENCE, "frame": None if frame is None else str(frame), "joints": joints,
+            "end_effector": {"after": window_errors(after), "after_Tc": window_errors(record.Tc)}}
 
 
 def run_audit(scenario, samples, seed):
@@ -276,11 +378,12 @@ def compute_variant(scenario, samples, seed):
     VariantComputation
     """
     check_json, certified = run_check(scenario)
-    metrics_, sim_figures, sim_failure = run_simulation(scenario)
+    metrics_, sim_figures, sim_failure, study = run_simulation(scenario)
     audit_json, audit_figs, audit_failure = run_audit(scenario, samples, seed)
     fidelity_json, fidelity_failure = run_fidelity(scenario, samples, seed)
     failures = [text for text in (sim_failure, audit_failure, fidelity_failure) if text]
-    results = {"check": check_json, "certified": certified, "metrics": metrics_, "audit": audit_json,
+    results = {"check": check_json, "certified": certified, "metrics": metrics_, "arm_study": study,
+               "audit": audit_json,
                "suggestion": run_suggest(scenario, check_json), "failure": " ".join(failures) or None,
                "proof": run_proof(scenario), "fidelity": fidelity_json}
     return VariantComputation(results=results, figures={**sim_figures, **audit_figs})

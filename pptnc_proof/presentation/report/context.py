@@ -14,8 +14,8 @@ them (and re-exports their public functions).
 """
 
 from pptnc_proof.presentation.report.cells import mark
-from pptnc_proof.presentation.report.study_sections import (_settling_note, _simulation_note, experiment_block,
-                                                            fidelity_block, system_name)
+from pptnc_proof.presentation.report.study_sections import (_settling_note, _simulation_note, arm_study_block,
+                                                            experiment_block, fidelity_block, system_name)
 from pptnc_proof.presentation.report.design_sections import (HYPOTHESES, constant_rows, findings, gamma_finding,
                                                              hypothesis_rows, parameter_rows, provenance_note,
                                                              provenance_rows, summary_rows)
@@ -45,6 +45,7 @@ __all__ = [
     "lemma_rows",
     "formula_rows",
     "system_name",
+    "arm_study_block",
     "fidelity_block",
     "experiment_block",
     "report_context",
@@ -100,6 +101,7 @@ def report_context(title, intro, variants, obligations, expressions, recon, audi
         "constant_rows": constant_rows(variants), "formulas": formula_rows(expressions),
         "lemma_rows": lemma_rows(obligations),
         "simulation_figures": figure_rows(variants, SIMULATION_FIGURES),
+        "arm_study": arm_study_block(variants),
         "audit_figures": figure_rows(variants, AUDIT_FIGURES), "audit_intro": audit_intro,
         "settling_rows": settling_rows(variants), "settling_figures": figure_rows(variants, SETTLING_FIGURES),
         "recon": recon,

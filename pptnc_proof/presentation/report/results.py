@@ -33,6 +33,10 @@ class VariantResult:
         ``pptnc audit --json`` object, None when the audit could not run (see ``failure``).
     metrics : list of dict or None
         Per-joint tracking metrics of the nominal run (:func:`pptnc_proof.dynamics.metrics.metrics`).
+    arm_study : dict or None
+        The paper's nine-joint study (Sect. 4.2) on the nominal run
+        (:func:`pptnc_proof.presentation.report.collect.arm_study`; None for two
+        joints, a diverged run, or caches written before it was computed).
     figures : dict
         Figure kind -> file name (relative to the report's directory).
     suggestion : str or None
@@ -66,3 +70,4 @@ class VariantResult:
     proof: dict | None = None
     fidelity: dict | None = None
     compute_seconds: float | None = None
+    arm_study: dict | None = None

@@ -1,5 +1,5 @@
-"""The report's sections on the studies: the simulated system, the fidelity study (the law against its
-implementations) and the paper's experiment (Sect. 5).
+"""The report's sections on the studies: the simulated system, the nine-joint study of Sect. 4.2 repeated on
+the report's arm, the fidelity study (the law against its implementations) and the paper's experiment (Sect. 5).
 
 Part of the report context (:mod:`pptnc_proof.presentation.report.context`).
 """
@@ -7,7 +7,7 @@ Part of the report context (:mod:`pptnc_proof.presentation.report.context`).
 from pptnc_proof.presentation.report.latex import LatexSafe, escape_latex, format_number, format_plain, prose_latex
 from pptnc_proof.presentation.report.cells import _audit_get, _max_metric, mark
 
-__all__ = ["system_name", "fidelity_block", "experiment_block"]
+__all__ = ["system_name", "arm_study_block", "fidelity_block", "experiment_block"]
 
 def system_name(simulation):
     """Which system a run of these ``[simulation]`` settings is: the law at a fixed step, or an implementation.
@@ -50,6 +50,110 @@ def _settling_note(variant):
                         f"simulated as one batch by {system_name(variant.scenario.simulation)}. A start that "
                         "does not settle here is a finding about that system; whether the law itself settles "
                         "from such starts is the subject of the section on the law and its implementations.")
+
+
+def _seconds(value):
+    """A time in seconds as text, or "--" when not available."""
+    return "--" if value is None else format_plain(value) + " s"
+
+
+def _components(values):
+    """Three components as numbers separated by commas (LaTeX), or "--"."""
+    return "--" if values is None else ", ".join(str(format_number(v, 3)) for v in values)
+
+
+def _arm_study_row(joint):
+    """One joint of the Sect. 4.2 study: settling, errors after the window and T_c, time at the torque limit."""
+    if joint["first_saturated_s"] is None:
+        span = prose_latex("never")
+    else:
+        span = LatexSafe(f"{format_number(joint['first_saturated_s'])}--{format_number(joint['last_saturated_s'])}")
+    return {"joint": LatexSafe(_code(joint["name"])),
+            "settling": format_number(joint["settling_time"]) if joint["settling_time"] is not None
+            else prose_latex("not settled"),
+            "after": format_number(joint["max_abs_error_after_rad"]),
+            "after_Tc": format_number(joint["max_abs_error_after_Tc_rad"]),
+            "saturated": format_number(joint["saturated_time_s"]), "span": span}
+
+
+def _code(name):
+    """A joint or frame name in typewriter type (escaped)."""
+    return r"\texttt{" + escape_latex(name) + "}"
+
+
+def _arm_study_findings(study):
+    """The sentences under one variant's Sect. 4.2 table: convergence, saturation, the end effector."""
+    joints, after, tol = study["joints"], format_plain(study["after_s"]), study["tol"]
+    errors = [(j["max_abs_error_after_rad"], j["name"]) for j in joints if j["max_abs_error_after_rad"] is not None]
+    out = []
+    if errors:
+        worst, name = max(errors)
+        within = [j for j in joints if j["max_abs_error_after_rad"] is not None and j["max_abs_error_after_rad"] < tol]
+        head = (f"Every joint is within {format_plain(tol)} rad from t = {after} s on"
+                if len(within) == len(joints) else
+                f"{len(joints) - len(within)} of {len(joints)} joints are not within {format_plain(tol)} rad "
+                f"from t = {after} s on")
+        out.append(prose_latex(f"{head} (largest: {format_plain(worst)} rad,") + " " + _code(name) + ").")
+    else:
+        out.append(prose_latex(f"The run ends before t = {after} s."))
+    saturating = [j for j in joints if j["first_saturated_s"] is not None]
+    if saturating:
+        last = max(j["last_saturated_s"] for j in saturating)
+        out.append(prose_latex(f"{len(saturating)} of {len(joints)} joints reach their torque limit (")
+                   + ", ".join(_code(j["name"]) for j in saturating)
+                   + prose_latex(f"); the last saturated sample is at t = {format_plain(last)} s."))
+    else:
+        out.append(prose_latex("No joint reaches its torque limit."))
+    frame = (" (frame " + _code(study["frame"]) + ")") if study.get("frame") else ""
+    for key in ("after", "after_Tc"):
+        ee = study["end_effector"][key]
+        out.append("End effector" + frame + prose_latex(f", t ≥ {format_plain(ee['from_s'])} s:") + " "
+                   + (prose_latex("the run ends before.") if ee["max_position_norm_m"] is None else
+                      "largest position error " + format_number(ee["max_position_norm_m"]) + " m (per axis x, y, z: "
+                      + _components(ee["max_position_error_m"]) + " m), largest attitude error (roll, pitch, yaw) "
+                      + _components(ee["max_attitude_error_deg"]) + prose_latex("°.")))
+    return LatexSafe(" ".join(str(part) for part in out))
+
+
+def arm_study_block(variants):
+    """The nine-joint study of Sect. 4.2 repeated on the report's arm, or None when no variant has it.
+
+    Parameters
+    ----------
+    variants : list of VariantResult
+        Variants with ``arm_study`` (:func:`pptnc_proof.presentation.report.collect.arm_study`) for
+        arms of more than two joints.
+
+    Returns
+    -------
+    dict or None
+        ``{"intro", "after", "groups", "evidence"}``; one group per variant
+        (``{"label", "name", "rows", "findings", "missing"}``), one row per
+        joint (``{"joint", "settling", "after", "after_Tc", "saturated",
+        "span"}``); every string escaped, every number the study's.
+    """
+    studies = [v.arm_study for v in variants if v.arm_study]
+    if not studies:
+        return None
+    first = studies[0]
+    after, tol = format_plain(first["after_s"]), format_plain(first["tol"])
+    intro = (f"Sect. 4.2 studies the nine-joint arm from its nominal start: whether every joint's error converges "
+             f"within {after} s, when the actuators saturate, and the end-effector error. The same quantities for "
+             "this report's arm, from the nominal run of the section on the simulation: per joint the settling "
+             f"time (the first sample after which |e1| < {tol} rad), max |e1| over the samples t ≥ {after} s and "
+             "t ≥ T_c, and the time the commanded torque spends at its limit (each sample with |τ| ≥ τ_max counts "
+             "its control period, over which the torque is held) with the first and last saturated sample; the "
+             "end-effector error is the forward kinematics of q against that of q_d (Pinocchio's, for a loaded "
+             "URDF), the attitude error the roll, pitch and yaw of R_dᵀR.")
+    groups = []
+    for v in variants:
+        study = v.arm_study
+        groups.append({"label": escape_latex(v.label), "name": escape_latex(v.scenario.name),
+                       "rows": [_arm_study_row(j) for j in study["joints"]] if study else [],
+                       "findings": _arm_study_findings(study) if study else None,
+                       "missing": None if study else prose_latex(v.failure or "The study was not computed.")})
+    return {"intro": prose_latex(intro), "after": format_number(first["after_s"]), "groups": groups,
+            "evidence": prose_latex(f"Evidence: {first['evidence']}.")}
 
 
 def _fidelity_count(entry):

@@ -13,17 +13,70 @@ from pptnc_proof.presentation.report.collect import run_check, run_simulation, r
 def test_run_simulation_reports_the_simulators_metrics_and_figures():
     """Metrics are metrics(simulate(scenario)) exactly; the figures are the run's, without the ‖Ψ‖ one; no failure."""
     scenario = resolve_scenario("paper-2dof-tuned").with_simulation(duration=0.2)
-    got, figures, failure = run_simulation(scenario)
-    assert got == metrics(simulate(scenario)) and failure is None
+    got, figures, failure, study = run_simulation(scenario)
+    assert got == metrics(simulate(scenario)) and failure is None and study is None  # two joints: no Sect. 4.2 study
     assert {"tracking", "errors", "torques", "sigma_hat", "network"} <= set(figures) and "psi_norm" not in figures
     assert "end_effector" not in figures  # two joints: no end-effector figure
+
+
+def _study_record(arm):
+    """A hand-made record of two joints, 1 s apart samples up to 6 s, T_c = 5 s: joint 1 leaves the 0.01 rad band
+    at t = 4 s (0.02 rad) and is saturated at t = 1 and 3 s; joint 2 stays at 0.003 rad after t = 0 and never
+    saturates; q = q_d + e1 at a fixed pose."""
+    from types import SimpleNamespace
+
+    t = np.arange(7.0)
+    e1 = np.zeros((7, 1, 2))
+    e1[:, 0, 0] = [0.5, 0.05, 0.004, 0.002, 0.02, 0.001, 0.0005]
+    e1[:, 0, 1] = [0.3, 0.003, -0.003, 0.003, -0.003, 0.003, 0.002]
+    tau = np.zeros((7, 1, 2))
+    tau[[1, 3], 0, 0] = [-7.0, 9.5]
+    tau[:, 0, 1] = 3.0
+    q_d = np.tile(np.array([0.4, -0.7]), (7, 1, 1))
+    return SimpleNamespace(t=t, e1=e1, tau=tau, tau_max=np.array([7.0, 5.0]), q=q_d + e1, q_d=q_d, Tc=5.0, n=2)
+
+
+def test_arm_study_measures_convergence_saturation_and_the_end_effector():
+    """The Sect. 4.2 study of a run: per joint the error from 4 s on and from T_c on, the settling time, the time at
+    the limit (|tau| >= tau_max, each saturated sample counting its period; exactly at the limit counts) and the
+    first/last saturated sample; the end-effector error is the arm's forward kinematics of q against q_d over each
+    window (norm and components), the attitude error in degrees; a window past the run's end is None; JSON-ready."""
+    import json
+
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.presentation.report.collect import arm_study
+
+    arm = resolve(resolve_scenario("paper-2dof")).arm
+    record = _study_record(arm)
+    study = arm_study(record, arm)
+    assert json.loads(json.dumps(study, allow_nan=False)) == study
+    assert (study["after_s"], study["Tc"], study["tol"], study["duration"]) == (4.0, 5.0, 0.01, 6.0)
+    one, two = study["joints"]
+    assert one["max_abs_error_after_rad"] == 0.02 and one["max_abs_error_after_Tc_rad"] == 0.001
+    assert one["settling_time"] == 5.0  # back in the band after the 0.02 rad sample at t = 4 s
+    assert (one["saturated_time_s"], one["first_saturated_s"], one["last_saturated_s"]) == (2.0, 1.0, 3.0)
+    assert two["max_abs_error_after_rad"] == 0.003 and two["settling_time"] == 1.0
+    assert (two["saturated_time_s"], two["first_saturated_s"], two["last_saturated_s"]) == (0.0, None, None)
+    position, _ = arm.end_effector(record.q[:, 0])
+    position_d, _ = arm.end_effector(record.q_d[:, 0])
+    gap = np.abs(position - position_d)
+    ee = study["end_effector"]
+    assert ee["after"]["max_position_error_m"] == pytest.approx(gap[4:].max(axis=0).tolist(), rel=1e-12)
+    assert ee["after"]["max_position_norm_m"] == pytest.approx(np.linalg.norm(position - position_d, axis=1)[4:].max())
+    assert ee["after_Tc"]["max_position_norm_m"] < ee["after"]["max_position_norm_m"]  # the 0.02 rad sample is at 4 s
+    assert ee["after"]["max_attitude_error_deg"][2] == pytest.approx(np.degrees(0.02 - 0.003), rel=1e-9)  # planar: yaw = q1 + q2
+    late = arm_study(record, arm, after=6.5)
+    assert late["joints"][0]["max_abs_error_after_rad"] is None
+    assert late["end_effector"]["after"]["max_position_error_m"] is None
+    assert arm_study(record, arm, tol=0.001)["joints"][1]["settling_time"] is None  # never below 0.001 rad at the end
 
 
 def test_a_divergence_becomes_one_sentence_with_time_and_joint():
     """The published gains in continuous form diverge at once: the failure names the time and the joint,
     and what was recorded before it is still measured (or nothing when fewer than two samples exist)."""
     scenario = resolve_scenario("paper-2dof").with_simulation(mode="continuous", duration=0.5)
-    got, figures, failure = run_simulation(scenario)
+    got, figures, failure, study = run_simulation(scenario)
+    assert study is None
     assert failure.startswith("The nominal simulation diverged at t = ") and " on joint " in failure
     assert "\n" not in failure
     assert (got is None and figures == {}) or len(got) == 2
