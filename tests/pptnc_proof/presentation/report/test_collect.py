@@ -6,8 +6,8 @@ import pytest
 
 from pptnc_proof.dynamics.metrics import metrics
 from pptnc_proof.dynamics.simulate import simulate
-from pptnc_proof.input.scenarios import resolve_scenario
-from pptnc_proof.presentation.report.collect import run_check, run_simulation, run_suggest
+from pptnc_proof.input.scenarios import resolve_scenario, unavailable_reason
+from pptnc_proof.presentation.report.collect import arm_study, run_check, run_simulation, run_suggest
 
 
 def test_run_simulation_reports_the_simulators_metrics_and_figures():
@@ -44,7 +44,6 @@ def test_arm_study_measures_convergence_saturation_and_the_end_effector():
     import json
 
     from pptnc_proof.dynamics.plant import resolve
-    from pptnc_proof.presentation.report.collect import arm_study
 
     arm = resolve(resolve_scenario("paper-2dof")).arm
     record = _study_record(arm)
@@ -69,6 +68,27 @@ def test_arm_study_measures_convergence_saturation_and_the_end_effector():
     assert late["joints"][0]["max_abs_error_after_rad"] is None
     assert late["end_effector"]["after"]["max_position_error_m"] is None
     assert arm_study(record, arm, tol=0.001)["joints"][1]["settling_time"] is None  # never below 0.001 rad at the end
+
+
+@pytest.mark.skipif(bool(unavailable_reason("ur5")), reason="optional extra [robots] (example-robot-data) not installed")
+def test_a_published_urdf_arm_gets_the_study_with_its_joint_names_and_tool_frame():
+    """The bundled UR5 (URDF as published, six joints): the Sect. 4.2 study of its run is named by the URDF's
+    joints, its end effector is the tool0 frame placed by Pinocchio's forward kinematics; a window past the run's
+    end is None."""
+    from pptnc_proof.dynamics.plant import resolve
+
+    scenario = resolve_scenario("ur5").with_simulation(duration=0.3)
+    arm = resolve(scenario).arm
+    record = simulate(scenario)
+    study = arm_study(record, arm)
+    assert [j["name"] for j in study["joints"]] == list(arm.joint_names) and len(study["joints"]) == 6
+    assert study["frame"] == "tool0" and study["end_effector"]["after"]["max_position_norm_m"] is None
+    short = arm_study(record, arm, after=0.1)
+    position, _ = arm.end_effector(record.q[:, 0])
+    position_d, _ = arm.end_effector(record.q_d[:, 0])
+    assert short["end_effector"]["after"]["max_position_norm_m"] == pytest.approx(
+        np.linalg.norm(position - position_d, axis=1)[record.t >= 0.1].max(), rel=1e-12)
+    assert short["end_effector"]["after"]["max_position_norm_m"] > 0
 
 
 def test_a_divergence_becomes_one_sentence_with_time_and_joint():
