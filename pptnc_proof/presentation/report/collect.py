@@ -187,7 +187,7 @@ def arm_study(record, arm, after=ARM_STUDY_AFTER, tol=None, b=0):
     -------
     dict
         JSON-ready: ``{"after_s", "Tc", "tol", "duration", "evidence", "frame",
-        "joints", "end_effector"}``; each joint ``{"name",
+        "joints", "end_effector"}``; each joint ``{"name", "tau_max",
         "max_abs_error_after_rad", "max_abs_error_after_Tc_rad",
         "settling_time", "saturated_time_s", "first_saturated_s",
         "last_saturated_s"}`` (None where the run ends before the window or
@@ -209,7 +209,7 @@ def arm_study(record, arm, after=ARM_STUDY_AFTER, tol=None, b=0):
         error = np.abs(record.e1[:, b, i])
         window, window_Tc = t >= after, t >= record.Tc
         saturated_time, first, last = _saturation_times(t, np.abs(record.tau[:, b, i]) >= record.tau_max[i])
-        joints.append({"name": str(names[i]),
+        joints.append({"name": str(names[i]), "tau_max": float(record.tau_max[i]),
                        "max_abs_error_after_rad": float(error[window].max()) if window.any() else None,
                        "max_abs_error_after_Tc_rad": float(error[window_Tc].max()) if window_Tc.any() else None,
                        "settling_time": settling_time(t, record.e1[:, b, i], tol),

@@ -106,7 +106,8 @@ def _parameter_table(scenario):
         if arm.joints is not None:
             rows.append(("arm", "joints", arm.joints))
         if arm.locked:
-            rows.append(("arm", "locked", "; ".join(f"{k} = {format_plain(v)}" for k, v in arm.locked.items())))
+            rows.append(("arm", "locked", LatexSafe("; ".join(r"\texttt{" + escape_latex(k) + "} = " + format_plain(v)
+                                                          for k, v in arm.locked.items()))))
         for key, value in arm.parameters.items():
             rows.append(("arm", key, value))
         for i, event in enumerate(arm.events):
@@ -375,7 +376,40 @@ def provenance_rows(variants):
             else:
                 cells.append(value)
         rows.append({"label": label, "cells": cells})
+        if key == "sha256" and any(v.scenario.arm is not None and v.scenario.arm.urdf for v in variants):
+            rows.extend(_urdf_rows(variants))
     return rows
+
+
+def _urdf_source(arm):
+    """The URDF an arm is read from, by base name, with the package version for a registry arm."""
+    if arm.robot:
+        from importlib import metadata
+
+        try:
+            version = " " + metadata.version("example-robot-data")
+        except metadata.PackageNotFoundError:
+            version = ""
+        return f"{_base_name(arm.urdf)} (example-robot-data{version}, robot {arm.robot})"
+    return _base_name(arm.urdf)
+
+
+def _urdf_rows(variants):
+    """The provenance rows of the URDF each variant reads and its SHA-256 (the digest the cache is keyed by)."""
+    from pptnc_proof.presentation.report.cache import input_digests
+
+    names, digests = [], []
+    for v in variants:
+        arm = v.scenario.arm
+        if arm is None or not arm.urdf:
+            names.append(LatexSafe("--"))
+            digests.append(LatexSafe("--"))
+            continue
+        value = input_digests(v.scenario).get("urdf", "unreadable")
+        names.append(_urdf_source(arm))
+        digests.append(LatexSafe(r"\texttt{\footnotesize " + escape_latex(value[:32]) + r"\newline "
+                                 + escape_latex(value[32:]) + "}"))
+    return [{"label": "URDF", "cells": names}, {"label": "SHA-256 of the URDF", "cells": digests}]
 
 
 def provenance_note(variants):

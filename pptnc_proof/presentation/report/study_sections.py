@@ -68,7 +68,7 @@ def _arm_study_row(joint):
         span = prose_latex("never")
     else:
         span = LatexSafe(f"{format_number(joint['first_saturated_s'])}--{format_number(joint['last_saturated_s'])}")
-    return {"joint": LatexSafe(_code(joint["name"])),
+    return {"joint": LatexSafe(_code(joint["name"])), "tau_max": format_number(joint.get("tau_max")),
             "settling": format_number(joint["settling_time"]) if joint["settling_time"] is not None
             else prose_latex("not settled"),
             "after": format_number(joint["max_abs_error_after_rad"]),
@@ -129,8 +129,8 @@ def arm_study_block(variants):
     dict or None
         ``{"intro", "after", "groups", "evidence"}``; one group per variant
         (``{"label", "name", "rows", "findings", "missing"}``), one row per
-        joint (``{"joint", "settling", "after", "after_Tc", "saturated",
-        "span"}``); every string escaped, every number the study's.
+        joint (``{"joint", "tau_max", "settling", "after", "after_Tc",
+        "saturated", "span"}``); every string escaped, every number the study's.
     """
     studies = [v.arm_study for v in variants if v.arm_study]
     if not studies:
@@ -144,7 +144,8 @@ def arm_study_block(variants):
              "t ≥ T_c, and the time the commanded torque spends at its limit (each sample with |τ| ≥ τ_max counts "
              "its control period, over which the torque is held) with the first and last saturated sample; the "
              "end-effector error is the forward kinematics of q against that of q_d (Pinocchio's, for a loaded "
-             "URDF), the attitude error the roll, pitch and yaw of R_dᵀR.")
+             "URDF), the attitude error the roll, pitch and yaw of the rotation from the desired to the actual "
+             "end-effector frame.")
     groups = []
     for v in variants:
         study = v.arm_study

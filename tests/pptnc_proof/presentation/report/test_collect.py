@@ -56,6 +56,7 @@ def test_arm_study_measures_convergence_saturation_and_the_end_effector():
     assert (one["saturated_time_s"], one["first_saturated_s"], one["last_saturated_s"]) == (2.0, 1.0, 3.0)
     assert two["max_abs_error_after_rad"] == 0.003 and two["settling_time"] == 1.0
     assert (two["saturated_time_s"], two["first_saturated_s"], two["last_saturated_s"]) == (0.0, None, None)
+    assert (one["tau_max"], two["tau_max"]) == (7.0, 5.0)
     position, _ = arm.end_effector(record.q[:, 0])
     position_d, _ = arm.end_effector(record.q_d[:, 0])
     gap = np.abs(position - position_d)

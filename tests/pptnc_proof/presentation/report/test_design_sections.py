@@ -69,7 +69,34 @@ def test_parameter_table_names_a_published_arms_chain(tmp_path):
                     "armature = [0.5, 0.3]\n\n[initial]\nq = [0.0, 0.1]\n")
     rows = {key: value for part, key, value in section._parameter_table(load_scenario(path)) if part == "arm"}
     assert rows["model"] == "urdf: quirk_gripper.urdf" and rows["tau_max"] == "the URDF effort limits"
-    assert rows["joints"] == ("joint1", "joint2") and rows["locked"] == "finger_joint1 = 0.02; finger_joint2 = 0"
+    assert rows["joints"] == ("joint1", "joint2")
+    assert rows["locked"] == (r"\texttt{finger\_\allowbreak{}joint1} = 0.02; "
+                              r"\texttt{finger\_\allowbreak{}joint2} = 0")  # names in typewriter, escaped
     built_in = {key: value for part, key, value in section._parameter_table(resolve_scenario("paper-2dof"))
                 if part == "arm"}
     assert built_in["tau_max"] == (300.0, 300.0) and "joints" not in built_in
+
+
+def test_provenance_names_the_urdf_and_its_digest(tmp_path, variant_factory):
+    """A variant that reads a URDF adds the URDF's base name (never a machine path) and its SHA-256 (the digest the
+    cache is keyed by) under the parameter file's; a built-in arm beside it shows "--"; no URDF anywhere: no rows."""
+    import hashlib
+    from pathlib import Path
+
+    from pptnc_proof.input.params import load_scenario
+
+    urdf = Path(__file__).resolve().parents[3] / "corpus" / "quirk_gripper.urdf"
+    base = Path(resolve_scenario("paper-2dof-tuned").source).read_text().split("[arm]")[0]
+    path = tmp_path / "g.toml"
+    path.write_text(base + f'[arm]\nurdf = "{urdf}"\nlocked = {{finger_joint1 = 0.0, finger_joint2 = 0.0}}\n'
+                    "armature = [0.5, 0.3]\n\n[initial]\nq = [0.0, 0.1]\n\n[reference]\nq_d = [\"0.0\", \"0.1\"]\n")
+    loaded = variant_factory(load_scenario(path), label="urdf arm")
+    built_in = variant_factory(resolve_scenario("paper-2dof"), label="built in")
+    rows = {row["label"]: row["cells"] for row in section.provenance_rows([loaded, built_in])}
+    labels = [row["label"] for row in section.provenance_rows([loaded, built_in])]
+    assert labels.index("URDF") == labels.index("SHA-256 of the file") + 1
+    assert rows["URDF"] == ["quirk_gripper.urdf", "--"] and str(urdf.parent) not in str(rows["URDF"][0])
+    digest = hashlib.sha256(urdf.read_bytes()).hexdigest()
+    assert str(rows["SHA-256 of the URDF"][0]).replace(r"\newline ", "") == r"\texttt{\footnotesize " + digest + "}"
+    assert rows["SHA-256 of the URDF"][1] == "--"
+    assert "URDF" not in {row["label"] for row in section.provenance_rows([built_in])}

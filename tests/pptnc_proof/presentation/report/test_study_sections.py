@@ -37,7 +37,7 @@ def test_fidelity_section_names_each_system(variant_factory, obligations):
 
 def _joint(name, after, after_Tc, settling, saturated, first, last):
     """One joint of the Sect. 4.2 study's JSON."""
-    return {"name": name, "max_abs_error_after_rad": after, "max_abs_error_after_Tc_rad": after_Tc,
+    return {"name": name, "tau_max": 87.0 if name.endswith("1") else 12.0, "max_abs_error_after_rad": after, "max_abs_error_after_Tc_rad": after_Tc,
             "settling_time": settling, "saturated_time_s": saturated, "first_saturated_s": first,
             "last_saturated_s": last}
 
@@ -78,6 +78,7 @@ def test_arm_study_section_states_convergence_saturation_and_the_end_effector(va
         ("0.75", r"\mbox{2.500e-04}", r"\mbox{1.500e-04}", "0.125")
     assert plain(row1["span"]) == "0--0.5"
     assert plain(row7["span"]) == "never" and plain(row7["settling"]) == "not settled"
+    assert (plain(row1["tau_max"]), plain(row7["tau_max"])) == ("87", "12")
     findings = plain(group["findings"])
     assert r"Every joint is within 0.01 rad from $t = 4$ s on (largest: 0.00325 rad, \texttt{panda\_joint7})." in findings
     assert r"1 of 2 joints reach their torque limit (\texttt{panda\_joint1}); the last saturated sample is at $t = 0.5$ s" \
