@@ -88,11 +88,12 @@ def _step_row(step):
 
 
 def _counterexample_text(ob):
-    """``e1 = 1, eta = 1`` (zeros left out) for a refuted obligation, else an empty string."""
+    """``e1 = 1, eta = 1`` (zeros left out, variables in sorted order: the same text from a fresh result and from
+    the cache, which stores keys sorted) for a refuted obligation, else an empty string."""
     cex = ob.get("counterexample") or {}
     if ob.get("verdict") != "refuted" or not cex.get("values"):
         return ""
-    shown = [f"{k} = {v}" for k, v in cex["values"].items() if v != "0"]
+    shown = [f"{k} = {v}" for k, v in sorted(cex["values"].items()) if v != "0"]
     return ", ".join(shown) or "every variable 0"
 
 

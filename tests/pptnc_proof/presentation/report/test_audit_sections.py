@@ -33,7 +33,8 @@ def test_unsafe_figure_names_are_never_included(variant_factory):
 
 def test_proof_block_rows_and_counterexamples(variant_factory):
     """The proof-check subsection lists every obligation of the first joint group, with refuted ones' points
-    (zeros left out), the verdict and what "proved" means; without a proof check it is None."""
+    (zeros left out, variables sorted whatever the order they come in: a fresh result and the cache, which stores
+    keys sorted, print the same), the verdict and what "proved" means; without a proof check it is None."""
     from dataclasses import replace
 
     variant = variant_factory(resolve_scenario("paper-2dof"))
@@ -48,7 +49,7 @@ def test_proof_block_rows_and_counterexamples(variant_factory):
                   "joints": [1, 2], "seconds": 0.3, "counterexample": None},
                  {"id": "gap.e1*eta", "equation": "(38)-(42)", "method": "smt", "verdict": "refuted", "kind": "gap",
                   "joints": [1, 2], "seconds": 0.1,
-                  "counterexample": {"values": {"e1": "1", "eta": "1", "s2": "0"}}},
+                  "counterexample": {"values": {"eta": "1", "s2": "0", "e1": "1"}}},
                  {"id": "step.43", "equation": "(43)", "method": "lemma", "verdict": "proved", "kind": "step",
                   "joints": [3], "seconds": 0.3, "counterexample": None}]}
     block = section.proof_block(replace(variant, proof=proof))
