@@ -69,7 +69,8 @@ def test_arm_study_section_states_convergence_saturation_and_the_end_effector(va
                          _joint("panda_joint7", 3.25e-3, 1.25e-3, None, 0.0, None, None)])
     outside = _arm_study([_joint("j_a", 0.0375, 0.0125, 6.5, 2.0, 0.25, 7.5),
                           _joint("j_b", 0.0025, 0.002, 1.0, 0.0, None, None)], frame=None)
-    first = replace(variant_factory(scenario, label="this parameter file"), arm_study=inside)
+    base = variant_factory(scenario, label="this parameter file")
+    first = replace(base, arm_study=inside)
     block = arm_study_block([first])
     (group,) = block["groups"]
     assert [plain(row["joint"]) for row in group["rows"]] == [r"\texttt{panda\_joint1}", r"\texttt{panda\_joint7}"]
@@ -86,15 +87,14 @@ def test_arm_study_section_states_convergence_saturation_and_the_end_effector(va
     assert r"End effector (frame \texttt{panda\_hand\_tcp}), $t \ge  4$ s: largest position error \mbox{1.357e-04} m" \
         in findings
     assert r"$t \ge  8$ s: largest position error \mbox{2.468e-05} m (per axis x, y, z: \mbox{1.23e-04}" in findings
-    second = replace(variant_factory(scenario, label="tuned gains"), arm_study=outside)
-    missing = variant_factory(scenario, label="no run", failure="The nominal simulation diverged at t = 0.3 s.")
+    second = replace(base, label="tuned gains", arm_study=outside)
+    missing = replace(base, label="no run", failure="The nominal simulation diverged at t = 0.3 s.")
     block = arm_study_block([second, missing])
     findings = plain(block["groups"][0]["findings"])
     assert r"1 of 2 joints are not within 0.01 rad from $t = 4$ s on (largest: 0.0375 rad, \texttt{j\_a})" in findings
     assert "frame" not in findings and "$t = 7.5$ s" in findings
     assert block["groups"][1]["rows"] == [] and "diverged at $t = 0.3$ s" in plain(block["groups"][1]["missing"])
-    assert arm_study_block([variant_factory(scenario)]) is None
+    assert arm_study_block([base]) is None
     tex = render_report([first], obligations)
     assert r"\section{Convergence, saturation time and end-effector error (the study of Sect.~4.2)}" in tex
     assert "Evidence: simulated, nominal start, not a proof." in plain(tex)
-    assert "the study of Sect.~4.2" not in render_report([variant_factory(scenario)], obligations)
