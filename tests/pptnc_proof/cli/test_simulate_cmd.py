@@ -241,6 +241,7 @@ def test_exit_1_when_the_run_fails(tmp_path, capsys):
     """The published two-joint gains saturate at 5 ms: the run FAILS and exits 1, in JSON too (a run that does
     not fail exits 0: test_json_contract_and_files)."""
     code, out = _run(["simulate", "paper-2dof", "--duration", "0.3", "--out", str(tmp_path / "a"), "--json",
-                      "--quiet"], capsys)
+                      "--quiet", "--no-figures"], capsys)
     data = json.loads(out.out)
     assert code == 1 and any("saturated" in w for w in data["warnings"])
+    assert not [f for f in data["files"] if f.endswith((".pdf", ".png"))] and data["files"]  # --no-figures

@@ -48,7 +48,7 @@ def test_published_gains_fail_at_the_nominal_start():
 
 def test_counterexample_toml_replays():
     """The written TOML parses, starts at the counterexample's state, and its own simulation fails again."""
-    result = falsify(published(), 0.01, SMALL)
+    result = falsify(published(), 0.01, SMALL, replay=False)
     text = result.counterexample_tomls[0]
     replayed = parse_scenario(tomllib.loads(text), name="replay")
     worst = result.counterexamples()[0]
@@ -190,7 +190,7 @@ def test_replay_names_the_system_that_failed(monkeypatch):
 
 def test_all_discretization_counterexamples_say_so_in_the_level(monkeypatch):
     """When every replayed counterexample is the discretization's, the level's words say "not of the law"."""
-    result = falsify(published(), 0.01, replace(SMALL, samples=2, generations=0))
+    result = falsify(published(), 0.01, replace(SMALL, samples=2, generations=0), replay=False)
     replay = {"status": "replayed", "message": "replayed: 1 discretization counterexample(s)",
               "verdicts": ["discretization"]}
     level = empirical.empirical_level(replace(result, replay=replay))

@@ -1,4 +1,5 @@
-"""Tests of pptnc_proof.analysis.sweep.campaign on a LocalCluster of 2 worker processes."""
+"""Tests of pptnc_proof.analysis.sweep.campaign on a LocalCluster of 2 worker processes (the fragment store's
+tests on an in-process client)."""
 
 import csv
 
@@ -16,6 +17,16 @@ from pptnc_proof.analysis.sweep.tasks import make_tasks, simulate_task
 def client():
     """A LocalCluster with 2 worker processes, closed after the module."""
     with local_client(workers=2) as dask_client:
+        yield dask_client
+
+
+@pytest.fixture(scope="module")
+def threads_client():
+    """An in-process dask client (one worker thread): for the tests of the fragment store, which do not depend on
+    where a task runs (the cluster of processes is tested by the slow tests)."""
+    from distributed import Client
+
+    with Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as dask_client:
         yield dask_client
 
 
@@ -77,20 +88,20 @@ def test_partial_store_resumes_only_missing_tasks(plan, client, tmp_path):
     assert (outcome.computed, outcome.reused) == (len(plan.tasks) + len(plan.audits) - 1, 1)
 
 
-def test_damaged_and_foreign_fragments_are_recomputed_and_named(plan, client, tmp_path):
+def test_damaged_and_foreign_fragments_are_recomputed_and_named(plan, threads_client, tmp_path):
     """Resume after one fragment was truncated and another replaced by a copy of a third task's: both are
     recomputed (and named), and the gathered table equals the undamaged one."""
     import shutil
 
     store = FragmentStore(tmp_path)
-    run_campaign(plan, client, store)
+    run_campaign(plan, threads_client, store)
     clean, _ = gather_tables(plan, store)
     a, b, c = plan.tasks[0], plan.tasks[1], plan.tasks[2]
     path_a = store.path("simulate", a.key)
     path_a.write_bytes(path_a.read_bytes()[:40])
     shutil.copy(store.path("simulate", c.key), store.path("simulate", b.key))
     resumed = FragmentStore(tmp_path)
-    outcome = run_campaign(plan, client, resumed)
+    outcome = run_campaign(plan, threads_client, resumed)
     assert outcome.computed == 2 and outcome.reused == len(plan.tasks) + len(plan.audits) - 2
     assert "unreadable" in resumed.rejected[path_a.name]
     assert "another task" in resumed.rejected[store.path("simulate", b.key).name]
