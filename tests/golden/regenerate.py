@@ -51,7 +51,7 @@ PINNED = {
 }
 
 
-def run_command(command, scenario, source=ROOT, extra=()):
+def run_command(command, scenario, source=ROOT, extra=(), in_process=False):
     """Run one command on one scenario and return ``(exit_code, parsed JSON or None, stderr)``.
 
     Parameters
@@ -64,6 +64,10 @@ def run_command(command, scenario, source=ROOT, extra=()):
         Repository root whose ``pptnc_proof`` is imported.
     extra : sequence of str
         Extra command-line arguments.
+    in_process : bool, optional
+        Run ``pptnc_proof.cli.main`` in this process (``source`` must be this checkout) instead of
+        ``python -m pptnc_proof`` in a child: the same command on the same code, without the interpreter's
+        start and the imports each time (the test suite's way; regenerating another revision needs a child).
 
     Returns
     -------
@@ -74,14 +78,48 @@ def run_command(command, scenario, source=ROOT, extra=()):
         extra = list(pinned) + list(extra)
     with tempfile.TemporaryDirectory() as out:
         args = [a.format(scenario=scenario, out=out) for a in COMMANDS[command]] + list(extra)
-        env = dict(os.environ, PYTHONPATH=str(source), COLUMNS="200")
-        proc = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], capture_output=True, text=True,
-                              env=env, cwd=out, timeout=1800)
+        if in_process:
+            if Path(source).resolve() != ROOT:
+                raise ValueError("in_process runs this checkout only")
+            code, stdout, stderr = _in_process(args, out)
+        else:
+            env = dict(os.environ, PYTHONPATH=str(source), COLUMNS="200")
+            proc = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], capture_output=True, text=True,
+                                  env=env, cwd=out, timeout=1800)
+            code, stdout, stderr = proc.returncode, proc.stdout, proc.stderr
     try:
-        data = json.loads(proc.stdout)
+        data = json.loads(stdout)
     except json.JSONDecodeError:
         data = None
-    return proc.returncode, data, proc.stderr
+    return code, data, stderr
+
+
+def _in_process(args, cwd):
+    """``pptnc ARGS`` through ``pptnc_proof.cli.main`` in this process, in ``cwd`` at 200 columns:
+    ``(exit code, stdout, stderr)``."""
+    import contextlib
+    import io
+
+    from pptnc_proof.cli import main as cli_main
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    here, columns = os.getcwd(), os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "200"
+    code = 0
+    try:
+        os.chdir(cwd)
+        with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+            try:
+                cli_main(args)
+            except SystemExit as done:
+                code = done.code if isinstance(done.code, int) else (0 if done.code is None else 1)
+    finally:
+        os.chdir(here)
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = columns
+    return code, stdout.getvalue(), stderr.getvalue()
 
 
 def main(argv=None):

@@ -240,7 +240,7 @@ def test_compare_sees_a_change_in_the_last_digits():
 def test_output_equals_the_copy_from_before_the_redesign(command, scenario):
     """Every number and verdict of ``pptnc COMMAND SCENARIO --json`` equals its golden copy."""
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
-    code, data, err = run_command(command, scenario)
+    code, data, err = run_command(command, scenario, in_process=True)
     assert data is not None, err[-2000:]
     diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=lambda p: _appended(command, scenario, p),
                                               rtol=scenario_rtol(scenario))
@@ -258,7 +258,7 @@ def test_pinned_old_behaviour_reproduces_the_golden_copy(variant, scenario):
     (for every scenario whose parameter file was not itself replaced on purpose)."""
     command = PINNED[variant][0]
     golden = json.loads((BEFORE / f"{command}--{scenario}.json").read_text())
-    code, data, err = run_command(variant, scenario)
+    code, data, err = run_command(variant, scenario, in_process=True)
     assert data is not None, err[-2000:]
     grown = lambda path: _appended(command, scenario, path)  # noqa: E731
     diffs = [(p, g, f) for p, g, f in compare(golden["output"], data, grown=grown,
@@ -274,3 +274,13 @@ def test_scenario_tolerance_follows_the_measured_sensitivity():
     two-joint gains, saturated and chattering, move by far more than 1e-12 when their start moves by 1e-12."""
     assert scenario_rtol("paper-2dof-tuned") == RTOL
     assert scenario_rtol("paper-2dof") > 10 * RTOL
+
+
+@pytest.mark.slow
+def test_the_in_process_run_is_the_command_run():
+    """The suite's in-process runner gives the exit code and JSON of ``python -m pptnc_proof`` in a child."""
+    child = run_command("simulate", "paper-2dof", extra=["--duration", "0.5"])
+    here = run_command("simulate", "paper-2dof", extra=["--duration", "0.5"], in_process=True)
+    assert child[0] == here[0] == 1 and child[1] is not None  # the published gains' run FAILS: exit 1
+    assert compare(child[1], here[1], rtol=0.0) == []
+    assert run_command("check", "no-such-scenario", in_process=True)[0] == 2

@@ -69,7 +69,11 @@ def _copy_package(tmp_path, edit=None):
 
 
 def _run(root, code=None, args=None):
-    env = dict(os.environ, PYTHONPATH=str(root), NUMBA_CACHE_DIR=str(root / "numba-cache"))
+    """Run ``code`` or the CLI on the packages in ``root`` (a copy gets its own numba cache; this checkout uses
+    its usual one)."""
+    env = dict(os.environ, PYTHONPATH=str(root))
+    if root != ROOT:
+        env["NUMBA_CACHE_DIR"] = str(root / "numba-cache")
     command = [sys.executable, "-c", code] if code else [sys.executable, "-m", "pptnc_proof", *args]
     return subprocess.run(command, cwd=root, env=env, capture_output=True, text=True, timeout=1500)
 
@@ -77,10 +81,11 @@ def _run(root, code=None, args=None):
 @pytest.mark.slow
 def test_an_edit_of_the_sympy_law_changes_both_prove_and_simulate(tmp_path):
     """(3/2) s2 → (1/2) s2 in ξ̄2 (37), edited in a copy of the package: the simulation's torque changes (the
-    kernel prints the edited law, its generated file being stale) and so does the prover's account of (62)."""
+    kernel prints the edited law, its generated file being stale) and so does the prover's account of (62).
+    The unedited side is this checkout itself."""
     edit = ("+ sp.Rational(3, 2) * s2 + self.kappa_eta(eta))  # (37)",
             "+ sp.Rational(1, 2) * s2 + self.kappa_eta(eta))  # (37)")
-    original = _copy_package(tmp_path / "original")
+    original = ROOT
     mutated = _copy_package(tmp_path / "mutated", edit)
     base, changed = _run(original, _PROBE), _run(mutated, _PROBE)
     assert base.returncode == 0 and changed.returncode == 0, base.stderr[-2000:] + changed.stderr[-2000:]
