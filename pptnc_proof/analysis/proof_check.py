@@ -8,10 +8,10 @@ module, one stage above the dynamics, supplies what a scenario adds:
   :func:`pptnc_proof.theory.theorem.theorem_constants`, ``k_min``,
   ``c_min``, and the largest ``d̄_i`` and ``Δ̄_i`` over every joint (as Λ1
   takes them);
-* the range of the input gain ``b = M_ii(q)⁻¹`` of (24) over sampled poses
-  (zero pose included, every arm after a load event included) — *sampled*
-  evidence: the arm attains these values, and by continuity every value
-  between them;
+* the range of the input gain ``b = M_ii(q)⁻¹`` of (24) from
+  :func:`pptnc_proof.dynamics.arms.analysis.input_gain_range` — the same
+  poses and numbers ``pptnc check`` prints (every arm after a load event
+  included); sampled evidence, exact for the closed-form two-link arm;
 * Theorem 1's guaranteed settling time for the conclusion.
 
 :func:`proof_verdicts` gives the audit the general-mode verdict of each
@@ -25,7 +25,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
+__all__ = ["ScenarioProof", "scenario_input_gain", "scenario_settings", "prove_scenario", "prove_general",
            "proof_verdicts", "AUDIT_KEYS"]
 
 #: The audit's step labels and the prover obligations behind each (all must be proved).
@@ -50,7 +50,9 @@ class ScenarioProof:
     reports : list of pptnc_proof.theory.proof.ProofReport
     seconds : float
     b_range : list or None
-        Per joint ``[min, max]`` of ``M_ii⁻¹`` over sampled poses.
+        Per joint ``[min, max]`` of ``M_ii⁻¹`` (:func:`scenario_input_gain`).
+    b_sampling : str
+        How ``b_range`` was obtained (:meth:`InputGainRange.sampling`), ``""`` without an arm.
     notes : list of str
     """
 
@@ -60,6 +62,7 @@ class ScenarioProof:
     seconds: float
     b_range: list | None = None
     notes: list = field(default_factory=list)
+    b_sampling: str = ""
 
     @property
     def obligations(self):
@@ -105,7 +108,7 @@ class ScenarioProof:
         return {
             "scenario": self.name, "theorem": first.theorem, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
             "exit_code": self.exit_code, "counts": self.counts(), "seconds": round(self.seconds, 3),
-            "b_range": self.b_range, "eta_drive": first.setting.eta_drive, "options": first.options,
+            "b_range": self.b_range, "b_sampling": self.b_sampling, "eta_drive": first.setting.eta_drive, "options": first.options,
             "constants_source": first.constants_source, "conclusion": first.conclusion, "lemmas": first.lemmas,
             "derivative": {"Vdot_latex": first.Vdot_latex, "Vdot_proof_latex": first.Vdot_proof_latex,
                            "gap_terms": first.gap_terms},
@@ -116,12 +119,12 @@ class ScenarioProof:
         }
 
 
-def input_gain_range(scenario, samples=1000, seed=0):
-    """``min``/``max`` over sampled poses of the input gain ``b_i = M_ii(q)⁻¹`` of (24), per joint.
+def scenario_input_gain(scenario, samples=1000, seed=0):
+    """The input gain ``b_i = M_ii(q)⁻¹`` of (24) of a scenario's arm and of its arm after each load event.
 
-    Sai, Xu & Zhang 2023, eq. (24) [text]. Poses from
-    :func:`pptnc_proof.dynamics.arms.analysis.sample_poses` (zero pose
-    first); the arm of every load event is included.
+    Sai, Xu & Zhang 2023, eq. (24) [text]; the range of
+    :func:`pptnc_proof.dynamics.arms.analysis.input_gain_range` (the one
+    ``pptnc check`` prints too).
 
     Parameters
     ----------
@@ -131,20 +134,13 @@ def input_gain_range(scenario, samples=1000, seed=0):
 
     Returns
     -------
-    numpy.ndarray
-        ``(n, 2)``: ``[min, max]`` per joint.
+    pptnc_proof.dynamics.arms.analysis.InputGainRange
     """
-    from pptnc_proof.dynamics.arms.analysis import sample_poses
-    from pptnc_proof.dynamics.plant import build_plant, plant_terms
+    from pptnc_proof.dynamics.arms.analysis import input_gain_range
+    from pptnc_proof.dynamics.plant import build_plant
 
     arm, events = build_plant(scenario)
-    q = sample_poses(arm.n, samples, seed)
-    zeros = np.zeros_like(q)
-    lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
-    for current in [arm] + [later for _, later in events]:
-        _, b = plant_terms(current, q, zeros, zeros)  # (24): b = M_ii⁻¹
-        lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
-    return np.column_stack([lo, hi])
+    return input_gain_range([arm] + [later for _, later in events], samples, seed)
 
 
 def scenario_settings(scenario, samples=1000, seed=0):
@@ -154,12 +150,12 @@ def scenario_settings(scenario, samples=1000, seed=0):
     ----------
     scenario : pptnc_proof.input.params.Scenario
     samples, seed : int, optional
-        Poses for :func:`input_gain_range`.
+        Poses for :func:`scenario_input_gain`.
 
     Returns
     -------
     tuple
-        ``(settings, b_range, notes)``.
+        ``(settings, b_range, notes, b_sampling)``.
     """
     from pptnc_proof.dynamics.plant import scenario_bounds
     from pptnc_proof.input.params import per_joint
@@ -174,13 +170,15 @@ def scenario_settings(scenario, samples=1000, seed=0):
     tau_max = list(bounds["tau_max"]) if bounds["tau_max"] is not None else [None] * n
     d_bar = per_joint(bounds["d_bar"], n) if bounds["d_bar"] else [0.0] * n
     notes = []
+    sampling = ""
     try:
-        b_range = input_gain_range(scenario, samples, seed)
-        notes.append(f"input gain b = M_ii^-1 over {samples} sampled poses (seed {seed}, zero pose included): "
-                     + ", ".join(f"joint {i + 1}: [{lo:.4g}, {hi:.4g}]" for i, (lo, hi) in enumerate(b_range)))
+        gain = scenario_input_gain(scenario, samples, seed)
     except Exception as error:  # noqa: BLE001 - no arm: the verdict then names no range
         b_range = None
         notes.append(f"input gain range not computed ({type(error).__name__}: {error})")
+    else:
+        b_range, sampling = np.column_stack([gain.lower, gain.upper]), gain.sampling()
+        notes.append(f"input gain b = M_ii^-1 ({gain.ranges()}) {sampling}")
     groups = {}
     for i in range(n):
         key = tuple(float(gains[g][i]) for g in ("k1", "k2", "c1", "c2")) + (tau_max[i],)
@@ -209,8 +207,8 @@ def scenario_settings(scenario, samples=1000, seed=0):
                 numbers["guaranteed_settling_time_1p"] = _settling_1p(c, consts, tau_all, b_range[:, 0])
         label = f"{scenario.name}, joint{'s' if len(joints) > 1 else ''} {', '.join(str(j + 1) for j in joints)}"
         settings.append(ProofSetting.scenario(sym, label, numbers, eta_drive=c.eta_drive, b_range=rng,
-                                              joints=tuple(j + 1 for j in joints)))
-    return settings, (b_range.tolist() if b_range is not None else None), notes
+                                              joints=tuple(j + 1 for j in joints), b_sampling=sampling))
+    return settings, (b_range.tolist() if b_range is not None else None), notes, sampling
 
 
 def _settling_1p(controller, consts, tau_max, b_lo):
@@ -245,12 +243,12 @@ def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0, 
     from pptnc_proof.theory.proof import prove
 
     start = time.perf_counter()
-    settings, b_range, notes = scenario_settings(scenario, samples, seed)
+    settings, b_range, notes, sampling = scenario_settings(scenario, samples, seed)
     if theorem == "1'":
         settings = [replace(s, numbers={k: v for k, v in s.numbers.items() if v is not None}) for s in settings]
     reports = [prove(setting, options=options, progress=progress, theorem=theorem) for setting in settings]
     return ScenarioProof(name=scenario.name, mode="scenario", reports=reports, seconds=time.perf_counter() - start,
-                         b_range=b_range, notes=notes)
+                         b_range=b_range, notes=notes, b_sampling=sampling)
 
 
 def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None, theorem="1"):

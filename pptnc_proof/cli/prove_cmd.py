@@ -97,6 +97,8 @@ def render_text(proof, console, details=False):
     console.print("")
     print_paragraph(console, f"{counts['proved']} proved, {counts['refuted']} refuted, {counts['unknown']} unknown, "
                     f"{counts['assumed']} assumed; {proof.seconds:.1f} s")
+    for note in proof.notes:
+        print_paragraph(console, note[:1].upper() + note[1:], hanging=2)
     print_paragraph(console, "Verdict: " + proof.verdict)
     print_paragraph(console, PROVED_MEANS)
     if not details:

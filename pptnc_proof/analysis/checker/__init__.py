@@ -32,7 +32,7 @@ code, its level and a severity: ``violation`` (its level fails), ``gap``
 module.
 """
 
-from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level, input_gain_range
+from pptnc_proof.analysis.checker.coverage import coverage_findings, coverage_level
 from pptnc_proof.analysis.checker.empirical import (DEFAULT_BUDGET, Budget, Falsification, Trial, box_bounds,
                                                     counterexample_toml, falsify, scenario_document,
                                                     system_description, to_toml)
@@ -70,7 +70,6 @@ __all__ = [
     "safe_constants",
     "coverage_findings",
     "coverage_level",
-    "input_gain_range",
     "loop_analysis",
     "sampling_findings",
     "arm_findings",

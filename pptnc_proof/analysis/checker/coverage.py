@@ -15,7 +15,8 @@ code                  gap
 ====================  ===========================================================================
 ``input-gain``        the per-joint input gain ``b = M_ii⁻¹`` of (24) differs from 1 at some
                       reachable pose (the terms ``s2(b−1)g(τ)`` and ``s2(b−1)ς`` are outside the
-                      proof); poses: the reference over the run ± the ``[initial]`` box
+                      proof); poses: :func:`~pptnc_proof.dynamics.arms.analysis.input_gain_range`
+                      (the joint box ``[−π, π]^n``, every configuration; the range ``pptnc prove`` uses)
 ``cross-term``        the term ``e1·η`` of ``V̇1`` is outside the proof; it vanishes only when
                       η ≡ 0, i.e. η driven by ``sat(τ) − τ`` (not ``g(τ) − τ``, nonzero for every
                       τ ≠ 0), η(0) = 0 and an actuator that never saturates
@@ -23,7 +24,7 @@ code                  gap
 ``reference-limits``  following the reference needs more than τ_max somewhere in the run: the
                       actuator must saturate there (η ≠ 0, ς ≠ 0)
 ``theorem-1p``        Theorem 1′ (the project's, docs/reconstruction.md, "Theorem 1"): the input
-                      gain is covered for every b ≥ b_lo > 0 (b_lo over the sampled poses), and
+                      gain is covered for every b ≥ b_lo > 0 (b_lo over the poses of ``input-gain``), and
                       e1·η under ``|η| ≤ η̄`` — η ≡ 0 as above, or ``[bounds] eta_bar`` declared
                       (an assumption, like d̄); closed when, besides, ``disturbance-bound`` is
 ====================  ===========================================================================
@@ -35,6 +36,7 @@ Theorem 1′`` when ``theorem-1p`` is, and ``not covered`` otherwise.
 import numpy as np
 
 from pptnc_proof.analysis.checker.report import Finding, Level, number_text
+from pptnc_proof.dynamics.arms.analysis import input_gain_range
 
 __all__ = [
     "GAIN_TOLERANCE",
@@ -42,7 +44,6 @@ __all__ = [
     "theorem1p_finding",
     "coverage_findings",
     "coverage_level",
-    "input_gain_range",
     "initial_torque_ratio",
 ]
 
@@ -61,49 +62,6 @@ def _gap(code, parameter, message, suggestion=""):
 def _closed(code, parameter, message):
     """A gap shown absent (severity ``info``)."""
     return Finding(code, parameter, message, "", "info", "coverage")
-
-
-def _reachable_poses(scenario, arm, samples, seed, times):
-    """Poses along the reference over the run, and the reference ± the box at random times."""
-    from pptnc_proof.analysis.checker.practical import reference_samples
-
-    q_ref = reference_samples(scenario, times, arm.n)[0]
-    rng = np.random.default_rng(seed)
-    rows = rng.integers(0, len(times), int(samples))
-    box = scenario.initial.box_q
-    scattered = q_ref[rows] + rng.uniform(-box, box, (int(samples), arm.n))
-    poses = [q_ref, scattered]
-    if scenario.initial.q is not None:
-        poses.append(np.asarray(scenario.initial.q, dtype=float)[None, :])
-    return np.concatenate(poses)
-
-
-def input_gain_range(scenario, arm, events=(), samples=1000, seed=0):
-    """``b = 1/M_ii`` over the reachable poses, per joint (every arm of the run).
-
-    Sai, Xu & Zhang 2023, eq. (24) [text]: ``b = M_ii⁻¹``.
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-    arm : pptnc_proof.dynamics.arms.Arm
-    events : sequence of (float, Arm), optional
-    samples : int, optional
-        Poses scattered in the box around the reference (besides the reference grid).
-    seed : int, optional
-
-    Returns
-    -------
-    tuple
-        ``(b_min (n,), b_max (n,), number of poses)``.
-    """
-    times = np.linspace(0.0, scenario.simulation.duration, 201)
-    q = _reachable_poses(scenario, arm, samples, seed, times)
-    lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
-    for current in [arm] + [e[1] for e in events]:
-        b = 1.0 / np.diagonal(current.mass_matrix(q), axis1=1, axis2=2)  # (24): b = M_ii^-1
-        lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
-    return lo, hi, q.shape[0] * (1 + len(events))
 
 
 def initial_torque_ratio(scenario, controller, n, samples=256, seed=0):
@@ -144,16 +102,15 @@ def initial_torque_ratio(scenario, controller, n, samples=256, seed=0):
     return float(np.max(ratio[k])), x[k, :n], x[k, n:]
 
 
-def _input_gain_finding(scenario, arm, events, samples, seed):
-    """``input-gain``: b = 1/M_ii against 1 over the reachable poses."""
-    lo, hi, count = input_gain_range(scenario, arm, events, samples, seed)
+def _input_gain_finding(gain):
+    """``input-gain``: b = 1/M_ii against 1 over the poses of :func:`input_gain_range` (computed once)."""
+    lo, hi = gain.lower, gain.upper
     off = np.maximum(np.abs(lo - 1), np.abs(hi - 1))
-    ranges = ", ".join(f"joint {i + 1}: [{lo[i]:.3g}, {hi[i]:.3g}]" for i in range(arm.n))
-    where = f"{count} sampled poses (the reference over the run and +-{scenario.initial.box_q:g} rad around it)"
+    where = f"b = 1/M_ii {gain.sampling()}"
     if np.all(off <= GAIN_TOLERANCE):
-        return _closed("input-gain", "[arm]", f"b = 1/M_ii = 1 within {GAIN_TOLERANCE:g} at {where} (sampled)")
-    return _gap("input-gain", "[arm]", f"the input gain b = 1/M_ii of (24) is not 1 ({ranges}; {where}): the "
-                "terms s2(b-1)g(tau) and s2(b-1)varsigma of V-dot are outside the proof")
+        return _closed("input-gain", "[arm]", f"b = 1 within {GAIN_TOLERANCE:g}: {where}")
+    return _gap("input-gain", "[arm]", f"the input gain b = 1/M_ii of (24) is not 1 ({gain.ranges()}; {where}): "
+                "the terms s2(b-1)g(tau) and s2(b-1)varsigma of V-dot are outside the proof")
 
 
 def _cross_term_finding(scenario, controller, n, reference_over):
@@ -221,7 +178,7 @@ def _reference_limits_finding(torque):
                    f"following the reference takes at most {worst:.3g} x tau_max ({grid}, load events included)")
 
 
-def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, disturbance):
+def theorem1p_finding(scenario, consts, tau_max, gain, cross, disturbance):
     """``theorem-1p``: does Theorem 1′ cover the plant, and its constants (docs/reconstruction.md, "Theorem 1").
 
     Parameters
@@ -231,10 +188,8 @@ def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, distu
         Theorem 1's constants (Λ2 when σ, δ are known).
     tau_max : sequence of float
         Torque limits per joint.
-    b_lo, b_hi : numpy.ndarray
-        Per joint, the input gain's range over the sampled poses.
-    count : int
-        Number of sampled poses.
+    gain : pptnc_proof.dynamics.arms.analysis.InputGainRange
+        The input gain's range (``b_lo = gain.lower``), with its sampling.
     cross, disturbance : Finding
         The ``cross-term`` and ``disturbance-bound`` items.
 
@@ -246,7 +201,6 @@ def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, distu
     from pptnc_proof.errors import ConditionViolation
     from pptnc_proof.theory.theorem import theorem1p_constants
 
-    ranges = ", ".join(f"joint {i + 1}: [{lo:.3g}, {hi:.3g}]" for i, (lo, hi) in enumerate(zip(b_lo, b_hi)))
     declared = scenario.bounds.eta_bar
     if cross.severity == "info":
         eta_bar, eta_text = 0.0, "eta = 0 along the run (shown above)"
@@ -255,14 +209,14 @@ def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, distu
     else:
         eta_bar, eta_text = 0.0, None
     try:
-        t1p = theorem1p_constants(consts, scenario.controller, tau_max, b_lo, eta_bar)
+        t1p = theorem1p_constants(consts, scenario.controller, tau_max, gain.lower, eta_bar)
     except ConditionViolation as error:
         return _gap("theorem-1p", "[arm], c1, c2, r2", f"Theorem 1′ does not apply: {error}"), None
     numbers = (f"D_bar = {t1p.input_gain_deficit:.4g} N m, Lambda_b = {number_text(t1p.Lambda_b)}, settling bound "
                f"Tc*gamma'_req/gamma = {t1p.guaranteed_settling_time:.4g} s")
     if t1p.residual_bound_e1 is not None:
         numbers += f", residual set |e1| <= {number_text(t1p.residual_bound_e1)} rad"
-    where = f"b = 1/M_ii over {count} sampled poses ({ranges}; sampled, b_lo = the smallest seen; b_hi does not enter)"
+    where = f"b = 1/M_ii {gain.ranges()} {gain.sampling()}; b_lo = the smallest, b_hi does not enter"
     if disturbance.severity != "info":
         return _gap("theorem-1p", "[disturbance]", f"Theorem 1′ covers the input gain ({where}) but |tau_d| <= "
                     "d_bar fails (disturbance-bound)"), t1p
@@ -279,7 +233,8 @@ def theorem1p_finding(scenario, consts, tau_max, b_lo, b_hi, count, cross, distu
                    f"{numbers}"), t1p
 
 
-def coverage_findings(scenario, arm, events, controller, torque, samples=1000, seed=0, consts=None, out=None):
+def coverage_findings(scenario, arm, events, controller, torque, samples=1000, seed=0, consts=None, out=None,
+                      gain=None):
     """Every coverage item for a scenario with an arm (module docstring).
 
     Parameters
@@ -290,12 +245,15 @@ def coverage_findings(scenario, arm, events, controller, torque, samples=1000, s
     controller : pptnc_proof.dynamics.controller.PPTNCController
     torque : pptnc_proof.analysis.checker.practical.ReferenceTorque
     samples : int, optional
-        Poses sampled for b.
+        Poses sampled for b (:func:`input_gain_range`).
     seed : int, optional
     consts : pptnc_proof.theory.theorem.TheoremConstants, optional
         Theorem 1's constants: with them, the ``theorem-1p`` item is added.
     out : dict, optional
-        Receives ``"theorem_1p"``: Theorem 1′'s constants (:meth:`Theorem1pConstants.as_dict`).
+        Receives ``"input_gain"`` (:meth:`InputGainRange.as_dict`) and ``"theorem_1p"``: Theorem 1′'s
+        constants (:meth:`Theorem1pConstants.as_dict`).
+    gain : pptnc_proof.dynamics.arms.analysis.InputGainRange, optional
+        The input gain's range when already computed; else computed here, once.
 
     Returns
     -------
@@ -306,11 +264,14 @@ def coverage_findings(scenario, arm, events, controller, torque, samples=1000, s
     over = f"up to {number_text(worst, '.3g')} x tau_max" if worst > 1 else None
     cross = _cross_term_finding(scenario, controller, arm.n, over)
     disturbance = _disturbance_finding(scenario, torque)
-    items = [_input_gain_finding(scenario, arm, events, samples, seed), cross, disturbance, limits]
+    if gain is None:
+        gain = input_gain_range([arm] + [later for _, later in events], samples, seed)
+    if out is not None:
+        out["input_gain"] = gain.as_dict()
+    items = [_input_gain_finding(gain), cross, disturbance, limits]
     if consts is not None:
-        lo, hi, count = input_gain_range(scenario, arm, events, samples, seed)
         tau_max = [float(v) for v in np.broadcast_to(controller.tau_max, (arm.n,))]
-        found, t1p = theorem1p_finding(scenario, consts, tau_max, lo, hi, count, cross, disturbance)
+        found, t1p = theorem1p_finding(scenario, consts, tau_max, gain, cross, disturbance)
         items.append(found)
         if out is not None and t1p is not None:
             out["theorem_1p"] = t1p.as_dict()
@@ -339,7 +300,7 @@ def coverage_level(findings, ran=True, why_not=""):
                      "", (why_not,))
     t1p = next((f for f in findings if f.code == "theorem-1p"), None)
     gaps = [f for f in findings if f.severity == "gap" and f.code != "theorem-1p"]
-    evidence = ("input gain over sampled poses; the file's tau_d and the torque the reference takes on a time "
+    evidence = ("input gain over the poses of the joint box (sampled; exact for the closed-form two-link arm); the file's tau_d and the torque the reference takes on a time "
                 "grid of the run; the law's torque at t = 0 over a sample of the [initial] box; the eta drive "
                 "from the law's form")
     if not gaps:

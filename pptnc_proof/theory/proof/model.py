@@ -219,6 +219,8 @@ class ProofSetting:
     b_range : tuple of float or None
         ``(min, max)`` of the arm's input gain over sampled poses, passed in
         by the analysis layer.
+    b_sampling : str
+        How ``b_range`` was obtained (``"over N poses ..."``), printed with it.
     joints : tuple of int
         The (1-based) joints these gains belong to.
     witness : dict of sympy.Symbol to sympy.Rational
@@ -236,6 +238,7 @@ class ProofSetting:
     numbers: dict = field(default_factory=dict)
     b_range: tuple | None = None
     joints: tuple = ()
+    b_sampling: str = ""
     witness: dict = field(default_factory=dict)
 
     @classmethod
@@ -262,7 +265,7 @@ class ProofSetting:
                    hypotheses=hyps, eta_drive=eta_drive, nonsingular=nonsingular, witness=witness)
 
     @classmethod
-    def scenario(cls, sym, label, numbers, eta_drive="g", b_range=None, joints=()):
+    def scenario(cls, sym, label, numbers, eta_drive="g", b_range=None, joints=(), b_sampling=""):
         """Parameters fixed to a scenario's numbers (exact binary fractions of its floats).
 
         Parameters
@@ -276,6 +279,8 @@ class ProofSetting:
         eta_drive : {"g", "sat"}, optional
         b_range : tuple of float, optional
         joints : tuple of int, optional
+        b_sampling : str, optional
+            How ``b_range`` was obtained (``"over N poses ..."``).
 
         Returns
         -------
@@ -289,7 +294,8 @@ class ProofSetting:
         nonsingular = float(numbers.get("s0", 0.0)) > 0
         hyps = (sp.Le(sym.psi2, values[sym.nodes]),) if sym.nodes in values else ()
         return cls(mode="scenario", label=label, values=values, hypotheses=hyps, eta_drive=eta_drive,
-                   nonsingular=nonsingular, numbers=dict(numbers), b_range=b_range, joints=tuple(joints))
+                   nonsingular=nonsingular, numbers=dict(numbers), b_range=b_range, joints=tuple(joints),
+                   b_sampling=b_sampling)
 
     def fix(self, expr):
         """Substitute the scenario's numbers into an expression or relation.

@@ -261,12 +261,13 @@ def _verdict_text(setting, obligations, gap_terms, eta_drive):
             text += " With the sat drive, η ≡ 0 means the actuator is never saturated."
     if setting.b_range:
         lo, hi = setting.b_range
+        where = setting.b_sampling or "over sampled poses"
         uncovered = "every interval with τ ≠ 0" if eta_drive == "g" else "saturated intervals"
         if not lo <= 1 <= hi:
-            text += (f" For this arm the proof does not cover b ∈ [{lo:.3g}, {hi:.3g}] (b = M_ii⁻¹ over sampled "
-                     f"poses; b ≠ 1 at every one) and {uncovered}.")
+            text += (f" For this arm the proof does not cover b ∈ [{lo:.3g}, {hi:.3g}] (b = M_ii⁻¹ {where}; b ≠ 1 "
+                     f"at every one) and {uncovered}.")
         else:
-            text += (f" For this arm b = M_ii⁻¹ ranges over [{lo:.3g}, {hi:.3g}] (sampled poses): the proof covers "
+            text += (f" For this arm b = M_ii⁻¹ ranges over [{lo:.3g}, {hi:.3g}] ({where}): the proof covers "
                      f"none of it but the poses where b = 1 exactly, and not {uncovered}.")
     if actual is not None and actual.verdict == "refuted":
         values = ", ".join(f"{k} = {v}" for k, v in list(actual.counterexample["values"].items())
@@ -330,8 +331,8 @@ def _verdict_text_1p(setting, obligations):
     text += "."
     if setting.b_range:
         lo, hi = setting.b_range
-        text += (f" This arm's b = M_ii⁻¹ ∈ [{lo:.3g}, {hi:.3g}] over sampled poses is covered (b_hi does not "
-                 "enter the bound).")
+        text += (f" This arm's b = M_ii⁻¹ ∈ [{lo:.3g}, {hi:.3g}] ({setting.b_sampling or 'over sampled poses'}) "
+                 "is covered (b_hi does not enter the bound).")
     if family is not None and family.verdict == "proved":
         text += (" The bound η̄ cannot be dropped: without it no inequality of the form (62) holds with V (38) "
                  "(counterexample family proved); with the paper's drive η ≠ 0 whenever τ ≠ 0, and η̄ = 0 needs "

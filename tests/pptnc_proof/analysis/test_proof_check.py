@@ -5,32 +5,35 @@ import math
 import numpy as np
 import pytest
 
-from pptnc_proof.analysis.proof_check import AUDIT_KEYS, input_gain_range, proof_verdicts, scenario_settings
+from pptnc_proof.analysis.proof_check import AUDIT_KEYS, proof_verdicts, scenario_input_gain, scenario_settings
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
 def test_input_gain_of_the_two_link_arm():
-    """b = 1/M_ii: joint 1 between 1/(7.96 + 2.4) and 1/(7.96 − 2.4) (cos q2 = ∓1 sampled closely), joint 2 = 1/5.96."""
-    b = input_gain_range(resolve_scenario("paper-2dof"), samples=2000, seed=1)
-    assert math.isclose(b[0, 0], 1 / 10.36, rel_tol=1e-3) and math.isclose(b[0, 1], 1 / 5.56, rel_tol=1e-3)
-    assert b[0, 0] >= 1 / 10.36 - 1e-12 and b[0, 1] <= 1 / 5.56 + 1e-12
-    assert np.allclose(b[1], 1 / 5.96, rtol=1e-12)
+    """b = 1/M_ii: joint 1 exactly between 1/(7.96 + 2.4) and 1/(7.96 − 2.4) (cos q2 = ±1 on the grid), joint 2 =
+    1/5.96; stated as exact."""
+    b = scenario_input_gain(resolve_scenario("paper-2dof"), samples=20, seed=1)
+    assert math.isclose(b.lower[0], 1 / 10.36, rel_tol=1e-12) and math.isclose(b.upper[0], 1 / 5.56, rel_tol=1e-12)
+    assert np.allclose([b.lower[1], b.upper[1]], 1 / 5.96, rtol=1e-12)
+    assert b.evidence == "exact" and "over 24 poses of the joint box" in b.sampling()
 
 
 def test_load_event_widens_the_range():
-    """paper-2dof-load's heavier second link after t = 5 s lowers the smallest b of joint 1."""
-    plain = input_gain_range(resolve_scenario("paper-2dof"), samples=200)
-    loaded = input_gain_range(resolve_scenario("paper-2dof-load"), samples=200)
-    assert loaded[0, 0] < plain[0, 0]
+    """paper-2dof-load's heavier second link after t = 5 s lowers the smallest b of joint 1; both arms counted."""
+    plain = scenario_input_gain(resolve_scenario("paper-2dof"), samples=200)
+    loaded = scenario_input_gain(resolve_scenario("paper-2dof-load"), samples=200)
+    assert loaded.lower[0] < plain.lower[0] and loaded.arms == 2 and plain.arms == 1
+    assert "each of the 2 arms" in loaded.sampling() and "arms" not in plain.sampling()
 
 
 def test_joint_groups_and_numbers():
     """Equal gains share one proof; per-joint k2 of the nine-joint tuned file splits them; numbers are the file's."""
-    settings, b_range, notes = scenario_settings(resolve_scenario("paper-2dof"), samples=50)
+    settings, b_range, notes, sampling = scenario_settings(resolve_scenario("paper-2dof"), samples=50)
     assert len(settings) == 1 and settings[0].joints == (1, 2) and len(b_range) == 2
     numbers = settings[0].numbers
     assert numbers["k1"] == 20.0 and numbers["d_bar"] == 2.0 and math.isclose(numbers["s"], 43.8258, rel_tol=1e-4)
-    settings, _, _ = scenario_settings(resolve_scenario("paper-9dof-tuned"), samples=20)
+    assert settings[0].b_sampling == sampling and sampling.startswith("over 54 poses") and sampling in notes[0]
+    settings, _, _, _ = scenario_settings(resolve_scenario("paper-9dof-tuned"), samples=20)
     assert len(settings) > 1 and sorted(j for s in settings for j in s.joints) == list(range(1, 10))
 
 
@@ -42,3 +45,16 @@ def test_proof_verdicts_for_the_audit():
     assert verdicts["(43)"]["verdict"] == "proved" and verdicts["(52)-(57)"]["verdict"] == "proved"
     assert verdicts["(62) proof model"]["verdict"] == "proved" and verdicts["(62)"]["verdict"] == "refuted"
     assert all(v["mode"] == "general" for v in verdicts.values())
+
+
+def test_check_and_prove_take_one_range_of_the_input_gain():
+    """The check's coverage constants and the prover's settings carry the same range and the same sampling
+    sentence for one file (the load scenario: two arms); a different seed changes both the same way."""
+    from pptnc_proof.analysis.checker import check
+
+    scenario = resolve_scenario("paper-2dof-load")
+    for seed in (0, 4):
+        gain = check(scenario, simulate=False, samples=40, seed=seed).constants["input_gain"]
+        _, b_range, notes, sampling = scenario_settings(scenario, samples=40, seed=seed)
+        assert b_range == [list(pair) for pair in zip(gain["lower"], gain["upper"])]
+        assert sampling == gain["sampling"] and f"(seed {seed})" in sampling and sampling in notes[0]

@@ -64,3 +64,27 @@ def test_theorem_1p_scenario_json(capsys):
     assert by_id["1p.62"]["verdict"] == "proved" and by_id["1p.chain"]["method"] == "identity"
     assert by_id["1p.teeth.1p.b"]["verdict"] == "proved" and by_id["1p.e1*eta.family"]["verdict"] == "proved"
     assert "b_lo = 0.0965" in data["verdict"] and "1.741 s" in data["verdict"]
+
+
+def _flat(text):
+    """Printed text with the table rules and line breaks gone (a wrapped sentence reads as one line)."""
+    return " ".join(text.replace("│", " ").split())
+
+
+@pytest.mark.slow
+def test_prove_and_check_print_the_same_input_gain_range_and_its_sampling(capsys):
+    """For one file, `pptnc prove` and `pptnc check` give the same per-joint range of b = 1/M_ii (the load
+    scenario: both arms) and state the same sampling, in --json and in the text."""
+    code, out, _ = run(["prove", "paper-2dof-load", "--json"], capsys)
+    proof = json.loads(out)
+    code, out, _ = run(["check", "paper-2dof-load", "--json", "--no-simulate"], capsys)
+    gain = json.loads(out)["constants"]["input_gain"]
+    assert proof["b_range"] == [list(pair) for pair in zip(gain["lower"], gain["upper"])]
+    assert proof["b_sampling"] == gain["sampling"] and "for each of the 2 arms" in gain["sampling"]
+    code, out, _ = run(["prove", "paper-2dof-load"], capsys)
+    assert "Input gain b = M_ii^-1 (joint 1: [0.0657, 0.18], joint 2: [0.145, 0.168]) over 1004 poses" in _flat(out)
+    assert gain["sampling"] in _flat(out)
+    code, out, _ = run(["check", "paper-2dof-load", "--no-simulate"], capsys)
+    cells = " ".join(line.split("│")[-2] for line in out.splitlines() if line.count("│") >= 3)  # the message column
+    assert "(joint 1: [0.0657, 0.18], joint 2: [0.145, 0.168]; b = 1/M_ii over 1004 poses" in _flat(cells)
+    assert gain["sampling"] in _flat(cells)

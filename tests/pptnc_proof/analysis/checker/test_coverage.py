@@ -2,7 +2,7 @@
 
 import pytest
 
-from pptnc_proof.analysis.checker import Finding, check, coverage_level, input_gain_range, scenario_document
+from pptnc_proof.analysis.checker import Finding, check, coverage_level, scenario_document
 from pptnc_proof.input.params import parse_scenario
 from pptnc_proof.input.scenarios import resolve_scenario
 
@@ -40,18 +40,21 @@ def test_two_link_is_not_covered(tuned):
     assert check(tuned, simulate=False, strict=True).exit_code == 1  # ... except with --strict
 
 
-def test_input_gain_range_matches_the_closed_form(tuned):
-    """b = 1/M_ii of the two-link arm: joint 2 constant 1/(m2 l2² + I2) = 1/5.96; joint 1 reaches its minimum
-    (q2 = 0 is reachable) but not its maximum (q2 = π is outside the reference ± 1 rad: reachable poses only)."""
+def test_input_gain_item_states_the_one_range_and_its_sampling(tuned):
+    """The input-gain and theorem-1p items quote the range of dynamics.arms.analysis.input_gain_range (the joint
+    box, every configuration: q2 = π counts although the reference stays near 1 rad) with its sampling; the
+    constants carry it; samples/seed change the stated sampling."""
     from pptnc_proof.dynamics.arms import build_arm
+    from pptnc_proof.dynamics.arms.analysis import input_gain_range
 
-    lo, hi, _ = input_gain_range(tuned, build_arm(model="two_link"), samples=500)
-    assert lo[1] == pytest.approx(1 / 5.96, rel=1e-12) and hi[1] == pytest.approx(1 / 5.96, rel=1e-12)
-    m11_max, m11_min = 2.0 + 0.96 + 2.4 + 5.0, 2.0 + 0.96 - 2.4 + 5.0  # (m1+m2)l1² + m2 l2² ± 2 m2 l1 l2 + I1
-    assert 1 / m11_max <= lo[0] < 1 / m11_max * 1.01 and hi[0] < 0.9 / m11_min
-    import math
-
-    assert hi[0] == pytest.approx(1 / (7.96 + 2.4 * math.cos(2.25)), rel=2e-2)  # q2 up to q_d(∞) + 1 = 2.25
+    gain = input_gain_range(build_arm(model="two_link"), samples=300, seed=3)
+    report = quick(tuned, samples=300, seed=3)
+    found = {f.code: f.message for f in report.findings("coverage")}
+    assert gain.ranges() in found["input-gain"] and gain.sampling() in found["input-gain"]
+    assert gain.sampling() in found["theorem-1p"] and "300 uniform (seed 3)" in gain.sampling()
+    assert gain.upper[0] == pytest.approx(1 / (7.96 - 2.4), rel=1e-12)  # q2 = π: off the reference, on the grid
+    assert report.constants["input_gain"] == gain.as_dict()
+    assert quick(tuned, samples=50, seed=3).constants["input_gain"]["poses"] == 54
 
 
 def _unit_arm_urdf(path):

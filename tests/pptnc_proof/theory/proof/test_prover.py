@@ -111,3 +111,6 @@ def test_verdict_names_the_input_gain_range_honestly():
     assert "does not cover b ∈ [0.0965, 0.18]" in low and "b ≠ 1 at every one" in low
     through = _verdict_text(ProofSetting.scenario(sym, "x", PAPER, b_range=(0.09, 1.9)), obs, gaps, "sat")
     assert "ranges over [0.09, 1.9]" in through and "b = 1 exactly" in through and "saturated intervals" in through
+    stated = _verdict_text(ProofSetting.scenario(sym, "x", PAPER, b_range=(0.0965, 0.18),
+                                                 b_sampling="over 7 poses: the stated set"), obs, gaps, "g")
+    assert "(b = M_ii⁻¹ over 7 poses: the stated set; b ≠ 1" in stated and "over sampled poses" in low
