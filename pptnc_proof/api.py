@@ -391,7 +391,7 @@ def prove(scenario=None, *, general=False, eta_drive="g", timeout=10.0, cross_ch
 
 @_public
 def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0.005, 0.002, 0.001, 0.0005),
-             duration=None, h_min=None, max_seconds=None, progress=None):
+             duration=None, h_min=None, max_seconds=600.0, progress=None):
     """Compare the digital implementations with the law's converged reference (``pptnc fidelity``).
 
     Parameters
@@ -410,8 +410,9 @@ def fidelity(scenario, *, samples=20, seed=0, tol=0.01, schemes=None, periods=(0
         Simulated time (s, at least T_c).
     h_min : float, optional
         Smallest RK4 step of the reference (s).
-    max_seconds : float, optional
-        Wall-time budget of the reference (s).
+    max_seconds : float or None, optional
+        Wall-time budget of the reference (s; default 600, as ``pptnc fidelity --max-seconds``); starts
+        not converged within it are reported so; None lifts it.
     progress : callable, optional
 
     Returns

@@ -19,7 +19,8 @@ import typer
 
 from pptnc_proof.cli.common import angle, seconds
 
-__all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution", "attribution_line"]
+__all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution", "attribution_line",
+           "audit_stages", "AUDIT_STAGE_SECONDS"]
 
 
 def write_tables(result, run):
@@ -210,7 +211,10 @@ def audit_command(
     check_resources(resolved, batch=max(samples, 1), what=f"the audit's Monte Carlo batch of {samples} states")
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)
-    with StageProgress(f"audit {resolved.name}", enabled=not as_json) as progress, warnings.catch_warnings():
+    stages = audit_stages(resolved.n_joints or 2, samples, attribute, attribute_budget)
+    budget = f"--attribute-budget {attribute_budget:g} s" if attribute else None
+    with StageProgress(f"audit {resolved.name}", stages=stages, estimate=budget) as progress, \
+            warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # solver accuracy is reported in the fit status
         result = audit(resolved, samples=samples, seed=seed, tol=tol, progress=progress, proof=True)
         document = result.to_json()
@@ -234,6 +238,40 @@ def audit_command(
         if not as_json:
             print_paragraph(make_console(stderr=True), f"claim fails: {result.first_failure}", hanging=2)
         raise typer.Exit(1)
+
+
+#: Relative cost of the audit's stages, in seconds measured on this project's 2-core machine (``pptnc audit`` of
+#: paper-2dof-tuned and paper-9dof-tuned, 20 and 60 samples): per joint for the network fits, per sample and joint
+#: for the Monte Carlo settling, the proof check (the general-mode prover, once per process) about 20 s.
+AUDIT_STAGE_SECONDS = {"nominal simulation": 2.0, "network fits per joint": 1.5, "proof steps": 0.2,
+                       "settling per sample and joint": 0.01, "proof check": 20.0, "writing tables and figures": 3.0}
+
+
+def audit_stages(n, samples, attribute=False, attribute_budget=300.0):
+    """The audit's stages and their expected share of the time, for :class:`~pptnc_proof.cli.common.StageProgress`.
+
+    Parameters
+    ----------
+    n : int
+        Joints.
+    samples : int
+        Monte Carlo starts.
+    attribute : bool, optional
+        With ``--attribute``: its replay, weighted by half its wall-time budget.
+    attribute_budget : float, optional
+
+    Returns
+    -------
+    dict of str to float
+    """
+    w = AUDIT_STAGE_SECONDS
+    stages = {"nominal simulation": w["nominal simulation"], "network fits": w["network fits per joint"] * n,
+              "proof steps": w["proof steps"], "settling": w["settling per sample and joint"] * samples * n + 0.2,
+              "proof check": w["proof check"]}
+    if attribute:
+        stages["replaying the starts that do not settle on the law's converged reference"] = attribute_budget / 2
+    stages["writing tables and figures"] = w["writing tables and figures"]
+    return stages
 
 
 def attribution(scenario, result, tol, budget):

@@ -11,8 +11,9 @@
   :func:`print_command` prints a command to copy whole on its own line.
 - :func:`print_written` prints the files a command wrote (every command that
   writes files says what it wrote).
-- :class:`StageProgress` shows which stage a long command is in, on stderr,
-  only when stderr is a terminal.
+- :class:`StageProgress` shows which stage a long command is in and the
+  time left it extrapolates, on stderr only (a status line on a terminal;
+  one line per stage with ``PPTNC_PROGRESS=lines``; none with ``off``).
 
 User and data text printed through rich must be escaped
 (:func:`rich.markup.escape`) or printed with ``markup=False``; this module's
@@ -44,6 +45,7 @@ __all__ = [
     "shown_path",
     "print_written",
     "StageProgress",
+    "PROGRESS_ENV",
     "CONTROLLERS",
     "controller_option",
 ]
@@ -488,57 +490,157 @@ def print_written(files, console=None):
     print_paragraph(console, text, hanging=2)
 
 
+#: Environment variable selecting the progress display: ``off`` (none), ``lines`` (one line per stage on stderr,
+#: also when stderr is not a terminal: logs, CI), unset or anything else: a status line on a terminal only.
+PROGRESS_ENV = "PPTNC_PROGRESS"
+
+
+def _duration(seconds):
+    """``"12 s"``, ``"3.5 min"``, ``"1.2 h"``."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
 class StageProgress:
-    """Which stage a long command is in, on stderr, only when stderr is a terminal.
+    """Which stage a long command is in, with the time left estimated, on stderr (never on stdout).
+
+    A status line on a terminal; one line per stage when ``lines`` (or
+    ``PPTNC_PROGRESS=lines``); nothing when stderr is not a terminal, when
+    disabled or with ``PPTNC_PROGRESS=off``. The time left is
+    ``elapsed × (weight still to do) / (weight done)`` over the expected
+    stages — an extrapolation from the stages done so far, printed as
+    "about … left" only once one stage has finished.
 
     Parameters
     ----------
     label : str
         E.g. ``"audit paper-2dof"`` (user text: printed without markup).
     enabled : bool, optional
-        False turns it off (``--json``, ``--quiet``).
+        False turns it off (``--quiet``).
     estimate : str, optional
-        What the work is expected to take (e.g. ``"about 40 s"``, ``"the
-        reference stops after 600 s"``), shown beside the elapsed time.
+        A stated limit beside the estimate (e.g. ``"the reference stops after
+        600 s"``).
+    stages : int, sequence of str, sequence of float or dict of str to float, optional
+        The stages expected: their number, their names (equal weights), their
+        weights in the order they come (the expected share of the time, for
+        stages whose names are not known in advance) or their names with
+        weights. A stage called that is not listed counts as an extra stage
+        of weight 0.
+    lines : bool, optional
+        One plain line per stage instead of a status line, also when stderr
+        is not a terminal (the default follows ``PPTNC_PROGRESS``).
+    stream : file, optional
+        Where the lines go (default ``sys.stderr``).
 
     Notes
     -----
     Call the object with a stage name (the ``progress`` callback of
-    :func:`pptnc_proof.analysis.audit.audit` and
-    :func:`pptnc_proof.analysis.compare.run_comparison`); close it with
-    :meth:`close` or use it as a context manager.
+    :func:`pptnc_proof.analysis.audit.audit`,
+    :func:`pptnc_proof.analysis.compare.run_comparison` and the report
+    builder); close it with :meth:`close` or use it as a context manager.
     """
 
-    def __init__(self, label, enabled=True, estimate=None):
+    def __init__(self, label, enabled=True, estimate=None, stages=None, lines=None, stream=None):
+        import os
+
+        mode = os.environ.get(PROGRESS_ENV, "").strip().lower()
         self.label = label
         self.estimate = estimate
         self.start = time.monotonic()
         self.count = 0
         self.status = None
-        self.enabled = bool(enabled) and sys.stderr.isatty()
+        self.stream = stream
+        self.lines = (mode == "lines") if lines is None else bool(lines)
+        self.enabled = bool(enabled) and mode != "off" and (self.lines or sys.stderr.isatty())
+        if isinstance(stages, int):
+            stages = {f"#{i}": 1.0 for i in range(stages)}
+        elif stages is not None and not isinstance(stages, dict):
+            stages = list(stages)
+            if all(isinstance(w, (int, float)) for w in stages):
+                stages = {f"#{i}": float(w) for i, w in enumerate(stages)}  # weights by position
+            else:
+                stages = {name: 1.0 for name in stages}
+        self.weights = dict(stages or {})
+        self.done_weight = 0.0
+        self.current = None
+
+    @property
+    def total(self):
+        """Number of stages expected (None when not stated)."""
+        return len(self.weights) or None
+
+    def remaining(self):
+        """Seconds left by extrapolation from the stages done (None before one has finished or without stages).
+
+        Returns
+        -------
+        float or None
+        """
+        total = sum(self.weights.values())
+        if not total or self.done_weight <= 0:
+            return None
+        elapsed = time.monotonic() - self.start
+        return max(elapsed * (total - self.done_weight) / self.done_weight, 0.0)
+
+    def _weight(self, stage, index):
+        """The weight of a stage: by name, else by position for a counted plan (``stages=N``), else 0."""
+        if stage in self.weights:
+            return self.weights[stage]
+        return self.weights.get(f"#{index}", 0.0)
+
+    def text(self, stage):
+        """The progress text for ``stage`` (without the label).
+
+        Parameters
+        ----------
+        stage : str
+
+        Returns
+        -------
+        str
+        """
+        elapsed = time.monotonic() - self.start
+        of = f" of {self.total}" if self.total and self.count <= self.total else ""
+        left = self.remaining()
+        parts = [f"stage {self.count}{of}", f"{_duration(elapsed)} elapsed"]
+        if left is not None:
+            parts.append(f"about {_duration(left)} left")
+        if self.estimate:
+            parts.append(self.estimate)
+        return f"{stage} ({', '.join(parts)})"
 
     def __call__(self, stage):
-        """Show that ``stage`` has started.
+        """Show that ``stage`` has started (the previous one has finished).
 
         Parameters
         ----------
         stage : str
         """
+        if self.current is not None:
+            self.done_weight += self._weight(*self.current)
+        self.count += 1
+        self.current = (stage, self.count - 1)
         if not self.enabled:
+            return
+        message = f"{self.label}: {self.text(stage)}"
+        if self.lines:
+            if self.stream is not None:
+                print(message, file=self.stream, flush=True)
+            else:
+                print_paragraph(make_console(stderr=True), message, hanging=4)
             return
         from rich.markup import escape
 
-        self.count += 1
-        elapsed = time.monotonic() - self.start
-        limit = f"; {self.estimate}" if self.estimate else ""
-        message = escape(f"{self.label}: {stage} (stage {self.count}, {elapsed:.0f} s{limit})")
         if self.status is None:
             from rich.console import Console
 
-            self.status = Console(stderr=True).status(message)
+            self.status = Console(stderr=True).status(escape(message))
             self.status.start()
         else:
-            self.status.update(message)
+            self.status.update(escape(message))
 
     def close(self):
         """Remove the status line."""

@@ -168,7 +168,9 @@ def compare_command(
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode,
                                                                **scheme_overrides(eta_update, sigma_update))
     out_dir = output_dir(out, "compare", safe_stem(scenario.name))
-    with StageProgress(f"compare {scenario.name}", enabled=not as_json) as progress:
+    stages = dict.fromkeys(["pptnc", *names], 1.0)  # one simulation each, about the same time
+    stages["writing tables and figures"] = 4.0 if figures else 0.1  # the figures: about 4 simulations
+    with StageProgress(f"compare {scenario.name}", stages=stages) as progress:
         comparison = run_comparison(scenario, names, tol=tol, progress=progress)
         document = comparison_json(comparison)
         arm = resolve(scenario).arm

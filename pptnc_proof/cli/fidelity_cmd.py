@@ -159,7 +159,7 @@ def fidelity_command(
         raise InputError(f"--max-seconds must be a finite number >= 0, got {max_seconds!r}", code="out-of-range")
     budget = max_seconds or None
     estimate = f"the reference stops after {budget:g} s" if budget else "the reference has no time limit"
-    with StageProgress(f"fidelity {scenario.name}", enabled=not as_json, estimate=estimate) as progress:
+    with StageProgress(f"fidelity {scenario.name}", estimate=estimate) as progress:  # stderr only, also with --json
         study = fidelity_study(scenario, samples=samples, seed=seed, tol=tol, schemes=names,
                                periods=parse_periods(periods), h_min=h_min, max_seconds=budget,
                                progress=progress)

@@ -14,7 +14,44 @@ from pathlib import Path
 
 import typer
 
-__all__ = ["register", "report_command"]
+__all__ = ["register", "report_command", "report_stages", "VARIANT_SECONDS", "EXPERIMENT_SECONDS"]
+
+#: Expected wall seconds of one variant (check, simulation, audit, fidelity) with no earlier computation on record.
+VARIANT_SECONDS = 180.0
+#: Expected wall seconds of the paper's experiment study with no earlier computation on record.
+EXPERIMENT_SECONDS = 600.0
+
+
+def report_stages(scenario, out_dir, pdf=True):
+    """The report's stages in order, each weighted by the seconds it took last time (or a default).
+
+    The variants and the experiment study weigh what their cached results
+    record (:func:`pptnc_proof.presentation.report.previous_seconds`), else
+    :data:`VARIANT_SECONDS` / :data:`EXPERIMENT_SECONDS`; the LaTeX 5 s and
+    latexmk 30 s.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    out_dir : pathlib.Path
+        The report's directory (where its caches are).
+    pdf : bool, optional
+        The PDF is built.
+
+    Returns
+    -------
+    list of float
+    """
+    from pptnc_proof.output import safe_stem
+    from pptnc_proof.presentation.report import (EXPERIMENT_CACHE, companions, has_experiment_section,
+                                                 previous_seconds)
+
+    items = [scenario] + [item for _, item in companions(scenario)]
+    weights = [previous_seconds(Path(out_dir) / f"{safe_stem(item.name)}.results.json") or VARIANT_SECONDS
+               for item in items]
+    if has_experiment_section(scenario):
+        weights.append(previous_seconds(Path(out_dir) / EXPERIMENT_CACHE) or EXPERIMENT_SECONDS)
+    return weights + [5.0] + ([30.0] if pdf else [])
 
 
 def report_command(
@@ -47,20 +84,17 @@ def report_command(
     if not timeout > 0:
         raise InputError(f"--timeout must be > 0, got {timeout}", code="out-of-range")
 
-    import time
+    from pptnc_proof.cli.common import StageProgress, make_console, print_command, print_paragraph, print_written
+    from pptnc_proof.input.scenarios import resolve_scenario
+    from pptnc_proof.output import commit_count, committed_files, output_dir, safe_stem
 
-    from pptnc_proof.cli.common import make_console, print_command, print_paragraph, print_written
-    from pptnc_proof.output import commit_count, committed_files
-
-    started = time.monotonic()
-    err = make_console(stderr=True)
-
-    def progress(message):
-        print_paragraph(err, f"[{time.monotonic() - started:.0f} s] {message}", indent=2, hanging=4)
-
+    resolved = resolve_scenario(scenario)
+    stages = report_stages(resolved, output_dir(out, "report", safe_stem(resolved.name)), pdf=not no_pdf)
     before = commit_count()
-    result = build_report(scenario, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
-                          progress=progress, recompute=recompute)
+    with StageProgress(f"report {resolved.name}", stages=stages, lines=True,
+                       estimate=f"latexmk --timeout {timeout:g} s" if not no_pdf else None) as progress:
+        result = build_report(resolved, out_dir=out, samples=samples, seed=seed, pdf=not no_pdf, timeout=timeout,
+                              progress=progress, recompute=recompute)
     console = make_console()
     reused_seconds = []
     for variant, status in zip(result.variants, result.cache_status):

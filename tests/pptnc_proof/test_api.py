@@ -158,3 +158,15 @@ def test_slow_examples_run(name, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)                                  # report and sweep write under ./pptnc-runs
     failures, text = _run_doctest(name)
     assert failures == 0, text
+
+
+def test_every_wall_time_budget_has_the_commands_default():
+    """pp.fidelity's reference budget is pptnc fidelity's --max-seconds default (never unlimited unless asked),
+    and the other budgets of the API are finite by default."""
+    import inspect
+
+    from pptnc_proof.cli.fidelity_cmd import DEFAULT_MAX_SECONDS
+
+    assert inspect.signature(api.fidelity).parameters["max_seconds"].default == DEFAULT_MAX_SECONDS
+    assert inspect.signature(api.prove).parameters["timeout"].default == 10.0
+    assert inspect.signature(api.report).parameters["timeout"].default == 300.0

@@ -300,7 +300,8 @@ def coverage_level(findings, ran=True, why_not=""):
                      "", (why_not,))
     t1p = next((f for f in findings if f.code == "theorem-1p"), None)
     gaps = [f for f in findings if f.severity == "gap" and f.code != "theorem-1p"]
-    evidence = ("input gain over the poses of the joint box (sampled; exact for the closed-form two-link arm); the file's tau_d and the torque the reference takes on a time "
+    evidence = ("input gain over the poses of the joint box (sampled; exact for the closed-form two-link arm); "
+                "the file's tau_d and the torque the reference takes on a time "
                 "grid of the run; the law's torque at t = 0 over a sample of the [initial] box; the eta drive "
                 "from the law's form")
     if not gaps:

@@ -33,10 +33,17 @@ CONSTANT_KEYS = ("alpha", "beta", "gamma", "gamma_required", "guaranteed_settlin
 
 
 @pytest.mark.slow
-def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys):
-    """--json prints the documented audit object (all keys, JSON-safe), writes tables/figures, and exits 0 or 1 consistently."""
-    code, out, _ = run(["audit", str(short_tuned), "--samples", "4", "--seed", "1", "--json",
-                        "--out", str(tmp_path)], capsys)
+def test_json_contract_on_short_tuned_run(short_tuned, tmp_path, capsys, monkeypatch):
+    """--json prints the documented audit object (all keys, JSON-safe), writes tables/figures, and exits 0 or 1
+    consistently; the progress (PPTNC_PROGRESS=lines) goes to stderr, each stage with the time left."""
+    monkeypatch.setenv("PPTNC_PROGRESS", "lines")
+    code, out, err = run(["audit", str(short_tuned), "--samples", "4", "--seed", "1", "--json",
+                          "--out", str(tmp_path)], capsys)
+    err = " ".join(err.split())
+    for k, stage in enumerate(("nominal simulation", "network fits", "proof steps", "settling", "proof check",
+                               "writing tables and figures"), start=1):
+        assert f"audit short_tuned: {stage} (stage {k} of 6, " in err or f": {stage} (stage {k} of 6, " in err, stage
+    assert "left" in err and "stage" not in out
     data = json.loads(out, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))
     assert set(data) >= {"scenario", "holds", "constants", "steps", "gaps", "settling",
                          "observed_max_abs_error_after_Tc"}
@@ -92,3 +99,16 @@ def test_attribute_replays_failures_on_the_law(short_tuned, tmp_path, capsys):
     assert found["counts"]["discretization"] >= 1
     assert found["reference"]["all_converged"]
     assert all(period is not None and period < 0.005 for period in found["fixed_at_period"].values())
+
+
+def test_audit_stages_weigh_the_monte_carlo_by_samples_and_joints():
+    """The settling stage grows with samples × joints, the fits with joints; --attribute adds its replay,
+    weighted by its budget; the stage names are the ones audit() announces."""
+    from pptnc_proof.cli.audit_cmd import audit_stages
+
+    small, large = audit_stages(2, 20), audit_stages(9, 200)
+    assert list(small) == ["nominal simulation", "network fits", "proof steps", "settling", "proof check",
+                           "writing tables and figures"]
+    assert large["settling"] > 10 * small["settling"] and large["network fits"] == 4.5 * small["network fits"]
+    replay = audit_stages(2, 20, attribute=True, attribute_budget=100.0)
+    assert len(replay) == 7 and 50.0 in replay.values()

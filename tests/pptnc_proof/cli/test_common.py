@@ -118,12 +118,70 @@ def test_print_written_names_each_file_once(capsys, tmp_path, monkeypatch):
     assert "wrote 2 file(s) to out: a.pdf, b.tex" in out
 
 
-def test_progress_only_on_a_terminal(capsys):
+def test_progress_only_on_a_terminal(capsys, monkeypatch):
     """The stage progress is silent when stderr is not a terminal (as under pytest) or when disabled."""
+    monkeypatch.delenv("PPTNC_PROGRESS", raising=False)
     with StageProgress("audit x") as progress:
         progress("network fits")
     assert progress.status is None and capsys.readouterr().err == ""
     assert StageProgress("x", enabled=False).enabled is False
+
+
+class _Clock:
+    """A settable time.monotonic."""
+
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+def test_progress_lines_estimate_the_time_left_from_the_weights_done(monkeypatch):
+    """With weights a=1, b=3, c=1: entering b after 2 s extrapolates 2 s × 4/1 = 8 s left, entering c after
+    8 s gives 8 s × 1/4 = 2 s; no estimate before one stage has finished; a stage not in the plan has no
+    "of N" and weight 0; the stated limit is shown; PPTNC_PROGRESS=off silences even lines."""
+    import io
+
+    import pptnc_proof.cli.common as common
+
+    clock = _Clock()
+    monkeypatch.setattr(common.time, "monotonic", clock)
+    monkeypatch.delenv("PPTNC_PROGRESS", raising=False)
+    stream = io.StringIO()
+    progress = StageProgress("audit x", stages={"a": 1, "b": 3, "c": 1}, lines=True, stream=stream,
+                             estimate="budget 9 s")
+    progress("a")
+    clock.now += 2
+    progress("b")
+    clock.now += 6
+    progress("c")
+    clock.now += 2
+    progress("extra")
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "audit x: a (stage 1 of 3, 0 s elapsed, budget 9 s)"
+    assert lines[1] == "audit x: b (stage 2 of 3, 2 s elapsed, about 8 s left, budget 9 s)"
+    assert lines[2] == "audit x: c (stage 3 of 3, 8 s elapsed, about 2 s left, budget 9 s)"
+    assert lines[3] == "audit x: extra (stage 4, 10 s elapsed, about 0 s left, budget 9 s)"
+    positional = StageProgress("report x", stages=[10.0, 30.0], lines=True, stream=io.StringIO())
+    positional("first variant")
+    clock.now += 5
+    positional("second variant")
+    assert "about 15 s left" in positional.stream.getvalue()  # 5 s × 30/10
+    monkeypatch.setenv("PPTNC_PROGRESS", "off")
+    quiet = StageProgress("x", stages=2, lines=True, stream=io.StringIO())
+    quiet("a")
+    assert quiet.stream.getvalue() == "" and not quiet.enabled
+
+
+def test_progress_env_lines_prints_on_stderr_only(monkeypatch, capsys):
+    """PPTNC_PROGRESS=lines prints one line per stage on stderr (wrapped), nothing on stdout, without a terminal."""
+    monkeypatch.setenv("PPTNC_PROGRESS", "lines")
+    with StageProgress("compare x", stages=["pptnc", "pid"]) as progress:
+        progress("pptnc")
+        progress("pid")
+    out = capsys.readouterr()
+    assert out.out == "" and "compare x: pptnc (stage 1 of 2" in out.err and "compare x: pid (stage 2 of 2" in out.err
 
 
 def test_simulate_hint_names_the_loop_and_only_when_it_is_too_fast():

@@ -59,6 +59,19 @@ def test_table_output_without_figures(tmp_path, capsys):
     assert f"wrote 3 file(s) to {tmp_path}" in " ".join(out.out.split())  # a wrapped paragraph
 
 
+def test_progress_is_on_stderr_with_an_estimate_and_stdout_stays_json(tmp_path, capsys, monkeypatch):
+    """With PPTNC_PROGRESS=lines and --json: one progress line per controller on stderr (stage k of 3, the time
+    left from the second on), and stdout parses as the JSON object alone."""
+    monkeypatch.setenv("PPTNC_PROGRESS", "lines")
+    code, out = _run(["compare", "paper-2dof-tuned", "--controllers", "sfsmc", "--duration", "1",
+                      "--out", str(tmp_path), "--no-figures", "--json"], capsys)
+    assert code == 0 and json.loads(out.out)["scenario"] == "paper-2dof-tuned"
+    err = " ".join(out.err.split())
+    assert "compare paper-2dof-tuned: pptnc (stage 1 of 3, " in err and "left" not in err.split("sfsmc")[0]
+    assert "compare paper-2dof-tuned: sfsmc (stage 2 of 3, " in err and " left)" in err
+    assert "writing tables and figures (stage 3 of 3" in err and "stage" not in out.out
+
+
 @pytest.mark.parametrize("bad, nearest", [("sopsmx", "sopsmc"), ("pid,arbfn", "arbfnn")])
 def test_unknown_controller_names_nearest(bad, nearest, tmp_path, capsys):
     """An unknown name exits 2 before simulating, naming the nearest valid controller."""

@@ -111,6 +111,19 @@ def test_unchanged_report_is_rebuilt_byte_for_byte(flagship):
     assert "reusedresultscomputedatrevision" in _pdf_text(out / "paper-2dof.pdf")
 
 
+def test_report_stages_weigh_each_variant_by_its_last_computation(tmp_path):
+    """paper-2dof: the published and tuned variants (their recorded compute_seconds, else the default), the
+    LaTeX and latexmk; paper-9dof adds the experiment study; --no-pdf drops latexmk."""
+    from pptnc_proof.cli.report_cmd import EXPERIMENT_SECONDS, VARIANT_SECONDS, report_stages
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    (tmp_path / "paper-2dof.results.json").write_text(json.dumps({"results": {"compute_seconds": 42.5}}))
+    assert report_stages(resolve_scenario("paper-2dof"), tmp_path) == [42.5, VARIANT_SECONDS, 5.0, 30.0]
+    assert report_stages(resolve_scenario("paper-2dof"), tmp_path, pdf=False) == [42.5, VARIANT_SECONDS, 5.0]
+    nine = report_stages(resolve_scenario("paper-9dof"), tmp_path)
+    assert EXPERIMENT_SECONDS in nine and len(nine) == 5
+
+
 def test_bad_input_exits_2(tmp_path):
     """An unknown scenario, a broken file or a negative sample count give exit 2 and one line, no traceback."""
     unknown = _pptnc("report", "no-such-scenario", "--out", str(tmp_path / "x"), "--no-pdf")

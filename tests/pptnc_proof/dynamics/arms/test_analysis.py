@@ -92,7 +92,8 @@ def test_input_gain_range_of_the_two_link_arm_is_exact_and_says_so(arm):
     assert gain.evidence == "exact" and gain.poses == 14 and gain.grid == 4
     text = gain.sampling()
     assert text.startswith("over 14 poses of the joint box [-pi, pi]^2") and "10 uniform (seed 5)" in text
-    assert "; exact (closed form" in text and gain.as_dict()["sampling"] == text and gain.as_dict()["lower"][0] == gain.lower[0]
+    assert "; exact (closed form" in text and gain.as_dict()["sampling"] == text
+    assert gain.as_dict()["lower"][0] == gain.lower[0]
     assert gain.ranges() == f"joint 1: [{gain.lower[0]:.3g}, {gain.upper[0]:.3g}], joint 2: [0.168, 0.168]"
 
 
