@@ -7,7 +7,10 @@ Two tables are parsed from README.md and each cell compared with what the code g
   the empirical column and exit code — from the committed ``reports/*/NAME.results.json`` where one exists
   (the check those reports ran at the default settings), else from a fresh check (``slow``);
 * "Theorem 1′ …": ``b_lo · D̄`` and ``T_c″`` against T_c (fast), and the simulated error after T_c from
-  the committed reports' audit.
+  the committed reports' audit;
+* the ``pptnc fidelity paper-2dof-tuned`` table: the law's converged step, each scheme's settling starts and
+  worst error at 5, 2, 1 and 0.5 ms, from the committed report's fidelity study (nominal start + 20 draws,
+  seed 0, as the README states).
 
 A number is compared at the precision the README prints it (its significant digits).
 """
@@ -189,3 +192,51 @@ def test_theorem_1p_table(row):
     if results is not None:
         shown = re.fullmatch(r"([\d.e-]+) rad", row["simulated error after T_c"]).group(1)
         assert same_digits(shown, results["audit"]["observed_max_abs_error_after_Tc"])
+
+
+FIDELITY = table("| system | starts settling by T_c | worst error after T_c |")
+
+
+def _fidelity():
+    """The committed fidelity study of paper-2dof-tuned (the report's: nominal start + 20 draws, seed 0)."""
+    return committed("paper-2dof-tuned")["fidelity"]
+
+
+def _outcome_matches(settle_cell, error_cell, entry):
+    """``a/b`` starts settling and the worst error (or "—"/"diverges" when a start diverges)."""
+    settled = re.match(r"(\d+)/(\d+)", settle_cell)
+    assert (int(settled.group(1)), int(settled.group(2))) == (entry["settling"], entry["samples"]), settle_cell
+    shown = re.match(r"([\d.e-]+) rad", error_cell)
+    if entry["diverged"]:
+        assert error_cell in ("—", "diverges"), (error_cell, entry)
+    else:
+        assert shown and same_digits(shown.group(1), entry["worst_error_after_Tc"]), (error_cell, entry)
+
+
+def test_fidelity_table_rows_against_the_committed_study():
+    """The law's row (its step h and the step it was checked against, settling starts, worst error), each 5 ms
+    scheme's row, and the period rows ("2 ms: held / implicit / explicit") as the committed study gives them."""
+    study = _fidelity()
+    assert study["samples"] == 21 and study["tol"] == 0.01
+    by_key = {(e["scheme"], e["period"]): e for e in study["periods"]}
+    for row in FIDELITY:
+        system = row["system"]
+        if system.startswith("the law"):
+            law = study["reference"]
+            h, checked = re.search(r"converged at h = ([\d.e-]+) s, checked against ([\d.e-]+) s", system).groups()
+            assert float(h) == law["h"] and float(checked) == law["h_checked"], (system, law["system"])
+            _outcome_matches(row["starts settling by T_c"], row["worst error after T_c"], law["outcome"])
+        elif system.startswith("the 5 ms implementation"):
+            scheme = system.rsplit(" ", 1)[1]
+            _outcome_matches(row["starts settling by T_c"], row["worst error after T_c"], by_key[(scheme, 0.005)])
+        else:
+            period, names = re.fullmatch(r"([\d.]+) ms: (.+)", system).groups()
+            counts = [c.strip() for c in row["starts settling by T_c"].split("/")]
+            errors = [c.strip() for c in row["worst error after T_c"].replace(" rad", "").split("/")]
+            for name, count, error in zip(names.split(" / "), counts, errors):
+                entry = by_key[(name, float(period) / 1000)]
+                assert int(count) == entry["settling"], (system, name)
+                if entry["diverged"]:
+                    assert error == "diverges", (system, name)
+                else:
+                    assert same_digits(error, entry["worst_error_after_Tc"]), (system, name, error)
