@@ -2,9 +2,9 @@
 
 For each arm: the controlled joints (the default chain; ``[arm] joints`` or
 ``locked`` choose another), the mass, the position, velocity and effort limits
-its URDF states, whether it states armature, the largest input gain
-``b = 1/M_ii`` without armature, and whether it loads (or the one-line reason
-it is refused). Use the name as ``[arm] robot = "..."`` in a scenario.
+its URDF states, whether it states armature, the largest ``(M⁻¹)_ii``
+without armature (the ``b̄`` of the sampled-loop formulas, at least the input
+gain ``1/M_ii``), and whether it loads (or the one-line reason it is refused). Use the name as ``[arm] robot = "..."`` in a scenario.
 """
 
 import json
@@ -32,7 +32,7 @@ def _positions(row):
 
 
 def robots_command(as_json: bool = typer.Option(False, "--json", help="Print a JSON list."),
-                   samples: int = typer.Option(200, "--samples", help="Poses sampled for the largest input gain.")):
+                   samples: int = typer.Option(200, "--samples", help="Poses sampled for the largest (M⁻¹)_ii.")):
     """List the arms of example-robot-data: joints, mass, limits, armature, whether each loads."""
     from pptnc_proof.dynamics.arms.published import survey_robots
     from pptnc_proof.errors import InputError

@@ -5,8 +5,10 @@
 :func:`~pptnc_proof.dynamics.arms.urdf.from_urdf` and summarises what a user
 needs before writing a scenario: the controlled joints, the mass, the
 position/velocity/effort limits the file states, the armature status and the
-largest input gain ``b = 1/M_ii`` over sampled poses without armature (the
-number that decides whether any gains can work), or the one-line reason the
+largest ``(M⁻¹)_ii`` over sampled poses without armature (``b̄`` of the
+sampled-loop formulas, at least the input gain ``1/M_ii`` of
+:func:`~pptnc_proof.dynamics.arms.analysis.input_gain_range`; the number
+that decides whether any gains can work), or the one-line reason the
 arm is refused. ``pptnc robots`` prints it.
 """
 
