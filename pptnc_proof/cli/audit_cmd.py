@@ -184,6 +184,7 @@ def audit_command(
                                         "law's converged reference: discretization, law, or cannot tell."),
     attribute_budget: float = typer.Option(300.0, "--attribute-budget",
                                            help="Wall-time budget of the reference of --attribute in s."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the PNG figures."),
 ):
     """Audit Theorem 1: every proof step pointwise, the constants, the settling claims.
 
@@ -211,7 +212,7 @@ def audit_command(
     check_resources(resolved, batch=max(samples, 1), what=f"the audit's Monte Carlo batch of {samples} states")
     stem = safe_stem(resolved.name)
     out_dir = output_dir(out, "audit", stem)
-    stages = audit_stages(resolved.n_joints or 2, samples, attribute, attribute_budget)
+    stages = audit_stages(resolved.n_joints or 2, samples, attribute, attribute_budget, figures)
     budget = f"--attribute-budget {attribute_budget:g} s" if attribute else None
     with StageProgress(f"audit {resolved.name}", stages=stages, estimate=budget) as progress, \
             warnings.catch_warnings():
@@ -221,10 +222,11 @@ def audit_command(
         if attribute:
             progress("replaying the starts that do not settle on the law's converged reference")
             document["attribution"] = attribution(resolved, result, tol, attribute_budget)
-        progress("writing tables and figures")
+        progress("writing tables and figures" if figures else "writing tables")
         with RunOutputs(out_dir, "audit", "audit") as run:
             write_tables(result, run)
-            write_figures(result, run)
+            if figures:
+                write_figures(result, run)
             files = run.commit()
     if as_json:
         typer.echo(json.dumps(dict(document, files=files)))
@@ -242,12 +244,14 @@ def audit_command(
 
 #: Relative cost of the audit's stages, in seconds measured on this project's 2-core machine (``pptnc audit`` of
 #: paper-2dof-tuned and paper-9dof-tuned, 20 and 60 samples): per joint for the network fits, per sample and joint
-#: for the Monte Carlo settling, the proof check (the general-mode prover, once per process) about 20 s.
+#: for the Monte Carlo settling, the proof check (the general-mode prover) about 20 s when its result cache is empty
+#: (reused from the cache it takes a fraction of a second, and the estimate then ends early).
 AUDIT_STAGE_SECONDS = {"nominal simulation": 2.0, "network fits per joint": 1.5, "proof steps": 0.2,
-                       "settling per sample and joint": 0.01, "proof check": 20.0, "writing tables and figures": 3.0}
+                       "settling per sample and joint": 0.01, "proof check": 20.0, "writing tables and figures": 3.0,
+                       "writing tables": 0.3}
 
 
-def audit_stages(n, samples, attribute=False, attribute_budget=300.0):
+def audit_stages(n, samples, attribute=False, attribute_budget=300.0, figures=True):
     """The audit's stages and their expected share of the time, for :class:`~pptnc_proof.cli.common.StageProgress`.
 
     Parameters
@@ -259,6 +263,9 @@ def audit_stages(n, samples, attribute=False, attribute_budget=300.0):
     attribute : bool, optional
         With ``--attribute``: its replay, weighted by half its wall-time budget.
     attribute_budget : float, optional
+    figures : bool, optional
+        The figures are written (``--figures``): the last stage is "writing tables and figures", else
+        "writing tables".
 
     Returns
     -------
@@ -270,7 +277,8 @@ def audit_stages(n, samples, attribute=False, attribute_budget=300.0):
               "proof check": w["proof check"]}
     if attribute:
         stages["replaying the starts that do not settle on the law's converged reference"] = attribute_budget / 2
-    stages["writing tables and figures"] = w["writing tables and figures"]
+    last = "writing tables and figures" if figures else "writing tables"
+    stages[last] = w[last]
     return stages
 
 

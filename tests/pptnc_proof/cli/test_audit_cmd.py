@@ -112,3 +112,4 @@ def test_audit_stages_weigh_the_monte_carlo_by_samples_and_joints():
     assert large["settling"] > 10 * small["settling"] and large["network fits"] == 4.5 * small["network fits"]
     replay = audit_stages(2, 20, attribute=True, attribute_budget=100.0)
     assert len(replay) == 7 and 50.0 in replay.values()
+    assert list(audit_stages(2, 20, figures=False))[-1] == "writing tables"
