@@ -1,7 +1,8 @@
 """Regenerate the ``--json`` outputs of the bundled scenarios (the redesign's regression baseline).
 
-Runs ``check``, ``simulate``, ``audit --samples 20`` and ``compare`` (without figures: the JSON does not
-depend on them) on every
+Runs ``check`` (without the replay of its counterexamples on the law's reference, which the golden copies
+predate), ``simulate``, ``audit --samples 20`` and ``compare`` (without figures: the JSON does not depend on
+them) on every
 bundled scenario through ``python -m pptnc_proof`` and writes one JSON file
 per command and scenario. ``tests/golden/test_golden.py`` compares a fresh
 run with the copies in ``tests/golden/before/`` (saved from the revision
@@ -34,7 +35,7 @@ SCENARIOS = ("paper-2dof", "paper-2dof-load", "paper-2dof-tuned", "paper-9dof", 
 
 #: Command name -> extra arguments (``{out}`` is a scratch directory).
 COMMANDS = {
-    "check": ["check", "{scenario}", "--json"],
+    "check": ["check", "{scenario}", "--json", "--no-replay"],
     "simulate": ["simulate", "{scenario}", "--json", "--out", "{out}", "--no-figures"],
     "audit": ["audit", "{scenario}", "--json", "--samples", "20", "--out", "{out}", "--no-figures"],
     "compare": ["compare", "{scenario}", "--json", "--out", "{out}", "--no-figures"],

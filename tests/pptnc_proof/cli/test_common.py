@@ -205,10 +205,11 @@ def test_audit_summary_formats_its_numbers():
 
 
 def _suggest_on_a_terminal(columns):
-    """`pptnc check paper-2dof --suggest` on a pseudo-terminal COLUMNS wide; the text with ANSI codes removed."""
+    """`pptnc check paper-2dof --suggest --no-simulate` on a pseudo-terminal COLUMNS wide (the suggestion comes
+    from the checker's levels, not from the falsification); the text with ANSI codes removed."""
     leader, follower = pty.openpty()
     env = dict(os.environ, COLUMNS=str(columns), LINES="50", TERM="xterm")
-    proc = subprocess.Popen([sys.executable, "-m", "pptnc_proof", "check", "paper-2dof", "--suggest"],
+    proc = subprocess.Popen([sys.executable, "-m", "pptnc_proof", "check", "paper-2dof", "--suggest", "--no-simulate"],
                             stdin=follower, stdout=follower, stderr=follower, env=env, close_fds=True)
     os.close(follower)
     chunks = []

@@ -51,7 +51,8 @@ def test_proof_check_section_compiles(tmp_path, variant_factory, obligations):
     result = build_pdf(tex, timeout=180)
     assert result.ok, result.log_tail
     text = pdf_text(result.pdf)
-    assert "Theorem1isprovedforplantswithunitinputgain" in text and "s2=1,b=1/2" in text
+    assert "Theorem1isprovedforplantswithunitinputgain" in text, text
+    assert "b=1/2,s2=1" in text, text  # the counterexample's variables in sorted order
 
 
 def test_the_experiment_section_prints_the_studys_numbers(variant_factory, obligations):
