@@ -25,18 +25,15 @@ from functools import lru_cache
 
 import numpy as np
 
+from pptnc_proof.analysis.audit.steps import proof_keys
+
 __all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
            "proof_verdicts", "AUDIT_KEYS"]
 
-#: The audit's step labels and the prover obligations behind each (all must be proved).
-AUDIT_KEYS = {
-    "(43)": ("step.43",), "(44)": ("step.44",), "(45)": ("step.45",), "(47)": ("step.47d",),
-    "(47) saturation gap": ("step.47s",), "(49)": ("step.49",),
-    "(52)-(57) AM-GM": ("step.53-56",), "(52)-(57) Lemma 5": ("step.57",),
-    "(52)-(57)": ("step.52", "step.53-56", "step.57"), "(58)": ("step.58",), "(60)": ("step.60",),
-    "(61)": ("step.61",), "(38)-(62) decomposition": ("derivative",), "(62) proof model": ("step.62",),
-    "(62)": ("step.62.actual",),
-}
+#: The audit's step labels and the prover obligations behind each (all must be proved): the audit's checks
+#: are the prover's steps (:func:`pptnc_proof.analysis.audit.steps.proof_keys`), plus the decomposition of V̇
+#: (the prover's derivative identity).
+AUDIT_KEYS = {**proof_keys(), "(38)-(62) decomposition": ("derivative",)}
 
 
 @dataclass

@@ -210,10 +210,22 @@ def _approximation_stage(scenario, consts, loop, Psi, Delta_bar, d_bar, max_samp
     return out
 
 
-def _step_stage(scenario, consts, loop, sigma, delta, d_bar, Delta_bar, Lambda2):
-    """Every pointwise step (steps module), the V̇ bookkeeping and the secant ``(slope, decay)`` of V."""
-    from lemmas.lemma3 import KAPPA
+def _step_data(consts, loop, c, sigma, delta, d_bar, Delta_bar, Lambda2, sigma_tilde, Vdot, Vdot_model):
+    """The values the prover's steps are evaluated at, by data name (:class:`steps.PointwiseCheck`)."""
+    return {
+        "e1": loop.e1, "s2": loop.s2, "eta": loop.eta, "psi2": loop.psi_norm2, "d": loop.d,
+        "varsigma": loop.varsigma, "xi1": loop.xi1, "xi1_bar": loop.xi1_bar, "tau": loop.tau,
+        "xi2_bar": loop.xi2_bar, "sigma_hat": loop.sigma_hat, "F": loop.F, "sigma_tilde": sigma_tilde,
+        "Vdot": Vdot, "Vdot_model": Vdot_model,
+        "sigma": sigma, "delta": delta, "d_bar": d_bar, "Delta_bar": Delta_bar, "Lambda2": Lambda2,
+        "s": consts.s, "alpha": consts.alpha, "beta": consts.beta,
+        "a": c.a, "l1": c.l1, "l2": c.l2, "lam": c.lam, "r1": c.r1, "r2": c.r2, "rho": c.rho,
+    }
 
+
+def _step_stage(scenario, consts, loop, sigma, delta, d_bar, Delta_bar, Lambda2):
+    """Every pointwise step (the prover's steps, :func:`steps.pointwise_checks`), the V̇ bookkeeping and the
+    secant ``(slope, decay)`` of V."""
     c, t = scenario.controller, loop.t
     sigma_tilde = sigma - loop.sigma_hat
     V1, V2, V3 = residual.lyapunov_terms(loop.e1, loop.s2, sigma_tilde, c.lam)
@@ -224,29 +236,13 @@ def _step_stage(scenario, consts, loop, sigma, delta, d_bar, Delta_bar, Lambda2)
     gap_sum = gaps["e1*eta"] + gaps["s2*(b-1)*g(tau)"] + gaps["s2*(b-1)*varsigma"]
     scale = (np.abs(loop.e1 * loop.de1) + np.abs(loop.s2 * loop.ds2)
              + np.abs(sigma_tilde * loop.sigma_hat_dot / c.lam) + np.abs(Vdot_model) + np.abs(gap_sum))
-    results = [
-        steps.step_43(t, loop.e1, loop.xi1, loop.xi1_bar, KAPPA, c.l1),
-        steps.step_44(t, loop.s2, loop.tau, loop.xi2_bar, KAPPA, c.l2),
-        steps.step_45(t, loop.s2, loop.F, loop.psi_norm2, sigma, delta, c.a),
-        steps.step_47_disturbance(t, loop.s2, loop.d, d_bar),
-    ]
-    if c.eta_drive == "g":
-        results.append(steps.step_47_saturation_gap(t, loop.s2, loop.varsigma, Delta_bar))
-    results += [
-        steps.step_49(t, sigma_tilde, loop.sigma_hat, sigma),
-        steps.step_am_gm(t, sigma_tilde, sigma),
-        steps.step_lemma5(t, sigma_tilde, sigma, c.rho),
-        steps.step_sigma_cubic(t, sigma_tilde, loop.sigma_hat, sigma, c.rho),
-        steps.step_power_bound(t, V3),
-        steps.step_60(t, V1, V2, V3),
-        steps.step_61(t, V1, V2, V3),
-        steps.check_identity("(38)-(62) decomposition",
-                             "Vdot_actual = Vdot_proof_model + e1*eta + s2*(b-1)*g + s2*(b-1)*varsigma",
-                             t, Vdot, Vdot_model + gap_sum, scale),
-        steps.step_62(t, Vdot_model, V, consts.s, consts.alpha, consts.beta, Lambda2, label="(62) proof model",
-                      description="(62) for the proof's model of the loop (b = 1, no e1*eta)"),
-        steps.step_62(t, Vdot, V, consts.s, consts.alpha, consts.beta, Lambda2),
-    ]
+    data = _step_data(consts, loop, c, sigma, delta, d_bar, Delta_bar, Lambda2, sigma_tilde, Vdot, Vdot_model)
+    checks = steps.pointwise_checks(c.eta_drive, c.s0 > 0)
+    results = [check.check(t, data) for check in checks if not check.conclusion]
+    results.append(steps.check_identity("(38)-(62) decomposition",
+                                        "Vdot_actual = Vdot_proof_model + e1*eta + s2*(b-1)*g + s2*(b-1)*varsigma",
+                                        t, Vdot, Vdot_model + gap_sum, scale))
+    results += [check.check(t, data) for check in checks if check.conclusion]
     t_mid, slope, decay = residual.secant_vdot(t, V, consts.s, consts.alpha, consts.beta)
     results.append(steps.check_inequality(
         "(62) secant", "(V[k+1]-V[k])/h <= -(gamma/Tc)(alpha V^(3/4) + (beta/3) V^2)[trapezoid] + Lambda2 "
@@ -363,14 +359,9 @@ def _subset_sensitivity(Psi, F, sizes):
 
 
 def _proof_label(step):
-    """The proof checker's label of an audit step (:data:`pptnc_proof.analysis.proof_check.AUDIT_KEYS`)."""
-    if step.equation == "(47)" and "varsigma" in step.description:
-        return "(47) saturation gap"
-    if step.equation == "(52)-(57)" and step.description.startswith("sigma_tilde*sigma^3"):
-        return "(52)-(57) AM-GM"
-    if step.equation == "(52)-(57)" and step.description.startswith("3*sigma_tilde^3"):
-        return "(52)-(57) Lemma 5"
-    return step.equation
+    """The proof checker's label of an audit step (:data:`pptnc_proof.analysis.proof_check.AUDIT_KEYS`): the
+    key of the prover's steps behind it, else its equation."""
+    return step.key or step.equation
 
 
 def _with_proof(step_results, controller):

@@ -1,8 +1,18 @@
 """Every inequality of the proof of Theorem 1, checked pointwise on recorded samples.
 
-Each step is an inequality ``lhs ≤ variable + constant`` evaluated per joint
-at every recorded sample (arrays of shape ``(T, n)``); the margin is
-``variable + constant − lhs``. A sample passes when the margin is ≥ −tol with
+The inequalities are the prover's own :class:`~pptnc_proof.theory.proof.steps.Step` objects
+(:func:`pptnc_proof.theory.proof.steps.proof_steps` and
+:func:`~pptnc_proof.theory.proof.steps.conclusion_steps`): :func:`pointwise_checks` builds one
+:class:`PointwiseCheck` per audited inequality from them, with the sides lambdified
+(``sympy.lambdify`` with numpy, once per process) — no inequality is typed again here. A check
+evaluates the step, divided by a positive parameter factor of the step where the step is a lemma
+scaled by it (the factor is the step's own lemma multiplier; a negative one swaps the sides), as
+``lhs ≤ variable + constant`` per joint at every recorded sample (arrays of shape ``(T, n)``):
+``variable`` are the right side's terms that depend on the state, ``constant`` the rest (the
+state-free terms of the left side moved across). Quantities the controller recorded — ξ1, ξ̄1 (26)–(27),
+τ (36), ξ̄2 (37), σ̂ — are taken from the record rather than recomputed (:data:`RECORDED`), and
+``F = W*ᵀΨ + Δ`` (29) is the F rebuilt along the run. The margin is ``variable + constant − lhs``.
+A sample passes when the margin is ≥ −tol with
 ``tol = RTOL · max(|lhs|, |variable|, |constant|) + ATOL`` (round-off of the
 evaluation, not a modelling allowance).
 
@@ -14,30 +24,25 @@ the data needs by more than :data:`LOOSE_FACTOR` holds with ``loose`` set
 Verdicts are :class:`pptnc_proof.evidence.Verdict` values (``holds`` or
 ``fails``, at the samples).
 
-Methods: ``identity`` (an algebraic identity: holds up to round-off),
-``lemma`` (a proven inequality — Lemma 3, 4, 5 or an elementary bound — so a
-failure is an implementation error), ``sampled`` (true only if an estimated
-or stated bound — δ, d̄, Λ2 — covers the data).
+Methods (the kind of truth the step has on data): ``identity`` (an algebraic
+identity: holds up to round-off), ``lemma`` (a proven inequality — Lemma 3, 4,
+5 or an elementary bound — so a failure is an implementation error),
+``sampled`` (true only if an estimated or stated bound — δ, d̄, Λ2 — covers the data).
 
 Equation numbers are the paper's; the individual σ̃ bounds (49), (52)–(57) are
 the project's reconstruction [recon] of lost displays (docs/reconstruction.md, "Proof of Theorem 1").
 
-The constants of the ``lemma`` steps are the lemma objects' own numbers, so
-``pptnc lemmas`` passing says something about them: Lemma 5's proof instance
-(the 9/4 ρ^{4/3} and 3/4 ρ^{−4}, :data:`lemmas.lemma5.PROOF_INSTANCE`), bounds
-B1–B4 (¼(¾)³, ½, 1/12, :mod:`lemmas.bounds`) and Lemma 4's factor 1/3
-(:func:`lemmas.lemma4.zuo_factor`); Lemma 3's κ is passed in by the caller.
+The constants of the ``lemma`` steps are the lemma objects' own numbers, read
+by the prover (:mod:`pptnc_proof.theory.proof.lemma_use`): Lemma 3's κ, Lemma
+5's proof instance (the 9/4 ρ^{4/3} and 3/4 ρ^{−4}), bounds B1–B4 (¼(¾)³, ½,
+1/12) and Lemma 4's factor 1/3 — so ``pptnc lemmas`` passing says something about them.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 
-from lemmas.bounds import (POWER_BOUND_CONSTANT, POWER_BOUND_EXPONENT, SIGMA_HAT_WEIGHT, cubic_split_bound_rhs,
-                           sigma_hat_cubed_coefficients)
-from lemmas.lemma4 import zuo_factor
-from lemmas.lemma5 import PROOF_INSTANCE
-from pptnc_proof.analysis.audit.residual import decay_62
 from pptnc_proof.evidence import Verdict, step_verdict
 
 __all__ = [
@@ -47,19 +52,11 @@ __all__ = [
     "StepResult",
     "check_inequality",
     "check_identity",
-    "step_43",
-    "step_44",
-    "step_45",
-    "step_47_disturbance",
-    "step_47_saturation_gap",
-    "step_49",
-    "step_am_gm",
-    "step_lemma5",
-    "step_sigma_cubic",
-    "step_power_bound",
-    "step_60",
-    "step_61",
-    "step_62",
+    "CHECKS",
+    "RECORDED",
+    "PointwiseCheck",
+    "pointwise_checks",
+    "proof_keys",
 ]
 
 #: Relative round-off tolerance of a pointwise check.
@@ -105,6 +102,10 @@ class StepResult:
     loose : bool
         The step holds only because its constant is more than :data:`LOOSE_FACTOR` times what the
         data needs.
+    key : str or None
+        The key of the :class:`PointwiseCheck` behind the result (:data:`CHECKS`; it names the
+        prover's obligations, :func:`proof_keys`); None for a check with no step of the proof
+        behind it. Not serialised.
     """
 
     equation: str
@@ -122,6 +123,7 @@ class StepResult:
     margins: np.ndarray = field(repr=False, compare=False)
     proof: str = "not checked"
     loose: bool = False
+    key: str | None = field(default=None, compare=False)
 
     def __post_init__(self):
         if self.verdict == "holds-loose":
@@ -170,7 +172,7 @@ def _verdict(holds_all, constant, needed):
     return "holds"
 
 
-def check_inequality(equation, description, method, t, lhs, variable, constant=0.0):
+def check_inequality(equation, description, method, t, lhs, variable, constant=0.0, key=None):
     """Check ``lhs ≤ variable + constant`` pointwise and summarise the margins.
 
     Parameters
@@ -183,6 +185,8 @@ def check_inequality(equation, description, method, t, lhs, variable, constant=0
         ``(T, n)`` left side and the state-dependent part of the right side.
     constant : float or array_like, optional
         The additive constant (scalar or per joint ``(n,)``); 0 for none.
+    key : str, optional
+        :attr:`StepResult.key`.
 
     Returns
     -------
@@ -207,7 +211,7 @@ def check_inequality(equation, description, method, t, lhs, variable, constant=0
         worst_relative_margin=float(np.min(rel)), worst_time=float(np.asarray(t)[worst[0]]),
         worst_joint=int(worst[1]), constant=const_max, needed_constant=needed,
         tightness=tight, verdict=_verdict(bool(np.all(ok)), const_max, needed),
-        margins=margin)
+        margins=margin, key=key)
 
 
 def check_identity(equation, description, t, lhs, rhs, scale):
@@ -243,295 +247,256 @@ def check_identity(equation, description, t, lhs, rhs, scale):
         verdict="holds" if bool(np.all(ok)) else "fails", margins=-diff)
 
 
-def step_43(t, e1, xi1, xi1_bar, kappa, l1):
-    """(43) ``e1 ξ1 ≤ −e1 ξ̄1 + κ l1`` (Lemma 3 on (26); Sai, Xu & Zhang 2023, eq. (43) [recon]).
+
+
+# ---------------------------------------------------------------- the prover's steps, evaluated on data
+
+#: The audited inequalities, in the audit's order: ``(key, equation, method, step ids, factor, lhs data)``.
+#: ``step ids`` are the prover's (:func:`~pptnc_proof.theory.proof.steps.proof_steps`,
+#: :func:`~pptnc_proof.theory.proof.steps.conclusion_steps`); several ids are a chain ``L1 ≤ R1``,
+#: ``L2 ≤ R2``, … whose right sides telescope: checked as ``L1 ≤ ΣR − Σ_{k>1} L_k``. ``factor`` is
+#: ``(id, sign)``: the chain is divided by ``sign`` times that step's lemma multiplier (the parameter factor
+#: the lemma was scaled by; −1 swaps the sides), None for none. ``lhs data`` names the recorded value that
+#: stands for the left side (the V̇ the audit computes from the run), None to evaluate the step's own.
+#: ``equation`` is the label shown; ``key`` is unique (the step's :attr:`Step.audit`).
+CHECKS = (
+    ("(43)", "(43)", "lemma", ("43",), None, None),
+    ("(44)", "(44)", "lemma", ("44",), None, None),
+    ("(45)", "(45)", "sampled", ("45",), None, None),
+    ("(47)", "(47)", "sampled", ("47d",), None, None),
+    ("(47) saturation gap", "(47)", "lemma", ("47s",), None, None),
+    ("(49)", "(49)", "identity", ("49",), ("49", 1), None),
+    ("(52)-(57) AM-GM", "(52)-(57)", "lemma", ("53-56",), ("53-56", 1), None),
+    ("(52)-(57) Lemma 5", "(52)-(57)", "lemma", ("57",), ("53-56", 1), None),
+    ("(52)-(57)", "(52)-(57)", "lemma", ("52", "53-56", "57"), ("53-56", 1), None),
+    ("(58)", "(58)", "lemma", ("58",), ("58", -1), None),
+    ("(60)", "(60)", "lemma", ("60",), ("60", -1), None),
+    ("(61)", "(61)", "lemma", ("61",), ("61", -1), None),
+    ("(62) proof model", "(62) proof model", "sampled", ("62",), None, "Vdot_model"),
+    ("(62)", "(62)", "sampled", ("62.actual",), None, "Vdot"),
+)
+
+#: Names of the recorded (or audit-computed) values that replace parts of the prover's expressions: the
+#: law's ξ1, ξ̄1 (26)–(27), commanded τ (36), ξ̄2 (37) and σ̂ = σ − σ̃ as the controller recorded them,
+#: F = W*ᵀΨ + Δ (29) as rebuilt along the run, and the two V̇ of (62).
+RECORDED = ("tau", "xi1", "xi1_bar", "xi2_bar", "sigma_hat", "F", "Vdot", "Vdot_model")
+
+#: Data names that vary along a run (the rest are parameters: gains, σ, δ, d̄, Δ̄, α, β, Λ).
+_STATE = frozenset({"e1", "s2", "sigma_tilde", "eta", "psi2", "w", "Delta", "d", "varsigma", "x2", "dy_d", "f",
+                    "ddy_d", "b"}) | frozenset(RECORDED)
+
+
+@dataclass(frozen=True, eq=False)
+class PointwiseCheck:
+    """One inequality of the proof — the prover's step(s) — as a check on recorded samples.
+
+    Attributes
+    ----------
+    key, equation, method : str
+        See :data:`CHECKS`.
+    steps : tuple of pptnc_proof.theory.proof.steps.Step
+        The prover's steps the check is built from (the objects themselves).
+    factor : sympy.Expr
+        The parameter factor divided out (negative: the sides were swapped).
+    lhs, variable, constant : sympy.Expr
+        ``lhs ≤ variable + constant`` in data names (:attr:`arguments`).
+    arguments : tuple of str
+        The data names the three parts need, in the order of their lambdified functions.
+    description : str
+        The step's title and the inequality in plain text.
+    """
+
+    key: str
+    equation: str
+    method: str
+    steps: tuple
+    factor: object
+    lhs: object
+    variable: object
+    constant: object
+    arguments: tuple
+    description: str
+    functions: tuple = field(repr=False)
+
+    @property
+    def conclusion(self):
+        """True for the conclusion (62) (the prover's chain), False for a step of the proof."""
+        return self.steps[0].method == "chain"
+
+    def values(self, data):
+        """``(lhs, variable, constant)`` evaluated on ``data``.
+
+        Parameters
+        ----------
+        data : mapping of str to array_like
+            Every name of :attr:`arguments`: ``(T, n)`` recorded values, per-joint ``(n,)`` or scalar parameters.
+
+        Returns
+        -------
+        tuple
+            Arrays (or scalars) broadcastable to ``(T, n)``.
+        """
+        missing = [name for name in self.arguments if name not in data]
+        if missing:
+            raise KeyError(f"check {self.key}: no data for {', '.join(missing)}")
+        args = [np.asarray(data[name], dtype=float) for name in self.arguments]
+        return tuple(f(*args) for f in self.functions)
+
+    def check(self, t, data):
+        """The check on recorded samples.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            ``(T,)`` times.
+        data : mapping of str to array_like
+            See :meth:`values`.
+
+        Returns
+        -------
+        StepResult
+        """
+        lhs, variable, constant = self.values(data)
+        return check_inequality(self.equation, self.description, self.method, t, lhs, variable, constant,
+                                key=self.key)
+
+
+def _symbols(model):
+    """The recorded-value symbols, the substitutions that bring them in, and a symbol → data-name map."""
+    import sympy as sp
+
+    S, L = model.sym, model.law
+    made = {name: sp.Symbol(name, real=True) for name in ("xi1", "xi1_bar", "xi2_bar", "Vdot", "Vdot_model")}
+    bindings = (  # outermost first: τ contains ξ̄2 and σ̂, ξ1 contains ξ̄1
+        (model.tau, S.tau),  # (36)
+        (L.xi1(S.e1), made["xi1"]),  # (26)
+        (L.xi1_bar(S.e1), made["xi1_bar"]),  # (27)
+        (L.xi2_bar(S.s2, model.sigma_hat, S.psi2, S.eta), made["xi2_bar"]),  # (37)
+        (model.sigma_hat, S.sigma_hat),  # σ̂ = σ − σ̃
+        (S.w + S.Delta, S.F),  # (29)
+    )
+    names = {symbol: name for name, symbol in S.by_name().items()}
+    names.update({symbol: name for name, symbol in made.items()})
+    C = model.constants
+    names.update({C.alpha: "alpha", C.beta: "beta", C.Lambda1: "Lambda1", C.Lambda2: "Lambda2"})
+    return bindings, made, names
+
+
+def _bind(expr, bindings):
+    """``expr`` with the recorded values substituted, checked to be the same expression."""
+    import sympy as sp
+
+    from pptnc_proof.errors import PPTNCError
+
+    out = expr
+    for old, new in bindings:
+        atoms = old.atoms(sp.Symbol, sp.Function)
+        if atoms <= out.atoms(sp.Symbol, sp.Function):  # else it cannot occur (and subs is slow)
+            out = out.subs(old, new)
+    back = out
+    for old, new in reversed(bindings):
+        back = back.xreplace({new: old})
+    if back != expr and sp.expand(back - expr) != 0:
+        raise PPTNCError(f"substituting the recorded values changed the expression {expr}")
+    return out
+
+
+def _split(expr, names):
+    """``(state part, constant part)`` of an expression: its terms with and without a state variable."""
+    import sympy as sp
+
+    state, constant = sp.Integer(0), sp.Integer(0)
+    for term in sp.Add.make_args(sp.expand_mul(expr)):
+        if any(names.get(x) in _STATE for x in term.free_symbols):
+            state += term
+        else:
+            constant += term
+    return state, constant
+
+
+def _build(spec, by_id, bindings, made, names):
+    """One :class:`PointwiseCheck` from its :data:`CHECKS` row."""
+    import sympy as sp
+
+    from pptnc_proof.theory.proof.symbolic import plain
+
+    key, equation, method, ids, scale, lhs_data = spec
+    chain = tuple(by_id[i] for i in ids)
+    first = made[lhs_data] if lhs_data else _bind(chain[0].lhs, bindings)
+    left = first
+    right = sp.Add(*[_bind(st.rhs, bindings) for st in chain]) - sp.Add(*[_bind(st.lhs, bindings) for st in chain[1:]])
+    factor = sp.Integer(1) if scale is None else scale[1] * by_id[scale[0]].lemma.multiplier
+    left, right = left / factor, right / factor
+    if scale is not None and scale[1] < 0:
+        left, right = right, left
+    lhs, lhs_constant = _split(left, names)
+    variable, rhs_constant = _split(right, names)
+    constant = sp.expand(rhs_constant - lhs_constant)
+    plain_names = {x: sp.Symbol(names[x]) for part in (lhs, variable, constant) for x in part.free_symbols}
+    parts = tuple(part.xreplace(plain_names) for part in (lhs, variable, constant))
+    arguments = tuple(sorted({str(x) for part in parts for x in part.free_symbols}))
+    symbols = [sp.Symbol(name) for name in arguments]
+    functions = tuple(sp.lambdify(symbols, part, modules="numpy") for part in parts)
+    title = chain[0].title if len(chain) == 1 else "the chain " + ", ".join(st.equation for st in chain) + " combined"
+    scaled = "" if scale is None else f", divided by {plain(factor)}"
+    text = f"{title}{scaled}: {plain(lhs)} <= {plain(variable + constant)}"
+    return PointwiseCheck(key=key, equation=equation, method=method, steps=chain, factor=factor, lhs=parts[0],
+                          variable=parts[1], constant=parts[2], arguments=arguments, description=text,
+                          functions=functions)
+
+
+def audit_model(eta_drive="g", nonsingular=False):
+    """The prover's model of the loop with α, β, Λ1, Λ2 as symbols (the audit supplies their numbers).
 
     Parameters
     ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    e1, xi1, xi1_bar : numpy.ndarray
-        ``(T, n)`` recorded values.
-    kappa, l1 : float
-        Lemma 3's κ and the smoothing constant of (26).
+    eta_drive : {"g", "sat"}, optional
+    nonsingular : bool, optional
 
     Returns
     -------
-    StepResult
+    pptnc_proof.theory.proof.model.ClosedLoopModel
     """
-    return check_inequality("(43)", "e1*xi1 <= -e1*xi1_bar + kappa*l1 (Lemma 3)", "lemma",
-                            t, e1 * xi1, -e1 * xi1_bar, kappa * l1)  # (43)
+    import sympy as sp
+
+    from pptnc_proof.theory.proof.model import ClosedLoopModel, ProofConstants
+
+    constants = ProofConstants(*(sp.Symbol(name, positive=True) for name in ("alpha", "beta", "Lambda1", "Lambda2")),
+                               source="the audit's numbers")
+    return ClosedLoopModel(constants=constants, eta_drive=eta_drive, nonsingular=nonsingular)
 
 
-def step_44(t, s2, tau, xi2_bar, kappa, l2):
-    """(44) ``s2 τ ≤ −s2 ξ̄2 + κ l2`` (Lemma 3 on (36); Sai, Xu & Zhang 2023, eq. (44) [recon]).
+@lru_cache(maxsize=None)
+def pointwise_checks(eta_drive="g", nonsingular=False, model=None):
+    """Every audited inequality, built from the prover's steps for this variant of the law (once per process).
 
     Parameters
     ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    s2, tau, xi2_bar : numpy.ndarray
-        ``(T, n)``; ``tau`` is the commanded (unsaturated) torque.
-    kappa, l2 : float
-        Lemma 3's κ and the smoothing constant of (36).
+    eta_drive : {"g", "sat"}, optional
+        The drive of (34); the saturation-gap step (47) exists only for ``"g"``.
+    nonsingular : bool, optional
+        The nonsingular variant of (26) (``s0 > 0``).
+    model : pptnc_proof.theory.proof.model.ClosedLoopModel, optional
+        The model the steps are built from (default :func:`audit_model`); a mutant law or constants go here.
 
     Returns
     -------
-    StepResult
+    tuple of PointwiseCheck
+        In :data:`CHECKS` order, those whose steps the model has.
     """
-    return check_inequality("(44)", "s2*tau <= -s2*xi2_bar + kappa*l2 (Lemma 3)", "lemma",
-                            t, s2 * tau, -s2 * xi2_bar, kappa * l2)  # (44)
+    from pptnc_proof.theory.proof.steps import conclusion_steps, proof_steps
+
+    model = model or audit_model(eta_drive, nonsingular)
+    by_id = {st.id: st for st in proof_steps(model) + conclusion_steps(model)}
+    bindings, made, names = _symbols(model)
+    return tuple(_build(spec, by_id, bindings, made, names) for spec in CHECKS if all(i in by_id for i in spec[3]))
 
 
-def step_45(t, s2, F, psi_norm2, sigma, delta, a):
-    """(45) Young on ``s2 F``: ``s2F ≤ s2²σ‖Ψ‖²/(2a²) + a²/2 + s2²/2 + δ²/2``.
-
-    Sai, Xu & Zhang 2023, eq. (45) [recon]: ``F = W*ᵀΨ + Δ`` (29),
-    ``s2W*ᵀΨ ≤ s2²‖W*‖²‖Ψ‖²/(2a²) + a²/2`` and ``s2Δ ≤ s2²/2 + δ²/2``. True on
-    the data only as far as the fitted σ, δ cover F (method ``sampled``).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    s2, F, psi_norm2 : numpy.ndarray
-        ``(T, n)`` (``psi_norm2`` is ``‖Ψ(Z)‖²``, the same for every joint).
-    sigma, delta : float or numpy.ndarray
-        Per-joint ``‖W‖²`` and δ of the fit.
-    a : float
-        Controller constant a.
+def proof_keys():
+    """The prover's obligations behind each check key (``"step." + id`` of its steps).
 
     Returns
     -------
-    StepResult
+    dict of str to tuple of str
     """
-    variable = s2**2 * sigma * psi_norm2 / (2 * a**2) + s2**2 / 2  # (45)
-    constant = a**2 / 2 + np.asarray(delta, dtype=float) ** 2 / 2
-    return check_inequality("(45)", "s2*F <= s2^2*sigma*|Psi|^2/(2a^2) + a^2/2 + s2^2/2 + delta^2/2 (Young)",
-                            "sampled", t, s2 * F, variable, constant)
-
-
-def step_47_disturbance(t, s2, d, d_bar):
-    """(47) Young on ``s2 d``: ``s2 d ≤ s2²/2 + d̄²/2`` (Sai, Xu & Zhang 2023, eq. (47) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    s2, d : numpy.ndarray
-        ``(T, n)``; ``d = −M_ii⁻¹ τ_di`` (24).
-    d_bar : float or numpy.ndarray
-        The bound on |d| used in Λ1 (per joint).
-
-    Returns
-    -------
-    StepResult
-    """
-    constant = np.asarray(d_bar, dtype=float) ** 2 / 2
-    return check_inequality("(47)", "s2*d <= s2^2/2 + d_bar^2/2 (Young; needs |d| <= d_bar)",
-                            "sampled", t, s2 * d, s2**2 / 2, constant)  # (47)
-
-
-def step_47_saturation_gap(t, s2, varsigma, Delta_bar):
-    """(47) Young on ``s2 ς``: ``s2 ς ≤ s2²/2 + Δ̄²/2`` with ``ς = sat(τ) − g(τ)``.
-
-    Sai, Xu & Zhang 2023, eqs. (31)–(33), (47) [recon]: ``|ς| ≤ Δ̄ = τ_max(1 − tanh 1)``.
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    s2, varsigma : numpy.ndarray
-        ``(T, n)``.
-    Delta_bar : float or numpy.ndarray
-        Per-joint Δ̄.
-
-    Returns
-    -------
-    StepResult
-    """
-    constant = np.asarray(Delta_bar, dtype=float) ** 2 / 2
-    return check_inequality("(47)", "s2*varsigma <= s2^2/2 + Delta_bar^2/2 (Young, |sat-g| <= Delta_bar)",
-                            "lemma", t, s2 * varsigma, s2**2 / 2, constant)  # (47)
-
-
-def step_49(t, sigma_tilde, sigma_hat, sigma):
-    """(49) ``σ̃σ̂ ≤ −σ̃²/2 + σ²/2`` with ``σ = σ̃ + σ̂`` (Sai, Xu & Zhang 2023, eq. (49) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    sigma_tilde, sigma_hat : numpy.ndarray
-        ``(T, n)``.
-    sigma : float or numpy.ndarray
-        Per-joint σ.
-
-    Returns
-    -------
-    StepResult
-    """
-    w = SIGMA_HAT_WEIGHT  # bound B2's ½
-    constant = np.asarray(sigma, dtype=float) ** 2 * w.numerator / w.denominator
-    return check_inequality("(49)", "sigma_tilde*sigma_hat <= -sigma_tilde^2/2 + sigma^2/2", "identity",
-                            t, sigma_tilde * sigma_hat, -sigma_tilde**2 * w.numerator / w.denominator,
-                            constant)  # (49)
-
-
-def step_am_gm(t, sigma_tilde, sigma):
-    """``σ̃σ³ − 3σ̃²σ² ≤ σ⁴/12`` (AM–GM; Sai, Xu & Zhang 2023, eqs. (52)–(57) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    sigma_tilde : numpy.ndarray
-        ``(T, n)``.
-    sigma : float or numpy.ndarray
-        Per-joint σ.
-
-    Returns
-    -------
-    StepResult
-    """
-    sigma = np.asarray(sigma, dtype=float)
-    lhs = sigma_tilde * sigma**3 - 3 * sigma_tilde**2 * sigma**2
-    return check_inequality("(52)-(57)", "sigma_tilde*sigma^3 - 3*sigma_tilde^2*sigma^2 <= sigma^4/12 (AM-GM)",
-                            "lemma", t, lhs, np.zeros_like(lhs), cubic_split_bound_rhs(sigma))  # (52)-(57), B3
-
-
-def step_lemma5(t, sigma_tilde, sigma, rho):
-    """``3σ̃³σ ≤ (9/4)ρ^{4/3}σ̃⁴ + (3/4)ρ^{−4}σ⁴`` (Lemma 5, ι=(3,1,ρ^{4/3}); eqs. (52)–(57) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    sigma_tilde : numpy.ndarray
-        ``(T, n)``.
-    sigma : float or numpy.ndarray
-        Per-joint σ.
-    rho : float
-        ρ of Theorem 1.
-
-    Returns
-    -------
-    StepResult
-    """
-    sigma = np.asarray(sigma, dtype=float)
-    inst = PROOF_INSTANCE  # ι = (3, 1, ρ^{4/3}), times 3
-    lhs = float(inst.scale) * sigma_tilde**3 * sigma
-    variable = float(inst.x_coefficient) * rho ** float(inst.x_rho_power) * sigma_tilde**4
-    constant = float(inst.y_coefficient) * rho ** float(inst.y_rho_power) * sigma**4
-    return check_inequality("(52)-(57)", "3*sigma_tilde^3*sigma <= (9/4)rho^(4/3)*sigma_tilde^4 + (3/4)rho^-4*sigma^4 (Lemma 5)",
-                            "lemma", t, lhs, variable, constant)  # (52)-(57)
-
-
-def step_sigma_cubic(t, sigma_tilde, sigma_hat, sigma, rho):
-    """``σ̃σ̂³ ≤ σ⁴/12 + (3/4)ρ^{−4}σ⁴ − (1 − (9/4)ρ^{4/3})σ̃⁴`` (eqs. (52)–(57) [recon], combined).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    sigma_tilde, sigma_hat : numpy.ndarray
-        ``(T, n)``.
-    sigma : float or numpy.ndarray
-        Per-joint σ.
-    rho : float
-        ρ of Theorem 1.
-
-    Returns
-    -------
-    StepResult
-    """
-    sigma = np.asarray(sigma, dtype=float)
-    k = {key: float(value) for key, value in sigma_hat_cubed_coefficients().items()}  # bound B4
-    variable = -(1 - k["sigma_tilde4_rho_coefficient"] * rho ** k["sigma_tilde4_rho_power"]) * sigma_tilde**4
-    constant = cubic_split_bound_rhs(sigma) + k["sigma4_rho_coefficient"] * rho ** k["sigma4_rho_power"] * sigma**4
-    return check_inequality("(52)-(57)", "sigma_tilde*sigma_hat^3 <= sigma^4/12 + (3/4)rho^-4 sigma^4 - (1-(9/4)rho^(4/3))sigma_tilde^4",
-                            "lemma", t, sigma_tilde * sigma_hat**3, variable, constant)  # (52)-(57)
-
-
-def step_power_bound(t, V3):
-    """``V3^{3/4} ≤ V3 + ¼(¾)³`` (the elementary bound behind the r1(¾)³ of Λ2; [derived]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    V3 : numpy.ndarray
-        ``(T, n)`` values of ``σ̃²/(2λ)``.
-
-    Returns
-    -------
-    StepResult
-    """
-    return check_inequality("(58)", "V3^(3/4) <= V3 + (1/4)(3/4)^3 (x^p <= x + (1-p)p^(p/(1-p)))",
-                            "lemma", t, V3 ** float(POWER_BOUND_EXPONENT), V3, float(POWER_BOUND_CONSTANT))  # B1
-
-
-def step_60(t, V1, V2, V3):
-    """(60) Lemma 4, ``p = 3/4``: ``(V1+V2+V3)^{3/4} ≤ V1^{3/4}+V2^{3/4}+V3^{3/4}`` (eq. (60) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    V1, V2, V3 : numpy.ndarray
-        ``(T, n)`` the three terms of V (38).
-
-    Returns
-    -------
-    StepResult
-    """
-    p = float(POWER_BOUND_EXPONENT)  # (60) at (62)'s slow power; Lemma 4's factor is 1 for p ≤ 1
-    return check_inequality("(60)", "V^(3/4) <= V1^(3/4) + V2^(3/4) + V3^(3/4) (Lemma 4)", "lemma",
-                            t, (V1 + V2 + V3) ** p, V1**p + V2**p + V3**p)  # (60)
-
-
-def step_61(t, V1, V2, V3):
-    """(61) Lemma 4, ``p = 2``: ``V²/3 ≤ V1² + V2² + V3²`` (eq. (61) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    V1, V2, V3 : numpy.ndarray
-        ``(T, n)`` the three terms of V (38).
-
-    Returns
-    -------
-    StepResult
-    """
-    factor = zuo_factor(3, 2)  # Lemma 4, n = 3 terms of V, p = 2: 1/3
-    return check_inequality("(61)", "V^2/3 <= V1^2 + V2^2 + V3^2 (Lemma 4)", "lemma",
-                            t, (V1 + V2 + V3) ** 2 * factor.numerator / factor.denominator,
-                            V1**2 + V2**2 + V3**2)  # (61)
-
-
-def step_62(t, Vdot, V, s, alpha, beta, Lambda2, label="(62)", description=None):
-    """(62) ``V̇ ≤ −(γ/T_c)(α V^{3/4} + (β/3) V²) + Λ2`` (Sai, Xu & Zhang 2023, eq. (62) [recon]).
-
-    Parameters
-    ----------
-    t : numpy.ndarray
-        ``(T,)`` times.
-    Vdot, V : numpy.ndarray
-        ``(T, n)``.
-    s : float
-        ``γ/T_c``.
-    alpha, beta : float
-        α, β of Theorem 1.
-    Lambda2 : float or numpy.ndarray
-        Λ2 per joint.
-    label, description : str, optional
-        Labels (the proof-model variant uses its own).
-
-    Returns
-    -------
-    StepResult
-    """
-    variable = -decay_62(V, s, alpha, beta)  # (62)
-    text = description or "Vdot <= -(gamma/Tc)(alpha V^(3/4) + (beta/3) V^2) + Lambda2, actual closed loop"
-    return check_inequality(label, text, "sampled", t, Vdot, variable, Lambda2)
+    return {key: tuple(f"step.{i}" for i in ids) for key, _, _, ids, _, _ in CHECKS}

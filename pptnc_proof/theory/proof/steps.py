@@ -23,7 +23,7 @@ import sympy as sp
 
 from pptnc_proof.theory.proof.lemma_use import LemmaUse, kappa, lemma_relation
 
-__all__ = ["Step", "proof_steps", "sigma_hat_parts"]
+__all__ = ["Step", "proof_steps", "conclusion_steps", "sigma_hat_parts"]
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,9 @@ class Step:
         ``(relation, kind, justification)`` the step needs.
     lemma : LemmaUse or None
     audit : str or None
-        The audit's label of the same inequality (:mod:`pptnc_proof.analysis.audit.steps`).
+        The key of the audit's pointwise check of the same inequality
+        (:func:`pptnc_proof.analysis.audit.steps.pointwise_checks`, which evaluates this object's
+        ``lhs`` and ``rhs`` on recorded trajectories).
     """
 
     id: str
@@ -192,6 +194,33 @@ def proof_steps(model):
              audit="(61)"),
     ]
     return steps
+
+
+def conclusion_steps(model):
+    """The conclusion (62) as steps ``V̇ ≤ rhs(62)``: for the proof's model of the loop, and for the loop derived
+    from the law.
+
+    Sai, Xu & Zhang 2023, eq. (62) [recon]. The prover reaches the first by the
+    chain of :func:`proof_steps` (:mod:`.chain`, obligation ``step.62``) and
+    judges the second with the proof's gaps (:mod:`.gaps`, ``step.62.actual``);
+    the audit evaluates both on recorded trajectories.
+
+    Parameters
+    ----------
+    model : pptnc_proof.theory.proof.model.ClosedLoopModel
+
+    Returns
+    -------
+    list of Step
+        ``"62"`` (``V̇_proof``, (38)–(42)) and ``"62.actual"`` (the V̇ derived from the law,
+        :attr:`~pptnc_proof.theory.proof.model.ClosedLoopModel.derivation`: ``V̇_proof`` plus the gap terms).
+    """
+    return [
+        Step("62", "(62)", "the conclusion (62) for the proof's model of the loop (b = 1, no e1*eta)",
+             model.Vdot_proof, model.rhs_62, "chain", audit="(62) proof model"),
+        Step("62.actual", "(62)", "the conclusion (62) for the closed loop derived from the law",
+             model.derivation.Vdot, model.rhs_62, "chain", audit="(62)"),
+    ]
 
 
 def _names(expr, **by_name):

@@ -1,7 +1,6 @@
 """The audit's verdict rules, both ways, and its formulas against independent transcriptions.
 
-Every proof step's margin equals a hand-written transcription of its
-inequality on random asymmetric data; the pointwise tolerance, the identity
+The pointwise tolerance, the identity
 tolerance and the "loose" factor decide on both sides of their thresholds;
 the decay term of (62), V (38) and the secant are pinned to numbers worked
 by hand; each claim (settling within tol, residual bound, vacuity) comes out
@@ -27,45 +26,12 @@ def rand(scale=1.0):
     return scale * RNG.normal(size=(T, N))
 
 
-# ---------------------------------------------------------------- the steps, transcribed independently
+# ---------------------------------------------------------------- the decay term of (62)
+# (every step's margin against an independent transcription: tests/pptnc_proof/analysis/audit/test_steps.py)
 
 
-def test_each_step_margin_equals_its_transcription():
-    """margin = rhs − lhs of each step, written out again by hand (asymmetric per-joint σ, δ, d̄, Δ̄; l1 ≠ l2)."""
-    e1, xi1, xi1b, s2, tau, xi2b, F, d, vs = (rand() for _ in range(9))
-    psi = np.abs(rand()) + 0.1
-    st, sh = rand(2.0), rand(2.0)
-    sigma, delta, dbar, Dbar = np.array([0.7, 1.9]), np.array([0.3, 2.2]), np.array([0.5, 1.5]), np.array([3.0, 8.0])
-    a, rho, kappa, l1, l2 = 2.3, 0.45, 0.2785, 0.013, 0.021
-    V1, V2, V3 = np.abs(rand()), np.abs(rand()), np.abs(rand())
-    cases = [
-        (steps.step_43(t, e1, xi1, xi1b, kappa, l1), -e1 * xi1b + kappa * l1 - e1 * xi1),
-        (steps.step_44(t, s2, tau, xi2b, kappa, l2), -s2 * xi2b + kappa * l2 - s2 * tau),
-        (steps.step_45(t, s2, F, psi, sigma, delta, a),
-         s2 ** 2 * sigma * psi / (2 * a * a) + a * a / 2 + s2 ** 2 / 2 + delta ** 2 / 2 - s2 * F),
-        (steps.step_47_disturbance(t, s2, d, dbar), s2 ** 2 / 2 + dbar ** 2 / 2 - s2 * d),
-        (steps.step_47_saturation_gap(t, s2, vs, Dbar), s2 ** 2 / 2 + Dbar ** 2 / 2 - s2 * vs),
-        (steps.step_49(t, st, sh, sigma), -st ** 2 / 2 + sigma ** 2 / 2 - st * sh),
-        (steps.step_am_gm(t, st, sigma), sigma ** 4 / 12 - (st * sigma ** 3 - 3 * st ** 2 * sigma ** 2)),
-        (steps.step_lemma5(t, st, sigma, rho),
-         9 / 4 * rho ** (4 / 3) * st ** 4 + 3 / 4 * rho ** -4 * sigma ** 4 - 3 * st ** 3 * sigma),
-        (steps.step_sigma_cubic(t, st, sh, sigma, rho),
-         sigma ** 4 / 12 + 0.75 * rho ** -4 * sigma ** 4 - (1 - 2.25 * rho ** (4 / 3)) * st ** 4 - st * sh ** 3),
-        (steps.step_power_bound(t, V3), V3 + 27 / 256 - V3 ** 0.75),
-        (steps.step_60(t, V1, V2, V3), V1 ** 0.75 + V2 ** 0.75 + V3 ** 0.75 - (V1 + V2 + V3) ** 0.75),
-        (steps.step_61(t, V1, V2, V3), V1 ** 2 + V2 ** 2 + V3 ** 2 - (V1 + V2 + V3) ** 2 / 3),
-    ]
-    for result, margin in cases:
-        np.testing.assert_allclose(result.margins, margin, rtol=1e-12, atol=1e-12, err_msg=result.equation)
-
-
-def test_step_62_and_its_decay_term_transcribed():
-    """(62): margin = −s(αV^{3/4} + (β/3)V²) + Λ2 − V̇ with per-joint Λ2; the decay term at worked numbers."""
-    V, Vdot = np.abs(rand(3.0)), rand(5.0)
-    s, alpha, beta, lam2 = 43.8, 0.1, 0.0214, np.array([5.0, 9.0])
-    result = steps.step_62(t, Vdot, V, s, alpha, beta, lam2)
-    np.testing.assert_allclose(result.margins, -s * (alpha * V ** 0.75 + beta / 3 * V ** 2) + lam2 - Vdot,
-                               rtol=1e-12, atol=1e-12)
+def test_decay_term_of_62_pinned():
+    """The decay term of (62) used by the secant and the empirical Λ, at worked numbers."""
     # V = 16: V^{3/4} = 8, V² = 256; s = 2, α = 0.1, β = 0.3: 2(0.8 + 25.6) = 52.8
     assert residual.decay_62(np.array([16.0]), 2.0, 0.1, 0.3)[0] == pytest.approx(52.8, rel=1e-15)
     assert residual.rhs_62(np.array([16.0]), 2.0, 0.1, 0.3, 60.0)[0] == pytest.approx(7.2, rel=1e-13)
