@@ -15,7 +15,7 @@ module, one stage above the dynamics, supplies what a scenario adds:
 * Theorem 1's guaranteed settling time for the conclusion.
 
 :func:`proof_verdicts` gives the audit the general-mode verdict of each
-proof step (cached per process): a step proved for every parameter
+proof step (the proof cached per process): a step proved for every parameter
 satisfying Theorem 1's hypotheses holds for every scenario that satisfies them.
 """
 
@@ -25,15 +25,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from pptnc_proof.analysis.audit.steps import proof_keys
-
 __all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
-           "proof_verdicts", "AUDIT_KEYS"]
+           "proof_verdicts"]
 
-#: The audit's step labels and the prover obligations behind each (all must be proved): the audit's checks
-#: are the prover's steps (:func:`pptnc_proof.analysis.audit.steps.proof_keys`), plus the decomposition of V̇
-#: (the prover's derivative identity).
-AUDIT_KEYS = {**proof_keys(), "(38)-(62) decomposition": ("derivative",)}
 
 
 @dataclass
@@ -274,26 +268,34 @@ def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None,
 
 
 @lru_cache(maxsize=None)
-def proof_verdicts(eta_drive="g", nonsingular=False):
-    """The general-mode proof verdict behind each of the audit's step labels (computed once per process).
+def _general_proof(eta_drive, nonsingular):
+    """:func:`prove_general` once per process and variant of the law."""
+    return prove_general(eta_drive, nonsingular)
+
+
+def proof_verdicts(keys, eta_drive="g", nonsingular=False):
+    """The general-mode proof verdict behind each of the audit's step labels (the proof run once per process).
 
     Parameters
     ----------
+    keys : mapping of str to tuple of str
+        Audit label → the ids of the prover's obligations behind it
+        (:data:`pptnc_proof.analysis.audit.steps.AUDIT_KEYS`).
     eta_drive : {"g", "sat"}, optional
     nonsingular : bool, optional
 
     Returns
     -------
     dict
-        Audit label (:data:`AUDIT_KEYS`) → ``{"verdict", "method", "obligations", "mode"}``;
+        Audit label → ``{"verdict", "method", "obligations", "mode"}``;
         verdict ``proved`` only when every obligation behind the label is.
     """
     from pptnc_proof.theory.proof.obligation import combine_verdicts
 
-    proof = prove_general(eta_drive, nonsingular)
+    proof = _general_proof(eta_drive, nonsingular)
     by_id = {ob.id: ob for ob in proof.obligations}
     out = {}
-    for label, ids in AUDIT_KEYS.items():
+    for label, ids in keys.items():
         obs = [by_id[i] for i in ids if i in by_id]
         if not obs:
             continue

@@ -359,8 +359,8 @@ def _subset_sensitivity(Psi, F, sizes):
 
 
 def _proof_label(step):
-    """The proof checker's label of an audit step (:data:`pptnc_proof.analysis.proof_check.AUDIT_KEYS`): the
-    key of the prover's steps behind it, else its equation."""
+    """The proof checker's label of an audit step (:data:`steps.AUDIT_KEYS`): the key of the prover's steps
+    behind it, else its equation."""
     return step.key or step.equation
 
 
@@ -375,7 +375,7 @@ def _with_proof(step_results, controller):
 
     from pptnc_proof.analysis.proof_check import proof_verdicts
 
-    verdicts = proof_verdicts(controller.eta_drive, controller.s0 > 0)
+    verdicts = proof_verdicts(steps.AUDIT_KEYS, controller.eta_drive, controller.s0 > 0)
     out = []
     for step in step_results:
         found = verdicts.get(_proof_label(step))

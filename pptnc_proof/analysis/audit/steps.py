@@ -57,6 +57,7 @@ __all__ = [
     "PointwiseCheck",
     "pointwise_checks",
     "proof_keys",
+    "AUDIT_KEYS",
 ]
 
 #: Relative round-off tolerance of a pointwise check.
@@ -500,3 +501,8 @@ def proof_keys():
     dict of str to tuple of str
     """
     return {key: tuple(f"step.{i}" for i in ids) for key, _, _, ids, _, _ in CHECKS}
+
+
+#: The audit's step labels and the prover obligations behind each (all must be proved): the checks'
+#: steps (:func:`proof_keys`) and the decomposition of V̇ (the prover's derivative identity).
+AUDIT_KEYS = {**proof_keys(), "(38)-(62) decomposition": ("derivative",)}

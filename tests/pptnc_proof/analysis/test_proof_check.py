@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from pptnc_proof.analysis.proof_check import AUDIT_KEYS, input_gain_range, proof_verdicts, scenario_settings
+from pptnc_proof.analysis.audit.steps import AUDIT_KEYS
+from pptnc_proof.analysis.proof_check import input_gain_range, proof_verdicts, scenario_settings
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
@@ -37,7 +38,7 @@ def test_joint_groups_and_numbers():
 @pytest.mark.slow
 def test_proof_verdicts_for_the_audit():
     """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted."""
-    verdicts = proof_verdicts("g")
+    verdicts = proof_verdicts(AUDIT_KEYS, "g")
     assert set(verdicts) == set(AUDIT_KEYS)
     assert verdicts["(43)"]["verdict"] == "proved" and verdicts["(52)-(57)"]["verdict"] == "proved"
     assert verdicts["(62) proof model"]["verdict"] == "proved" and verdicts["(62)"]["verdict"] == "refuted"

@@ -186,7 +186,7 @@ def test_compare_fits(width80, capsys):
 def test_audit_fits_and_states_failed_claims_as_observed(width80, capsys, monkeypatch):
     """`pptnc audit --samples 0` on the short two-joint copy: each step and verdict whole (the proof's verdicts
     and the figures stubbed: they are tested with the prover and the figures)."""
-    from pptnc_proof.analysis.proof_check import AUDIT_KEYS
+    from pptnc_proof.analysis.audit.steps import AUDIT_KEYS
 
     # the proof's verdicts as the prover gives them (the longest method name included), without the prover's run
     fake = {label: {"verdict": "proved", "method": "identity+lemma"} for label in AUDIT_KEYS}

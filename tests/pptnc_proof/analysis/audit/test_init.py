@@ -106,7 +106,7 @@ def test_each_step_shows_its_proof_verdict(short_audit):
     """Next to each sampled margin: the verdict for all states — the steps proved, (62) of the actual loop
     refuted although it holds on the samples; the secant and the settling claims have no proof counterpart."""
     from pptnc_proof.analysis.audit import _with_proof
-    from pptnc_proof.analysis.proof_check import AUDIT_KEYS
+    from pptnc_proof.analysis.audit.steps import AUDIT_KEYS
 
     scenario, r = short_audit
     assert all(s.proof == "not checked" for s in r.step_results)  # the library default: no proof check

@@ -229,3 +229,14 @@ def test_identity_check_catches_a_missing_term():
     scale = np.abs(a) + np.abs(b)
     assert steps.check_identity("id", "a+b", t, a + b, a + b, scale).holds
     assert not steps.check_identity("id", "a+b vs a", t, a + b, a, scale).holds
+
+
+def test_every_labelled_prover_step_is_audited():
+    """Each prover step carrying an audit key has its check, and the keys the proof checker is asked about are
+    exactly the checks' plus the V̇ decomposition."""
+    model = steps.audit_model("g", False)
+    keys = {key for key, *_ in steps.CHECKS}
+    labelled = {st.audit for st in proof_steps(model) + conclusion_steps(model) if st.audit}
+    assert labelled <= keys and len(labelled) == len(keys) - 1  # the combined (52)-(57) chain has no single step
+    assert set(steps.AUDIT_KEYS) == keys | {"(38)-(62) decomposition"}
+    assert steps.AUDIT_KEYS["(52)-(57)"] == ("step.52", "step.53-56", "step.57")
