@@ -156,8 +156,10 @@ def fix_settling_bound(controller, margin=1e-3):
 
 
 def _k1_loop_gain_bound(l1, h, s):
-    """``k1 = (1.4 l1^{1/3}/(1.09 h))^{3/4}/s``: the e1 loop gain 1.4 ("Sampled loops")."""
-    return (1.4 * l1 ** (1 / 3) / (1.09 * h)) ** 0.75 / s  # e1 loop gain 1.4
+    """The k1 putting the sampled e1 loop's peak gain at its target (:mod:`pptnc_proof.analysis.checker.sampled_loops`)."""
+    from pptnc_proof.analysis.checker.sampled_loops import gain_for_target
+
+    return gain_for_target(h, s, l1)  # e1 loop gain E1_GAIN_TARGET
 
 
 def per_joint_gains(scenario, arm, samples=1000, seed=0):
@@ -192,6 +194,7 @@ def per_joint_gains(scenario, arm, samples=1000, seed=0):
     dict
         ``{"k1": tuple (n), "k2": tuple (n), "c2_max": tuple (n), "b_bar": tuple (n), "s": float}``.
     """
+    from pptnc_proof.analysis.checker.sampled_loops import S2_GAIN_TARGET, S2_LINEAR_SLOPE, c2_cap, gain_for_target
     from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
     from pptnc_proof.dynamics.plant import loop_gain
     from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min
@@ -201,9 +204,8 @@ def per_joint_gains(scenario, arm, samples=1000, seed=0):
     b_bar = inverse_inertia_diagonal_bounds(arm, samples, seed)[1]
     k_floor = alpha_keeping_k_min(c)
     k1 = _k1_loop_gain_bound(c.l1, h, s)
-    inner = (1.5 / (h * b_bar) - 1.5) * c.l2 ** (1 / 3) / 1.09                # s2 loop gain 1.5
-    k2 = np.where(inner > 0, np.maximum(inner, 0.0) ** 0.75 / s, 0.0)
-    c2_max = 1.0 / (s * (h * b_bar) ** 3 * (2.0 * np.asarray(arm.tau_max)) ** 2)  # cubic of (37), loop gain 1.5
+    k2 = np.atleast_1d(gain_for_target(h, s, c.l2, S2_GAIN_TARGET, b_bar, S2_LINEAR_SLOPE))  # s2 loop gain
+    c2_max = c2_cap(h, s, b_bar, arm.tau_max)  # the cubic of (37) at the s2 loop's target gain
     return {"k1": (max(k1, k_floor),) * arm.n, "k2": tuple(float(max(v, k_floor)) for v in k2),
             "c2_max": tuple(float(max(v, beta_keeping_c_min(c))) for v in c2_max),
             "b_bar": tuple(float(b) for b in b_bar), "s": s}

@@ -318,6 +318,9 @@ CONSTANTS = (
     Constant("beta_keeping_c_min", r"c_{min}^{\beta}", "Theorem 1", "beta",
              "the smallest c_min with β on its leakage branch (where the two branches of β meet)",
              lambda S, E: _solve_for(E["beta_c"], E["beta_r"], S["c_min"])),
+    Constant("rho_max", r"\rho_{max}", "Theorem 1", "beta",
+             "the upper limit of ρ, (2/3)^{3/2}: β's leakage branch 2 r2 − (9/2) ρ^{4/3} r2 is positive iff ρ < ρ_max",
+             lambda S, E: _solve_for(E["beta_r"], 0, S["rho"])),
     Constant("m_p", "m_p", "(6)/(28)", "lemma2_gamma_bar", "Lemma 2's exponent (1 − p)/(q − p) (Lemma 1's at k = 1)",
              lambda S, E: _m(S, "p")),
     Constant("m_q", "m_q", "(6)/(28)", "lemma2_gamma_bar", "Lemma 2's exponent (q − 1)/(q − p) (Lemma 1's at k = 1)",
@@ -683,9 +686,10 @@ def _function(name, printer_class, suffix, kind):
     head = "    from flint import arb\n\n" if kind == "arb" else ""
     summary = c.summary.replace("\\", "\\\\").replace('"""', "'''")
     what = "floating-point evaluation" if kind == "float" else "certified arb enclosure"
+    parameters = f"    Parameters\n    ----------\n    {', '.join(args)} : {kind_text}\n\n" if args else ""
     return (f"\n\ndef {name}{suffix}({', '.join(args)}):\n"
             f'    """{c.name} [{c.tag}] ({c.equation}), {what}: {summary}.\n\n'
-            f"    Parameters\n    ----------\n    {', '.join(args)} : {kind_text}\n\n"
+            f"{parameters}"
             f"    Returns\n    -------\n    {kind_text}\n    \"\"\"\n"
             f"{head}    return {body}\n")
 

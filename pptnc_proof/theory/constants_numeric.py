@@ -23,6 +23,7 @@ __all__ = [
     "beta_r",
     "beta",
     "beta_keeping_c_min",
+    "rho_max",
     "m_p",
     "m_q",
     "gamma",
@@ -52,6 +53,7 @@ __all__ = [
     "beta_r_arb",
     "beta_arb",
     "beta_keeping_c_min_arb",
+    "rho_max_arb",
     "m_p_arb",
     "m_q_arb",
     "gamma_arb",
@@ -201,6 +203,16 @@ def beta_keeping_c_min(rho, r2):
     float
     """
     return (1/4)*r2*(4 - 9*rho**(4/3))
+
+
+def rho_max():
+    """rho_max [text] (Theorem 1), floating-point evaluation: the upper limit of ρ, (2/3)^{3/2}: β's leakage branch 2 r2 − (9/2) ρ^{4/3} r2 is positive iff ρ < ρ_max.
+
+    Returns
+    -------
+    float
+    """
+    return (2/9)*math.sqrt(6)
 
 
 def m_p(p, q):
@@ -621,6 +633,18 @@ def beta_keeping_c_min_arb(rho, r2):
     from flint import arb
 
     return ((arb(1) / 4))*r2*(arb(4) - arb(9)*(rho) ** ((arb(4) / 3)))
+
+
+def rho_max_arb():
+    """rho_max [text] (Theorem 1), certified arb enclosure: the upper limit of ρ, (2/3)^{3/2}: β's leakage branch 2 r2 − (9/2) ρ^{4/3} r2 is positive iff ρ < ρ_max.
+
+    Returns
+    -------
+    flint.arb
+    """
+    from flint import arb
+
+    return ((arb(2) / 9))*(arb(6)).sqrt()
 
 
 def m_p_arb(p, q):

@@ -67,6 +67,7 @@ __all__ = [
     "beta_branch",
     "alpha_keeping_k_min",
     "beta_keeping_c_min",
+    "rho_max",
     "exponents",
     "gamma",
     "gamma_required",
@@ -337,6 +338,20 @@ def alpha_keeping_k_min(controller):
     float
     """
     return numeric.alpha_keeping_k_min(controller.r1)
+
+
+def rho_max():
+    """The upper limit of ρ, ``(2/3)^{3/2} ≈ 0.5443`` (constant ``rho_max``).
+
+    Sai, Xu & Zhang 2023, Theorem 1 [text] (``0 < ρ < (2/3)^{3/2}``): β's leakage branch
+    ``2 r2 − (9/2) ρ^{4/3} r2`` (:func:`beta_leakage_term`) is positive iff ``ρ < rho_max()``; solved for ρ
+    symbolically from that branch.
+
+    Returns
+    -------
+    float
+    """
+    return numeric.rho_max()
 
 
 def beta_keeping_c_min(controller):

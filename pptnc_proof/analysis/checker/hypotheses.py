@@ -32,6 +32,7 @@ import math
 
 from pptnc_proof.analysis.checker.report import Finding, number_text
 from pptnc_proof.errors import ConditionViolation, InputError
+from pptnc_proof.theory.theorem import rho_max
 
 __all__ = [
     "RHO_MAX",
@@ -43,8 +44,8 @@ __all__ = [
     "theorem1p_settling_finding",
 ]
 
-#: Upper limit of ρ: ``2 − 4.5 ρ^{4/3} > 0`` iff ``ρ < (4/9)^{3/4} = (2/3)^{3/2}``.
-RHO_MAX = (2.0 / 3.0) ** 1.5
+#: Upper limit of ρ: ``2 − 4.5 ρ^{4/3} > 0`` iff ``ρ < (4/9)^{3/4} = (2/3)^{3/2}`` (:func:`pptnc_proof.theory.theorem.rho_max`).
+RHO_MAX = rho_max()
 #: Parameters Theorem 1 needs strictly positive.
 POSITIVE_PARAMETERS = ("k1", "k2", "c1", "c2", "a", "l1", "l2", "r1", "r2", "lam", "Tc")
 #: Codes of a failing hypothesis proper (the theorem has nothing to say then).

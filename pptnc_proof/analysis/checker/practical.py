@@ -76,7 +76,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from pptnc_proof.analysis.checker.report import Finding, number_text
+from pptnc_proof.analysis.checker.sampled_loops import (E1_GAIN_TARGET, LOOP_GAIN_LIMIT, S2_GAIN_TARGET,
+                                                        S2_LINEAR_SLOPE, gain_for_target, smoothing_for_target)
 from pptnc_proof.errors import InputError
+from pptnc_proof.theory.theorem import alpha_keeping_k_min
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -101,8 +104,6 @@ __all__ = [
 
 #: Default number of sampled poses for the arm checks.
 DEFAULT_SAMPLES = 1000
-#: Stability limit of the sampled loop's gain ``h·u(x)/x`` (period-2 onset).
-LOOP_GAIN_LIMIT = 2.0
 #: cond(M) at or above which a joint without armature is a violation (with armature the
 #: shipped arms stay below ~250; without, ~5e4: docs/reconstruction.md, "Arms").
 ARMATURE_COND_LIMIT = 1.0e3
@@ -301,12 +302,6 @@ def loop_analysis(scenario, s, b_bar=None):
         crude_s2=tuple((b[i] * s * k2[i] * h / 2) ** 2 for i in range(n)), b_bar=tuple(b))
 
 
-def _k_for_gain(h, s, l, target=1.4, b=1.0, linear=0.0):
-    """k with ``h·b·(1.09 (s k)^{4/3}/l^{1/3} + linear) = target`` (docs/reconstruction.md, "Sampled loops")."""
-    inner = (target / (h * b) - linear) * l ** (1.0 / 3.0) / 1.09
-    return inner ** 0.75 / s if inner > 0 else 0.0
-
-
 def sampling_findings(scenario, loops, s, tol):
     """Findings of the sampled loops: e1 and s2 floors vs tol, loop gains (Remark 4).
 
@@ -330,7 +325,7 @@ def sampling_findings(scenario, loops, s, tol):
     out = []
     worst = max(range(len(loops.floor_e1)), key=lambda i: loops.floor_e1[i])
     floor, crude = loops.floor_e1[worst], loops.crude_e1[worst]
-    k_ok = _k_for_gain(h, s, c.l1)
+    k_ok = gain_for_target(h, s, c.l1)
     if floor > tol:
         what = (f"chatters at about {floor:.3g} rad" if math.isfinite(floor) else
                 "has no bounded chattering orbit: the overshoot grows into the cubic c1 e^3 term and diverges")
@@ -338,8 +333,8 @@ def sampling_findings(scenario, loops, s, tol):
                             f"the e1 loop sampled at dt = {h:g} s {what} on joint "
                             f"{worst + 1} (loop gain s*k1 = {s * _pj(c.k1, worst):.4g} 1/s^0.5, crude estimate "
                             f"(s k1 dt/2)^2 = {number_text(crude, '.3g')} rad) > tol = {tol:g} rad",
-                            f"lower k1 to about {k_ok:.3g} (loop gain 1.4 < 2; alpha unchanged while k_min >= "
-                            f"{c.r1 / 2 ** 0.75:.4g}) or shorten dt"))
+                            f"lower k1 to about {k_ok:.3g} (loop gain {E1_GAIN_TARGET:g} < {LOOP_GAIN_LIMIT:g}; "
+                            f"alpha unchanged while k_min >= {alpha_keeping_k_min(c):.4g}) or shorten dt"))
     out += _s2_floor_findings(c, loops, s, h, tol)
     out += _gain_findings(c, loops, s, h)
     return out
@@ -352,7 +347,7 @@ def _s2_floor_findings(c, loops, s, h, tol):
     if not bad:
         return []
     i = max(bad, key=lambda j: ripple[j])
-    k_ok = _k_for_gain(h, s, c.l2, 1.5, loops.b_bar[i], 1.5)
+    k_ok = _k2_for_target(h, s, c.l2, loops.b_bar[i])
     if math.isfinite(loops.floor_s2[i]):
         what = (f"chatters at about {loops.floor_s2[i]:.3g} rad/s, a position ripple h*A = {ripple[i]:.3g} rad "
                 f"> tol = {tol:g} rad")
@@ -390,15 +385,20 @@ def _gain_findings(c, loops, s, h):
         out.append(_finding("discrete-loop-gain-s2", "k2, l2, dt",
                             f"the s2 loop's gain h*b*max u/s2 is {number_text(loops.gain_s2[i], '.3g')} on joint "
                             f"{i + 1} (> 2, joints {_joints(bad2)}; b = {loops.b_bar[i]:.3g}): {orbit}",
-                            f"k2[{i}] <= {_k_for_gain(h, s, c.l2, 1.5, loops.b_bar[i], 1.5):.3g} "
+                            f"k2[{i}] <= {_k2_for_target(h, s, c.l2, loops.b_bar[i]):.3g} "
                             "(`pptnc check --suggest` gives per-joint values)", "warning"))
     return out
 
 
+def _k2_for_target(h, s, l2, b):
+    """The k2 putting the sampled s2 loop's peak gain at its target (:mod:`.sampled_loops`)."""
+    return gain_for_target(h, s, l2, S2_GAIN_TARGET, b, S2_LINEAR_SLOPE)
+
+
 def _gain_suggestion(h, s, l, k):
     """Lower k1 to the per-joint loop-gain value, or raise l1 when that stays below 1 (Remark 4)."""
-    l_needed = (1.09 * h * (s * k) ** (4 / 3) / 1.4) ** 3  # peak slope 1.09 (s k)^{4/3} / l^{1/3}
-    text = f"k1 <= {_k_for_gain(h, s, l):.3g}"
+    l_needed = smoothing_for_target(h, s, k)  # the sampled-loop rule solved for l1
+    text = f"k1 <= {gain_for_target(h, s, l):.3g}"
     return text + (f" or l1 >= {l_needed:.3g}" if l_needed <= 1.0 else "")
 
 

@@ -275,7 +275,7 @@ def design_space(scenario, free=FREE_PARAMETERS, keep=KEEP_CONSTANTS, per_joint_
         Nothing free; ``gamma`` kept without α and β; α (β) kept while the
         file's α (β) is set by k_min (c_min), which keeping would pin to one value.
     """
-    from pptnc_proof.theory.theorem import alpha_keeping_k_min, beta_keeping_c_min, beta_leakage_term
+    from pptnc_proof.theory.theorem import alpha, alpha_keeping_k_min, beta_keeping_c_min, beta_leakage_term
 
     c = scenario.controller
     free, keep = tuple(free), tuple(keep)
@@ -292,7 +292,7 @@ def design_space(scenario, free=FREE_PARAMETERS, keep=KEEP_CONSTANTS, per_joint_
     if "alpha" in keep:
         k_floor = alpha_keeping_k_min(c)
         if c.k_min < k_floor:
-            raise InputError(f"--keep alpha: this file's alpha = 2^(3/4) k_min = {2 ** 0.75 * c.k_min:.4g} is set "
+            raise InputError(f"--keep alpha: this file's alpha = 2^(3/4) k_min = {alpha(c):.4g} is set "
                              f"by k_min = {c.k_min:.4g} < r1/2^(3/4) = {k_floor:.4g}, so keeping it pins k_min to "
                              f"one value; raise every k to >= {k_floor:.4g} first (alpha becomes r1 = {c.r1:g}) "
                              "or leave alpha out of --keep", code="out-of-range")

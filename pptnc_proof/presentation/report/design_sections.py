@@ -8,6 +8,7 @@ from pptnc_proof.presentation.report.latex import LatexSafe, escape_latex, forma
 from pptnc_proof.presentation.report.cells import (_audit_get, _constant_cell, _covered, _first, _ladder_cell,
                                                    _max_metric, _row, _value_text, _yes_no, mark)
 from pptnc_proof.presentation.report.study_sections import fidelity_block
+from pptnc_proof.theory.theorem import rho_max
 
 __all__ = ["HYPOTHESES", "hypothesis_rows", "parameter_rows", "constant_rows", "gamma_finding", "summary_rows", "findings", "audit_verdict", "provenance_rows", "provenance_note"]
 
@@ -16,7 +17,7 @@ HYPOTHESES = (
     ("p-range", "p", "0 < p < 1"),
     ("q-range", "q", "q > 1"),
     ("phi-range", "phi", "0 < φ < 1"),
-    ("rho-range", "rho", "0 < ρ < (2/3)^(3/2) ≈ 0.5443"),
+    ("rho-range", "rho", f"0 < ρ < (2/3)^(3/2) ≈ {rho_max():.4f}"),
     ("gain-nonpositive", "k1 k2 c1 c2 a l1 l2 r1 r2 lam Tc", "all gains > 0"),
     ("beta-nonpositive", "c1, c2, r2, rho", "β = min{2 c_min, 2 r2 − 4.5 ρ^(4/3) r2} > 0"),
     ("gamma-not-finite", "p, q, phi", "γ (28) and γ_required finite and > 0"),

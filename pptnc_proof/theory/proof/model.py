@@ -25,6 +25,7 @@ from functools import cached_property
 
 import sympy as sp
 
+from pptnc_proof.theory.constants import expression as _constant_expression
 from pptnc_proof.theory.law import LawSymbols, PPTNCLaw
 from pptnc_proof.theory.lyapunov import Lyapunov, vdot_closed_loop
 from pptnc_proof.theory.proof.symbolic import plain
@@ -32,8 +33,9 @@ from pptnc_proof.theory.proof.symbolic import plain
 __all__ = ["ProofSymbols", "ProofConstants", "theorem_constants_expr", "ProofSetting", "ClosedLoopModel",
            "GapTerm", "RHO_MAX_SQUARED"]
 
-#: ``ρ < (2/3)^{3/2}`` of Theorem 1, as ``ρ² < (2/3)³``.
-RHO_MAX_SQUARED = sp.Rational(8, 27)
+#: ``ρ < (2/3)^{3/2}`` of Theorem 1, as ``ρ² < (2/3)³ = 8/27``: the square of the constant ``rho_max``
+#: (:func:`pptnc_proof.theory.theorem.rho_max`, solved from β's leakage branch).
+RHO_MAX_SQUARED = sp.expand(_constant_expression("rho_max") ** 2)
 
 
 @dataclass(frozen=True)
