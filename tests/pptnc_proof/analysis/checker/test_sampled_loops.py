@@ -1,5 +1,6 @@
 """The sampled-loop rule: its constants re-derived from the law, its solutions both ways, and one home for it."""
 
+import io
 import re
 import tokenize
 from pathlib import Path
@@ -69,11 +70,24 @@ def test_c2_cap_puts_the_cubic_slope_at_the_target():
     assert rule.c2_cap(h, s, 2 * b, tau)[0] < c2[0]
 
 
+def _tokens(source):
+    """Space-separated code tokens of ``source``: comments and strings left out, f-strings' expressions kept."""
+    out = []
+    try:
+        for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+            if tok.type == tokenize.STRING:
+                if re.match(r"[rRbB]?[fF]", tok.string):
+                    out += [_tokens(expr) for expr in re.findall(r"\{([^{}]*)\}", tok.string)]
+            elif tok.type not in (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE):
+                out.append(tok.string)
+    except (tokenize.TokenError, SyntaxError, IndentationError):  # an f-string field with a format spec
+        return " ".join(out + [source])
+    return " ".join(out)
+
+
 def _code(path):
-    """The source without comments and strings, as space-separated tokens."""
-    with path.open("rb") as handle:
-        return " ".join(tok.string for tok in tokenize.tokenize(handle.readline)
-                        if tok.type not in (tokenize.COMMENT, tokenize.STRING, tokenize.NL, tokenize.NEWLINE))
+    """The source of ``path`` without comments and strings (:func:`_tokens`)."""
+    return _tokens(path.read_text())
 
 
 def test_each_rule_constant_has_one_home():
