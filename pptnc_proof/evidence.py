@@ -20,8 +20,9 @@ likewise for :class:`Verdict`):
 The older words of each part of the package map onto these once, here:
 :func:`step_verdict` (the audit's ``holds`` / ``holds-loose`` / ``fails``),
 :func:`level_verdict` (the checker's level statuses), :func:`finding_verdict`
-(the checker's finding severities) and :func:`lemma_evidence` (the lemma
-verifier's ``method`` and ``ok``). The values are plain strings
+(the checker's finding severities), :func:`lemma_evidence` (the lemma
+verifier's ``method`` and ``ok``) and :func:`attribution_verdict` (the
+:class:`AttributionVerdict` of a run to the law or to its implementation). The values are plain strings
 (:class:`enum.StrEnum`), so they are their own JSON.
 """
 
@@ -39,6 +40,8 @@ __all__ = [
     "level_verdict",
     "finding_verdict",
     "lemma_evidence",
+    "AttributionVerdict",
+    "attribution_verdict",
 ]
 
 
@@ -346,6 +349,74 @@ def lemma_evidence(method, ok):
     if not ok:
         return m, Verdict.FAILS
     return m, (Verdict.PROVED if m.for_all_states else Verdict.HOLDS)
+
+
+class AttributionVerdict(enum.StrEnum):
+    """Whose outcome a run's is: the implementation's or the law's (the law's converged reference replays the start).
+
+    The words of ``pptnc simulate --reference`` (one start), of ``pptnc audit --attribute`` and of
+    :func:`pptnc_proof.analysis.fidelity.attribute` (per start). Each maps to the verdict of the claim
+    *"this outcome is the law's"* (:func:`attribution_verdict`).
+
+    Examples
+    --------
+    >>> str(AttributionVerdict.DISCRETIZATION), attribution_verdict("agree").value
+    ('discretization', 'holds')
+    """
+
+    SETTLES = "settles"
+    AGREE = "agree"
+    DISCRETIZATION = "discretization"
+    LAW = "law"
+    IMPLEMENTATION_ONLY = "implementation settles, law does not"
+    CANNOT_TELL = "cannot tell"
+
+    @property
+    def meaning(self):
+        """One sentence: what the word says about the start."""
+        return _ATTRIBUTION_TEXT[self]
+
+
+_ATTRIBUTION_TEXT = {
+    AttributionVerdict.SETTLES: "the implementation settles from this start (no failure to attribute; the law is not replayed).",
+    AttributionVerdict.AGREE: "the implementation and the law's converged reference agree: both settle or both do not.",
+    AttributionVerdict.DISCRETIZATION: "the implementation fails where the law's converged reference settles: the failure "
+                                "belongs to the implementation (its control period and scheme), not to the law.",
+    AttributionVerdict.LAW: "the law's converged reference fails too: a failure of the law itself.",
+    AttributionVerdict.IMPLEMENTATION_ONLY: "the implementation settles although the law's converged reference does not.",
+    AttributionVerdict.CANNOT_TELL: "the law's reference did not converge within its budget: whose outcome it is cannot be "
+                             "told.",
+}
+
+#: The verdict of the claim "this outcome is the law's" for each :class:`AttributionVerdict` (None: nothing attributed).
+_ATTRIBUTION = {AttributionVerdict.SETTLES: None, AttributionVerdict.AGREE: Verdict.HOLDS, AttributionVerdict.LAW: Verdict.HOLDS,
+                AttributionVerdict.DISCRETIZATION: Verdict.FAILS, AttributionVerdict.IMPLEMENTATION_ONLY: Verdict.FAILS,
+                AttributionVerdict.CANNOT_TELL: Verdict.CANNOT_TELL}
+
+
+def attribution_verdict(word):
+    """The verdict of the claim "this outcome is the law's" behind an :class:`AttributionVerdict` word.
+
+    Parameters
+    ----------
+    word : str or AttributionVerdict
+
+    Returns
+    -------
+    Verdict or None
+        ``holds`` (``agree``, ``law``), ``fails`` (``discretization``, ``implementation settles, law does
+        not``), ``cannot-tell`` (``cannot tell``); None for ``settles`` (the law was not replayed).
+
+    Examples
+    --------
+    >>> str(attribution_verdict("discretization")), attribution_verdict("settles") is None
+    ('fails', True)
+    """
+    try:
+        return _ATTRIBUTION[AttributionVerdict(word)]
+    except ValueError:
+        raise ValueError(f"unknown attribution {word!r} (one of {', '.join(map(repr, map(str, AttributionVerdict)))})") \
+            from None
 
 
 def _number(value):

@@ -15,7 +15,7 @@ from jsonschema.exceptions import ValidationError
 from referencing import Registry, Resource
 
 from pptnc_proof.cli import main
-from pptnc_proof.evidence import Method, Verdict
+from pptnc_proof.evidence import AttributionVerdict, Method, Verdict, attribution_verdict
 from pptnc_proof.input.scenarios import EXAMPLES_DIR
 
 SCHEMAS = Path(__file__).resolve().parents[1] / "pptnc_proof" / "data" / "schema"
@@ -77,6 +77,23 @@ def test_the_schema_words_are_the_evidence_vocabulary():
     defs = _load("common")["$defs"]
     assert defs["verdict"]["enum"] == [v.value for v in Verdict]
     assert defs["method"]["enum"] == [m.value for m in Method]
+    assert defs["attribution"]["enum"] == [a.value for a in AttributionVerdict]
+    mapped = _load("simulate")["$defs"]["output"]["properties"]["reference"]["properties"]["evidence_verdict"]["enum"]
+    assert set(mapped) == {str(attribution_verdict(a)) for a in AttributionVerdict if attribution_verdict(a)}
+
+
+def test_the_reference_object_of_simulate_has_teeth():
+    """--reference's verdict is an attribution word (not 'settles': the start was replayed), its evidence verdict a
+    Verdict word; a word outside either vocabulary is rejected."""
+    schema = _load("simulate")["$defs"]["output"]["properties"]["reference"]
+    v = Draft202012Validator({"$id": "https://pptnc-proof.invalid/schema/r.json", **schema}, registry=_registry())
+    good = {"reference": {}, "verdict": "discretization", "evidence_verdict": "fails", "statement": "s"}
+    v.validate(good)
+    v.validate({**good, "verdict": "implementation settles, law does not"})
+    for bad in ({**good, "verdict": "settles"}, {**good, "verdict": "the law's"}, {**good, "evidence_verdict": "agree"},
+                {k: good[k] for k in good if k != "evidence_verdict"}):
+        with pytest.raises(ValidationError):
+            v.validate(bad)
 
 
 def test_the_schemas_have_teeth():

@@ -19,7 +19,7 @@ import typer
 
 from pptnc_proof.cli.common import angle, seconds
 
-__all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution", "attribution_line"]
+__all__ = ["register", "audit_command", "write_tables", "write_figures", "attribution_line"]
 
 
 def write_tables(result, run):
@@ -193,6 +193,7 @@ def audit_command(
     import warnings
 
     from pptnc_proof.analysis.audit import audit
+    from pptnc_proof.analysis.run_verdict import audit_attribution
     from pptnc_proof.cli.common import StageProgress, check_seed, make_console, print_paragraph, print_written
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.params import check_resources
@@ -204,7 +205,7 @@ def audit_command(
         raise InputError(f"--samples must be >= 0, got {samples}", code="out-of-range")
     if not (math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
-    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+    from pptnc_proof.cli.common import scheme_overrides
 
     resolved = resolve_scenario(scenario).with_simulation(**scheme_overrides(eta_update, sigma_update))
     check_resources(resolved, batch=max(samples, 1), what=f"the audit's Monte Carlo batch of {samples} states")
@@ -216,7 +217,7 @@ def audit_command(
         document = result.to_json()
         if attribute:
             progress("replaying the starts that do not settle on the law's converged reference")
-            document["attribution"] = attribution(resolved, result, tol, attribute_budget)
+            document["attribution"] = audit_attribution(resolved, result, tol, attribute_budget)
         progress("writing tables and figures")
         with RunOutputs(out_dir, "audit", "audit") as run:
             write_tables(result, run)
@@ -236,47 +237,13 @@ def audit_command(
         raise typer.Exit(1)
 
 
-def attribution(scenario, result, tol, budget):
-    """The nominal start and the Monte Carlo starts attributed to a system (:func:`pptnc_proof.analysis.fidelity.attribute`).
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-    result : pptnc_proof.analysis.audit.AuditResult
-    tol : float
-    budget : float
-        Wall seconds for the law's reference.
-
-    Returns
-    -------
-    dict
-        :meth:`pptnc_proof.analysis.fidelity.Attribution.to_json` with the
-        starts (index 0 is the nominal start, then the Monte Carlo members)
-        and a ``counts`` summary.
-    """
-    import numpy as np
-
-    from pptnc_proof.analysis.fidelity import attribute, fidelity_starts
-
-    q0, dq0 = fidelity_starts(scenario, 0)
-    mc = result.monte_carlo
-    if mc is not None:
-        q0, dq0 = np.vstack([q0, mc.q0]), np.vstack([dq0, mc.dq0])
-    found = attribute(scenario, (q0, dq0), tol=tol, max_seconds=budget)
-    data = found.to_json()
-    data["starts"] = {"q0": q0.tolist(), "dq0": dq0.tolist(), "order": "the nominal start, then the Monte Carlo members"}
-    data["counts"] = {verdict: found.verdicts.count(verdict)
-                      for verdict in ("settles", "discretization", "law", "cannot tell")}
-    return data
-
-
 def attribution_line(data):
     """One line: how many starts settle and whose failures the others are.
 
     Parameters
     ----------
     data : dict
-        :func:`attribution`.
+        :func:`pptnc_proof.analysis.run_verdict.audit_attribution`.
 
     Returns
     -------

@@ -55,7 +55,7 @@ def codegen_command(
     toolkit simulates and checks (the file's control period and η/σ̂ scheme).
     """
     from pptnc_proof.analysis.codegen.generate import generate, write
-    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+    from pptnc_proof.cli.common import scheme_overrides
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.output import check_writable, output_dir, safe_stem
 

@@ -13,6 +13,8 @@
   writes files says what it wrote).
 - :class:`StageProgress` shows which stage a long command is in, on stderr,
   only when stderr is a terminal.
+- :func:`scheme_overrides` validates ``--eta-update`` / ``--sigma-update``;
+  :func:`run_name` names a run's files (scenario, mode, digital scheme).
 
 User and data text printed through rich must be escaped
 (:func:`rich.markup.escape`) or printed with ``markup=False``; this module's
@@ -31,6 +33,8 @@ __all__ = [
     "check_seed",
     "angle",
     "seconds",
+    "scheme_overrides",
+    "run_name",
     "register_command",
     "DEFAULT_WIDTH",
     "terminal_width",
@@ -594,3 +598,58 @@ def controller_option(value, scenario, tol=None):
     from pptnc_proof.analysis.codegen.sil import CController
 
     return CController(scenario, tol=tol)
+
+
+def scheme_overrides(eta_update, sigma_update):
+    """The ``[simulation]`` overrides of ``--eta-update`` / ``--sigma-update`` (validated).
+
+    Parameters
+    ----------
+    eta_update, sigma_update : str or None
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    InputError
+        A value that is not a scheme (the message names the option and the choices).
+    """
+    from pptnc_proof.errors import InputError
+    from pptnc_proof.input.params import UPDATE_SCHEMES
+
+    out = {}
+    for option, value in (("--eta-update", eta_update), ("--sigma-update", sigma_update)):
+        if value is None:
+            continue
+        if value not in UPDATE_SCHEMES:
+            raise InputError(f"{option}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
+                             code="out-of-range")
+        out[option[2:].replace("-", "_")] = value
+    return out
+
+
+def run_name(scenario):
+    """The name of a run's files: the scenario's safe stem, the mode and, for a digital run, the scheme.
+
+    Runs of one scenario in different modes or digital update schemes
+    therefore never overwrite each other's record.
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+
+    Returns
+    -------
+    str
+        E.g. ``"paper-2dof-continuous"``, ``"paper-2dof-digital-implicit"``,
+        ``"paper-2dof-digital-eta_implicit_sigma_held"``.
+    """
+    from pptnc_proof.output import safe_stem
+
+    simulation = scenario.simulation
+    name = f"{safe_stem(scenario.name)}-{simulation.mode}"
+    if simulation.mode == "digital":
+        name += "-" + safe_stem(simulation.scheme.replace("=", "_").replace(",", "_"))
+    return name

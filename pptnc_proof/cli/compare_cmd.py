@@ -9,7 +9,7 @@ controller's theory gives one, and with ``[[arm.events]]`` (the load change)
 the peak |e| after the change and the recovery time to ``--tol``. Writes
 ``<run>.csv``, ``<run>.json`` and the figures ``<run>_<kind>.pdf/.png``
 (tracking, errors, end-effector path, torques, load change), with the run
-name of :func:`pptnc_proof.cli.simulate_cmd.run_name` (scenario, mode, digital scheme), into ``--out`` (default
+name of :func:`pptnc_proof.cli.common.run_name` (scenario, mode, digital scheme), into ``--out`` (default
 ``pptnc-runs/compare/<scenario>``), renamed into place as one set. ``--json`` prints the JSON
 contract instead of the table.
 """
@@ -154,7 +154,7 @@ def compare_command(
     """
     from pptnc_proof.analysis.compare import comparison_json, resolve_controller_names, run_comparison
     from pptnc_proof.cli.common import StageProgress
-    from pptnc_proof.cli.simulate_cmd import run_name
+    from pptnc_proof.cli.common import run_name
     from pptnc_proof.errors import InputError
     from pptnc_proof.input.scenarios import resolve_scenario
     from pptnc_proof.dynamics.plant import resolve
@@ -163,7 +163,7 @@ def compare_command(
     if not (math.isfinite(tol) and tol > 0):
         raise InputError(f"--tol must be a finite number > 0, got {tol!r}", code="out-of-range")
     names = resolve_controller_names(controllers)
-    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+    from pptnc_proof.cli.common import scheme_overrides
 
     scenario = resolve_scenario(scenario_name).with_simulation(dt=dt, duration=duration, mode=mode,
                                                                **scheme_overrides(eta_update, sigma_update))

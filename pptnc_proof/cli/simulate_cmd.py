@@ -22,16 +22,17 @@ from pathlib import Path
 
 import typer
 
-from pptnc_proof.cli.common import angle, seconds
+from pptnc_proof.cli.common import angle, run_name, scheme_overrides, seconds
 
-__all__ = ["register", "simulate_command", "summary", "warnings_for", "attribution", "settles", "csv_table",
-           "run_name", "scheme_overrides", "reference_verdict"]
+__all__ = ["register", "simulate_command", "summary", "csv_table"]
 
 _CSV_SIGNALS = ("q", "q_d", "e1", "tau", "tau_sat", "sigma_hat", "eta")
 
 
 def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     """The ``--json`` document of a run (with the arm's own findings, e.g. missing armature).
+
+    What FAILS and whose outcome the run is are decided in :mod:`pptnc_proof.analysis.run_verdict`.
 
     Parameters
     ----------
@@ -50,9 +51,10 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     -------
     dict
     """
+    from pptnc_proof.analysis.run_verdict import attribution, run_failures
     from pptnc_proof.input.reference import reference_notes, sanity_notes
 
-    warnings = warnings_for(scenario, record, joint_metrics, tol, arm)
+    warnings = run_failures(scenario, record, joint_metrics, tol, arm)
     out = {
         "scenario": scenario.name, "dt": record.dt, "duration": record.duration, "Tc": record.Tc,
         "mode": record.mode, "substeps": record.substeps, "tol": tol,
@@ -72,205 +74,9 @@ def summary(scenario, record, joint_metrics, ee_errors, files, tol, arm=None):
     return out
 
 
-def settles(joint_metrics, Tc):
-    """True when every joint is within the tolerance from some time ≤ T_c to the end of the run.
-
-    Parameters
-    ----------
-    joint_metrics : list of dict
-        From :func:`pptnc_proof.dynamics.metrics.metrics`.
-    Tc : float
-
-    Returns
-    -------
-    bool
-    """
-    return all(m["settling_time"] is not None and m["settling_time"] <= Tc for m in joint_metrics)
-
-
-def attribution(record, joint_metrics, tol):
-    """Which system the run's result is about, in one sentence.
-
-    A digital run is one implementation of the law (a control period and a
-    named update scheme); whether a failure to settle belongs to that
-    implementation or to the law itself is decided by the law's converged
-    reference (``--reference``, or ``pptnc fidelity``).
-
-    Parameters
-    ----------
-    record : pptnc_proof.dynamics.record.SimulationRecord
-    joint_metrics : list of dict
-    tol : float
-
-    Returns
-    -------
-    str
-    """
-    if settles(joint_metrics, record.Tc):
-        return f"{record.system}: settles within {tol:g} rad by T_c = {record.Tc:g} s"
-    text = f"{record.system}: does not settle within {tol:g} rad by T_c = {record.Tc:g} s"
-    if record.mode == "digital":
-        return (text + "; this is a finding about this implementation, not yet about the law: "
-                "`pptnc simulate --reference` replays the start on the law's converged reference")
-    return text + " (a fixed step: `pptnc simulate --reference` certifies a step for the law)"
-
-
-def warnings_for(scenario, record, joint_metrics, tol, arm=None):
-    """Plain statements of what fails in a run (saturation, no tracking after T_c).
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-    record : pptnc_proof.dynamics.simulate.SimulationRecord
-    joint_metrics : list of dict
-    tol : float
-    arm : pptnc_proof.dynamics.arms.Arm, optional
-        The simulated arm (its input gain bound enters the loop-gain hint).
-
-    Returns
-    -------
-    list of str
-    """
-    messages = []
-    for i, m in enumerate(joint_metrics):
-        if m["saturated_fraction"] >= 0.5:
-            messages.append(f"joint {i + 1} is saturated {100 * m['saturated_fraction']:.0f}% of the run "
-                            f"(|tau| >= tau_max = {record.tau_max[i]:g} N m)")
-        error = m["max_abs_error_after_Tc"]
-        if error is not None and error > 10 * tol:
-            messages.append(f"joint {i + 1} does not track: max |e1| after T_c = {error:.3g} rad "
-                            f"(> 10 x tol = {10 * tol:g} rad)")
-    if messages:
-        hint = _loop_gain_hint(scenario, record.dt, tol, arm)
-        if hint:
-            messages.append(hint)
-    return messages
-
-
-def scheme_overrides(eta_update, sigma_update):
-    """The ``[simulation]`` overrides of ``--eta-update`` / ``--sigma-update`` (validated).
-
-    Parameters
-    ----------
-    eta_update, sigma_update : str or None
-
-    Returns
-    -------
-    dict
-
-    Raises
-    ------
-    InputError
-        A value that is not a scheme (the message names the option and the choices).
-    """
-    from pptnc_proof.errors import InputError
-    from pptnc_proof.input.params import UPDATE_SCHEMES
-
-    out = {}
-    for option, value in (("--eta-update", eta_update), ("--sigma-update", sigma_update)):
-        if value is None:
-            continue
-        if value not in UPDATE_SCHEMES:
-            raise InputError(f"{option}: {value!r} is not one of {', '.join(UPDATE_SCHEMES)}",
-                             code="out-of-range")
-        out[option[2:].replace("-", "_")] = value
-    return out
-
-
-def reference_verdict(plant, record, joint_metrics, tol, budget, progress=None):
-    """The law's converged reference from the run's start, and what it says about the run.
-
-    Parameters
-    ----------
-    plant : pptnc_proof.dynamics.plant.ResolvedScenario
-    record : pptnc_proof.dynamics.record.SimulationRecord
-        The run (its start is the first row).
-    joint_metrics : list of dict
-    tol : float
-    budget : float
-        Wall seconds for the reference.
-    progress : callable, optional
-
-    Returns
-    -------
-    dict
-        ``reference`` (:meth:`pptnc_proof.analysis.fidelity.ConvergedRun.to_json`),
-        ``verdict`` (``"agree"``, ``"discretization"``, ``"law"``,
-        ``"implementation settles, law does not"``, ``"cannot tell"``) and a
-        one-line ``statement``.
-    """
-    from pptnc_proof.analysis.fidelity import converged_reference
-
-    start = (record.q[:1, 0], record.dq[:1, 0])
-    ref = converged_reference(plant, start, tol, max_seconds=budget, progress=progress)
-    run_settles = settles(joint_metrics, record.Tc)
-    law = ref.settles()[0]
-    if law is None:
-        verdict = "cannot tell"
-        statement = (f"{ref.system}: the reference did not converge ({ref.reason}); whether the law settles "
-                     "from this start cannot be told")
-    elif law == run_settles:
-        verdict = "agree"
-        statement = (f"{ref.system} {'settles' if law else 'does not settle'} from this start too: "
-                     f"{record.system} agrees with the law")
-    elif law:
-        verdict = "discretization"
-        statement = (f"{ref.system} settles from this start: the failure belongs to {record.system}, "
-                     "not to the law")
-    else:
-        verdict = "implementation settles, law does not"
-        statement = f"{ref.system} does not settle from this start, although {record.system} does"
-    return {"reference": ref.to_json(), "verdict": verdict, "statement": statement}
-
-
 def _say(message):
     """Progress of ``--reference`` on stderr."""
     typer.echo(f"reference: {message}", err=True)
-
-
-def _loop_gain_hint(scenario, dt, tol, arm=None):
-    """The checker's sampled-loop violations at the run's control period, as one hint, or None.
-
-    Reuses :func:`pptnc_proof.analysis.checker.loop_analysis` and
-    :func:`~pptnc_proof.analysis.checker.sampling_findings` (eqs. (26)-(27),
-    (36)-(37) [recon]) with the arm's input gain bound ``b̄ = max (M⁻¹)_ii``,
-    as ``pptnc check`` does. Nothing is said when the sampled loops are fine
-    at this period (the failure then has another cause, e.g. the torque limits).
-    """
-    from dataclasses import replace
-
-    from pptnc_proof.analysis.checker import DEFAULT_SAMPLES, loop_analysis, sampling_findings
-
-    s = _loop_gain_factor(scenario)
-    if s is None:
-        return None
-    b_bar = None
-    if arm is not None:
-        from pptnc_proof.dynamics.arms.analysis import inverse_inertia_diagonal_bounds
-
-        b_bar = [float(b) for b in inverse_inertia_diagonal_bounds(arm, DEFAULT_SAMPLES, 0)[1]]
-    at_dt = replace(scenario, simulation=replace(scenario.simulation, dt=dt))
-    try:
-        findings = sampling_findings(at_dt, loop_analysis(at_dt, s, b_bar), s, tol)
-    except (ArithmeticError, ValueError):
-        return None
-    violations = [f for f in findings if f.severity == "violation"]
-    if not violations:
-        return None
-    return ("the sampled loops cannot settle at this control period: "
-            + "; ".join(f"{f.message} ({f.suggestion})" if f.suggestion else f.message for f in violations)
-            + "; `pptnc check --suggest` proposes gains with the same alpha, beta, gamma")
-
-
-def _loop_gain_factor(scenario):
-    """``s = γ/T_c`` of the scenario, or None when γ is undefined."""
-    from pptnc_proof.dynamics.plant import loop_gain
-    from pptnc_proof.errors import PPTNCError
-
-    try:
-        return loop_gain(scenario.controller)
-    except PPTNCError:
-        return None
 
 
 def csv_table(record, b=0):
@@ -296,31 +102,6 @@ def csv_table(record, b=0):
             header.append(f"{key}_{i + 1}")
             columns.append(getattr(record, key)[:, b, i])
     return header, np.column_stack(columns)
-
-
-def run_name(scenario):
-    """The name of a run's files: the scenario's safe stem, the mode and, for a digital run, the scheme.
-
-    Runs of one scenario in different modes or digital update schemes
-    therefore never overwrite each other's record.
-
-    Parameters
-    ----------
-    scenario : pptnc_proof.input.params.Scenario
-
-    Returns
-    -------
-    str
-        E.g. ``"paper-2dof-continuous"``, ``"paper-2dof-digital-implicit"``,
-        ``"paper-2dof-digital-eta_implicit_sigma_held"``.
-    """
-    from pptnc_proof.output import safe_stem
-
-    simulation = scenario.simulation
-    name = f"{safe_stem(scenario.name)}-{simulation.mode}"
-    if simulation.mode == "digital":
-        name += "-" + safe_stem(simulation.scheme.replace("=", "_").replace(",", "_"))
-    return name
 
 
 def _stage_record(run, record, name):
@@ -492,6 +273,8 @@ def simulate_command(
     if law is not None:
         result["controller"] = {"kind": "c", "library": str(law.library), "monitor": law.monitor()}
     if reference:
+        from pptnc_proof.analysis.run_verdict import reference_verdict
+
         result["reference"] = reference_verdict(plant, record, joint_metrics, tol, reference_budget,
                                                 progress=None if (quiet or as_json) else _say)
     if as_json:

@@ -123,7 +123,7 @@ def tune_command(
     if not (math.isfinite(saturation_weight) and saturation_weight >= 0):
         raise InputError(f"--saturation-weight must be a finite number >= 0, got {saturation_weight!r}",
                          code="out-of-range")
-    from pptnc_proof.cli.simulate_cmd import scheme_overrides
+    from pptnc_proof.cli.common import scheme_overrides
 
     schemes = scheme_overrides(eta_update, sigma_update)
     goal = parse_target(target)

@@ -132,3 +132,17 @@ def test_a_system_rejects_what_is_not_one():
         System("plant", 0.005)
     with pytest.raises(ValueError, match="step"):
         System.implementation(0.0, "held")
+
+
+def test_the_attribution_words_map_to_the_claim_that_the_outcome_is_the_laws():
+    """agree and law: the outcome is the law's (holds); discretization and 'implementation settles, law does not':
+    it is not (fails); cannot tell stays cannot-tell, never a pass; settles attributes nothing; an unknown word is an
+    error naming the vocabulary."""
+    A = evidence.AttributionVerdict
+    assert [evidence.attribution_verdict(a) for a in A] == [None, Verdict.HOLDS, Verdict.FAILS, Verdict.HOLDS,
+                                                            Verdict.FAILS, Verdict.CANNOT_TELL]
+    assert not evidence.attribution_verdict("cannot tell").passing
+    assert json.dumps([A.DISCRETIZATION, A.CANNOT_TELL]) == '["discretization", "cannot tell"]'
+    assert all(a.meaning.endswith(".") for a in A)
+    with pytest.raises(ValueError, match="unknown attribution 'the law'.*'discretization'"):
+        evidence.attribution_verdict("the law")

@@ -126,19 +126,6 @@ def test_progress_only_on_a_terminal(capsys):
     assert StageProgress("x", enabled=False).enabled is False
 
 
-def test_simulate_hint_names_the_loop_and_only_when_it_is_too_fast():
-    """The closing hint gives the checker's sampled-loop violation (published 2-dof gains), and says nothing
-    for the tuned gains, whose sampled loops the checker passes at 5 ms."""
-    from pptnc_proof.cli.simulate_cmd import _loop_gain_hint
-    from pptnc_proof.dynamics.plant import resolve
-    from pptnc_proof.input.scenarios import resolve_scenario
-
-    published, tuned = resolve_scenario("paper-2dof"), resolve_scenario("paper-2dof-tuned")
-    hint = _loop_gain_hint(published, 0.005, 0.01, resolve(published).arm)
-    assert hint and "the e1 loop sampled at dt = 0.005 s" in hint and "13.15" not in hint
-    assert _loop_gain_hint(tuned, 0.005, 0.01, resolve(tuned).arm) is None
-
-
 def test_audit_summary_formats_its_numbers():
     """The physical lower bound is printed with four significant digits, 'n/a' when unknown."""
     from pptnc_proof.cli.audit_cmd import _number

@@ -147,7 +147,7 @@ def test_run_names_carry_the_mode():
     """The files of a run are named after the scenario's safe stem and its mode."""
     from dataclasses import replace
 
-    from pptnc_proof.cli.simulate_cmd import run_name
+    from pptnc_proof.cli.common import run_name
     from pptnc_proof.input.scenarios import resolve_scenario
 
     scenario = resolve_scenario("paper-2dof")
