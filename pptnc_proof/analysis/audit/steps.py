@@ -38,7 +38,7 @@ by the prover (:mod:`pptnc_proof.theory.proof.lemma_use`): Lemma 3's κ, Lemma
 1/12) and Lemma 4's factor 1/3 — so ``pptnc lemmas`` passing says something about them.
 """
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -440,7 +440,7 @@ def _build(spec, by_id, bindings, made, names):
     functions = tuple(sp.lambdify(symbols, part, modules="numpy") for part in parts)
     title = chain[0].title if len(chain) == 1 else "the chain " + ", ".join(st.equation for st in chain) + " combined"
     scaled = "" if scale is None else f", divided by {plain(factor)}"
-    text = f"{title}{scaled}: {plain(lhs)} <= {plain(variable + constant)}"
+    text = f"{title}{scaled}: {sp.sstr(parts[0])} <= {sp.sstr(parts[1] + parts[2])}"
     return PointwiseCheck(key=key, equation=equation, method=method, steps=chain, factor=factor, lhs=parts[0],
                           variable=parts[1], constant=parts[2], arguments=arguments, description=text,
                           functions=functions)

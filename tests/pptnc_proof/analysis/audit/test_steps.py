@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from pptnc_proof.analysis.audit import steps
-from pptnc_proof.theory.proof.steps import conclusion_steps, proof_steps
+from pptnc_proof.theory.proof.steps import Step, conclusion_steps, proof_steps
 
 T, N = 400, 2
 AUDIT = Path(steps.__file__).resolve().parent
@@ -53,7 +53,7 @@ def test_each_check_is_the_provers_step(checks):
     names.update({sp.Symbol(n): getattr(model.constants, n) for n in ("alpha", "beta", "Lambda2")})
     assert [key for key, *_ in steps.CHECKS] == list(checks)
     for key, check in checks.items():
-        assert all(type(st).__name__ == "Step" for st in check.steps)
+        assert all(isinstance(st, Step) for st in check.steps)
         assert [st.id for st in check.steps] == [i for k, _, _, ids, _, _ in steps.CHECKS if k == key for i in ids]
         for st in check.steps:
             assert st.lhs == fresh[st.id].lhs and st.rhs == fresh[st.id].rhs, (key, st.id)
