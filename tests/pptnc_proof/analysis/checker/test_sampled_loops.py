@@ -103,9 +103,10 @@ def test_each_rule_constant_has_one_home():
     alpha_floor = [r"2 \*\* 0\.75", r"2 \*\* \( 3 / 4 \)", r"2\.0 \*\* 0\.75"]
     counts = {"1.09": 0}
     for path in sorted(PACKAGE.rglob("*.py")):
-        if path in generated:
-            continue
-        code = _code(path)
+        text = path.read_text()
+        if path in generated or not any(mark in text for mark in ("1.09", "1.4", "1.5", "0.75", "27", "/ 3", "/ 4", "0.544")):
+            continue  # none of the numbers can occur (a cheap filter before tokenizing)
+        code = _tokens(text)
         counts["1.09"] += len(re.findall(r"(?<![\d.])1\.09(?!\d)", code))
         if path.parent.name in ("checker", "analysis") and path != home:
             assert not re.search(r"(?<![\d.])1\.(09|4|5)(?!\d)", code), path.name
