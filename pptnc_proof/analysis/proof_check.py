@@ -8,25 +8,26 @@ module, one stage above the dynamics, supplies what a scenario adds:
   :func:`pptnc_proof.theory.theorem.theorem_constants`, ``k_min``,
   ``c_min``, and the largest ``d̄_i`` and ``Δ̄_i`` over every joint (as Λ1
   takes them);
-* the range of the input gain ``b = M_ii(q)⁻¹`` of (24) over sampled poses
-  (zero pose included, every arm after a load event included) — *sampled*
-  evidence: the arm attains these values, and by continuity every value
-  between them;
+* the range of the input gain ``b = M_ii(q)⁻¹`` of (24) from
+  :func:`pptnc_proof.dynamics.arms.analysis.input_gain_range` — the same
+  poses and numbers ``pptnc check`` prints (every arm after a load event
+  included); sampled evidence, exact for the closed-form two-link arm;
 * Theorem 1's guaranteed settling time for the conclusion.
 
 :func:`proof_verdicts` gives the audit the general-mode verdict of each
-proof step (the proof cached per process): a step proved for every parameter
+proof step (the proof from the result cache): a step proved for every parameter
 satisfying Theorem 1's hypotheses holds for every scenario that satisfies them.
 """
 
 import time
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["ScenarioProof", "input_gain_range", "scenario_settings", "prove_scenario", "prove_general",
-           "proof_verdicts"]
+from pptnc_proof.output import cached_json
+
+__all__ = ["ScenarioProof", "scenario_input_gain", "scenario_settings", "prove_scenario", "prove_general",
+           "proof_verdicts", "label_verdicts"]
 
 
 
@@ -41,7 +42,9 @@ class ScenarioProof:
     reports : list of pptnc_proof.theory.proof.ProofReport
     seconds : float
     b_range : list or None
-        Per joint ``[min, max]`` of ``M_ii⁻¹`` over sampled poses.
+        Per joint ``[min, max]`` of ``M_ii⁻¹`` (:func:`scenario_input_gain`).
+    b_sampling : str
+        How ``b_range`` was obtained (:meth:`InputGainRange.sampling`), ``""`` without an arm.
     notes : list of str
     """
 
@@ -51,6 +54,7 @@ class ScenarioProof:
     seconds: float
     b_range: list | None = None
     notes: list = field(default_factory=list)
+    b_sampling: str = ""
 
     @property
     def obligations(self):
@@ -96,7 +100,7 @@ class ScenarioProof:
         return {
             "scenario": self.name, "theorem": first.theorem, "mode": self.mode, "proved_means": PROVED_MEANS, "verdict": self.verdict,
             "exit_code": self.exit_code, "counts": self.counts(), "seconds": round(self.seconds, 3),
-            "b_range": self.b_range, "eta_drive": first.setting.eta_drive, "options": first.options,
+            "b_range": self.b_range, "b_sampling": self.b_sampling, "eta_drive": first.setting.eta_drive, "options": first.options,
             "constants_source": first.constants_source, "conclusion": first.conclusion, "lemmas": first.lemmas,
             "derivative": {"Vdot_latex": first.Vdot_latex, "Vdot_proof_latex": first.Vdot_proof_latex,
                            "gap_terms": first.gap_terms},
@@ -107,12 +111,12 @@ class ScenarioProof:
         }
 
 
-def input_gain_range(scenario, samples=1000, seed=0):
-    """``min``/``max`` over sampled poses of the input gain ``b_i = M_ii(q)⁻¹`` of (24), per joint.
+def scenario_input_gain(scenario, samples=1000, seed=0):
+    """The input gain ``b_i = M_ii(q)⁻¹`` of (24) of a scenario's arm and of its arm after each load event.
 
-    Sai, Xu & Zhang 2023, eq. (24) [text]. Poses from
-    :func:`pptnc_proof.dynamics.arms.analysis.sample_poses` (zero pose
-    first); the arm of every load event is included.
+    Sai, Xu & Zhang 2023, eq. (24) [text]; the range of
+    :func:`pptnc_proof.dynamics.arms.analysis.input_gain_range` (the one
+    ``pptnc check`` prints too).
 
     Parameters
     ----------
@@ -122,20 +126,13 @@ def input_gain_range(scenario, samples=1000, seed=0):
 
     Returns
     -------
-    numpy.ndarray
-        ``(n, 2)``: ``[min, max]`` per joint.
+    pptnc_proof.dynamics.arms.analysis.InputGainRange
     """
-    from pptnc_proof.dynamics.arms.analysis import sample_poses
-    from pptnc_proof.dynamics.plant import build_plant, plant_terms
+    from pptnc_proof.dynamics.arms.analysis import input_gain_range
+    from pptnc_proof.dynamics.plant import build_plant
 
     arm, events = build_plant(scenario)
-    q = sample_poses(arm.n, samples, seed)
-    zeros = np.zeros_like(q)
-    lo, hi = np.full(arm.n, np.inf), np.full(arm.n, -np.inf)
-    for current in [arm] + [later for _, later in events]:
-        _, b = plant_terms(current, q, zeros, zeros)  # (24): b = M_ii⁻¹
-        lo, hi = np.minimum(lo, b.min(axis=0)), np.maximum(hi, b.max(axis=0))
-    return np.column_stack([lo, hi])
+    return input_gain_range([arm] + [later for _, later in events], samples, seed)
 
 
 def scenario_settings(scenario, samples=1000, seed=0):
@@ -145,12 +142,12 @@ def scenario_settings(scenario, samples=1000, seed=0):
     ----------
     scenario : pptnc_proof.input.params.Scenario
     samples, seed : int, optional
-        Poses for :func:`input_gain_range`.
+        Poses for :func:`scenario_input_gain`.
 
     Returns
     -------
     tuple
-        ``(settings, b_range, notes)``.
+        ``(settings, b_range, notes, b_sampling)``.
     """
     from pptnc_proof.dynamics.plant import scenario_bounds
     from pptnc_proof.input.params import per_joint
@@ -165,13 +162,15 @@ def scenario_settings(scenario, samples=1000, seed=0):
     tau_max = list(bounds["tau_max"]) if bounds["tau_max"] is not None else [None] * n
     d_bar = per_joint(bounds["d_bar"], n) if bounds["d_bar"] else [0.0] * n
     notes = []
+    sampling = ""
     try:
-        b_range = input_gain_range(scenario, samples, seed)
-        notes.append(f"input gain b = M_ii^-1 over {samples} sampled poses (seed {seed}, zero pose included): "
-                     + ", ".join(f"joint {i + 1}: [{lo:.4g}, {hi:.4g}]" for i, (lo, hi) in enumerate(b_range)))
+        gain = scenario_input_gain(scenario, samples, seed)
     except Exception as error:  # noqa: BLE001 - no arm: the verdict then names no range
         b_range = None
         notes.append(f"input gain range not computed ({type(error).__name__}: {error})")
+    else:
+        b_range, sampling = np.column_stack([gain.lower, gain.upper]), gain.sampling()
+        notes.append(f"input gain b = M_ii^-1 ({gain.ranges()}) {sampling}")
     groups = {}
     for i in range(n):
         key = tuple(float(gains[g][i]) for g in ("k1", "k2", "c1", "c2")) + (tau_max[i],)
@@ -200,8 +199,8 @@ def scenario_settings(scenario, samples=1000, seed=0):
                 numbers["guaranteed_settling_time_1p"] = _settling_1p(c, consts, tau_all, b_range[:, 0])
         label = f"{scenario.name}, joint{'s' if len(joints) > 1 else ''} {', '.join(str(j + 1) for j in joints)}"
         settings.append(ProofSetting.scenario(sym, label, numbers, eta_drive=c.eta_drive, b_range=rng,
-                                              joints=tuple(j + 1 for j in joints)))
-    return settings, (b_range.tolist() if b_range is not None else None), notes
+                                              joints=tuple(j + 1 for j in joints), b_sampling=sampling))
+    return settings, (b_range.tolist() if b_range is not None else None), notes, sampling
 
 
 def _settling_1p(controller, consts, tau_max, b_lo):
@@ -236,12 +235,12 @@ def prove_scenario(scenario, options=None, progress=None, samples=1000, seed=0, 
     from pptnc_proof.theory.proof import prove
 
     start = time.perf_counter()
-    settings, b_range, notes = scenario_settings(scenario, samples, seed)
+    settings, b_range, notes, sampling = scenario_settings(scenario, samples, seed)
     if theorem == "1'":
         settings = [replace(s, numbers={k: v for k, v in s.numbers.items() if v is not None}) for s in settings]
     reports = [prove(setting, options=options, progress=progress, theorem=theorem) for setting in settings]
     return ScenarioProof(name=scenario.name, mode="scenario", reports=reports, seconds=time.perf_counter() - start,
-                         b_range=b_range, notes=notes)
+                         b_range=b_range, notes=notes, b_sampling=sampling)
 
 
 def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None, theorem="1"):
@@ -267,14 +266,8 @@ def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None,
     return ScenarioProof(name="general", mode="general", reports=[report], seconds=time.perf_counter() - start)
 
 
-@lru_cache(maxsize=None)
-def _general_proof(eta_drive, nonsingular):
-    """:func:`prove_general` once per process and variant of the law."""
-    return prove_general(eta_drive, nonsingular)
-
-
 def proof_verdicts(keys, eta_drive="g", nonsingular=False):
-    """The general-mode proof verdict behind each of the audit's step labels (the proof run once per process).
+    """The general-mode proof verdict behind each of the audit's step labels (the proof from the result cache).
 
     Parameters
     ----------
@@ -287,19 +280,65 @@ def proof_verdicts(keys, eta_drive="g", nonsingular=False):
     Returns
     -------
     dict
-        Audit label → ``{"verdict", "method", "obligations", "mode"}``;
-        verdict ``proved`` only when every obligation behind the label is.
+        Audit label → ``{"verdict", "method", "obligations", "mode"}`` (:func:`label_verdicts`).
+    """
+    return label_verdicts(keys, _cached_verdicts(eta_drive, nonsingular)[0])
+
+
+def label_verdicts(keys, obligations):
+    """The verdict behind each label: ``proved`` only when every obligation behind it is.
+
+    Parameters
+    ----------
+    keys : mapping of str to tuple of str
+        Label → obligation ids.
+    obligations : mapping of str to dict
+        Obligation id → ``{"verdict", "method"}`` (:func:`_general_verdicts`).
+
+    Returns
+    -------
+    dict
+        Label → ``{"verdict", "method", "obligations", "mode"}``; labels with no obligation of the proof
+        are left out.
     """
     from pptnc_proof.theory.proof.obligation import combine_verdicts
 
-    proof = _general_proof(eta_drive, nonsingular)
-    by_id = {ob.id: ob for ob in proof.obligations}
     out = {}
     for label, ids in keys.items():
-        obs = [by_id[i] for i in ids if i in by_id]
+        obs = [obligations[i] for i in ids if i in obligations]
         if not obs:
             continue
-        methods = sorted({ob.method for ob in obs})
-        out[label] = {"verdict": combine_verdicts(ob.verdict for ob in obs), "method": "+".join(methods),
+        methods = sorted({ob["method"] for ob in obs})
+        out[label] = {"verdict": combine_verdicts(ob["verdict"] for ob in obs), "method": "+".join(methods),
                       "obligations": list(ids), "mode": "general"}
     return out
+
+
+def _general_verdicts(eta_drive, nonsingular):
+    """Every obligation's verdict and method of the general proof run, and whether every one was decided."""
+    proof = prove_general(eta_drive, nonsingular)
+    verdicts = {ob.id: {"verdict": str(ob.verdict), "method": str(ob.method)} for ob in proof.obligations}
+    return verdicts, all(ob.verdict != "unknown" for ob in proof.obligations)
+
+
+def _cached_verdicts(eta_drive, nonsingular):
+    """``(verdicts, reused)``: :func:`_general_verdicts` from the result cache (:func:`pptnc_proof.output.cached_json`).
+
+    The key holds the toolkit's sources, the options and the versions of sympy, z3 and cvc5. Only a run that
+    decided every obligation is stored: an ``unknown`` (a solver's time limit under load) is recomputed next
+    time rather than reused.
+    """
+    import sympy
+
+    from pptnc_proof.theory.proof.solver import solver_version
+
+    inputs = {"eta_drive": eta_drive, "nonsingular": bool(nonsingular), "sympy": sympy.__version__,
+              "solvers": [solver_version("z3"), solver_version("cvc5")]}
+    decided = {}
+
+    def compute():
+        verdicts, decided["all"] = _general_verdicts(eta_drive, nonsingular)
+        return verdicts
+
+    verdicts, reused = cached_json("general-proof", inputs, compute, store=lambda value: decided.get("all", True))
+    return verdicts, reused

@@ -1,6 +1,7 @@
 """Regenerate the ``--json`` outputs of the bundled scenarios (the redesign's regression baseline).
 
-Runs ``check``, ``simulate``, ``audit --samples 20`` and ``compare`` on every
+Runs ``check``, ``simulate``, ``audit --samples 20`` and ``compare`` (without figures: the JSON does not
+depend on them) on every
 bundled scenario through ``python -m pptnc_proof`` and writes one JSON file
 per command and scenario. ``tests/golden/test_golden.py`` compares a fresh
 run with the copies in ``tests/golden/before/`` (saved from the revision
@@ -34,8 +35,8 @@ SCENARIOS = ("paper-2dof", "paper-2dof-load", "paper-2dof-tuned", "paper-9dof", 
 #: Command name -> extra arguments (``{out}`` is a scratch directory).
 COMMANDS = {
     "check": ["check", "{scenario}", "--json"],
-    "simulate": ["simulate", "{scenario}", "--json", "--out", "{out}"],
-    "audit": ["audit", "{scenario}", "--json", "--samples", "20", "--out", "{out}"],
+    "simulate": ["simulate", "{scenario}", "--json", "--out", "{out}", "--no-figures"],
+    "audit": ["audit", "{scenario}", "--json", "--samples", "20", "--out", "{out}", "--no-figures"],
     "compare": ["compare", "{scenario}", "--json", "--out", "{out}", "--no-figures"],
 }
 
@@ -50,7 +51,7 @@ PINNED = {
 }
 
 
-def run_command(command, scenario, source=ROOT, extra=()):
+def run_command(command, scenario, source=ROOT, extra=(), in_process=False):
     """Run one command on one scenario and return ``(exit_code, parsed JSON or None, stderr)``.
 
     Parameters
@@ -63,6 +64,10 @@ def run_command(command, scenario, source=ROOT, extra=()):
         Repository root whose ``pptnc_proof`` is imported.
     extra : sequence of str
         Extra command-line arguments.
+    in_process : bool, optional
+        Run ``pptnc_proof.cli.main`` in this process (``source`` must be this checkout) instead of
+        ``python -m pptnc_proof`` in a child: the same command on the same code, without the interpreter's
+        start and the imports each time (the test suite's way; regenerating another revision needs a child).
 
     Returns
     -------
@@ -73,14 +78,48 @@ def run_command(command, scenario, source=ROOT, extra=()):
         extra = list(pinned) + list(extra)
     with tempfile.TemporaryDirectory() as out:
         args = [a.format(scenario=scenario, out=out) for a in COMMANDS[command]] + list(extra)
-        env = dict(os.environ, PYTHONPATH=str(source), COLUMNS="200")
-        proc = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], capture_output=True, text=True,
-                              env=env, cwd=out, timeout=1800)
+        if in_process:
+            if Path(source).resolve() != ROOT:
+                raise ValueError("in_process runs this checkout only")
+            code, stdout, stderr = _in_process(args, out)
+        else:
+            env = dict(os.environ, PYTHONPATH=str(source), COLUMNS="200")
+            proc = subprocess.run([sys.executable, "-m", "pptnc_proof", *args], capture_output=True, text=True,
+                                  env=env, cwd=out, timeout=1800)
+            code, stdout, stderr = proc.returncode, proc.stdout, proc.stderr
     try:
-        data = json.loads(proc.stdout)
+        data = json.loads(stdout)
     except json.JSONDecodeError:
         data = None
-    return proc.returncode, data, proc.stderr
+    return code, data, stderr
+
+
+def _in_process(args, cwd):
+    """``pptnc ARGS`` through ``pptnc_proof.cli.main`` in this process, in ``cwd`` at 200 columns:
+    ``(exit code, stdout, stderr)``."""
+    import contextlib
+    import io
+
+    from pptnc_proof.cli import main as cli_main
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    here, columns = os.getcwd(), os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "200"
+    code = 0
+    try:
+        os.chdir(cwd)
+        with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+            try:
+                cli_main(args)
+            except SystemExit as done:
+                code = done.code if isinstance(done.code, int) else (0 if done.code is None else 1)
+    finally:
+        os.chdir(here)
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = columns
+    return code, stdout.getvalue(), stderr.getvalue()
 
 
 def main(argv=None):
