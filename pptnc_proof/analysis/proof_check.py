@@ -15,30 +15,20 @@ module, one stage above the dynamics, supplies what a scenario adds:
 * Theorem 1's guaranteed settling time for the conclusion.
 
 :func:`proof_verdicts` gives the audit the general-mode verdict of each
-proof step (cached per process): a step proved for every parameter
+proof step (the proof from the result cache): a step proved for every parameter
 satisfying Theorem 1's hypotheses holds for every scenario that satisfies them.
 """
 
 import time
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 
 import numpy as np
 
 from pptnc_proof.output import cached_json
 
 __all__ = ["ScenarioProof", "scenario_input_gain", "scenario_settings", "prove_scenario", "prove_general",
-           "proof_verdicts", "AUDIT_KEYS"]
+           "proof_verdicts", "label_verdicts"]
 
-#: The audit's step labels and the prover obligations behind each (all must be proved).
-AUDIT_KEYS = {
-    "(43)": ("step.43",), "(44)": ("step.44",), "(45)": ("step.45",), "(47)": ("step.47d",),
-    "(47) saturation gap": ("step.47s",), "(49)": ("step.49",),
-    "(52)-(57) AM-GM": ("step.53-56",), "(52)-(57) Lemma 5": ("step.57",),
-    "(52)-(57)": ("step.52", "step.53-56", "step.57"), "(58)": ("step.58",), "(60)": ("step.60",),
-    "(61)": ("step.61",), "(38)-(62) decomposition": ("derivative",), "(62) proof model": ("step.62",),
-    "(62)": ("step.62.actual",),
-}
 
 
 @dataclass
@@ -276,43 +266,63 @@ def prove_general(eta_drive="g", nonsingular=False, options=None, progress=None,
     return ScenarioProof(name="general", mode="general", reports=[report], seconds=time.perf_counter() - start)
 
 
-@lru_cache(maxsize=None)
-def proof_verdicts(eta_drive="g", nonsingular=False):
-    """The general-mode proof verdict behind each of the audit's step labels (computed once per process).
+def proof_verdicts(keys, eta_drive="g", nonsingular=False):
+    """The general-mode proof verdict behind each of the audit's step labels (the proof from the result cache).
 
     Parameters
     ----------
+    keys : mapping of str to tuple of str
+        Audit label → the ids of the prover's obligations behind it
+        (:data:`pptnc_proof.analysis.audit.steps.AUDIT_KEYS`).
     eta_drive : {"g", "sat"}, optional
     nonsingular : bool, optional
 
     Returns
     -------
     dict
-        Audit label (:data:`AUDIT_KEYS`) → ``{"verdict", "method", "obligations", "mode"}``;
-        verdict ``proved`` only when every obligation behind the label is.
+        Audit label → ``{"verdict", "method", "obligations", "mode"}`` (:func:`label_verdicts`).
     """
-    return _cached_verdicts(eta_drive, nonsingular)[0]
+    return label_verdicts(keys, _cached_verdicts(eta_drive, nonsingular)[0])
+
+
+def label_verdicts(keys, obligations):
+    """The verdict behind each label: ``proved`` only when every obligation behind it is.
+
+    Parameters
+    ----------
+    keys : mapping of str to tuple of str
+        Label → obligation ids.
+    obligations : mapping of str to dict
+        Obligation id → ``{"verdict", "method"}`` (:func:`_general_verdicts`).
+
+    Returns
+    -------
+    dict
+        Label → ``{"verdict", "method", "obligations", "mode"}``; labels with no obligation of the proof
+        are left out.
+    """
+    from pptnc_proof.theory.proof.obligation import combine_verdicts
+
+    out = {}
+    for label, ids in keys.items():
+        obs = [obligations[i] for i in ids if i in obligations]
+        if not obs:
+            continue
+        methods = sorted({ob["method"] for ob in obs})
+        out[label] = {"verdict": combine_verdicts(ob["verdict"] for ob in obs), "method": "+".join(methods),
+                      "obligations": list(ids), "mode": "general"}
+    return out
 
 
 def _general_verdicts(eta_drive, nonsingular):
-    """:func:`proof_verdicts` computed (the general proof run), and whether every obligation was decided."""
-    from pptnc_proof.theory.proof.obligation import combine_verdicts
-
+    """Every obligation's verdict and method of the general proof run, and whether every one was decided."""
     proof = prove_general(eta_drive, nonsingular)
-    by_id = {ob.id: ob for ob in proof.obligations}
-    out = {}
-    for label, ids in AUDIT_KEYS.items():
-        obs = [by_id[i] for i in ids if i in by_id]
-        if not obs:
-            continue
-        methods = sorted({ob.method for ob in obs})
-        out[label] = {"verdict": combine_verdicts(ob.verdict for ob in obs), "method": "+".join(methods),
-                      "obligations": list(ids), "mode": "general"}
-    return out, all(ob.verdict != "unknown" for ob in proof.obligations)
+    verdicts = {ob.id: {"verdict": str(ob.verdict), "method": str(ob.method)} for ob in proof.obligations}
+    return verdicts, all(ob.verdict != "unknown" for ob in proof.obligations)
 
 
 def _cached_verdicts(eta_drive, nonsingular):
-    """``(verdicts, reused)``: :func:`proof_verdicts` from the result cache (:func:`pptnc_proof.output.cached_json`).
+    """``(verdicts, reused)``: :func:`_general_verdicts` from the result cache (:func:`pptnc_proof.output.cached_json`).
 
     The key holds the toolkit's sources, the options and the versions of sympy, z3 and cvc5. Only a run that
     decided every obligation is stored: an ``unknown`` (a solver's time limit under load) is recomputed next

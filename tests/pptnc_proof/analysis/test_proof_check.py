@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from pptnc_proof.analysis import proof_check
-from pptnc_proof.analysis.proof_check import AUDIT_KEYS, scenario_input_gain, scenario_settings
+from pptnc_proof.analysis.audit.steps import AUDIT_KEYS
+from pptnc_proof.analysis.proof_check import label_verdicts, scenario_input_gain, scenario_settings
 from pptnc_proof.input.scenarios import resolve_scenario
 
 
@@ -43,8 +44,9 @@ def test_joint_groups_and_numbers():
 def test_proof_verdicts_for_the_audit():
     """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted (the prover run
     itself, not the result cache)."""
-    verdicts, decided = proof_check._general_verdicts("g", False)
+    obligations, decided = proof_check._general_verdicts("g", False)
     assert decided
+    verdicts = label_verdicts(AUDIT_KEYS, obligations)
     assert set(verdicts) == set(AUDIT_KEYS)
     assert verdicts["(43)"]["verdict"] == "proved" and verdicts["(52)-(57)"]["verdict"] == "proved"
     assert verdicts["(62) proof model"]["verdict"] == "proved" and verdicts["(62)"]["verdict"] == "refuted"
@@ -85,3 +87,14 @@ def test_general_verdicts_are_cached_only_when_every_obligation_was_decided(tmp_
     assert proof_check._cached_verdicts("g", True)[1] is False
     entry = json.loads(next((tmp_path / "general-proof").iterdir()).read_text())
     assert {"eta_drive", "nonsingular", "sympy", "solvers"} <= set(entry["record"]["inputs"])
+
+
+def test_label_verdicts_combine_the_obligations_behind_each_label():
+    """A label is proved only when every obligation behind it is: one refuted or unknown part decides it; a label
+    whose obligations the proof does not have is left out; the methods are joined."""
+    obligations = {"a": {"verdict": "proved", "method": "lemma"}, "b": {"verdict": "proved", "method": "identity"},
+                   "c": {"verdict": "refuted", "method": "smt"}, "d": {"verdict": "unknown", "method": "smt"}}
+    out = label_verdicts({"ab": ("a", "b"), "ac": ("a", "c"), "ad": ("a", "d"), "zz": ("z",)}, obligations)
+    assert out["ab"]["verdict"] == "proved" and out["ab"]["method"] == "identity+lemma"
+    assert out["ac"]["verdict"] == "refuted" and out["ad"]["verdict"] == "unknown" and "zz" not in out
+    assert out["ab"]["obligations"] == ["a", "b"] and out["ab"]["mode"] == "general"
