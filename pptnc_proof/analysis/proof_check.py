@@ -27,7 +27,7 @@ import numpy as np
 from pptnc_proof.output import cached_json
 
 __all__ = ["ScenarioProof", "scenario_input_gain", "scenario_settings", "prove_scenario", "prove_general",
-           "proof_verdicts", "label_verdicts"]
+           "proof_verdicts", "prover_versions", "cached_scenario_proof", "label_verdicts"]
 
 
 
@@ -328,12 +328,7 @@ def _cached_verdicts(eta_drive, nonsingular):
     decided every obligation is stored: an ``unknown`` (a solver's time limit under load) is recomputed next
     time rather than reused.
     """
-    import sympy
-
-    from pptnc_proof.theory.proof.solver import solver_version
-
-    inputs = {"eta_drive": eta_drive, "nonsingular": bool(nonsingular), "sympy": sympy.__version__,
-              "solvers": [solver_version("z3"), solver_version("cvc5")]}
+    inputs = {"eta_drive": eta_drive, "nonsingular": bool(nonsingular), **prover_versions()}
     decided = {}
 
     def compute():
@@ -342,3 +337,37 @@ def _cached_verdicts(eta_drive, nonsingular):
 
     verdicts, reused = cached_json("general-proof", inputs, compute, store=lambda value: decided.get("all", True))
     return verdicts, reused
+
+
+def prover_versions():
+    """The versions of the libraries a proof's verdicts depend on (part of every cached proof's key).
+
+    Returns
+    -------
+    dict
+        ``{"sympy": version, "solvers": ["z3 X.Y.Z", "cvc5 X.Y.Z"]}``.
+    """
+    import sympy
+
+    from pptnc_proof.theory.proof.solver import solver_version
+
+    return {"sympy": sympy.__version__, "solvers": [solver_version("z3"), solver_version("cvc5")]}
+
+
+def cached_scenario_proof(scenario, key_inputs):
+    """:meth:`ScenarioProof.to_json` of :func:`prove_scenario`, from the result cache when the scenario and the
+    code are unchanged (:func:`pptnc_proof.output.cached_json`; a proof with an ``unknown`` is not stored).
+
+    Parameters
+    ----------
+    scenario : pptnc_proof.input.params.Scenario
+    key_inputs : dict
+        What identifies the scenario's content besides its parsed values (the digests of the files it reads).
+
+    Returns
+    -------
+    dict
+    """
+    inputs = {"scenario": repr(replace(scenario, source=None)), "files": key_inputs, **prover_versions()}
+    return cached_json("scenario-proof", inputs, lambda: prove_scenario(scenario).to_json(),
+                       store=lambda value: value["counts"]["unknown"] == 0)[0]

@@ -345,7 +345,8 @@ def _toml_value(value):
 
 
 def run_proof(scenario):
-    """The proof check's JSON (the ``pptnc prove --json`` object) for the scenario's numbers.
+    """The proof check's JSON (the ``pptnc prove --json`` object) for the scenario's numbers (reused from the
+    result cache when the same scenario was proved by the same code).
 
     Parameters
     ----------
@@ -356,10 +357,11 @@ def run_proof(scenario):
     dict or None
         None when the scenario's constants are undefined (the checker says why).
     """
-    from pptnc_proof.analysis.proof_check import prove_scenario
+    from pptnc_proof.analysis.proof_check import cached_scenario_proof
+    from pptnc_proof.presentation.report.cache import input_digests
 
     try:
-        return prove_scenario(scenario).to_json()
+        return cached_scenario_proof(scenario, input_digests(scenario))
     except PPTNCError:
         return None
 

@@ -42,11 +42,9 @@ def test_joint_groups_and_numbers():
 
 @pytest.mark.slow
 def test_proof_verdicts_for_the_audit():
-    """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted (the prover run
-    itself, not the result cache)."""
-    obligations, decided = proof_check._general_verdicts("g", False)
-    assert decided
-    verdicts = label_verdicts(AUDIT_KEYS, obligations)
+    """Every audit label has a verdict: the proof steps proved, (62) for the actual loop refuted (the prover's
+    run of this test session: the suite's result cache starts empty, see tests/conftest.py)."""
+    verdicts = proof_check.proof_verdicts(AUDIT_KEYS, "g")
     assert set(verdicts) == set(AUDIT_KEYS)
     assert verdicts["(43)"]["verdict"] == "proved" and verdicts["(52)-(57)"]["verdict"] == "proved"
     assert verdicts["(62) proof model"]["verdict"] == "proved" and verdicts["(62)"]["verdict"] == "refuted"
@@ -98,3 +96,29 @@ def test_label_verdicts_combine_the_obligations_behind_each_label():
     assert out["ab"]["verdict"] == "proved" and out["ab"]["method"] == "identity+lemma"
     assert out["ac"]["verdict"] == "refuted" and out["ad"]["verdict"] == "unknown" and "zz" not in out
     assert out["ab"]["obligations"] == ["a", "b"] and out["ab"]["mode"] == "general"
+
+
+def test_a_scenario_proof_is_reused_only_for_the_same_content(tmp_path, monkeypatch):
+    """The report's scenario proof comes from the cache for the same scenario and file digests; another gain,
+    other file digests or a proof with an unknown are proved (again)."""
+    import dataclasses
+
+    monkeypatch.setenv("PPTNC_CACHE_DIR", str(tmp_path))
+    runs = []
+
+    class Fake:
+        def __init__(self, scenario):
+            self.k1 = list(scenario.controller.k1)
+
+        def to_json(self):
+            return {"k1": self.k1, "counts": {"unknown": 1 if self.k1[0] == 7.0 else 0}}
+
+    monkeypatch.setattr(proof_check, "prove_scenario", lambda scenario: runs.append(1) or Fake(scenario))
+    scenario = resolve_scenario("paper-2dof-tuned")
+    other = dataclasses.replace(scenario, controller=dataclasses.replace(scenario.controller, k1=(7.0, 9.0)))
+    first = proof_check.cached_scenario_proof(scenario, {"parameter file": "a"})
+    assert proof_check.cached_scenario_proof(scenario, {"parameter file": "a"}) == first and len(runs) == 1
+    assert proof_check.cached_scenario_proof(scenario, {"parameter file": "b"}) == first and len(runs) == 2
+    assert proof_check.cached_scenario_proof(other, {"parameter file": "a"})["k1"] == [7.0, 9.0] and len(runs) == 3
+    proof_check.cached_scenario_proof(other, {"parameter file": "a"})
+    assert len(runs) == 4  # the proof with an unknown was not stored
