@@ -539,7 +539,7 @@ def rigid_body_model(model):
 
 @jit
 def rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, ddq, with_gravity,
-         with_velocity, out, work):
+         with_velocity, out, work, root=-1):
     """Inverse dynamics ``τ = M(q) q̈ + C(q, q̇) q̇ + G(q)`` by the recursive Newton–Euler algorithm.
 
     Featherstone, *Rigid Body Dynamics Algorithms* (2008), Table 5.1, in
@@ -547,11 +547,23 @@ def rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature
     body's frame is ``X = placement · joint(q)``; forces are summed from the
     leaves. ``with_velocity = False`` drops ``q̇`` (for the columns of M),
     ``with_gravity = False`` the gravity. Armature adds ``armature_i q̈_i``.
-    ``work`` is an ``(n, 9, 3)`` scratch array (velocities, accelerations,
-    forces and each body's pose relative to its parent).
+    ``work`` is an ``(n, 10, 3)`` scratch array (velocities, accelerations,
+    forces, each body's pose relative to its parent, and which bodies move).
+
+    ``root = j ≥ 0`` is the column pass of M (q̇ = 0, no gravity, q̈ = e_j): the
+    poses are those ``work`` holds from a pass at the same q, and only the
+    subtree of body j moves — every other body's velocity, acceleration and
+    own force are exactly zero, so they are set rather than computed (the
+    same numbers, about half the work of a column).
     """
     n = q.shape[0]
-    w = work  # per body rows: 0 ω, 1 dω, 2 a (origin), 3 f, 4 n (about the origin), 5–7 R (child → parent), 8 t
+    w = work  # per body rows: 0 ω, 1 dω, 2 a (origin), 3 f, 4 n (about the origin), 5–7 R (child → parent), 8 t,
+    #           9 [moving, ·, ·]
+    if root >= 0:
+        _zero_motion_outside(parent, root, w)
+        _forward_backward(parent, kind, axis, mass, com, inertia, armature, gravity, dq, ddq, with_gravity,
+                          with_velocity, out, w, root)
+        return
     for i in range(n):
         RT = rotation[i]
         if kind[i] == 0:
@@ -578,8 +590,33 @@ def rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature
                     w[i, 5 + r, cc] = RT[r, cc]
                 w[i, 8, r] = translation[i, r] + q[i] * (RT[r, 0] * axis[i, 0] + RT[r, 1] * axis[i, 1]
                                                          + RT[r, 2] * axis[i, 2])
-    # forward pass
+        w[i, 9, 0] = 1.0
+    _forward_backward(parent, kind, axis, mass, com, inertia, armature, gravity, dq, ddq, with_gravity, with_velocity,
+                      out, w, 0)
+
+
+@jit
+def _zero_motion_outside(parent, root, w):
+    """Mark the subtree of body ``root`` as moving (``w[i, 9, 0]``) and zero the motion and force of the rest."""
+    n = parent.shape[0]
     for i in range(n):
+        moving = i == root or (i > root and parent[i] >= 0 and w[parent[i], 9, 0] > 0.0)
+        w[i, 9, 0] = 1.0 if moving else 0.0
+        if not moving:
+            for r in range(5):
+                w[i, r, 0], w[i, r, 1], w[i, r, 2] = 0.0, 0.0, 0.0
+
+
+@jit
+def _forward_backward(parent, kind, axis, mass, com, inertia, armature, gravity, dq, ddq, with_gravity,
+                      with_velocity, out, w, first):
+    """The forward and backward passes of :func:`rnea` on the poses in ``w``, the forward pass over the moving
+    bodies from ``first`` on."""
+    n = dq.shape[0]
+    # forward pass
+    for i in range(first, n):
+        if w[i, 9, 0] == 0.0:
+            continue
         p = parent[i]
         if p < 0:
             wp0, wp1, wp2 = 0.0, 0.0, 0.0
@@ -691,7 +728,7 @@ def _mass_and_bias(parent, kind, axis, rotation, translation, mass, com, inertia
     for j in range(n):
         unit[j] = 1.0
         rnea(parent, kind, axis, rotation, translation, mass, com, inertia, armature, gravity, q, dq, unit, no, no,
-             col, work)
+             col, work, j)
         unit[j] = 0.0
         for r in range(n):
             M[r, j] = col[r]
@@ -746,7 +783,7 @@ def _accel(model, q, dq, torque, out, ws):
 
 @jit
 def _workspace(n):
-    return (np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, 9, 3)), np.zeros(n), np.zeros(n), np.zeros(n),
+    return (np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, 10, 3)), np.zeros(n), np.zeros(n), np.zeros(n),
             np.zeros(n))
 
 
