@@ -62,11 +62,12 @@ def simulate_nominal(path):
 
 
 def run_check(path, out):
-    """Exit code and JSON of ``pptnc check PATH --json`` (reduced falsification budget)."""
+    """Exit code and JSON of ``pptnc check PATH --json`` (reduced falsification budget; no replay of the
+    counterexamples on the law's reference: the levels do not depend on it, and the replay has its own tests)."""
     buffer = io.StringIO()
     with redirect_stdout(buffer), pytest.raises(SystemExit) as done:
         main(["check", str(path), "--json", "--tol", str(TOL), "--falsify-samples", "8",
-              "--falsify-generations", "1", "--falsify-seconds", "0", "--out", str(out)])
+              "--falsify-generations", "1", "--falsify-seconds", "0", "--no-replay", "--out", str(out)])
     return done.value.code, json.loads(buffer.getvalue())
 
 

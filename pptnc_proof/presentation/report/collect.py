@@ -27,6 +27,7 @@ error) on the nominal run of the report's own arm.
 
 from dataclasses import dataclass, field
 
+from pptnc_proof.output import cached_json
 from pptnc_proof.errors import DivergenceError, PPTNCError
 
 __all__ = ["VariantComputation", "lemma_obligations", "run_check", "run_simulation", "ARM_STUDY_AFTER",
@@ -54,7 +55,8 @@ class VariantComputation:
 
 
 def lemma_obligations(samples=200, seed=0):
-    """Discharge every obligation of Lemmas 1-5 and of the proof's elementary bounds.
+    """Discharge every obligation of Lemmas 1-5 and of the proof's elementary bounds (reused from the result cache
+    when the code, the options and the libraries are unchanged and every obligation held).
 
     Parameters
     ----------
@@ -68,9 +70,20 @@ def lemma_obligations(samples=200, seed=0):
     list of (str, lemmas.base.Obligation)
         Lemma name and obligation, in the lemmas' order.
     """
-    import lemmas
+    import importlib.metadata
 
-    return [(lemma.name.split(":")[0], ob) for lemma in lemmas.ALL for ob in lemma.verify(samples=samples, seed=seed)]
+    import lemmas
+    from lemmas.base import Obligation
+
+    def compute():
+        return [[lemma.name.split(":")[0], ob.as_dict()] for lemma in lemmas.ALL
+                for ob in lemma.verify(samples=samples, seed=seed)]
+
+    versions = {name: importlib.metadata.version(name)
+                for name in ("sympy", "mpmath", "python-flint", "z3-solver", "numpy", "scipy")}
+    found, _ = cached_json("lemma-obligations", {"samples": int(samples), "seed": int(seed), "versions": versions},
+                           compute, store=lambda value: all(ob["ok"] for _, ob in value))
+    return [(name, Obligation(**ob)) for name, ob in found]
 
 
 def run_check(scenario):

@@ -195,3 +195,37 @@ def test_experiment_study_is_the_simulators_error_in_degrees():
         assert run["s2_loop_gain"] > 0 and run["practical"] in ("hold", "violated", "not covered")
         flags.append((run["meets_target"], design["bound_within_Tc"]))
     assert flags == [(False, False), (True, True)]
+
+
+def test_lemma_obligations_are_reused_only_when_every_one_held(tmp_path, monkeypatch):
+    """The report's lemma obligations come back equal from the result cache; a run with a failing obligation is
+    not stored (the next call verifies again)."""
+    import lemmas
+    from lemmas.base import Obligation
+
+    from pptnc_proof.presentation.report import collect
+
+    monkeypatch.setenv("PPTNC_CACHE_DIR", str(tmp_path))
+    calls = []
+
+    class Fake:
+        name = "Lemma 9: fake"
+
+        def __init__(self, ok):
+            self.ok = ok
+
+        def verify(self, samples, seed):
+            calls.append((samples, seed))
+            return [Obligation("lemma9.sampled.x", "sampled", self.ok, f"{samples} samples")]
+
+    monkeypatch.setattr(lemmas, "ALL", [Fake(True)])
+    first = collect.lemma_obligations(7, 3)
+    assert first == collect.lemma_obligations(7, 3) == [("Lemma 9", Obligation("lemma9.sampled.x", "sampled", True,
+                                                                                 "7 samples"))]
+    assert calls == [(7, 3)]
+    collect.lemma_obligations(8, 3)
+    assert calls[-1] == (8, 3)
+    monkeypatch.setattr(lemmas, "ALL", [Fake(False)])
+    collect.lemma_obligations(5, 1)
+    collect.lemma_obligations(5, 1)
+    assert calls[-2:] == [(5, 1), (5, 1)]
