@@ -128,8 +128,13 @@ def resolve(name):
     return resolve_scenario(name)
 
 
-def empirical_matches(cell, exit_cell, result):
-    """Compare an empirical cell and the exit code with a check's JSON (``pptnc check --json``)."""
+def empirical_matches(cell, exit_cell, result, budgeted=None):
+    """Compare an empirical cell and the exit code with a check's JSON (``pptnc check --json``).
+
+    ``budgeted``: the number of starts the check runs before refining (the nominal one and the Sobol sample),
+    when it ran now under its wall-time refinement budget (``--falsify-seconds``): how many trajectories it
+    reached then depends on the machine, so a passing row's count is not pinned (no counterexample, and at
+    least those starts), nor the worst error of a different set of trajectories."""
     details = result["ladder"]["empirical"]["details"]
     count, runs = details["counterexample_count"], details["trajectories"]
     failing = re.search(r"\*\*(\d+) (?:counterexamples )?in (\d+)\*\*", cell)
@@ -139,9 +144,13 @@ def empirical_matches(cell, exit_cell, result):
         assert (int(failing.group(1)), int(failing.group(2))) == (count, runs), (cell, count, runs)
     else:
         low, high = int(passing.group(1)), int(passing.group(2) or passing.group(1))
-        assert count == 0 and low <= runs <= high, (cell, count, runs)
+        if budgeted:
+            assert count == 0 and runs >= min(low, budgeted), (cell, count, runs)
+        else:
+            assert count == 0 and low <= runs <= high, (cell, count, runs)
     worst = re.search(r"worst ([\d.e-]+) rad after T_c", cell)
-    if worst:
+    if worst and not (budgeted and passing and not int(passing.group(1)) <= runs <= int(passing.group(2) or
+                                                                                     passing.group(1))):
         assert same_digits(worst.group(1), details["worst"]["error_after_Tc"]), (cell, details["worst"])
     scheme = re.search(r"(held|implicit|explicit) η update", cell)
     if scheme:
@@ -172,8 +181,12 @@ def test_check_table_empirical_column_of_a_fresh_check(row):
     """The rows without a committed report: a fresh ``pptnc check`` (default settings; up to ~2 min)."""
     from pptnc_proof.analysis.checker import check
 
-    report = check(resolve(scenario_of(row["scenario"])), replay=False)  # the replay changes no count nor exit
-    empirical_matches(row["empirical (simulated, not a proof)"], row["exit"], report.as_dict())
+    from pptnc_proof.analysis.checker.empirical import DEFAULT_BUDGET
+
+    scenario = resolve(scenario_of(row["scenario"]))
+    report = check(scenario, replay=False)  # the replay changes no count nor exit
+    sampled = 1 + DEFAULT_BUDGET.for_joints(scenario.n_joints).samples
+    empirical_matches(row["empirical (simulated, not a proof)"], row["exit"], report.as_dict(), budgeted=sampled)
 
 
 @pytest.mark.parametrize("row", THEOREM_1P, ids=lambda r: scenario_of(r["scenario"]))
