@@ -749,7 +749,7 @@ def cached_json(kind, inputs, compute, store=None):
     Returns
     -------
     value : object
-        As ``compute()`` returns it (after a JSON round trip when reused).
+        ``compute()``'s value after a JSON round trip (lists for tuples), computed or reused alike.
     reused : bool
         True when it came from the cache.
     """
@@ -764,7 +764,7 @@ def cached_json(kind, inputs, compute, store=None):
                 return entry["value"], True
         except (OSError, ValueError, KeyError, TypeError):
             pass
-    value = compute()
+    value = json.loads(json.dumps(compute()))  # the value a later reuse returns, so both runs see the same
     if path is not None and (store is None or store(value)):
         try:
             path.parent.mkdir(parents=True, exist_ok=True)

@@ -309,3 +309,11 @@ def test_figure_writer_keeps_the_layout_of_the_first_save_for_the_next_format(tm
     output.atomic_write(tmp_path / "f.png", output.figure_writer(figure, "png", dpi=50))
     assert [ax.get_position().bounds for ax in axes] == placed
     assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cached_json_returns_the_same_value_computed_or_reused(tmp_path, monkeypatch):
+    """A computed value comes back as its JSON round trip (a tuple as a list), exactly as a reuse returns it."""
+    monkeypatch.setenv(output.CACHE_ENV, str(tmp_path))
+    computed = output.cached_json("k", {"x": 1}, lambda: {"pair": (1, 2.5), "n": None})
+    reused = output.cached_json("k", {"x": 1}, lambda: {"pair": (9, 9)})
+    assert computed == ({"pair": [1, 2.5], "n": None}, False) and reused == ({"pair": [1, 2.5], "n": None}, True)
