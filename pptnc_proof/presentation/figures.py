@@ -33,8 +33,12 @@ __all__ = [
     "network_figure",
     "end_effector_figure",
     "simulation_figures",
+    "PRINT_ROW_IN",
 ]
 
+#: Least printed height (inches) of one row of panels (:func:`print_ready`): the panel, its tick labels and its
+#: title at 7.5 pt; below it the constrained layout of a nine-joint grid in a 3.2 in column gives up.
+PRINT_ROW_IN = 0.8
 
 _FIGURE_CLASS = []
 
@@ -79,8 +83,10 @@ def print_ready(figure, width_in, min_points=7.5):
 
     A figure drawn at 7 in and printed in a 3.2 in column shrinks its text by
     half; here the figure is drawn at the printed width itself (height
-    scaled alike, never below 0.6 of the width), so its text sizes are the
-    printed sizes, and none is below ``min_points``.
+    scaled alike, never below 0.6 of the width nor below :data:`PRINT_ROW_IN`
+    per row of panels, so the panels of a nine-joint grid keep room for their
+    labels), so its text sizes are the printed sizes, and none is below
+    ``min_points``.
 
     Parameters
     ----------
@@ -97,7 +103,9 @@ def print_ready(figure, width_in, min_points=7.5):
     from matplotlib.text import Text
 
     width, height = figure.get_size_inches()
-    figure.set_size_inches(width_in, max(height * width_in / width, 0.6 * width_in))
+    rows = max((ax.get_subplotspec().get_gridspec().nrows for ax in figure.get_axes()
+                if ax.get_subplotspec() is not None), default=1)
+    figure.set_size_inches(width_in, max(height * width_in / width, 0.6 * width_in, PRINT_ROW_IN * rows + 0.6))
     for ax in figure.get_axes():
         for axis in (ax.xaxis, ax.yaxis):
             for label in axis.get_ticklabels(which="both"):
@@ -361,8 +369,8 @@ def network_figure(record, F, b=0):
         if limits is not None:
             ax.set_ylim(limits[0], limits[1])
             if limits[2]:
-                ax.text(0.99, 0.02, "axis clipped at the 0.5–99.5 % range", transform=ax.transAxes,
-                        ha="right", va="bottom", fontsize=7, color="0.35")
+                ax.text(0.99, 0.02, "y clipped to 0.5–99.5 %", transform=ax.transAxes,
+                        ha="right", va="bottom", fontsize=7, color="0.35", clip_on=True, in_layout=False)
     axes[0].legend(fontsize=7)
     _finish(axes, "joint")
     return fig

@@ -167,3 +167,24 @@ def test_new_figure_displays_as_png():
     fig = figures.new_figure(figsize=(2, 1))
     fig.subplots().plot([0, 1])
     assert fig._repr_png_().startswith(b"\x89PNG")
+
+
+def test_a_nine_joint_network_grid_printed_in_a_column_keeps_its_layout():
+    """The published nine-joint gains' F-vs-network grid (F spikes, so the "clipped" note appears in its panels),
+    printed in a two-column report (3.2 in wide): at least PRINT_ROW_IN per row of panels, and the constrained
+    layout is applied (matplotlib does not give up with collapsed axes, as it did when the note took part in the
+    layout)."""
+    import io
+    import warnings
+
+    from pptnc_proof.dynamics.plant import resolve
+    from pptnc_proof.dynamics.simulate import simulate
+    from pptnc_proof.input.scenarios import resolve_scenario
+
+    plant = resolve(resolve_scenario("paper-9dof").with_simulation(duration=0.5))
+    fig = figures.print_ready(figures.simulation_figures(simulate(plant), plant.arm)["network"], 3.2)
+    assert fig.get_size_inches()[1] >= 3 * figures.PRINT_ROW_IN
+    assert any("clipped" in text.get_text() for ax in fig.axes for text in ax.texts)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fig.savefig(io.BytesIO(), format="pdf", bbox_inches="tight")
