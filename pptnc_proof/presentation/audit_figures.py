@@ -36,13 +36,21 @@ def lyapunov_figure(result):
     series = result.series
     figure, axes = _figure()
     ax = axes[0, 0]
-    for i in range(series["V"].shape[1]):
-        ax.semilogy(series["t"], series["V"][:, i], label=f"V, joint {i + 1}")
-        ax.semilogy(series["t"], np.abs(series["rhs_62"][:, i]), "--", label=f"|RHS (62)|, joint {i + 1}")
+    n = series["V"].shape[1]
+    for i in range(n):
+        line, = ax.semilogy(series["t"], series["V"][:, i], label=f"V, joint {i + 1}")
+        ax.semilogy(series["t"], np.abs(series["rhs_62"][:, i]), "--", color=line.get_color(),
+                    label=f"|RHS (62)|, joint {i + 1}")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("value (log scale)")
-    ax.set_title("$V(t)$ against the right-hand side of (62) [recon], best trade-off point", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.set_title("$V(t)$ (solid) against the right-hand side of (62) (dashed) [recon], best trade-off point",
+                 fontsize=9)
+    if n <= 3:
+        ax.legend(fontsize=7)
+    else:  # one entry per joint (a colour); the line style is in the title
+        handles = ax.get_lines()[::2]
+        figure.legend(handles, [f"joint {i + 1}" for i in range(n)], loc="outside lower center", ncol=5,
+                      fontsize=7)
     return figure
 
 

@@ -109,3 +109,20 @@ def test_settling_figure_only_with_monte_carlo():
     assert set(audit_figures.all_figures(r)) == {"lyapunov", "margins", "tradeoff", "residual", "settling"}
     marks = sorted(float(line.get_xdata()[0]) for line in fig.axes[0].get_lines())
     assert marks == pytest.approx([1.7, 4.0])  # T_c and the guaranteed time; the unknown physical bound is not drawn
+
+
+def test_lyapunov_figure_of_many_joints_has_one_legend_entry_per_joint_below_the_plot():
+    """Up to three joints each curve is in the axes' legend; beyond (a nine-joint arm, 18 curves, which overflowed
+    a printed column) the figure's legend below the plot names each joint once, a colour shared by its V and
+    its |RHS (62)|."""
+    from dataclasses import replace
+
+    r = _result()
+    assert len(audit_figures.lyapunov_figure(r).axes[0].get_legend().get_texts()) == 4
+    t = r.series["t"]
+    V = np.stack([1 + k + t for k in range(9)], axis=1)
+    figure = audit_figures.lyapunov_figure(replace(r, series=dict(r.series, V=V, rhs_62=-0.5 * V)))
+    assert figure.axes[0].get_legend() is None and len(figure.legends) == 1
+    assert [text.get_text() for text in figure.legends[0].get_texts()] == [f"joint {i}" for i in range(1, 10)]
+    lines = figure.axes[0].get_lines()
+    assert all(lines[2 * i].get_color() == lines[2 * i + 1].get_color() for i in range(9))

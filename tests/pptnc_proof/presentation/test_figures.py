@@ -156,10 +156,14 @@ def test_print_ready_draws_at_the_printed_width_with_legible_text():
 
 
 def test_torque_figure_states_the_ripple_after_tc():
-    """The legend of each panel gives the torque ripple after T_c in N·m."""
+    """Each panel states its torque ripple after T_c in N·m (a note inside the panel, out of the layout); the
+    first panel carries the legend."""
     rec = _record()
-    ax = _visible(figures.torque_figure(rec))[0]
-    assert any("ripple after $T_c$" in text.get_text() for text in ax.get_legend().get_texts())
+    axes = _visible(figures.torque_figure(rec))
+    for ax in axes:
+        notes = [text for text in ax.texts if "ripple after $T_c$" in text.get_text()]
+        assert len(notes) == 1 and "N·m" in notes[0].get_text() and not notes[0].get_in_layout()
+    assert axes[0].get_legend() is not None
 
 
 def test_new_figure_displays_as_png():
