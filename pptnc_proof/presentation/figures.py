@@ -292,7 +292,8 @@ def torque_figure(record, b=0):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _grid(record.n, f"Applied torques $\\mathrm{{sat}}(\\tau)$ and limits\n{_subtitle(record)}")
+    fig, axes = _grid(record.n, f"Applied torques $\\mathrm{{sat}}(\\tau)$ and limits; ±: ripple after $T_c$ (N·m)\n"
+                            f"{_subtitle(record)}")
     for i, ax in enumerate(axes):
         ripple = ripple_amplitude(record.t, record.tau_sat[:, b, i], record.Tc)
         ax.plot(record.t, record.tau_sat[:, b, i], "C2", lw=0.8, label=r"$\mathrm{sat}(\tau)$")
@@ -300,8 +301,8 @@ def torque_figure(record, b=0):
             ax.axhline(sign * record.tau_max[i], color="k", ls="--", lw=0.8,
                        label=r"$\pm\tau_{max}$" if sign == 1 else None)
         if ripple is not None:  # inside the panel, out of the layout: a narrow panel keeps its width
-            ax.text(0.02, 0.03, f"ripple after $T_c$ ±{ripple:.3g} N·m", transform=ax.transAxes, fontsize=7,
-                    ha="left", va="bottom", color="0.25", in_layout=False)
+            ax.text(0.03, 0.04, f"±{ripple:.3g}", transform=ax.transAxes, fontsize=7, ha="left", va="bottom",
+                    color="0.25", in_layout=False)
     axes[0].legend(fontsize=7, loc="upper right")
     _finish(axes, "τ (N·m), joint")
     return fig

@@ -156,13 +156,16 @@ def test_print_ready_draws_at_the_printed_width_with_legible_text():
 
 
 def test_torque_figure_states_the_ripple_after_tc():
-    """Each panel states its torque ripple after T_c in N·m (a note inside the panel, out of the layout); the
-    first panel carries the legend."""
+    """Each panel states its torque ripple after T_c (a short ``±value`` note inside the panel, out of the layout,
+    the title saying what it is and its unit); the first panel carries the legend."""
     rec = _record()
-    axes = _visible(figures.torque_figure(rec))
-    for ax in axes:
-        notes = [text for text in ax.texts if "ripple after $T_c$" in text.get_text()]
-        assert len(notes) == 1 and "N·m" in notes[0].get_text() and not notes[0].get_in_layout()
+    figure = figures.torque_figure(rec)
+    axes = _visible(figure)
+    assert "ripple after $T_c$ (N·m)" in figure.get_suptitle()
+    for i, ax in enumerate(axes):
+        ripple = figures.ripple_amplitude(rec.t, rec.tau_sat[:, 0, i], rec.Tc)
+        notes = [text for text in ax.texts if text.get_text().startswith("±")]
+        assert len(notes) == 1 and notes[0].get_text() == f"±{ripple:.3g}" and not notes[0].get_in_layout()
     assert axes[0].get_legend() is not None
 
 
