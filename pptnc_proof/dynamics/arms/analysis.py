@@ -81,12 +81,16 @@ def sample_poses(n: int, samples: int, seed: int) -> np.ndarray:
     InputError
         ``samples`` not a positive integer.
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-        raise InputError(f"samples must be a positive integer, got {samples!r}", code="bad-parameter")
-    rng = np.random.default_rng(seed)
-    q = rng.uniform(-np.pi, np.pi, (int(samples), n))
+    q = _uniform_poses(n, samples, seed)
     q[0] = 0.0
     return q
+
+
+def _uniform_poses(n, samples, seed):
+    """``samples`` poses drawn uniformly from the joint box :data:`GAIN_BOX` with ``default_rng(seed)``."""
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+        raise InputError(f"samples must be a positive integer, got {samples!r}", code="bad-parameter")
+    return np.random.default_rng(seed).uniform(GAIN_BOX[0], GAIN_BOX[1], (int(samples), n))
 
 
 def static_gravity_ratio(arm, samples: int = 2000, seed: int = 0) -> GravityRatio:
@@ -261,14 +265,11 @@ def gain_poses(n: int, samples: int = 1000, seed: int = 0) -> tuple[np.ndarray, 
     InputError
         ``samples`` not a positive integer.
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-        raise InputError(f"samples must be a positive integer, got {samples!r}", code="bad-parameter")
+    sample = _uniform_poses(n, samples, seed)
     if n <= GRID_JOINTS:
         grid = np.pi * ((np.arange(2 ** n)[:, None] >> np.arange(n)[None, :]) & 1).astype(float)
     else:
         grid = np.zeros((1, n))
-    rng = np.random.default_rng(seed)
-    sample = rng.uniform(GAIN_BOX[0], GAIN_BOX[1], (int(samples), n))
     return np.concatenate([grid, sample]), grid.shape[0]
 
 
